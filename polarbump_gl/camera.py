@@ -1,0 +1,67 @@
+"""Camera: a pinhole look-at camera; near/far come from the scene bounds."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Camera:
+    eye: np.ndarray
+    target: np.ndarray
+    up: np.ndarray = (0.0, 1.0, 0.0)
+    fov_y: float = 40.0  # vertical field of view, degrees
+
+    def __post_init__(self):
+        self.eye = np.asarray(self.eye, dtype=np.float64)
+        self.target = np.asarray(self.target, dtype=np.float64)
+        self.up = np.asarray(self.up, dtype=np.float64)
+        f = self.target - self.eye
+        if not (np.isfinite(f).all() and np.linalg.norm(f) > 0):
+            raise ValueError("camera eye and target must differ")
+        if np.linalg.norm(np.cross(f, self.up)) <= 1e-12 * np.linalg.norm(f) * np.linalg.norm(self.up):
+            raise ValueError("camera up must not be parallel to the view direction")
+        if not 0.0 < self.fov_y < 180.0:
+            raise ValueError("fov must be between 0 and 180 degrees")
+
+    @classmethod
+    def framing(cls, bounds: np.ndarray, direction=(1.0, 0.75, 1.35), fov_y: float = 40.0) -> "Camera":
+        """A camera that looks at the centre of `bounds` from `direction` and fits its sphere."""
+        lo, hi = np.asarray(bounds, dtype=np.float64)
+        centre, radius = (lo + hi) / 2, max(np.linalg.norm(hi - lo) / 2, 1e-30)
+        d = np.asarray(direction, dtype=np.float64)
+        dist = radius / np.sin(np.radians(fov_y) / 2) * 1.02
+        return cls(centre + d / np.linalg.norm(d) * dist, centre, (0.0, 1.0, 0.0), fov_y)
+
+    def view_matrix(self) -> np.ndarray:
+        f = self.target - self.eye
+        f = f / np.linalg.norm(f)
+        s = np.cross(f, self.up)
+        s /= np.linalg.norm(s)
+        u = np.cross(s, f)
+        m = np.eye(4)
+        m[0, :3], m[1, :3], m[2, :3] = s, u, -f
+        m[:3, 3] = -m[:3, :3] @ self.eye
+        return m
+
+    def near_far(self, bounds: np.ndarray) -> tuple[float, float]:
+        lo, hi = np.asarray(bounds, dtype=np.float64)
+        centre, radius = (lo + hi) / 2, np.linalg.norm(hi - lo) / 2
+        dist = np.linalg.norm(centre - self.eye)
+        far = dist + radius * 1.01 + 1e-30
+        near = max(dist - radius * 1.01, far * 1e-4)  # keeps depth precision when the eye is inside
+        return near, far
+
+    def projection_matrix(self, aspect: float, near: float, far: float) -> np.ndarray:
+        t = 1.0 / np.tan(np.radians(self.fov_y) / 2)
+        m = np.zeros((4, 4))
+        m[0, 0], m[1, 1] = t / aspect, t
+        m[2, 2] = (far + near) / (near - far)
+        m[2, 3] = 2 * far * near / (near - far)
+        m[3, 2] = -1.0
+        return m
+
+    def view_projection(self, aspect: float, bounds: np.ndarray) -> np.ndarray:
+        near, far = self.near_far(bounds)
+        return self.projection_matrix(aspect, near, far) @ self.view_matrix()

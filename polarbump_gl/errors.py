@@ -1,0 +1,18 @@
+"""Errors that reach the user as one line, never as a traceback."""
+
+
+class PolarbumpError(Exception):
+    """Base class: the CLI prints str(err) on one line and exits with code 2."""
+
+
+class InputError(PolarbumpError):
+    """Bad user input: a file that is missing, unreadable or malformed, or a bad option value."""
+
+    def __init__(self, source, problem: str):
+        self.source = str(source)
+        self.problem = problem
+        super().__init__(f"{self.source}: {problem}")
+
+
+class ContextError(PolarbumpError):
+    """No OpenGL context could be created with any backend."""

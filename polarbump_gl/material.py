@@ -1,0 +1,21 @@
+"""Material: a decoded normal map plus the Blinn-Phong constants."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass
+class Material:
+    """normal_map: (H, W, 3) float32 unit tangent-space normals, row 0 = top of the image,
+    or None for a flat surface. base_color is linear RGB; base_color_map, when given,
+    is (H, W, 3) float32 linear RGB (already sRGB-decoded) and replaces it."""
+
+    normal_map: np.ndarray | None = None
+    kd: float = 0.8
+    ks: float = 0.35
+    shininess: float = 40.0
+    base_color: tuple[float, float, float] = (0.75, 0.75, 0.75)
+    base_color_map: np.ndarray | None = None
+    name: str = "material"

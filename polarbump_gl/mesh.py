@@ -1,0 +1,111 @@
+"""Mesh: the geometry a normal-mapped frame needs, validated on construction."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import InputError
+
+
+@dataclass
+class Mesh:
+    """Triangle mesh in world space.
+
+    uvs follow the OpenGL convention (v = 0 at the bottom of the image).
+    tangents, when supplied, are (V, 4): xyz unit, w = +-1 with B = w * cross(N, T).
+    """
+
+    positions: np.ndarray
+    normals: np.ndarray
+    uvs: np.ndarray
+    indices: np.ndarray
+    tangents: np.ndarray | None = None
+    name: str = "mesh"
+
+    def __post_init__(self):
+        self.positions = np.asarray(self.positions, dtype=np.float64).reshape(-1, 3)
+        self.uvs = np.asarray(self.uvs, dtype=np.float64).reshape(-1, 2)
+        self.indices = np.asarray(self.indices, dtype=np.int64).reshape(-1, 3)
+        if self.normals is None:
+            self.normals = smooth_normals(self.positions, self.indices)
+        self.normals = np.asarray(self.normals, dtype=np.float64).reshape(-1, 3)
+        if self.tangents is not None:
+            self.tangents = np.asarray(self.tangents, dtype=np.float64).reshape(-1, 4)
+        validate(self)
+
+    @property
+    def bounds(self) -> np.ndarray:
+        return np.stack([self.positions.min(axis=0), self.positions.max(axis=0)])
+
+    def transformed(self, matrix: np.ndarray) -> "Mesh":
+        """The mesh under a 4x4 affine transform; normals by the inverse-transpose."""
+        m = np.asarray(matrix, dtype=np.float64)
+        lin = m[:3, :3]
+        pos = self.positions @ lin.T + m[:3, 3]
+        nrm = _unit(self.normals @ np.linalg.inv(lin))  # row vectors: n' = n M^-1 == (M^-T n)^T
+        tan = None
+        if self.tangents is not None:
+            flip = np.sign(np.linalg.det(lin)) or 1.0  # a mirror flips handedness
+            tan = np.column_stack([_unit(self.tangents[:, :3] @ lin.T), self.tangents[:, 3] * flip])
+        return Mesh(pos, nrm, self.uvs.copy(), self.indices.copy(), tan, self.name)
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return v / np.where(n > 0, n, 1.0)
+
+
+def smooth_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals; a vertex touching only zero-area faces gets +Z."""
+    p = positions[indices]
+    face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # length = 2 * area
+    acc = np.zeros_like(positions)
+    for k in range(3):
+        np.add.at(acc, indices[:, k], face_n)
+    length = np.linalg.norm(acc, axis=1)
+    acc[length == 0] = (0.0, 0.0, 1.0)
+    return _unit(acc)
+
+
+def validate(mesh: Mesh) -> None:
+    src = mesh.name
+    nv = len(mesh.positions)
+    if len(mesh.indices) == 0:
+        raise InputError(src, "mesh has no faces")
+    if len(mesh.uvs) != nv:
+        raise InputError(src, "mesh has no UV coordinates (normal mapping needs them)"
+                         if len(mesh.uvs) == 0 else f"{len(mesh.uvs)} UVs for {nv} vertices")
+    if len(mesh.normals) != nv:
+        raise InputError(src, f"{len(mesh.normals)} normals for {nv} vertices")
+    for label, arr in (("vertex positions", mesh.positions), ("normals", mesh.normals),
+                       ("UVs", mesh.uvs), ("tangents", mesh.tangents)):
+        if arr is not None and not np.isfinite(arr).all():
+            bad = int(np.flatnonzero(~np.isfinite(arr).all(axis=1))[0])
+            raise InputError(src, f"NaN or Inf in {label} (first at vertex {bad})")
+    lo, hi = int(mesh.indices.min()), int(mesh.indices.max())
+    if lo < 0 or hi >= nv:
+        raise InputError(src, f"face index {hi if hi >= nv else lo} out of range for {nv} vertices")
+    if mesh.tangents is not None and len(mesh.tangents) != nv:
+        raise InputError(src, f"{len(mesh.tangents)} tangents for {nv} vertices")
+    if not np.all(np.linalg.norm(mesh.normals, axis=1) > 0):
+        raise InputError(src, "zero-length vertex normal")
+
+
+def merge(meshes: list[Mesh], name: str) -> Mesh:
+    """One mesh from several; tangents are kept only when every part has them."""
+    if len(meshes) == 1:
+        m = meshes[0]
+        return Mesh(m.positions, m.normals, m.uvs, m.indices, m.tangents, name)
+    offsets = np.cumsum([0] + [len(m.positions) for m in meshes[:-1]])
+    tangents = None
+    if all(m.tangents is not None for m in meshes):
+        tangents = np.concatenate([m.tangents for m in meshes])
+    return Mesh(
+        np.concatenate([m.positions for m in meshes]),
+        np.concatenate([m.normals for m in meshes]),
+        np.concatenate([m.uvs for m in meshes]),
+        np.concatenate([m.indices + o for m, o in zip(meshes, offsets)]),
+        tangents,
+        name,
+    )

@@ -1,0 +1,119 @@
+"""The float64 NumPy reference: the same frame as the GL path, shaded in double precision.
+
+Design (b), a visibility buffer. GL draws each triangle's id and its perspective-correct
+barycentrics (float32) into a float target; everything after that is float64 NumPy:
+attribute interpolation, tangent frames, normal-map sampling and shading (shading.py,
+which mirrors the GLSL function by function). Chosen over an own rasteriser because it
+covers exactly the pixels the GL pass covers (same rasteriser, same fill rule, same
+gl_Position), so frame comparisons measure shading and never coverage, and because a
+NumPy rasteriser with a depth test is slow at 1920x1080. The price: the reference trusts
+GL's coverage and depth test, which tests/test_reference.py checks on its own.
+
+Normal-map sampling is emulated exactly for GL_LINEAR on level 0 with GL_REPEAT, so
+comparisons render the GL side with filter="bilinear".
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from . import shading
+from .methods import Method, get_method
+from .renderer import Frame, Renderer, check_size, read_attachment, set_uniforms
+from .scene import Scene
+from .tangents import tangents_for
+
+
+@dataclass
+class Surface:
+    """Per-pixel interpolated inputs of fragment(), for covered pixels in row-major order."""
+
+    mask: np.ndarray        # (H, W) bool
+    triangle: np.ndarray    # (P,) int64 triangle index
+    bary: np.ndarray        # (P, 3) float64 barycentrics
+    position: np.ndarray    # (P, 3) world position
+    normal: np.ndarray      # (P, 3) normalised interpolated normal (H, W, 3 via .image())
+    uv: np.ndarray          # (P, 2)
+    tangent: np.ndarray | None  # (P, 4) interpolated tangent, when asked for
+
+    def image(self, values: np.ndarray, fill=np.nan) -> np.ndarray:
+        """Scatter per-pixel rows back into an (H, W, C) image."""
+        out = np.full(self.mask.shape + values.shape[1:], fill, dtype=np.float64)
+        out[self.mask] = values
+        return out
+
+
+def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(mask (H, W), triangle id (H, W) int64, barycentrics (H, W, 3) float64), row 0 = top."""
+    size = check_size(size)
+    mesh = scene.mesh
+    if len(mesh.indices) >= 2 ** 24:
+        raise ValueError("the visibility buffer stores ids as float32: at most 2^24 triangles")
+    ctx = renderer.ctx
+    prog = renderer.program((), "visibility.vert", "visibility.frag")
+
+    def make():
+        corners = mesh.positions[mesh.indices].reshape(-1, 3).astype(np.float32)
+        return ctx.vertex_array(prog, [(ctx.buffer(corners.tobytes()), "3f", "in_position")])
+
+    vao = renderer._cached(mesh, ("visibility", id(prog)), make)
+    fbo = renderer.target(size, 1)
+    fbo.use()
+    fbo.clear(-1.0, 0.0, 0.0, 0.0, depth=1.0)
+    ctx.enable(moderngl.DEPTH_TEST)
+    ctx.disable(moderngl.CULL_FACE)
+    set_uniforms(prog, {"u_view_proj": scene.camera.view_projection(size[0] / size[1], mesh.bounds)})
+    vao.render(moderngl.TRIANGLES)
+    px = read_attachment(fbo, 0).astype(np.float64)
+    mask = px[:, :, 0] >= 0.0
+    tri = np.where(mask, px[:, :, 0], 0).astype(np.int64)
+    bary = px[:, :, 1:4]
+    bary = bary / np.where(mask, bary.sum(axis=2), 1.0)[..., None]  # float32 sums to 1 +- 1e-7
+    return mask, tri, bary
+
+
+def visible_surface(renderer: Renderer, scene: Scene, size, with_tangent: bool = False) -> Surface:
+    mask, tri_img, bary_img = visibility_buffer(renderer, scene, size)
+    mesh = scene.mesh
+    tri, bary = tri_img[mask], bary_img[mask]
+    corners = mesh.indices[tri]  # (P, 3) vertex ids
+
+    def interp(attr):
+        return np.einsum("pk,pkc->pc", bary, attr[corners])
+
+    tangent = interp(tangents_for(mesh)) if with_tangent else None
+    return Surface(mask, tri, bary, interp(mesh.positions), shading.normalize(interp(mesh.normals)),
+                   interp(mesh.uvs), tangent)
+
+
+def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.ndarray]:
+    """scene.frag's main(), for all covered pixels at once: (color (P, 3), L'' (P, 3))."""
+    mat, light = scene.material, scene.light
+    n = s.normal
+    l = np.broadcast_to(light.direction, n.shape)
+    h = shading.halfway(l, shading.normalize(scene.camera.eye - s.position))
+    ts = shading.tangent_space(method.name, n, s.tangent)
+    l_t = shading.to_tangent(method.name, ts, l)
+    h_t = shading.to_tangent(method.name, ts, h)
+    normal_map = mat.normal_map if mat.normal_map is not None else np.array([[[0.0, 0.0, 1.0]]])
+    n_map = shading.sample_normal(normal_map, s.uv)
+    if mat.base_color_map is not None:
+        base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), s.uv)
+    else:
+        base = np.broadcast_to(np.asarray(mat.base_color, dtype=np.float64), n.shape)
+    color = shading.blinn_phong(n_map, l_t, h_t, base, mat.kd, mat.ks, mat.shininess,
+                                light.intensity, light.ambient)
+    return color, l_t
+
+
+def render(renderer: Renderer, scene: Scene, method: Method | str = "tbn", size=(800, 600)) -> Frame:
+    """The reference frame: color and light_t are float64, background pixels zero."""
+    method = get_method(method) if isinstance(method, str) else method
+    start = time.perf_counter()
+    s = visible_surface(renderer, scene, size, with_tangent=method.needs_tangent)
+    color, l_t = fragment(method, scene, s)
+    seconds = time.perf_counter() - start
+    return Frame(s.image(color, 0.0), s.mask, s.image(l_t, 0.0), seconds)

@@ -1,0 +1,204 @@
+"""Renderer: one offscreen frame of a Scene with a Method, returned as NumPy arrays.
+
+Every face of the project (render.py, the benchmark, the preview, the tests) calls
+Renderer.render or Renderer.draw; there is no other copy of the drawing code.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from . import shaders
+from .context import create_context
+from .methods import Method, get_method
+from .scene import Scene
+from .tangents import tangents_for
+
+FILTERS = {
+    "trilinear": (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR),
+    "bilinear": (moderngl.LINEAR, moderngl.LINEAR),  # level 0 only: what the reference emulates
+    "nearest": (moderngl.NEAREST, moderngl.NEAREST),
+}
+MAX_SIZE = 16384
+_FLAT_MAP = np.array([[[0.0, 0.0, 1.0]]], dtype=np.float32)
+
+
+@dataclass
+class Frame:
+    """color: (H, W, 3) float32 linear, row 0 = top; mask: (H, W) bool, covered pixels;
+    light_t: (H, W, 3) float32 L'' per pixel when asked for; seconds: draw + finish."""
+
+    color: np.ndarray
+    mask: np.ndarray
+    light_t: np.ndarray | None
+    seconds: float
+
+    def with_background(self, value=np.nan) -> np.ndarray:
+        out = self.color.copy()
+        out[~self.mask] = value
+        return out
+
+
+def vertex_layout(method: Method) -> tuple[str, tuple[str, ...]]:
+    """The buffer format and attribute names a method's program reads: nothing more."""
+    if method.needs_tangent:
+        return "3f 3f 2f 4f", ("in_position", "in_normal", "in_uv", "in_tangent")
+    return "3f 3f 2f", ("in_position", "in_normal", "in_uv")
+
+
+def bytes_per_vertex(method: Method) -> int:
+    fmt, _ = vertex_layout(method)
+    return sum(int(part[:-1]) * 4 for part in fmt.split())
+
+
+def check_size(size) -> tuple[int, int]:
+    w, h = (int(size[0]), int(size[1]))
+    if not (0 < w <= MAX_SIZE and 0 < h <= MAX_SIZE):
+        raise ValueError(f"frame size {w}x{h} must be between 1 and {MAX_SIZE} per side")
+    return w, h
+
+
+class Renderer:
+    def __init__(self, ctx: moderngl.Context | None = None, backend: str = "auto"):
+        self.ctx = ctx if ctx is not None else create_context(backend)
+        self._programs: dict[tuple, moderngl.Program] = {}
+        self._resources: dict[tuple, tuple[object, object]] = {}  # key -> (owner, GL object)
+        self._targets: dict[tuple, moderngl.Framebuffer] = {}
+
+    # -- cached GL objects -------------------------------------------------------------
+    def program(self, defines: tuple[str, ...], vert: str = "scene.vert",
+                frag: str = "scene.frag") -> moderngl.Program:
+        key = (vert, frag, tuple(sorted(set(defines))))
+        if key not in self._programs:
+            self._programs[key] = self.ctx.program(
+                vertex_shader=shaders.source(vert, key[2]), fragment_shader=shaders.source(frag, key[2]))
+        return self._programs[key]
+
+    def _cached(self, owner, tag, make):
+        key = (id(owner), tag)
+        hit = self._resources.get(key)
+        if hit is None or hit[0] is not owner:  # the owner check guards against id() reuse
+            hit = (owner, make())
+            self._resources[key] = hit
+        return hit[1]
+
+    def texture(self, array: np.ndarray) -> moderngl.Texture:
+        """(H, W, C) float32, row 0 = top of the image; GL's row 0 is v = 0, the bottom."""
+        def make():
+            data = np.ascontiguousarray(np.flipud(array), dtype=np.float32)
+            tex = self.ctx.texture((data.shape[1], data.shape[0]), data.shape[2], data.tobytes(), dtype="f4")
+            tex.repeat_x = tex.repeat_y = True
+            tex.build_mipmaps()
+            return tex
+        return self._cached(array, "texture", make)
+
+    def vertex_array(self, scene: Scene, method: Method, prog: moderngl.Program) -> moderngl.VertexArray:
+        mesh = scene.mesh
+        fmt, names = vertex_layout(method)
+
+        def make_buffers():
+            cols = [mesh.positions, mesh.normals, mesh.uvs]
+            if method.needs_tangent:
+                cols.append(tangents_for(mesh))
+            data = np.hstack(cols).astype(np.float32)
+            return self.ctx.buffer(data.tobytes()), self.ctx.buffer(mesh.indices.astype(np.uint32).tobytes())
+
+        def make():
+            vbo, ibo = self._cached(mesh, ("buffers", fmt), make_buffers)
+            return self.ctx.vertex_array(prog, [(vbo, fmt, *names)], index_buffer=ibo, index_element_size=4)
+        return self._cached(mesh, ("vao", id(prog)), make)
+
+    def target(self, size: tuple[int, int], attachments: int) -> moderngl.Framebuffer:
+        key = (size, attachments)
+        if key not in self._targets:
+            colors = [self.ctx.texture(size, 4, dtype="f4") for _ in range(attachments)]
+            depth = self.ctx.depth_renderbuffer(size)
+            self._targets[key] = self.ctx.framebuffer(color_attachments=colors, depth_attachment=depth)
+        return self._targets[key]
+
+    def release(self) -> None:
+        for _, obj in self._resources.values():
+            for o in obj if isinstance(obj, tuple) else (obj,):
+                o.release()
+        self._resources.clear()
+
+    # -- drawing ----------------------------------------------------------------------
+    def draw(self, scene: Scene, method: Method | str = "tbn", size=(800, 600), filter: str = "trilinear",
+             write_light_t: bool = False) -> moderngl.Framebuffer:
+        """Draw into an offscreen float32 target and return it; no readback, no finish."""
+        method = get_method(method) if isinstance(method, str) else method
+        size = check_size(size)
+        mat = scene.material
+        defines = list(method.defines)
+        if method.needs_tangent:
+            defines.append("HAS_TANGENT")
+        if mat.base_color_map is not None:
+            defines.append("HAS_BASE_MAP")
+        if write_light_t:
+            defines.append("WRITE_TANGENT_LIGHT")
+        prog = self.program(tuple(defines))
+        fbo = self.target(size, 2 if write_light_t else 1)
+        fbo.use()
+        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        self.ctx.enable(moderngl.DEPTH_TEST)
+        self.ctx.disable(moderngl.CULL_FACE)
+
+        normal_tex = self.texture(mat.normal_map if mat.normal_map is not None else _FLAT_MAP)
+        normal_tex.filter = FILTERS[filter]
+        normal_tex.use(0)
+        values = {
+            "u_view_proj": scene.camera.view_projection(size[0] / size[1], scene.mesh.bounds),
+            "u_eye": scene.camera.eye,
+            "u_light_dir": scene.light.direction,
+            "u_light_intensity": scene.light.intensity,
+            "u_ambient": scene.light.ambient,
+            "u_kd": mat.kd, "u_ks": mat.ks, "u_shininess": mat.shininess,
+            "u_normal_map": 0,
+        }
+        if mat.base_color_map is not None:
+            base_tex = self.texture(mat.base_color_map)
+            base_tex.filter = FILTERS[filter]
+            base_tex.use(1)
+            values["u_base_map"] = 1
+        else:
+            values["u_base_color"] = mat.base_color
+        set_uniforms(prog, values)
+        self.vertex_array(scene, method, prog).render(moderngl.TRIANGLES)
+        return fbo
+
+    def render(self, scene: Scene, method: Method | str = "tbn", size=(800, 600), filter: str = "trilinear",
+               write_light_t: bool = False) -> Frame:
+        start = time.perf_counter()
+        fbo = self.draw(scene, method, size, filter, write_light_t)
+        self.ctx.finish()
+        seconds = time.perf_counter() - start
+        rgba = read_attachment(fbo, 0)
+        light_t = read_attachment(fbo, 1)[:, :, :3] if write_light_t else None
+        return Frame(rgba[:, :, :3].copy(), rgba[:, :, 3] > 0.5, light_t, seconds)
+
+
+def read_attachment(fbo: moderngl.Framebuffer, index: int) -> np.ndarray:
+    w, h = fbo.size
+    raw = fbo.read(components=4, dtype="f4", attachment=index)
+    return np.flipud(np.frombuffer(raw, dtype=np.float32).reshape(h, w, 4))
+
+
+def set_uniforms(prog: moderngl.Program, values: dict) -> None:
+    """Set every uniform the program uses, and fail loudly on one left unset.
+
+    The compiler drops uniforms a variant does not use, so extra values are skipped;
+    a uniform the program has but `values` lacks is a bug in the caller.
+    """
+    active = {name for name in prog if isinstance(prog[name], moderngl.Uniform)}
+    missing = active - values.keys()
+    if missing:
+        raise RuntimeError(f"uniforms not set: {sorted(missing)}")
+    for name in active:
+        v = values[name]
+        if isinstance(v, np.ndarray):
+            prog[name].write(np.ascontiguousarray(v.T if v.ndim == 2 else v, dtype=np.float32).tobytes())
+        else:
+            prog[name].value = tuple(float(x) for x in v) if isinstance(v, (tuple, list)) else v

@@ -1,0 +1,59 @@
+#version 330 core
+// fragment(): Blinn-Phong with a tangent-space normal map. The method that takes L and H
+// into tangent space is chosen by a METHOD_* define (chunks/tangent_space_pars.glsl).
+// Flags: HAS_TANGENT (per-vertex tangent varying), HAS_BASE_MAP (base-colour texture),
+// WRITE_TANGENT_LIGHT (second output: L'' for the angular-error report).
+
+#include "chunks/normal_map_pars.glsl"
+#include "chunks/blinn_phong_pars.glsl"
+#include "chunks/tangent_space_pars.glsl"
+
+in vec3 v_position;
+in vec3 v_normal;
+in vec2 v_uv;
+#ifdef HAS_TANGENT
+in vec4 v_tangent;
+#endif
+
+uniform vec3 u_eye;
+uniform vec3 u_light_dir;       // unit, towards the light
+uniform float u_light_intensity;
+uniform float u_ambient;
+uniform float u_kd;
+uniform float u_ks;
+uniform float u_shininess;
+uniform sampler2D u_normal_map;
+#ifdef HAS_BASE_MAP
+uniform sampler2D u_base_map;
+#else
+uniform vec3 u_base_color;
+#endif
+
+layout(location = 0) out vec4 f_color;
+#ifdef WRITE_TANGENT_LIGHT
+layout(location = 1) out vec4 f_light_t;
+#endif
+
+void main() {
+    vec3 n = normalize(v_normal);
+    vec3 l = u_light_dir;
+    vec3 h = halfway(l, normalize(u_eye - v_position));
+#ifdef HAS_TANGENT
+    TangentSpace ts = tangent_space(n, v_tangent);
+#else
+    TangentSpace ts = tangent_space(n);
+#endif
+    vec3 l_t = to_tangent(ts, l);
+    vec3 h_t = to_tangent(ts, h);
+    vec3 n_map = sample_normal(u_normal_map, v_uv);
+#ifdef HAS_BASE_MAP
+    vec3 base = texture(u_base_map, v_uv).rgb;
+#else
+    vec3 base = u_base_color;
+#endif
+    Surface s = Surface(base, u_kd, u_ks, u_shininess);
+    f_color = vec4(blinn_phong(n_map, l_t, h_t, s, u_light_intensity, u_ambient), 1.0);
+#ifdef WRITE_TANGENT_LIGHT
+    f_light_t = vec4(l_t, 1.0);
+#endif
+}

@@ -1,0 +1,80 @@
+"""The core renderer: every variant compiles, the default scene renders, polar and tbn agree
+where their frames coincide and differ where they do not."""
+import numpy as np
+import pytest
+
+from polarbump_gl import assets, scenes
+from polarbump_gl.image import to_srgb8
+from polarbump_gl.methods import METHODS
+from polarbump_gl.renderer import bytes_per_vertex
+from polarbump_gl.scene import Scene
+
+SIZE = (160, 120)
+
+
+@pytest.mark.parametrize("method", list(METHODS))
+@pytest.mark.parametrize("flags", [(), ("HAS_BASE_MAP",), ("WRITE_TANGENT_LIGHT",)])
+def test_every_variant_compiles_and_links(renderer, method, flags):
+    m = METHODS[method]
+    defines = m.defines + (("HAS_TANGENT",) if m.needs_tangent else ()) + flags
+    prog = renderer.program(defines)
+    attrs = {name for name in prog if name.startswith("in_")}
+    assert ("in_tangent" in attrs) == m.needs_tangent  # polar uploads no tangent
+
+
+def test_polar_vertex_buffer_carries_no_tangent():
+    assert bytes_per_vertex(METHODS["polar"]) == 32  # position 12 + normal 12 + uv 8
+    assert bytes_per_vertex(METHODS["tbn"]) == 48    # + tangent xyz w 16
+
+
+@pytest.fixture(scope="module")
+def default_scene():
+    return scenes.builtin_scene("default")
+
+
+@pytest.mark.parametrize("method", ["tbn", "polar"])
+def test_default_scene_renders_and_the_normal_map_matters(renderer, default_scene, method):
+    frame = renderer.render(default_scene, method, SIZE)
+    assert np.isfinite(frame.color).all()
+    assert frame.mask.mean() > 0.1  # the sphere and torus cover well over a tenth of the frame
+    flat = renderer.render(default_scene.with_(material=default_scene.material.__class__()), method, SIZE)
+    assert (flat.mask == frame.mask).all()
+    diff = np.abs(frame.color - flat.color)[frame.mask].max(axis=1)
+    # the bumps tilt normals by up to ~67 degrees: many pixels must change by far more than 8-bit rounding
+    assert np.mean(diff > 10 / 255) > 0.2
+
+
+def _sphere_scene(pole_to_camera: bool) -> Scene:
+    return scenes.builtin_scene("sphere-pole" if pole_to_camera else "sphere-equator")
+
+
+def _latitude_mask(renderer, scene, frame, degrees_from_pole):
+    """Pixels whose surface point is more than `degrees_from_pole` from either pole (+-Y of the mesh)."""
+    from polarbump_gl.reference import visible_surface
+    s = visible_surface(renderer, scene, frame.mask.shape[::-1])
+    n = s.image(s.normal, 0.0)
+    return frame.mask & s.mask & (np.abs(n[..., 1]) < np.cos(np.radians(degrees_from_pole)))
+
+
+def test_agreement_polar_equals_tbn_away_from_the_poles(renderer):
+    scene = _sphere_scene(False)
+    tbn = renderer.render(scene, "tbn", (200, 200))
+    polar = renderer.render(scene, "polar", (200, 200))
+    keep = _latitude_mask(renderer, scene, tbn, 15.0)
+    assert keep.sum() > 10000
+    d = np.abs(to_srgb8(tbn.color, tbn.mask).astype(int) - to_srgb8(polar.color, polar.mask).astype(int))
+    # the frames coincide analytically here; what remains is tangent interpolation on a 128x64
+    # sphere and float32 trig, which the issue bounds at 2 levels of the 8-bit output
+    assert d[keep].max() <= 2
+
+
+def test_difference_polar_twists_when_the_pole_faces_the_camera(renderer):
+    scene = _sphere_scene(True)
+    tbn = renderer.render(scene, "tbn", (200, 200))
+    polar = renderer.render(scene, "polar", (200, 200))
+    d = np.abs(to_srgb8(tbn.color, tbn.mask).astype(int) - to_srgb8(polar.color, polar.mask).astype(int)).max(axis=2)
+    covered = d[tbn.mask]
+    # the polar frame is twisted against the UV frame by up to 180 degrees here: the bumps are lit
+    # from the wrong side, so a large share of pixels differ by tens of levels
+    assert covered.max() > 60
+    assert np.mean(covered > 8) > 0.1
