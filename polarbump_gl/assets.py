@@ -13,9 +13,16 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
-from .mesh import Mesh, merge
+from .mesh import Mesh
 
-ASSETS_DIR = Path(__file__).resolve().parent.parent / "assets"
+def _assets_dir() -> Path:
+    """The checkout's assets/, else the copy a wheel carries as polarbump_gl/_assets."""
+    here = Path(__file__).resolve().parent
+    checkout = here.parent / "assets"
+    return checkout if (checkout / "default.obj").is_file() or not (here / "_assets").is_dir() else here / "_assets"
+
+
+ASSETS_DIR = _assets_dir()
 
 
 def _grid_faces(n_u: int, n_v: int) -> np.ndarray:

@@ -21,10 +21,10 @@ import moderngl
 import numpy as np
 
 from . import shading
+from .attributes import ATTRIBUTES
 from .methods import Method, get_method
 from .renderer import Frame, Renderer, check_size, read_attachment, set_uniforms
 from .scene import Scene
-from .tangents import tangents_for
 
 
 @dataclass
@@ -37,7 +37,7 @@ class Surface:
     position: np.ndarray    # (P, 3) world position
     normal: np.ndarray      # (P, 3) normalised interpolated normal (H, W, 3 via .image())
     uv: np.ndarray          # (P, 2)
-    tangent: np.ndarray | None  # (P, 4) interpolated tangent, when asked for
+    attributes: dict        # name -> (P, k) interpolated extra attribute (attributes.py)
 
     def image(self, values: np.ndarray, fill=np.nan) -> np.ndarray:
         """Scatter per-pixel rows back into an (H, W, C) image."""
@@ -75,7 +75,7 @@ def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarra
     return mask, tri, bary
 
 
-def visible_surface(renderer: Renderer, scene: Scene, size, with_tangent: bool = False) -> Surface:
+def visible_surface(renderer: Renderer, scene: Scene, size, attribute_names: tuple[str, ...] = ()) -> Surface:
     mask, tri_img, bary_img = visibility_buffer(renderer, scene, size)
     mesh = scene.mesh
     tri, bary = tri_img[mask], bary_img[mask]
@@ -84,9 +84,9 @@ def visible_surface(renderer: Renderer, scene: Scene, size, with_tangent: bool =
     def interp(attr):
         return np.einsum("pk,pkc->pc", bary, attr[corners])
 
-    tangent = interp(tangents_for(mesh)) if with_tangent else None
+    extra = {name: interp(ATTRIBUTES[name].compute(mesh)) for name in attribute_names}
     return Surface(mask, tri, bary, interp(mesh.positions), shading.normalize(interp(mesh.normals)),
-                   interp(mesh.uvs), tangent)
+                   interp(mesh.uvs), extra)
 
 
 def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.ndarray]:
@@ -95,11 +95,13 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
     n = s.normal
     l = np.broadcast_to(light.direction, n.shape)
     h = shading.halfway(l, shading.normalize(scene.camera.eye - s.position))
-    ts = shading.tangent_space(method.name, n, s.tangent)
+    ts = shading.tangent_space(method.name, s, scene)
     l_t = shading.to_tangent(method.name, ts, l)
     h_t = shading.to_tangent(method.name, ts, h)
-    normal_map = mat.normal_map if mat.normal_map is not None else np.array([[[0.0, 0.0, 1.0]]])
-    n_map = shading.sample_normal(normal_map, s.uv)
+    if method.uses_normal_map and mat.normal_map is not None:
+        n_map = shading.sample_normal(mat.normal_map, s.uv)
+    else:
+        n_map = np.broadcast_to([0.0, 0.0, 1.0], n.shape)
     if mat.base_color_map is not None:
         base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), s.uv)
     else:
@@ -113,7 +115,7 @@ def render(renderer: Renderer, scene: Scene, method: Method | str = "tbn", size=
     """The reference frame: color and light_t are float64, background pixels zero."""
     method = get_method(method) if isinstance(method, str) else method
     start = time.perf_counter()
-    s = visible_surface(renderer, scene, size, with_tangent=method.needs_tangent)
+    s = visible_surface(renderer, scene, size, method.attributes)
     color, l_t = fragment(method, scene, s)
     seconds = time.perf_counter() - start
     return Frame(s.image(color, 0.0), s.mask, s.image(l_t, 0.0), seconds)

@@ -11,11 +11,10 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from . import shaders
+from . import attributes, shaders
 from .context import create_context
-from .methods import Method, get_method
+from .methods import Method, TextureInput, get_method
 from .scene import Scene
-from .tangents import tangents_for
 
 FILTERS = {
     "trilinear": (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR),
@@ -44,9 +43,20 @@ class Frame:
 
 def vertex_layout(method: Method) -> tuple[str, tuple[str, ...]]:
     """The buffer format and attribute names a method's program reads: nothing more."""
-    if method.needs_tangent:
-        return "3f 3f 2f 4f", ("in_position", "in_normal", "in_uv", "in_tangent")
-    return "3f 3f 2f", ("in_position", "in_normal", "in_uv")
+    return attributes.layout(method.attributes)
+
+
+def method_defines(method: Method, material, write_light_t: bool = False) -> tuple[str, ...]:
+    """The #define flags of the variant that draws `method` with `material`."""
+    defines = list(method.defines)
+    defines += [f"HAS_{name.upper()}" for name in method.attributes]
+    if not method.uses_normal_map:
+        defines.append("NO_NORMAL_MAP")
+    if material.base_color_map is not None:
+        defines.append("HAS_BASE_MAP")
+    if write_light_t:
+        defines.append("WRITE_TANGENT_LIGHT")
+    return tuple(defines)
 
 
 def bytes_per_vertex(method: Method) -> int:
@@ -85,12 +95,12 @@ class Renderer:
             self._resources[key] = hit
         return hit[1]
 
-    def texture(self, array: np.ndarray) -> moderngl.Texture:
+    def texture(self, array: np.ndarray, repeat: bool = True) -> moderngl.Texture:
         """(H, W, C) float32, row 0 = top of the image; GL's row 0 is v = 0, the bottom."""
         def make():
             data = np.ascontiguousarray(np.flipud(array), dtype=np.float32)
             tex = self.ctx.texture((data.shape[1], data.shape[0]), data.shape[2], data.tobytes(), dtype="f4")
-            tex.repeat_x = tex.repeat_y = True
+            tex.repeat_x = tex.repeat_y = repeat
             tex.build_mipmaps()
             return tex
         return self._cached(array, "texture", make)
@@ -100,10 +110,7 @@ class Renderer:
         fmt, names = vertex_layout(method)
 
         def make_buffers():
-            cols = [mesh.positions, mesh.normals, mesh.uvs]
-            if method.needs_tangent:
-                cols.append(tangents_for(mesh))
-            data = np.hstack(cols).astype(np.float32)
+            data = attributes.vertex_data(mesh, method.attributes)
             return self.ctx.buffer(data.tobytes()), self.ctx.buffer(mesh.indices.astype(np.uint32).tobytes())
 
         def make():
@@ -132,23 +139,13 @@ class Renderer:
         method = get_method(method) if isinstance(method, str) else method
         size = check_size(size)
         mat = scene.material
-        defines = list(method.defines)
-        if method.needs_tangent:
-            defines.append("HAS_TANGENT")
-        if mat.base_color_map is not None:
-            defines.append("HAS_BASE_MAP")
-        if write_light_t:
-            defines.append("WRITE_TANGENT_LIGHT")
-        prog = self.program(tuple(defines))
+        prog = self.program(method_defines(method, mat, write_light_t))
         fbo = self.target(size, 2 if write_light_t else 1)
         fbo.use()
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         self.ctx.enable(moderngl.DEPTH_TEST)
         self.ctx.disable(moderngl.CULL_FACE)
 
-        normal_tex = self.texture(mat.normal_map if mat.normal_map is not None else _FLAT_MAP)
-        normal_tex.filter = FILTERS[filter]
-        normal_tex.use(0)
         values = {
             "u_view_proj": scene.camera.view_projection(size[0] / size[1], scene.mesh.bounds),
             "u_eye": scene.camera.eye,
@@ -156,15 +153,22 @@ class Renderer:
             "u_light_intensity": scene.light.intensity,
             "u_ambient": scene.light.ambient,
             "u_kd": mat.kd, "u_ks": mat.ks, "u_shininess": mat.shininess,
-            "u_normal_map": 0,
+            "u_normal_map": TextureInput(mat.normal_map if mat.normal_map is not None else _FLAT_MAP, filter),
         }
         if mat.base_color_map is not None:
-            base_tex = self.texture(mat.base_color_map)
-            base_tex.filter = FILTERS[filter]
-            base_tex.use(1)
-            values["u_base_map"] = 1
+            values["u_base_map"] = TextureInput(mat.base_color_map, filter)
         else:
             values["u_base_color"] = mat.base_color
+        if method.uniforms is not None:
+            values.update(method.uniforms(scene))
+        unit = 0
+        for name, v in values.items():
+            if isinstance(v, TextureInput) and name in prog:
+                tex = self.texture(v.array, v.repeat)
+                tex.filter = FILTERS[v.filter]
+                tex.use(unit)
+                values[name] = unit
+                unit += 1
         set_uniforms(prog, values)
         self.vertex_array(scene, method, prog).render(moderngl.TRIANGLES)
         return fbo

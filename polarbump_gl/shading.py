@@ -95,17 +95,22 @@ def polar_to_tangent(v, angles_n):
 
 
 # -- tangent_space_pars.glsl: the dispatch ------------------------------------------------
-def tangent_space(method: str, n, tangent=None):
-    if method == "tbn":
-        return tbn_frame(n, tangent)
-    if method == "polar":
-        return polar_angles(n)
-    raise ValueError(f"the reference has no tangent space for method {method!r}")
+# method name -> (tangent_space(surface, scene) -> ts, to_tangent(ts, v) -> v'').
+# `surface` is a reference.Surface: per-pixel normal, position, uv and named attributes.
+TANGENT_SPACES = {
+    "tbn": (lambda s, scene: tbn_frame(s.normal, s.attributes["tangent"]), tbn_to_tangent),
+    "polar": (lambda s, scene: polar_angles(s.normal), lambda ts, v: polar_to_tangent(v, ts)),
+    # -- hard-case variants (issue 4) go here --
+    # -- benchmark variants (issue 5) go here --
+}
+
+
+def tangent_space(method: str, surface, scene):
+    try:
+        return TANGENT_SPACES[method][0](surface, scene)
+    except KeyError:
+        raise ValueError(f"the reference has no tangent space for method {method!r}") from None
 
 
 def to_tangent(method: str, ts, v):
-    if method == "tbn":
-        return tbn_to_tangent(ts, v)
-    if method == "polar":
-        return polar_to_tangent(v, ts)
-    raise ValueError(f"the reference has no tangent space for method {method!r}")
+    return TANGENT_SPACES[method][1](ts, v)

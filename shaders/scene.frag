@@ -1,8 +1,9 @@
 #version 330 core
 // fragment(): Blinn-Phong with a tangent-space normal map. The method that takes L and H
 // into tangent space is chosen by a METHOD_* define (chunks/tangent_space_pars.glsl).
-// Flags: HAS_TANGENT (per-vertex tangent varying), HAS_BASE_MAP (base-colour texture),
-// WRITE_TANGENT_LIGHT (second output: L'' for the angular-error report).
+// Flags: HAS_<ATTRIBUTE> (a per-vertex attribute from attributes.py, e.g. HAS_TANGENT),
+// NO_NORMAL_MAP, HAS_BASE_MAP (base-colour texture), WRITE_TANGENT_LIGHT (second output:
+// L'' for the angular-error report).
 
 #include "chunks/normal_map_pars.glsl"
 #include "chunks/blinn_phong_pars.glsl"
@@ -22,7 +23,9 @@ uniform float u_ambient;
 uniform float u_kd;
 uniform float u_ks;
 uniform float u_shininess;
+#ifndef NO_NORMAL_MAP
 uniform sampler2D u_normal_map;
+#endif
 #ifdef HAS_BASE_MAP
 uniform sampler2D u_base_map;
 #else
@@ -45,7 +48,11 @@ void main() {
 #endif
     vec3 l_t = to_tangent(ts, l);
     vec3 h_t = to_tangent(ts, h);
+#ifdef NO_NORMAL_MAP
+    vec3 n_map = vec3(0.0, 0.0, 1.0);
+#else
     vec3 n_map = sample_normal(u_normal_map, v_uv);
+#endif
 #ifdef HAS_BASE_MAP
     vec3 base = texture(u_base_map, v_uv).rgb;
 #else

@@ -6,20 +6,22 @@ import pytest
 from polarbump_gl import assets, scenes
 from polarbump_gl.image import to_srgb8
 from polarbump_gl.methods import METHODS
-from polarbump_gl.renderer import bytes_per_vertex
+from polarbump_gl.material import Material
+from polarbump_gl.renderer import bytes_per_vertex, method_defines, vertex_layout
 from polarbump_gl.scene import Scene
 
 SIZE = (160, 120)
 
 
 @pytest.mark.parametrize("method", list(METHODS))
-@pytest.mark.parametrize("flags", [(), ("HAS_BASE_MAP",), ("WRITE_TANGENT_LIGHT",)])
-def test_every_variant_compiles_and_links(renderer, method, flags):
+@pytest.mark.parametrize("base_map", [False, True])
+@pytest.mark.parametrize("write_light_t", [False, True])
+def test_every_variant_compiles_and_links(renderer, method, base_map, write_light_t):
     m = METHODS[method]
-    defines = m.defines + (("HAS_TANGENT",) if m.needs_tangent else ()) + flags
-    prog = renderer.program(defines)
+    material = Material(base_color_map=np.ones((1, 1, 3), np.float32) if base_map else None)
+    prog = renderer.program(method_defines(m, material, write_light_t))
     attrs = {name for name in prog if name.startswith("in_")}
-    assert ("in_tangent" in attrs) == m.needs_tangent  # polar uploads no tangent
+    assert attrs == set(vertex_layout(m)[1])  # the program reads exactly what is uploaded
 
 
 def test_polar_vertex_buffer_carries_no_tangent():

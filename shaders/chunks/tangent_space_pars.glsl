@@ -12,6 +12,9 @@ struct TangentSpace { vec2 angles_n; };
 TangentSpace tangent_space(vec3 n) { return TangentSpace(polar_angles(n)); }
 vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_to_tangent(v, ts.angles_n); }
 
+// -- hard-case variants (issue 4) go here --
+// -- benchmark variants (issue 5) go here --
+
 #else
 #error "no METHOD_* define"
 #endif
