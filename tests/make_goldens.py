@@ -1,0 +1,55 @@
+"""Regenerate the committed golden files: python -m tests.make_goldens
+
+- tests/goldens/SCENE_METHOD.png: GL frames (160x120, trilinear, sRGB) that the golden test
+  compares against, so a change in the GL path shows even when the reference moves with it;
+- tests/goldens/method_bounds.json: the measured error of every method on every scene, the
+  bounds tests/test_reference.py holds each method to, so they cannot grow silently.
+Run it only after a deliberate change, and say why in the commit message.
+"""
+import argparse
+import json
+
+from PIL import Image
+
+from polarbump_gl.methods import METHODS
+from polarbump_gl.renderer import Renderer
+
+from . import regress
+
+
+def bound_entry(st: dict) -> dict:
+    keep = ("max_levels", "p99_9_levels", "mean_levels")
+    out = {f"{k}": round(st["all"][k], 4) for k in keep}
+    if "silhouette" in st:
+        out["silhouette_max_levels"] = round(st["silhouette"]["max_levels"], 4)
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m tests.make_goldens", description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--methods", help="comma list: only re-measure these methods' bounds (others kept)")
+    args = ap.parse_args(argv)
+    renderer = Renderer()
+    regress.GOLDEN_DIR.mkdir(parents=True, exist_ok=True)
+    if not args.methods:
+        for scene_name, method in regress.GOLDEN_CASES:
+            path = regress.golden_path(scene_name, method)
+            Image.fromarray(regress.golden_render(renderer, scene_name, method)).save(path, optimize=True)
+            print(f"wrote {path}")
+    bounds = regress.load_bounds()
+    chosen = args.methods.split(",") if args.methods else list(METHODS)
+    for scene_name in regress.SCENES:
+        for method in chosen:
+            m = regress.measure(renderer, scene_name, method)
+            bounds.setdefault(scene_name, {})[method] = {
+                "implementation": bound_entry(m["implementation"]), "method": bound_entry(m["method"])}
+            print(f"{scene_name:15s} {method:22s} impl max {m['implementation']['all']['max_levels']:8.3f}  "
+                  f"method p99.9 {m['method']['all']['p99_9_levels']:8.3f} levels")
+    regress.BOUNDS_FILE.write_text(json.dumps(bounds, indent=1, sort_keys=True) + "\n")
+    print(f"wrote {regress.BOUNDS_FILE}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,63 @@
+"""What the regression tests and `python -m tests.make_goldens` share: scenes, sizes, measures."""
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import numpy as np
+
+from polarbump_gl import reference
+from polarbump_gl.compare import error_stats, pixel_error
+from polarbump_gl.image import heatmap, save_png, to_srgb8
+from polarbump_gl.scenes import builtin_scene
+
+GOLDEN_DIR = Path(__file__).resolve().parent / "goldens"
+BOUNDS_FILE = GOLDEN_DIR / "method_bounds.json"
+FAILURE_DIR = Path(__file__).resolve().parent.parent / "test-failures"
+SIZE = (160, 120)
+SCENES = ["default", "sphere-equator", "sphere-pole", "plane", "torus", "mirrored", "tangents"]
+GOLDEN_CASES = [(s, m) for s in ("default", "sphere-pole", "torus", "mirrored") for m in ("tbn", "polar")]
+
+_scene_cache: dict = {}
+
+
+def scene(name: str):
+    if name not in _scene_cache:
+        _scene_cache[name] = builtin_scene(name)
+    return _scene_cache[name]
+
+
+def measure(renderer, scene_name: str, method: str) -> dict:
+    """Implementation and method error of GL `method` on a scene, as compare.error_stats gives."""
+    sc = scene(scene_name)
+    gl = renderer.render(sc, method, SIZE, "bilinear", write_light_t=True)
+    ref = reference.render(renderer, sc, method, SIZE)
+    ref_tbn = ref if method == "tbn" else reference.render(renderer, sc, "tbn", SIZE)
+    return {"implementation": error_stats(gl, ref), "method": error_stats(gl, ref_tbn),
+            "frames": (gl, ref, ref_tbn)}
+
+
+def golden_path(scene_name: str, method: str) -> Path:
+    return GOLDEN_DIR / f"{scene_name}_{method}.png"
+
+
+def golden_render(renderer, scene_name: str, method: str) -> np.ndarray:
+    """The user-facing path: trilinear filtering, sRGB 8-bit, default background."""
+    f = renderer.render(scene(scene_name), method, SIZE)
+    return to_srgb8(f.color, f.mask)
+
+
+def load_bounds() -> dict:
+    return json.loads(BOUNDS_FILE.read_text()) if BOUNDS_FILE.exists() else {}
+
+
+def dump_failure(test_name: str, gl, ref) -> Path:
+    """GL frame, reference and diff heatmap of a failing comparison, for the assertion message."""
+    folder = FAILURE_DIR / re.sub(r"[^\w.-]+", "_", test_name)
+    folder.mkdir(parents=True, exist_ok=True)
+    save_png(folder / "gl.png", to_srgb8(gl.color, gl.mask))
+    save_png(folder / "reference.png", to_srgb8(ref.color, ref.mask))
+    err = pixel_error(gl, ref) * 255
+    save_png(folder / "diff.png", heatmap(err, gl.mask, max(float(err.max()), 1.0), test_name[:40]))
+    return folder

@@ -1,0 +1,95 @@
+"""Regression tests: GL against the float64 reference, method x scene, plus golden GL frames."""
+import numpy as np
+import pytest
+from PIL import Image
+
+from polarbump_gl.compare import TOLERANCE
+from polarbump_gl.methods import METHODS
+
+from . import regress
+
+BOUNDS = regress.load_bounds()
+CASES = [(s, m) for s in regress.SCENES for m in METHODS]
+
+
+def _bound(scene_name, method, kind):
+    try:
+        return BOUNDS[scene_name][method][kind]
+    except KeyError:
+        pytest.fail(f"no committed bound for {scene_name}/{method}: run python -m tests.make_goldens "
+                    f"--methods {method} and commit tests/goldens/method_bounds.json")
+
+
+# Margin on a committed, measured figure: the measurement is deterministic on one machine; 10 %
+# plus 0.25 of a level absorbs llvmpipe differences between CPUs (vector width changes the
+# float32 rounding of interpolation) while a real regression, a level or more, still fails.
+def _allowed(recorded: float) -> float:
+    return recorded * 1.10 + 0.25
+
+
+@pytest.fixture(scope="module")
+def measured(renderer):
+    cache = {}
+
+    def get(scene_name, method):
+        if (scene_name, method) not in cache:
+            cache[(scene_name, method)] = regress.measure(renderer, scene_name, method)
+        return cache[(scene_name, method)]
+    return get
+
+
+@pytest.mark.parametrize("scene_name,method", CASES)
+def test_implementation_error(measured, scene_name, method, request):
+    m = measured(scene_name, method)
+    st = m["implementation"]
+    gl, ref, _ = m["frames"]
+    where = regress.dump_failure(request.node.name, gl, ref) if (
+        st["interior"]["fraction_within_tolerance"] < 0.999) else None
+    # Interior pixels: float32 GLSL against float64 NumPy on the same visibility, same bilinear
+    # texel weights: the issue allows 2/255 on 99.9 % of covered pixels. The 0.1 % admits the
+    # pole of the polar frame, where beta_N is ill-conditioned and float32 rounding of the
+    # interpolated normal alone turns the frame (hard case 1).
+    assert st["interior"]["fraction_within_tolerance"] >= 0.999, f"see {where}"
+    # Silhouette pixels are shaded by the same triangle at the same pixel centre as in the
+    # interior (the reference reuses GL's coverage), so they get no looser bound; they are held
+    # to their own measured maximum, which catches a coverage or edge-interpolation regression.
+    rec = _bound(scene_name, method, "implementation")
+    if "silhouette" in st:
+        assert st["silhouette"]["max_levels"] <= _allowed(rec["silhouette_max_levels"])
+    assert st["all"]["p99_9_levels"] <= _allowed(rec["p99_9_levels"])
+
+
+@pytest.mark.parametrize("scene_name,method", CASES)
+def test_method_error_within_committed_bound(measured, scene_name, method, request):
+    m = measured(scene_name, method)
+    st = m["method"]["all"]
+    rec = _bound(scene_name, method, "method")
+    gl, _, ref_tbn = m["frames"]
+    ok = st["p99_9_levels"] <= _allowed(rec["p99_9_levels"]) and st["mean_levels"] <= _allowed(rec["mean_levels"])
+    where = None if ok else regress.dump_failure(request.node.name, gl, ref_tbn)
+    assert ok, f"method error grew past the committed bound {rec}: {st}; see {where}"
+    if method == "tbn":
+        # tbn against reference tbn *is* the implementation error: the same small figure
+        assert st["p99_9_levels"] == pytest.approx(m["implementation"]["all"]["p99_9_levels"])
+        assert st["fraction_within_tolerance"] >= 0.999
+
+
+def test_polar_method_error_is_large_where_frames_differ(measured):
+    """The bounds are not vacuous: polar is off by far more than rounding on twisted frames."""
+    for scene_name in ("sphere-pole", "torus", "mirrored"):
+        assert measured(scene_name, "polar")["method"]["all"]["p99_9_levels"] > 50
+    for scene_name in ("sphere-equator", "plane"):  # frames coincide: polar equals tbn there
+        assert measured(scene_name, "polar")["method"]["all"]["p99_9_levels"] < TOLERANCE * 255
+
+
+@pytest.mark.parametrize("scene_name,method", regress.GOLDEN_CASES)
+def test_golden_frames(renderer, scene_name, method, request):
+    golden = np.asarray(Image.open(regress.golden_path(scene_name, method)).convert("RGB")).astype(int)
+    got = regress.golden_render(renderer, scene_name, method).astype(int)
+    diff = np.abs(got - golden).max(axis=2)
+    # sRGB 8-bit output: a float32 difference too small to matter can still flip a rounding,
+    # so 1 level is noise; 2 levels on 99.9 % of pixels and a hard cap of 8 levels catch
+    # any change in the GL path (a changed formula moves hundreds of pixels by tens of levels).
+    assert np.mean(diff <= 2) >= 0.999 and diff.max() <= 8, (
+        f"GL frame moved from tests/goldens/{scene_name}_{method}.png (max {diff.max()} levels); "
+        "if deliberate, regenerate with python -m tests.make_goldens")
