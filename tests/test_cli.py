@@ -1,0 +1,136 @@
+"""render.py: help, outputs, and one-line errors with exit code 2 for each kind of bad input."""
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from polarbump_gl import cli, context
+from polarbump_gl.assets import plane, write_obj
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run_cli(capsys, *argv):
+    try:
+        code = cli.main([str(a) for a in argv])
+    except SystemExit as exit_:  # argparse's usage errors exit directly
+        code = exit_.code
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def _obj(tmp_path, name, body):
+    p = tmp_path / name
+    p.write_text(body)
+    return p
+
+
+def _assert_one_line_error(code, err, *words):
+    assert code == 2
+    lines = [ln for ln in err.strip().splitlines() if "warning" not in ln]
+    assert len(lines) == 1 and lines[0].startswith("render.py")
+    assert "Traceback" not in err
+    for w in words:
+        assert w in lines[0], (w, lines[0])
+
+
+def test_help_lists_methods_and_subcommands():
+    out = subprocess.run([sys.executable, "render.py", "--help"], cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 0
+    for word in ("--method", "--normal-y", "--save-float", "tbn", "polar", "compare", "--backend"):
+        assert word in out.stdout
+
+
+def test_bad_method_in_a_subprocess_has_no_traceback():
+    out = subprocess.run([sys.executable, "render.py", "--method", "nope"], cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert out.stderr.strip() == "render.py: error: --method: unknown method 'nope'; choose from " + ", ".join(cli.METHODS)
+
+
+def test_missing_mesh(capsys, tmp_path):
+    code, _, err = run_cli(capsys, "--mesh", tmp_path / "none.obj")
+    _assert_one_line_error(code, err, "none.obj", "no such file")
+
+
+def test_missing_and_corrupt_normal_map(capsys, tmp_path):
+    code, _, err = run_cli(capsys, "--normal-map", tmp_path / "nm.png", "-o", tmp_path / "x.png")
+    _assert_one_line_error(code, err, "nm.png", "no such file")
+    bad = tmp_path / "bad.png"
+    bad.write_bytes(b"\x89PNG\r\n\x1a\nthis is not a png")
+    code, _, err = run_cli(capsys, "--normal-map", bad, "-o", tmp_path / "x.png")
+    _assert_one_line_error(code, err, "bad.png", "cannot decode image")
+
+
+def test_corrupt_mesh(capsys, tmp_path):
+    p = tmp_path / "junk.glb"
+    p.write_bytes(b"glTF\x02\x00\x00\x00garbage")
+    code, _, err = run_cli(capsys, "--mesh", p)
+    _assert_one_line_error(code, err, "junk.glb")
+
+
+def test_mesh_without_uvs_and_without_faces(capsys, tmp_path):
+    no_uv = _obj(tmp_path, "nouv.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    code, _, err = run_cli(capsys, "--mesh", no_uv)
+    _assert_one_line_error(code, err, "nouv.obj", "no UV")
+    no_faces = _obj(tmp_path, "nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n")
+    code, _, err = run_cli(capsys, "--mesh", no_faces)
+    _assert_one_line_error(code, err, "nofaces.obj")
+
+
+def test_nan_vertex(capsys, tmp_path):
+    p = _obj(tmp_path, "nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\n")
+    code, _, err = run_cli(capsys, "--mesh", p)
+    _assert_one_line_error(code, err, "nan.obj", "NaN or Inf")
+
+
+@pytest.mark.parametrize("size", ["0x10", "16385x8", "axb"])
+def test_bad_size(capsys, size):
+    code, _, err = run_cli(capsys, "--size", size)
+    _assert_one_line_error(code, err, "--size")
+
+
+def test_unknown_backend(capsys):
+    code, _, err = run_cli(capsys, "--backend", "vulkan")
+    _assert_one_line_error(code, err, "--backend", "vulkan")
+
+
+def test_no_context_names_the_missing_libraries(capsys, monkeypatch, tmp_path):
+    def fail():
+        raise OSError("cannot open shared object")
+    monkeypatch.setattr(context, "_egl", fail)
+    monkeypatch.setattr(context, "_osmesa", fail)
+    code, _, err = run_cli(capsys, "-o", tmp_path / "x.png")
+    _assert_one_line_error(code, err, "libegl1", "libegl-mesa0", "libgl1-mesa-dri", "libosmesa6")
+
+
+def test_refuses_to_overwrite_an_input(capsys, tmp_path):
+    nm = tmp_path / "nm.png"
+    Image.new("RGB", (4, 4), (128, 128, 255)).save(nm)
+    before = nm.read_bytes()
+    code, _, err = run_cli(capsys, "--normal-map", nm, "--method", "tbn", "-o", nm)
+    _assert_one_line_error(code, err, "nm.png", "overwrite")
+    assert nm.read_bytes() == before
+
+
+def test_outputs_png_float_and_creates_folders(capsys, tmp_path):
+    mesh = plane(2.0, 2)
+    write_obj(tmp_path / "quad.obj", [mesh], "none.mtl", "none")
+    out = tmp_path / "new" / "dir" / "q.png"
+    npy = tmp_path / "f" / "q.npy"
+    code, stdout, _ = run_cli(capsys, "--mesh", tmp_path / "quad.obj", "--method", "tbn", "-o", out,
+                              "--save-float", npy, "--size", "40x30", "--eye", "0,0,3", "--light-dir", "0,0,1",
+                              "--ambient", "0", "--kd", "1", "--ks", "0", "--background", "1,0,0")
+    assert code == 0 and out.exists() and "tbn" in stdout
+    f = np.load(npy)
+    assert f.shape == (30, 40, 3) and f.dtype == np.float32
+    assert np.isnan(f[0, 0]).all()  # the corner is background
+    # a flat quad facing the light head-on with no normal map: I = k_d * C * 1 = 0.75 exactly
+    # (C is the default base colour); float32 shading, so 1e-6
+    assert np.abs(f[15, 20] - 0.75).max() < 1e-6
+    png = np.asarray(Image.open(out))
+    assert tuple(png[0, 0]) == (255, 0, 0)  # the background colour, row 0 at the top
+    # sRGB encoding of 0.75 linear is 0.8808 -> 225 in 8 bits
+    assert tuple(png[15, 20]) == (225, 225, 225)
