@@ -27,9 +27,16 @@ class Mesh:
         self.positions = np.asarray(self.positions, dtype=np.float64).reshape(-1, 3)
         self.uvs = np.asarray(self.uvs, dtype=np.float64).reshape(-1, 2)
         self.indices = np.asarray(self.indices, dtype=np.int64).reshape(-1, 3)
+        _validate_faces(self)  # before smooth_normals indexes with them
         if self.normals is None:
             self.normals = smooth_normals(self.positions, self.indices)
         self.normals = np.asarray(self.normals, dtype=np.float64).reshape(-1, 3)
+        length = np.linalg.norm(self.normals, axis=1)
+        if len(self.normals) == len(self.positions) and np.any(length == 0):
+            # a zero normal from a file (often beside a degenerate face): use the smooth one there
+            zero = length == 0
+            self.normals = self.normals.copy()
+            self.normals[zero] = smooth_normals(self.positions, self.indices)[zero]
         if self.tangents is not None:
             self.tangents = np.asarray(self.tangents, dtype=np.float64).reshape(-1, 4)
         validate(self)
@@ -68,11 +75,19 @@ def smooth_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
     return _unit(acc)
 
 
+def _validate_faces(mesh: Mesh) -> None:
+    nv = len(mesh.positions)
+    if len(mesh.indices) == 0:
+        raise InputError(mesh.name, "mesh has no faces")
+    lo, hi = int(mesh.indices.min()), int(mesh.indices.max())
+    if lo < 0 or hi >= nv:
+        raise InputError(mesh.name, f"face index {hi if hi >= nv else lo} out of range for {nv} vertices")
+
+
 def validate(mesh: Mesh) -> None:
     src = mesh.name
     nv = len(mesh.positions)
-    if len(mesh.indices) == 0:
-        raise InputError(src, "mesh has no faces")
+    _validate_faces(mesh)
     if len(mesh.uvs) != nv:
         raise InputError(src, "mesh has no UV coordinates (normal mapping needs them)"
                          if len(mesh.uvs) == 0 else f"{len(mesh.uvs)} UVs for {nv} vertices")
@@ -83,13 +98,8 @@ def validate(mesh: Mesh) -> None:
         if arr is not None and not np.isfinite(arr).all():
             bad = int(np.flatnonzero(~np.isfinite(arr).all(axis=1))[0])
             raise InputError(src, f"NaN or Inf in {label} (first at vertex {bad})")
-    lo, hi = int(mesh.indices.min()), int(mesh.indices.max())
-    if lo < 0 or hi >= nv:
-        raise InputError(src, f"face index {hi if hi >= nv else lo} out of range for {nv} vertices")
     if mesh.tangents is not None and len(mesh.tangents) != nv:
         raise InputError(src, f"{len(mesh.tangents)} tangents for {nv} vertices")
-    if not np.all(np.linalg.norm(mesh.normals, axis=1) > 0):
-        raise InputError(src, "zero-length vertex normal")
 
 
 def merge(meshes: list[Mesh], name: str) -> Mesh:
