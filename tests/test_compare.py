@@ -1,0 +1,52 @@
+"""render.py compare: both error kinds for each method, a JSON with the same figures, heatmaps;
+and supplied tangents really drive tbn."""
+import json
+
+import numpy as np
+from PIL import Image
+
+from polarbump_gl import cli, reference
+from polarbump_gl.compare import error_stats, silhouette
+from polarbump_gl.mesh import Mesh
+from polarbump_gl.scenes import builtin_scene
+
+
+def test_compare_writes_figures_and_heatmaps(tmp_path, capsys):
+    code = cli.main(["compare", "--scene", "sphere-pole", "--size", "96x96", "-o", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert code == 0
+    data = json.loads((tmp_path / "compare.json").read_text())
+    tbn, polar = data["methods"]["tbn"], data["methods"]["polar"]
+    # implementation error is float32 against float64: well under 2/255 (see test_reference.py)
+    assert tbn["implementation"]["all"]["max_levels"] < 2
+    assert polar["implementation"]["interior"]["fraction_within_tolerance"] >= 0.999
+    # the pole faces the camera: polar's frame is twisted, the method error is tens of levels
+    assert polar["method"]["all"]["p99_9_levels"] > 50
+    assert polar["method"]["light_t_max_angle_deg"] > 90
+    assert tbn["method"]["light_t_max_angle_deg"] < 0.1  # float32 rounding of L'' only
+    for kind in ("implementation", "method"):
+        assert f"polar          {kind}" in out
+        img = np.asarray(Image.open(tmp_path / f"sphere-pole_polar_{kind}.png"))
+        assert img.shape[1] > 96  # the frame plus its colour bar
+    assert "PSNR" in out
+
+
+def test_silhouette_is_the_covered_rim():
+    m = np.zeros((5, 5), bool)
+    m[1:4, 1:4] = True
+    s = silhouette(m)
+    assert s.sum() == 8 and not s[2, 2]
+
+
+def test_supplied_tangents_are_used(renderer):
+    """Tangents turned 90 degrees about N must turn the lighting, in GL and reference alike."""
+    sc = builtin_scene("tangents")
+    t = sc.mesh.tangents
+    turned = np.column_stack([np.cross(sc.mesh.normals, t[:, :3]), t[:, 3]])
+    mesh = Mesh(sc.mesh.positions, sc.mesh.normals, sc.mesh.uvs, sc.mesh.indices, turned, "turned")
+    sc2 = sc.with_(mesh=mesh)
+    size = (120, 90)
+    gl, gl2 = renderer.render(sc, "tbn", size, "bilinear"), renderer.render(sc2, "tbn", size, "bilinear")
+    ref2 = reference.render(renderer, sc2, "tbn", size)
+    assert np.abs(gl.color - gl2.color)[gl.mask].max() > 0.3  # bumps lit from a side 90 degrees away
+    assert error_stats(gl2, ref2)["all"]["max_levels"] < 2      # and the reference agrees with GL
