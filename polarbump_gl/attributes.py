@@ -11,6 +11,7 @@ from typing import Callable
 import numpy as np
 
 from .mesh import Mesh
+from .polar_frame import vertex_handedness, vertex_twist
 from .tangents import tangents_for
 
 
@@ -23,17 +24,23 @@ class Attribute:
 
 ATTRIBUTES: dict[str, Attribute] = {
     "tangent": Attribute("in_tangent", "4f", tangents_for),
+    # polar-twist (polar_frame.py): the UV tangent's twist in two polar charts, and w
+    "twist": Attribute("in_twist", "4f", vertex_twist),
+    "handedness": Attribute("in_handedness", "1f", vertex_handedness),
 }
-BASE = (("in_position", "3f"), ("in_normal", "3f"), ("in_uv", "2f"))
+BASE = (("in_position", "3f"), ("in_normal", "3f"))
+UV = ("in_uv", "2f")  # only when a texture is read: flat without a base-colour map needs none
 
 
-def layout(names: tuple[str, ...]) -> tuple[str, tuple[str, ...]]:
+def layout(names: tuple[str, ...], with_uv: bool = True) -> tuple[str, tuple[str, ...]]:
     """moderngl buffer format and GLSL attribute names for the base plus `names`."""
-    fmts = [f for _, f in BASE] + [ATTRIBUTES[n].fmt for n in names]
-    glsl = [g for g, _ in BASE] + [ATTRIBUTES[n].glsl_name for n in names]
+    base = BASE + ((UV,) if with_uv else ())
+    fmts = [f for _, f in base] + [ATTRIBUTES[n].fmt for n in names]
+    glsl = [g for g, _ in base] + [ATTRIBUTES[n].glsl_name for n in names]
     return " ".join(fmts), tuple(glsl)
 
 
-def vertex_data(mesh: Mesh, names: tuple[str, ...]) -> np.ndarray:
-    cols = [mesh.positions, mesh.normals, mesh.uvs] + [ATTRIBUTES[n].compute(mesh) for n in names]
+def vertex_data(mesh: Mesh, names: tuple[str, ...], with_uv: bool = True) -> np.ndarray:
+    cols = [mesh.positions, mesh.normals] + ([mesh.uvs] if with_uv else [])
+    cols += [ATTRIBUTES[n].compute(mesh) for n in names]
     return np.hstack(cols).astype(np.float32)

@@ -25,6 +25,9 @@ PROG = "render.py"
 # Subcommands live in their own modules, each with add_arguments(parser) and run(args) -> int.
 SUBCOMMANDS = {
     "compare": ("polarbump_gl.compare", "GL frames against the float64 NumPy reference"),
+    "preview": ("polarbump_gl.preview", "interactive window: orbit, switch methods, difference view"),
+    "batch": ("polarbump_gl.batch", "render many scenes, methods and turntables from one JSON list"),
+    "bench": ("polarbump_gl.bench", "speed against error: every method timed and checked against the reference"),
 }
 
 
@@ -74,7 +77,7 @@ def add_scene_args(p: argparse.ArgumentParser, default_size="800x600") -> None:
     """Options shared by every subcommand that renders a scene."""
     g = p.add_argument_group("scene")
     src = g.add_mutually_exclusive_group()
-    src.add_argument("--mesh", type=Path, help="OBJ (with MTL `norm`), PLY or GLB/glTF file "
+    src.add_argument("--mesh", type=Path, help="GLB/glTF, OBJ (MTL norm, map_Bump, map_Kd) or PLY file "
                      "(default: the built-in default scene)")
     from .scenes import BUILTIN
     src.add_argument("--scene", choices=list(BUILTIN), help="a built-in scene instead of --mesh")
@@ -82,6 +85,10 @@ def add_scene_args(p: argparse.ArgumentParser, default_size="800x600") -> None:
     g.add_argument("--normal-scale", type=float, default=1.0, help="scale of the map's xy (default 1)")
     g.add_argument("--normal-y", choices=("up", "down"), default="up",
                    help="green channel: up = OpenGL/glTF (default), down = DirectX")
+    g.add_argument("--height-map", type=Path, help="greyscale height (bump) map, converted to a tangent-space "
+                   "normal map; overrides the material's")
+    g.add_argument("--bump-strength", type=float, metavar="S", help="height-map slope: a 0 -> 1 step between "
+                   "neighbouring texels is S texels tall (default 10; MTL -bm multiplies it)")
     c = p.add_argument_group("camera and light")
     c.add_argument("--size", type=size, default=size(default_size), metavar="WxH",
                    help=f"frame size (default {default_size})")
@@ -106,20 +113,23 @@ def scene_from_args(args):
     from .loader import scene_from_file
     from .scenes import DEFAULT_MESH, builtin_scene
 
+    height_map, bump = getattr(args, "height_map", None), getattr(args, "bump_strength", None)
     if args.scene:
+        from .loader import override_normal_map
         scene = builtin_scene(args.scene)
-        if args.normal_map:
-            from .textures import decode_normal_map, load_image
-            scene.material.normal_map = decode_normal_map(load_image(args.normal_map), args.normal_map,
-                                                          args.normal_scale, args.normal_y == "up")
+        override = override_normal_map(args.normal_map, args.normal_scale, args.normal_y, height_map, bump)
+        if override is not None:
+            for mat in scene.materials:
+                mat.normal_map = override
     else:
         path = args.mesh or DEFAULT_MESH
         scene = scene_from_file(path, args.normal_map, args.normal_scale, args.normal_y,
-                                name=None if args.mesh else "default")
-    mat, light, cam = scene.material, scene.light, scene.camera
+                                name=None if args.mesh else "default", height_map=height_map, bump_strength=bump)
+    light, cam = scene.light, scene.camera
     for key in ("kd", "ks", "shininess"):
         if getattr(args, key) is not None:
-            setattr(mat, key, getattr(args, key))
+            for mat in scene.materials:
+                setattr(mat, key, getattr(args, key))
     try:
         scene.light = Light(args.light_dir if args.light_dir is not None else light.direction,
                             light.intensity if args.light_intensity is None else args.light_intensity,
@@ -164,6 +174,8 @@ def build_render_parser() -> argparse.ArgumentParser:
                    help="also save the linear float32 HxWx3 frame (background NaN)")
     o.add_argument("--background", type=vec3, default=np.array([0.12, 0.12, 0.14]),
                    metavar="R,G,B", help="background colour, sRGB 0..1 (default 0.12,0.12,0.14)")
+    o.add_argument("--turntable", type=int, metavar="N", help="N frames around the target (camera turned "
+                   "about --up), named ..._000.png onwards, with a progress bar")
     return p
 
 
@@ -188,11 +200,14 @@ def run_render(args) -> int:
     if args.background.min() < 0 or args.background.max() > 1:
         raise InputError("--background", "each channel must be in 0..1")
     scene = scene_from_args(args)
+    if args.turntable is not None:
+        from .batch import render_turntable
+        return render_turntable(args, scene, methods)
     many = len(methods) > 1
     pngs = [output_path(args.output, scene.name, m.name, many) for m in methods]
     floats = [output_path(args.save_float, scene.name, m.name, many, ".npy") if args.save_float else None
               for m in methods]
-    guard_inputs(pngs + [f for f in floats if f], [args.mesh, args.normal_map])
+    guard_inputs(pngs + [f for f in floats if f], [args.mesh, args.normal_map, args.height_map])
     renderer = make_renderer(args)
     frames = {}
     for m, png, npy in zip(methods, pngs, floats):

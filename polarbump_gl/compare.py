@@ -5,8 +5,8 @@ Two kinds of error, reported separately for each method X:
   method          GL X against reference tbn: what X's tangent frame costs for a normal map
                   authored in UV tangent space (the ground truth).
 Both sides sample the normal map with GL_LINEAR on level 0 (the reference emulates it
-exactly), so mipmap selection is not part of either figure. Errors are linear intensities;
-"levels" are the same numbers times 255. Silhouette pixels (covered, with an uncovered
+exactly), so mipmap selection is not part of either figure. Errors are linear intensities
+clipped to the displayable [0, 1]; "levels" are the same numbers times 255. Silhouette pixels (covered, with an uncovered
 neighbour) are reported on their own.
 """
 from __future__ import annotations
@@ -36,9 +36,13 @@ def silhouette(mask: np.ndarray) -> np.ndarray:
 
 
 def pixel_error(a: Frame, b: Frame) -> np.ndarray:
-    """(H, W) max-over-channels absolute difference of linear colour; 0 where uncovered."""
+    """(H, W) max-over-channels absolute difference of linear colour clipped to [0, 1]; 0 where
+    uncovered. Levels exist only in the displayable range: above 1 every 8-bit output
+    saturates, and a float32 rounding of an overexposed 1673.44 (fetch's unnormalised H'')
+    is no error anyone sees."""
     both = a.mask & b.mask
-    return np.where(both, np.abs(a.color.astype(np.float64) - b.color).max(axis=2), 0.0)
+    ca, cb = np.clip(a.color.astype(np.float64), 0.0, 1.0), np.clip(b.color, 0.0, 1.0)
+    return np.where(both, np.abs(ca - cb).max(axis=2), 0.0)
 
 
 def angular_error_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:

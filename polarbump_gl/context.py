@@ -45,6 +45,13 @@ class _OSMesa:
     def load(self, name: str) -> int:
         return self.lib.OSMesaGetProcAddress(name.encode()) or 0
 
+    def __enter__(self):  # moderngl's Context.__enter__ calls this: make the context current again
+        self.lib.OSMesaMakeCurrent(self.ctx, self.buf, 0x1401, 1, 1)
+        return self
+
+    def __exit__(self, *exc):
+        pass
+
     def release(self):
         pass
 

@@ -4,66 +4,39 @@ Layout: arrays are in image layout (row 0 = top).  Normals use x = +u (left to
 right) and y = +v (towards the image top) in the OpenGL/glTF "green up"
 convention; ``y_up=False`` gives DirectX "green down".
 
-Pillow cannot hold 16-bit-per-channel RGB: it opens a 16-bit RGB(A) PNG as mode
-"RGB"/"RGBA" keeping only the high byte of each sample.  So 16-bit PNGs are
-written and read here with zlib + struct (``save_normal_map``/``read_png16``).
+Pillow cannot hold 16-bit-per-channel RGB, so 16-bit PNGs go through png16.py
+(reading happens in textures.load_image).
 """
 from __future__ import annotations
 
-import struct
-import zlib
 from pathlib import Path
 
 import numpy as np
 from PIL import Image
 
 from .errors import InputError
+from .png16 import write_png16
+from .textures import load_image
 
-_PNG_SIG = b"\x89PNG\r\n\x1a\n"
-_PNG_CHANNELS = {0: 1, 2: 3, 4: 2, 6: 4}  # colour type -> samples per pixel
+# --bump-strength default, in height_to_normal's units: a full-range step (0 -> 1) between
+# neighbouring texels is DEFAULT_STRENGTH texels tall. MTL `-bm m` multiplies it.
+DEFAULT_STRENGTH = 10.0
 
 
 def load_height(path) -> np.ndarray:
-    """Read an image as linear height data in [0, 1], shape (H, W)."""
-    try:
-        with Image.open(path) as im:
-            if _is_png16_colour(im):
-                arr = read_png16(path).astype(np.float64) / 65535.0
-            else:
-                im.load()
-                arr = _pil_to_unit(im)
-    except FileNotFoundError:
-        raise InputError(path, "height map file not found") from None
-    except InputError:
-        raise
-    except Exception as err:  # Pillow raises many unrelated types on corrupt data
-        raise InputError(path, f"cannot decode height map ({err})") from None
-    if arr.ndim == 3:
-        arr = arr[..., :3].mean(axis=2) if arr.shape[2] >= 3 else arr[..., 0]  # drop alpha
+    """Read an image as linear height data in [0, 1], shape (H, W).
+
+    Grey (L, I;16, 16-bit grey PNG) is used as is; colour is averaged over R, G, B;
+    alpha is ignored; a palette image is expanded first (textures.load_image).
+    """
+    if not Path(path).exists():
+        raise InputError(path, "height map file not found")
+    arr = load_image(path)  # (H, W, C) float64 in [0, 1], 8 or 16 bits, no sRGB decode
+    c = arr.shape[2]
+    arr = arr[..., :3].mean(axis=2) if c >= 3 else arr[..., 0]  # LA: grey plus alpha
     if not np.isfinite(arr).all():
         raise InputError(path, "height map contains NaN or Inf")
     return np.clip(arr, 0.0, 1.0)
-
-
-def _is_png16_colour(im: Image.Image) -> bool:
-    # Before load(), the PNG tile's raw mode tells the sample depth; Pillow would
-    # keep only the high byte of 16-bit colour samples, so we decode those ourselves.
-    return im.format == "PNG" and bool(im.tile) and str(im.tile[0][3]).endswith(";16B") \
-        and im.mode in ("RGB", "RGBA")
-
-
-def _pil_to_unit(im: Image.Image) -> np.ndarray:
-    mode = im.mode
-    if mode.startswith("I;16"):
-        return np.asarray(im).astype(np.float64) / 65535.0
-    if mode == "I":
-        a = np.asarray(im).astype(np.float64)
-        return a / (65535.0 if a.max() > 255 else 255.0)  # 16-bit data often lands in "I"
-    if mode == "F":
-        return np.asarray(im).astype(np.float64)
-    if mode in ("1", "P", "PA", "CMYK", "YCbCr", "LAB", "HSV"):
-        im = im.convert("RGBA" if "A" in mode else "RGB")
-    return np.asarray(im).astype(np.float64) / 255.0
 
 
 def height_to_normal(height: np.ndarray, strength: float = 1.0, y_up: bool = True) -> np.ndarray:
@@ -113,88 +86,34 @@ def save_normal_map(n: np.ndarray, path, bits: int = 8) -> None:
     if bits == 8:
         Image.fromarray(q, "RGB").save(path, format="PNG")
     else:
-        write_png16(q, path)
+        write_png16(path, q)
 
 
-def write_png16(samples: np.ndarray, path) -> None:
-    """Write (H, W, 3) uint16 as a 16-bit RGB PNG (filter 0 on every row)."""
-    a = np.ascontiguousarray(samples, dtype=">u2")
-    h, w, c = a.shape
-    if c != 3:
-        raise InputError("normal map", f"expected 3 channels, got {c}")
-    rows = np.concatenate([np.zeros((h, 1), np.uint8), a.view(np.uint8).reshape(h, w * 6)], axis=1)
+def main(argv=None) -> int:
+    """python -m polarbump_gl.heightmap HEIGHT.png NORMAL.png: bake a height map into a normal map."""
+    import argparse
+    import sys
 
-    def chunk(kind: bytes, body: bytes) -> bytes:
-        return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body))
-
-    png = _PNG_SIG + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 16, 2, 0, 0, 0)) \
-        + chunk(b"IDAT", zlib.compress(rows.tobytes(), 6)) + chunk(b"IEND", b"")
-    Path(path).write_bytes(png)
-
-
-def read_png16(path) -> np.ndarray:
-    """Read a non-interlaced 16-bit PNG as (H, W, C) uint16, C = 1..4."""
+    ap = argparse.ArgumentParser(prog="python -m polarbump_gl.heightmap", description=main.__doc__)
+    ap.add_argument("height", type=Path, help="greyscale height map (8 or 16 bits; colour is averaged)")
+    ap.add_argument("normal", type=Path, help="output PNG: t = (n + 1) / 2")
+    ap.add_argument("--strength", type=float, default=DEFAULT_STRENGTH,
+                    help=f"a 0 -> 1 step between neighbouring texels is S texels tall (default {DEFAULT_STRENGTH:g})")
+    ap.add_argument("--green", choices=("up", "down"), default="up",
+                    help="up = OpenGL/glTF/Blender (default), down = DirectX/Unreal")
+    ap.add_argument("--bits", type=int, choices=(8, 16), default=8)
+    args = ap.parse_args(argv)
     try:
-        data = Path(path).read_bytes()
-    except OSError as err:
-        raise InputError(path, f"cannot read file ({err.strerror or err})") from None
-    if data[:8] != _PNG_SIG:
-        raise InputError(path, "not a PNG file (bad signature)")
-    pos, idat, ihdr = 8, [], None
-    while pos + 8 <= len(data):
-        length, kind = struct.unpack_from(">I4s", data, pos)
-        body = data[pos + 8: pos + 8 + length]
-        if len(body) < length:
-            raise InputError(path, f"truncated PNG chunk {kind!r}")
-        if kind == b"IHDR":
-            ihdr = struct.unpack(">IIBBBBB", body)
-        elif kind == b"IDAT":
-            idat.append(body)
-        elif kind == b"IEND":
-            break
-        pos += 12 + length
-    if ihdr is None:
-        raise InputError(path, "PNG has no IHDR chunk")
-    w, h, depth, ctype, _, _, interlace = ihdr
-    if depth != 16 or ctype not in _PNG_CHANNELS or interlace:
-        raise InputError(path, f"not a non-interlaced 16-bit PNG (depth {depth}, colour type {ctype})")
-    ch = _PNG_CHANNELS[ctype]
-    bpp, stride = 2 * ch, 2 * ch * w
-    try:
-        raw = zlib.decompress(b"".join(idat))
-    except zlib.error as err:
-        raise InputError(path, f"corrupt PNG image data ({err})") from None
-    if len(raw) < h * (stride + 1):
-        raise InputError(path, "truncated PNG image data")
-    rows = np.frombuffer(raw, np.uint8, h * (stride + 1)).reshape(h, stride + 1)
-    out = np.zeros((h, stride), np.uint8)
-    prev = np.zeros(stride, np.uint8)
-    for r in range(h):
-        out[r] = prev = _unfilter(rows[r, 0], rows[r, 1:], prev, bpp, path)
-    return out.view(">u2").reshape(h, w, ch).astype(np.uint16)
+        if args.normal.resolve() == args.height.resolve():
+            raise InputError(args.normal, "refusing to overwrite the input")
+        n = height_to_normal(load_height(args.height), args.strength, y_up=args.green == "up")
+        save_normal_map(n, args.normal, args.bits)
+    except InputError as err:
+        print(f"{ap.prog}: error: {err}", file=sys.stderr)
+        return 2
+    print(f"wrote {args.normal} ({n.shape[1]}x{n.shape[0]}, {args.bits}-bit, green {args.green})")
+    return 0
 
 
-def _unfilter(ftype: int, line: np.ndarray, prev: np.ndarray, bpp: int, path) -> np.ndarray:
-    if ftype == 0:
-        return line.copy()
-    if ftype == 2:
-        return line + prev  # uint8 arithmetic wraps mod 256, as PNG requires
-    if ftype == 1:
-        # Sub: running sum per byte lane; uint8 cumsum wraps mod 256.
-        return np.cumsum(line.reshape(-1, bpp), axis=0, dtype=np.uint8).reshape(-1)
-    if ftype not in (3, 4):
-        raise InputError(path, f"bad PNG filter type {ftype}")
-    # Average/Paeth depend on the byte just decoded: sequential, so plain Python.
-    cur, up = bytearray(line.tobytes()), prev.tobytes()
-    for i in range(len(cur)):
-        a = cur[i - bpp] if i >= bpp else 0
-        b = up[i]
-        if ftype == 3:
-            cur[i] = (cur[i] + ((a + b) >> 1)) & 0xFF
-        else:
-            c = up[i - bpp] if i >= bpp else 0
-            p = a + b - c
-            pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-            pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
-            cur[i] = (cur[i] + pred) & 0xFF
-    return np.frombuffer(bytes(cur), np.uint8)
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -10,7 +10,9 @@ import numpy as np
 class Material:
     """normal_map: (H, W, 3) float32 unit tangent-space normals, row 0 = top of the image,
     or None for a flat surface. base_color is linear RGB; base_color_map, when given,
-    is (H, W, 3) float32 linear RGB (already sRGB-decoded) and replaces it."""
+    is (H, W, 3) float32 linear RGB (already sRGB-decoded) and replaces it.
+    double_sided: back faces are shaded with N, T and B flipped (glTF doubleSided);
+    otherwise a back face keeps the front's frame (nothing is culled either way)."""
 
     normal_map: np.ndarray | None = None
     kd: float = 0.8
@@ -19,3 +21,4 @@ class Material:
     base_color: tuple[float, float, float] = (0.75, 0.75, 0.75)
     base_color_map: np.ndarray | None = None
     name: str = "material"
+    double_sided: bool = False

@@ -14,6 +14,8 @@ class Mesh:
 
     uvs follow the OpenGL convention (v = 0 at the bottom of the image).
     tangents, when supplied, are (V, 4): xyz unit, w = +-1 with B = w * cross(N, T).
+    face_materials, when supplied, is (F,) int: face f is shaded with
+    Scene.materials[face_materials[f]]; None means every face uses Scene.material.
     """
 
     positions: np.ndarray
@@ -22,6 +24,7 @@ class Mesh:
     indices: np.ndarray
     tangents: np.ndarray | None = None
     name: str = "mesh"
+    face_materials: np.ndarray | None = None
 
     def __post_init__(self):
         self.positions = np.asarray(self.positions, dtype=np.float64).reshape(-1, 3)
@@ -39,6 +42,8 @@ class Mesh:
             self.normals[zero] = smooth_normals(self.positions, self.indices)[zero]
         if self.tangents is not None:
             self.tangents = np.asarray(self.tangents, dtype=np.float64).reshape(-1, 4)
+        if self.face_materials is not None:
+            self.face_materials = np.asarray(self.face_materials, dtype=np.int64).reshape(-1)
         validate(self)
 
     @property
@@ -55,7 +60,8 @@ class Mesh:
         if self.tangents is not None:
             flip = np.sign(np.linalg.det(lin)) or 1.0  # a mirror flips handedness
             tan = np.column_stack([_unit(self.tangents[:, :3] @ lin.T), self.tangents[:, 3] * flip])
-        return Mesh(pos, nrm, self.uvs.copy(), self.indices.copy(), tan, self.name)
+        return Mesh(pos, nrm, self.uvs.copy(), self.indices.copy(), tan, self.name,
+                    None if self.face_materials is None else self.face_materials.copy())
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
@@ -100,13 +106,18 @@ def validate(mesh: Mesh) -> None:
             raise InputError(src, f"NaN or Inf in {label} (first at vertex {bad})")
     if mesh.tangents is not None and len(mesh.tangents) != nv:
         raise InputError(src, f"{len(mesh.tangents)} tangents for {nv} vertices")
+    fm = mesh.face_materials
+    if fm is not None and (len(fm) != len(mesh.indices) or fm.min() < 0):
+        raise InputError(src, f"face_materials needs one index >= 0 per face ({len(fm)} for "
+                              f"{len(mesh.indices)} faces)")
 
 
 def merge(meshes: list[Mesh], name: str) -> Mesh:
-    """One mesh from several; tangents are kept only when every part has them."""
+    """One mesh from several; tangents are kept only when every part has them, and
+    face_materials when any part has them (a part without counts as material 0)."""
     if len(meshes) == 1:
         m = meshes[0]
-        return Mesh(m.positions, m.normals, m.uvs, m.indices, m.tangents, name)
+        return Mesh(m.positions, m.normals, m.uvs, m.indices, m.tangents, name, m.face_materials)
     offsets = np.cumsum([0] + [len(m.positions) for m in meshes[:-1]])
     tangents = None
     if all(m.tangents is not None for m in meshes):
@@ -118,4 +129,7 @@ def merge(meshes: list[Mesh], name: str) -> Mesh:
         np.concatenate([m.indices + o for m, o in zip(meshes, offsets)]),
         tangents,
         name,
+        None if all(m.face_materials is None for m in meshes) else np.concatenate(
+            [m.face_materials if m.face_materials is not None else np.zeros(len(m.indices), np.int64)
+             for m in meshes]),
     )

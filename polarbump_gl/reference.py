@@ -15,7 +15,7 @@ comparisons render the GL side with filter="bilinear".
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import moderngl
 import numpy as np
@@ -97,7 +97,8 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
     h = shading.halfway(l, shading.normalize(scene.camera.eye - s.position))
     ts = shading.tangent_space(method.name, s, scene)
     l_t = shading.to_tangent(method.name, ts, l)
-    h_t = shading.to_tangent(method.name, ts, h)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        h_t = np.where((shading.dot(h, h) > 0.0)[:, None], shading.to_tangent(method.name, ts, h), 0.0)
     if method.uses_normal_map and mat.normal_map is not None:
         n_map = shading.sample_normal(mat.normal_map, s.uv)
     else:
@@ -116,6 +117,42 @@ def render(renderer: Renderer, scene: Scene, method: Method | str = "tbn", size=
     method = get_method(method) if isinstance(method, str) else method
     start = time.perf_counter()
     s = visible_surface(renderer, scene, size, method.attributes)
-    color, l_t = fragment(method, scene, s)
+    color, l_t = shade(method, scene, s)
     seconds = time.perf_counter() - start
     return Frame(s.image(color, 0.0), s.mask, s.image(l_t, 0.0), seconds)
+
+
+def shade(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.ndarray]:
+    """fragment() with each pixel's own material (mesh.face_materials), as the renderer's
+    per-material draws do, and DOUBLE_SIDED's flip on back faces."""
+    mats, fm = scene.materials, scene.mesh.face_materials
+    if (fm is None or len(mats) == 1) and not scene.material.double_sided:
+        return fragment(method, scene, s)
+    ids = fm[s.triangle] if fm is not None and len(mats) > 1 else np.zeros(len(s.triangle), np.int64)
+    color, l_t = np.zeros((len(ids), 3)), np.zeros((len(ids), 3))
+    for k, mat in enumerate(mats):
+        sel = ids == k
+        if not sel.any():
+            continue
+        sub_mask = np.zeros_like(s.mask)
+        sub_mask[s.mask] = sel  # rows stay in row-major order, so Surface.image() still works
+        sub = replace(s, mask=sub_mask, triangle=s.triangle[sel], bary=s.bary[sel], position=s.position[sel],
+                      normal=s.normal[sel], uv=s.uv[sel], attributes={k2: v[sel] for k2, v in s.attributes.items()})
+        if mat.double_sided:
+            sub = flip_back_faces(scene, sub)
+        color[sel], l_t[sel] = fragment(method, scene.with_(material=mat), sub)
+    return color, l_t
+
+
+def flip_back_faces(scene: Scene, s: Surface) -> Surface:
+    """scene.frag's DOUBLE_SIDED: N and the whole vec4 tangent negated where the pixel's
+    triangle faces away from the eye. gl_FrontFacing is the sign of the triangle's winding
+    in window space (CCW = front), which for a triangle in front of a perspective camera is
+    the sign of dot(cross(p1 - p0, p2 - p0), eye - p)."""
+    p = scene.mesh.positions[scene.mesh.indices[s.triangle]]
+    face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    sign = np.where(shading.dot(face_n, scene.camera.eye - s.position) >= 0.0, 1.0, -1.0)[:, None]
+    attrs = dict(s.attributes)
+    if "tangent" in attrs:
+        attrs["tangent"] = attrs["tangent"] * sign
+    return replace(s, normal=s.normal * sign, attributes=attrs)

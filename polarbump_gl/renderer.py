@@ -41,9 +41,13 @@ class Frame:
         return out
 
 
-def vertex_layout(method: Method) -> tuple[str, tuple[str, ...]]:
+def reads_uv(method: Method, material=None) -> bool:
+    return method.uses_normal_map or (material is not None and material.base_color_map is not None)
+
+
+def vertex_layout(method: Method, material=None) -> tuple[str, tuple[str, ...]]:
     """The buffer format and attribute names a method's program reads: nothing more."""
-    return attributes.layout(method.attributes)
+    return attributes.layout(method.attributes, reads_uv(method, material))
 
 
 def method_defines(method: Method, material, write_light_t: bool = False) -> tuple[str, ...]:
@@ -54,13 +58,28 @@ def method_defines(method: Method, material, write_light_t: bool = False) -> tup
         defines.append("NO_NORMAL_MAP")
     if material.base_color_map is not None:
         defines.append("HAS_BASE_MAP")
+    if getattr(material, "double_sided", False):
+        defines.append("DOUBLE_SIDED")
     if write_light_t:
         defines.append("WRITE_TANGENT_LIGHT")
     return tuple(defines)
 
 
-def bytes_per_vertex(method: Method) -> int:
-    fmt, _ = vertex_layout(method)
+def material_runs(scene: Scene) -> list[tuple[object, int, int]]:
+    """(material, first face, face count) for each run of faces sharing a material."""
+    fm, n = scene.mesh.face_materials, len(scene.mesh.indices)
+    mats = scene.materials
+    if fm is None or len(mats) == 1:
+        return [(scene.material, 0, n)]
+    if fm.max() >= len(mats):
+        raise ValueError(f"mesh {scene.mesh.name} uses material {fm.max()}, scene has {len(mats)}")
+    starts = np.flatnonzero(np.r_[True, fm[1:] != fm[:-1]])
+    ends = np.r_[starts[1:], n]
+    return [(mats[fm[a]], int(a), int(b - a)) for a, b in zip(starts, ends)]
+
+
+def bytes_per_vertex(method: Method, material=None) -> int:
+    fmt, _ = vertex_layout(method, material)
     return sum(int(part[:-1]) * 4 for part in fmt.split())
 
 
@@ -78,9 +97,17 @@ class Renderer:
         self._resources: dict[tuple, tuple[object, object]] = {}  # key -> (owner, GL object)
         self._targets: dict[tuple, moderngl.Framebuffer] = {}
 
+    def make_current(self) -> None:
+        """Send GL calls to this renderer's context. Creating another context in the process
+        (a second Renderer, render.py run in-process) makes that one current, and moderngl
+        never switches back by itself: our cached objects would then be drawn in a context
+        that does not own them (garbage frames). Costs ~0.3 us with EGL."""
+        self.ctx.__enter__()
+
     # -- cached GL objects -------------------------------------------------------------
     def program(self, defines: tuple[str, ...], vert: str = "scene.vert",
                 frag: str = "scene.frag") -> moderngl.Program:
+        self.make_current()  # the reference's visibility pass starts here, draw() below
         key = (vert, frag, tuple(sorted(set(defines))))
         if key not in self._programs:
             self._programs[key] = self.ctx.program(
@@ -107,14 +134,16 @@ class Renderer:
 
     def vertex_array(self, scene: Scene, method: Method, prog: moderngl.Program) -> moderngl.VertexArray:
         mesh = scene.mesh
-        fmt, names = vertex_layout(method)
+        fmt, names = vertex_layout(method, scene.material)
+        with_uv = reads_uv(method, scene.material)
 
         def make_buffers():
-            data = attributes.vertex_data(mesh, method.attributes)
+            data = attributes.vertex_data(mesh, method.attributes, with_uv)
             return self.ctx.buffer(data.tobytes()), self.ctx.buffer(mesh.indices.astype(np.uint32).tobytes())
 
         def make():
             vbo, ibo = self._cached(mesh, ("buffers", fmt), make_buffers)
+            # no skip_errors: a buffer input the program does not read is a layout bug, not noise
             return self.ctx.vertex_array(prog, [(vbo, fmt, *names)], index_buffer=ibo, index_element_size=4)
         return self._cached(mesh, ("vao", id(prog)), make)
 
@@ -127,6 +156,7 @@ class Renderer:
         return self._targets[key]
 
     def release(self) -> None:
+        self.make_current()
         for _, obj in self._resources.values():
             for o in obj if isinstance(obj, tuple) else (obj,):
                 o.release()
@@ -138,14 +168,22 @@ class Renderer:
         """Draw into an offscreen float32 target and return it; no readback, no finish."""
         method = get_method(method) if isinstance(method, str) else method
         size = check_size(size)
-        mat = scene.material
-        prog = self.program(method_defines(method, mat, write_light_t))
+        self.make_current()
         fbo = self.target(size, 2 if write_light_t else 1)
         fbo.use()
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         self.ctx.enable(moderngl.DEPTH_TEST)
         self.ctx.disable(moderngl.CULL_FACE)
+        for mat, first, count in material_runs(scene):  # one run unless the mesh has face_materials
+            part = scene if mat is scene.material else scene.with_(material=mat)
+            self._draw_faces(part, method, size, filter, write_light_t, first, count)
+        return fbo
 
+    def _draw_faces(self, scene: Scene, method: Method, size, filter: str, write_light_t: bool,
+                    first: int, count: int) -> None:
+        """Faces first .. first + count - 1, all shaded with scene.material."""
+        mat = scene.material
+        prog = self.program(method_defines(method, mat, write_light_t))
         values = {
             "u_view_proj": scene.camera.view_projection(size[0] / size[1], scene.mesh.bounds),
             "u_eye": scene.camera.eye,
@@ -170,8 +208,7 @@ class Renderer:
                 values[name] = unit
                 unit += 1
         set_uniforms(prog, values)
-        self.vertex_array(scene, method, prog).render(moderngl.TRIANGLES)
-        return fbo
+        self.vertex_array(scene, method, prog).render(moderngl.TRIANGLES, vertices=3 * count, first=3 * first)
 
     def render(self, scene: Scene, method: Method | str = "tbn", size=(800, 600), filter: str = "trilinear",
                write_light_t: bool = False) -> Frame:

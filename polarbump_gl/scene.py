@@ -16,10 +16,17 @@ class Scene:
     light: Light = field(default_factory=Light)
     camera: Camera | None = None  # None: Camera.framing(mesh.bounds)
     name: str = "scene"
+    # Materials 1, 2, ... for a mesh with face_materials; `material` is number 0.
+    extra_materials: tuple[Material, ...] = ()
 
     def __post_init__(self):
         if self.camera is None:
             self.camera = Camera.framing(self.mesh.bounds)
+
+    @property
+    def materials(self) -> list[Material]:
+        """Every material, numbered as mesh.face_materials numbers them."""
+        return [self.material, *self.extra_materials]
 
     def with_(self, **changes) -> "Scene":
         return replace(self, **changes)

@@ -4,7 +4,8 @@ T points along +u, B = w * cross(N, T) points along +v, and w = -1 on mirrored U
 Each face's UV-derived tangent and bitangent directions are accumulated at its corners,
 weighted by the corner angle (as MikkTSpace does), then T is orthogonalised against N.
 
-Vertices that share position and normal and whose UVs differ by whole tiles are welded
+Vertices that share position, normal and UV orientation and whose UVs differ by whole tiles
+are welded
 before accumulation: with GL_REPEAT they address the same texel, so the mapping is
 continuous across such a seam (a UV sphere's u = 0 | 1 seam), and a one-sided tangent
 there would be off by half a cell.
@@ -58,7 +59,7 @@ def compute_tangents(mesh: Mesh) -> np.ndarray:
     pos, nrm, idx = mesh.positions, mesh.normals, mesh.indices
     sdir, tdir, ok = face_tangent_dirs(pos, mesh.uvs, idx)
     weight = _corner_angles(pos[idx]) * ok[:, None]
-    group = weld_groups(mesh)
+    group = weld_groups(mesh, uv_orientation(mesh))
     acc_t = np.zeros((group.max() + 1, 3))
     acc_b = np.zeros_like(acc_t)
     for k in range(3):
@@ -67,13 +68,26 @@ def compute_tangents(mesh: Mesh) -> np.ndarray:
     return orthonormal_tangents(nrm, acc_t[group], acc_b[group])
 
 
-def weld_groups(mesh: Mesh) -> np.ndarray:
-    """(V,) group id: equal position and normal, and UVs equal modulo whole tiles."""
+def uv_orientation(mesh: Mesh) -> np.ndarray:
+    """(V,) +-1 (0 if undefined): the sign of the UV-area sum of the vertex's faces. With a
+    consistent 3D winding it tells a mirrored UV island (-1) from a plain one (+1)."""
+    t = mesh.uvs[mesh.indices]
+    d1, d2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+    side = np.zeros(len(mesh.positions))
+    for k in range(3):
+        np.add.at(side, mesh.indices[:, k], det)
+    return np.sign(side)
+
+
+def weld_groups(mesh: Mesh, orientation: np.ndarray) -> np.ndarray:
+    """(V,) group id: equal position, normal and UV orientation, and UVs equal modulo whole
+    tiles. The orientation keeps a mirror seam's two islands apart, as MikkTSpace does."""
     scale = max(float(np.abs(mesh.positions).max()), 1e-30)
     frac = np.mod(mesh.uvs, 1.0)
     frac = np.where(frac > 1.0 - 1e-7, 0.0, frac)  # 0.9999999 and 0.0 are the same tile edge
     key = np.column_stack([np.rint(mesh.positions / scale * 1e7), np.rint(mesh.normals * 1e6),
-                           np.rint(frac * 1e6)])
+                           np.rint(frac * 1e6), orientation])
     _, group = np.unique(key, axis=0, return_inverse=True)
     return group.reshape(-1)
 

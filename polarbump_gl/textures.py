@@ -10,6 +10,7 @@ from .errors import InputError
 from .png16 import read_png16
 
 FLAT_NORMAL = np.array([0.0, 0.0, 1.0])
+NOT_A_NORMAL = 0.5  # decoded length below which a texel holds no direction
 
 
 def image_to_array(img: Image.Image, source) -> np.ndarray:
@@ -52,19 +53,24 @@ def load_image(path) -> np.ndarray:
 def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool = True) -> np.ndarray:
     """Stored texels t in [0,1] -> unit tangent-space normals n = normalize(2t - 1), float32.
 
-    xy is scaled by `scale`; y is negated for DirectX-style (green down) maps. Texels that
-    decode to (nearly) zero length become the flat normal (0, 0, 1).
+    xy is scaled by `scale`; y is negated for DirectX-style (green down) maps. A texel that
+    is no normal becomes the flat normal (0, 0, 1): one whose decoded length, before the
+    scale, is below NOT_A_NORMAL. That includes the length-below-1e-6 rule, and also 8-bit
+    mid-grey (128, 128, 128), which decodes to length 0.0068 (8 bits cannot hold 0.5) and
+    would otherwise become a unit normal 54.7 degrees off +Z. A real texel has length 1 up
+    to quantisation (within 0.01 for 8 bits).
     """
     c = texels.shape[2]
     if c < 3:
         raise InputError(source, f"a normal map needs RGB channels, this image has {c} "
                                  "(greyscale: pass it as a height map instead)")
     n = 2.0 * texels[:, :, :3] - 1.0
+    ok = np.linalg.norm(n, axis=2, keepdims=True) >= NOT_A_NORMAL
     n[:, :, :2] *= scale
     if not y_up:
         n[:, :, 1] *= -1.0
     length = np.linalg.norm(n, axis=2, keepdims=True)
-    ok = length > 1e-6
+    ok &= length > 1e-6  # a scale of 0 on a texel with z = 0
     n = np.where(ok, n / np.where(ok, length, 1.0), FLAT_NORMAL)
     return n.astype(np.float32)
 

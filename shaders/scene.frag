@@ -3,7 +3,8 @@
 // into tangent space is chosen by a METHOD_* define (chunks/tangent_space_pars.glsl).
 // Flags: HAS_<ATTRIBUTE> (a per-vertex attribute from attributes.py, e.g. HAS_TANGENT),
 // NO_NORMAL_MAP, HAS_BASE_MAP (base-colour texture), WRITE_TANGENT_LIGHT (second output:
-// L'' for the angular-error report).
+// L'' for the angular-error report), DOUBLE_SIDED (glTF doubleSided: a back face is shaded
+// with N, T and B negated; negating the whole vec4 tangent negates B = w cross(N, T) too).
 
 #include "chunks/normal_map_pars.glsl"
 #include "chunks/blinn_phong_pars.glsl"
@@ -38,16 +39,21 @@ layout(location = 1) out vec4 f_light_t;
 #endif
 
 void main() {
-    vec3 n = normalize(v_normal);
+    float face = 1.0;
+#ifdef DOUBLE_SIDED
+    face = gl_FrontFacing ? 1.0 : -1.0;
+#endif
+    vec3 n = face * normalize(v_normal);
     vec3 l = u_light_dir;
     vec3 h = halfway(l, normalize(u_eye - v_position));
 #ifdef HAS_TANGENT
-    TangentSpace ts = tangent_space(n, v_tangent);
+    TangentSpace ts = tangent_space(n, face * v_tangent);
 #else
     TangentSpace ts = tangent_space(n);
 #endif
     vec3 l_t = to_tangent(ts, l);
-    vec3 h_t = to_tangent(ts, h);
+    // H is zero when L = -V: no specular, and no method is asked to rotate a zero vector
+    vec3 h_t = dot(h, h) > 0.0 ? to_tangent(ts, h) : vec3(0.0);
 #ifdef NO_NORMAL_MAP
     vec3 n_map = vec3(0.0, 0.0, 1.0);
 #else

@@ -9,8 +9,25 @@ in vec2 in_uv;
 in vec4 in_tangent;
 out vec4 v_tangent;
 #endif
+#ifdef HAS_TWIST
+// polar-twist (polar_frame.py): (cos, sin) of the twist in two charts, and w
+in vec4 in_twist;
+in float in_handedness;
+out vec4 v_twist;
+out float v_handedness;
+#endif
 
 uniform mat4 u_view_proj;
+
+#ifdef METHOD_POLAR_VERTEX
+// polar-vertex (chunks/polar_vertex_pars.glsl): the angles of N, L and H per vertex.
+#include "chunks/polar_pars.glsl"
+#include "chunks/blinn_phong_pars.glsl"
+uniform vec3 u_eye;
+uniform vec3 u_light_dir;
+out vec2 v_angles_n;
+out vec4 v_angles_lh;
+#endif
 
 out vec3 v_position;
 out vec3 v_normal;
@@ -22,6 +39,15 @@ void main() {
     v_uv = in_uv;
 #ifdef HAS_TANGENT
     v_tangent = in_tangent;
+#endif
+#ifdef HAS_TWIST
+    v_twist = in_twist;
+    v_handedness = in_handedness;
+#endif
+#ifdef METHOD_POLAR_VERTEX
+    v_angles_n = polar_angles(normalize(in_normal));
+    vec3 h = halfway(u_light_dir, normalize(u_eye - in_position));
+    v_angles_lh = vec4(polar_angles(u_light_dir), polar_angles(h));
 #endif
     gl_Position = u_view_proj * vec4(in_position, 1.0);
 }

@@ -21,12 +21,13 @@ def test_every_variant_compiles_and_links(renderer, method, base_map, write_ligh
     material = Material(base_color_map=np.ones((1, 1, 3), np.float32) if base_map else None)
     prog = renderer.program(method_defines(m, material, write_light_t))
     attrs = {name for name in prog if name.startswith("in_")}
-    assert attrs == set(vertex_layout(m)[1])  # the program reads exactly what is uploaded
+    assert attrs == set(vertex_layout(m, material)[1])  # the program reads exactly what is uploaded
 
 
 def test_polar_vertex_buffer_carries_no_tangent():
     assert bytes_per_vertex(METHODS["polar"]) == 32  # position 12 + normal 12 + uv 8
     assert bytes_per_vertex(METHODS["tbn"]) == 48    # + tangent xyz w 16
+    assert bytes_per_vertex(METHODS["flat"]) == 24   # no texture read: no uv either
 
 
 @pytest.fixture(scope="module")

@@ -13,7 +13,84 @@ TangentSpace tangent_space(vec3 n) { return TangentSpace(polar_angles(n)); }
 vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_to_tangent(v, ts.angles_n); }
 
 // -- hard-case variants (issue 4) go here --
+#elif defined(METHOD_POLAR_STABLE)
+#include "chunks/polar_stable_pars.glsl"
+struct TangentSpace { vec4 sc_n; };  // sin/cos of alpha_N and beta_N
+TangentSpace tangent_space(vec3 n) { return TangentSpace(polar_sincos(n)); }
+vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_stable_to_tangent(v, ts.sc_n); }
+
+#elif defined(METHOD_POLAR_SAFE)
+#include "chunks/polar_safe_pars.glsl"
+struct TangentSpace { vec4 sc_n; };
+TangentSpace tangent_space(vec3 n) { return TangentSpace(polar_safe_sincos(n)); }
+vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_safe_to_tangent(v, ts.sc_n); }
+
+#elif defined(METHOD_POLAR_TWIST)
+#include "chunks/polar_twist_pars.glsl"
+struct TangentSpace { PolarChart chart; float w; };
+TangentSpace tangent_space(vec3 n, vec4 twists, float w) {
+#ifdef DOUBLE_SIDED
+    // a back face is shaded with N, T, B negated; in the polar frame of -N, T_p flips and
+    // B_p stays, so gamma -> -gamma; w -> -w keeps B = w cross(N, T)
+    if (!gl_FrontFacing) { twists.yw = -twists.yw; w = -w; }
+#endif
+    return TangentSpace(polar_twist_chart(n, twists), w);
+}
+#ifdef HAS_TWIST
+in vec4 v_twist;       // scene.vert passes the twist and handedness attributes through;
+in float v_handedness; // scene.frag calls tangent_space(n), which reads them here
+TangentSpace tangent_space(vec3 n) { return tangent_space(n, v_twist, v_handedness); }
+#endif
+vec3 to_tangent(TangentSpace ts, vec3 v) {
+    return twist_to_uv(polar_stable_to_tangent(ts.chart.rotation * v, ts.chart.sc_n), ts.chart.twist, ts.w);
+}
+
 // -- benchmark variants (issue 5) go here --
+#elif defined(METHOD_FLAT)
+// No normal map (NO_NORMAL_MAP makes N' = +Z), so only N.v matters and no frame is built.
+struct TangentSpace { vec3 n; };
+TangentSpace tangent_space(vec3 n) { return TangentSpace(n); }
+vec3 to_tangent(TangentSpace ts, vec3 v) { return vec3(0.0, 0.0, dot(ts.n, v)); }
+
+#elif defined(METHOD_FETCH)
+// The map's normal used as if it were world space: L and H untransformed in x and y; z is
+// N.v, so the horizon test (L''.z > 0) is the geometric one every method shares. A cost
+// floor for any normal-mapping method (one dot per vector), not a correct one.
+struct TangentSpace { vec3 n; };
+TangentSpace tangent_space(vec3 n) { return TangentSpace(n); }
+vec3 to_tangent(TangentSpace ts, vec3 v) { return vec3(v.xy, dot(ts.n, v)); }
+
+#elif defined(METHOD_TBN_DERIV)
+#include "chunks/tbn_pars.glsl"
+#include "chunks/tbn_deriv_pars.glsl"
+struct TangentSpace { mat3 tbn; };
+// v_position and v_uv are scene.frag's inputs, declared after this chunk: the macro reads
+// them where main() calls tangent_space(n).
+#define tangent_space(n) TangentSpace(cotangent_frame(n, v_position, v_uv))
+vec3 to_tangent(TangentSpace ts, vec3 v) { return tbn_to_tangent(ts.tbn, v); }
+
+#elif defined(METHOD_POLAR_LUT)
+#include "chunks/polar_pars.glsl"
+#include "chunks/polar_sincos_pars.glsl"
+#include "chunks/polar_lut_pars.glsl"
+struct TangentSpace { vec2 angles_n; vec2 sc_an; };
+TangentSpace tangent_space(vec3 n) {
+    vec2 a = polar_angles(n);
+    return TangentSpace(a, table_sin_cos(a.x));
+}
+vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_lut_to_tangent(v, ts.angles_n, ts.sc_an); }
+
+#elif defined(METHOD_POLAR_VERTEX)
+#include "chunks/polar_sincos_pars.glsl"
+#include "chunks/polar_vertex_pars.glsl"
+struct TangentSpace { vec2 angles_n; };
+TangentSpace tangent_space(vec3 n) { return TangentSpace(v_angles_n); }
+// scene.frag calls to_tangent(ts, l) and to_tangent(ts, h); the argument's name picks that
+// vector's interpolated angles, so L and H themselves are never needed per fragment (and
+// the compiler drops them). Another name fails to compile, loudly.
+#define POLAR_VERTEX_ANGLES_l v_angles_lh.xy
+#define POLAR_VERTEX_ANGLES_h v_angles_lh.zw
+#define to_tangent(ts, v) polar_angles_to_tangent(POLAR_VERTEX_ANGLES_##v, (ts).angles_n)
 
 #else
 #error "no METHOD_* define"

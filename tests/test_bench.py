@@ -1,0 +1,145 @@
+"""The benchmark's quick mode: structure, finiteness, and the figures that do not depend on timing.
+
+Timings are never asserted: they depend on the machine and its load. What is asserted is what
+the bench computes deterministically: every variant is verified against its own float64
+mirror, the floors are honestly far from the reference, and Mesa's op counts of the
+variants are what their GLSL says.
+"""
+import csv
+import io
+import json
+
+import numpy as np
+import pytest
+
+from polarbump_gl import bench, nir, trig_table
+from polarbump_gl.methods import METHODS
+
+
+@pytest.fixture(scope="module")
+def quick(renderer):
+    return bench.run_bench(bench.quick_config(), renderer, stream=io.StringIO())
+
+
+def test_quick_covers_every_method_and_scene(quick):
+    assert set(quick["scenes"]) == set(bench.QUICK_SCENES)
+    assert set(quick["methods"]) == set(METHODS)  # new methods are measured without editing the bench
+    for s in quick["scenes"].values():
+        assert set(s["results"]) == set(METHODS)
+        assert s["covered_pixels"] > 1000  # 320x240 frames in which the objects cover a fair area
+        for r in s["results"].values():
+            assert r["time"]["frames"] == 5
+            assert r["time"]["min_ms"] <= r["time"]["median_ms"] <= r["time"]["max_ms"]
+            assert set(r["method"]) == {"max", "p99", "mean", "over1_pct", "angle_max", "angle_p99"}
+
+
+def test_every_figure_is_finite(quick):
+    assert bench.check_finite(bench.to_json(quick)) == []
+
+
+def test_every_variant_matches_its_own_reference(quick):
+    """Implementation error: GL X against the float64 mirror of X. p99 under one 8-bit level
+    (1/255) is the bench's "verified"; tbn's worst pixel is also under one level (float32
+    against float64 shading, measured at about 0.2 levels)."""
+    for sname, s in quick["scenes"].items():
+        for name, r in s["results"].items():
+            assert r["verified"], (sname, name, r["impl"], r["note"])
+        assert s["results"]["tbn"]["impl"]["max"] < 1.0
+
+
+def test_floors_are_honestly_far_from_the_reference(quick):
+    """flat drops the bumps and fetch skips the transform: their method error against
+    reference tbn is large (tens of levels at p99), while tbn-deriv, a correct frame from
+    derivatives, stays within a few levels (per-face against per-vertex tangents)."""
+    for s in quick["scenes"].values():
+        res = s["results"]
+        assert res["flat"]["method"]["p99"] > 20.0
+        assert res["fetch"]["method"]["p99"] > 20.0
+        assert res["tbn-deriv"]["method"]["p99"] < 5.0
+        assert res["tbn"]["method"]["p99"] < 0.1  # tbn against itself: only float32 rounding
+
+
+def test_bytes_per_vertex(quick):
+    m = quick["methods"]
+    assert m["tbn"]["bytes_per_vertex"] == 48  # position, normal, uv (32 B) + tangent xyzw (16 B)
+    for name in ("polar", "tbn-deriv", "polar-vertex", trig_table.variant_name(1024, "linear")):
+        assert m[name]["bytes_per_vertex"] == 32  # no tangent: the paper's point
+
+
+def test_op_counts_follow_the_glsl(quick):
+    m = quick["methods"]
+    if m["tbn"]["ops"] is None:
+        pytest.skip("this driver prints no NIR (MESA_GLSL=dump): no op counts")
+    polar, tbn = m["polar"]["ops"]["fragment"], m["tbn"]["ops"]["fragment"]
+    # angles of N, L and H: three asin and three atan2; sin/cos of alpha_N, and of alpha_v and d for L and H
+    assert (polar["asin"], polar["atan"], polar["fsin_fcos"], polar["tex"]) == (3, 3, 10, 1)
+    assert (tbn["asin"], tbn["atan"], tbn["fsin_fcos"], tbn["tex"]) == (0, 0, 0, 1)
+    lut = m[trig_table.variant_name(256, "nearest")]["ops"]["fragment"]
+    assert lut["fsin_fcos"] == 0 and lut["tex"] == 6  # the map + one RG look-up per sin/cos pair (5)
+    vertex = m["polar-vertex"]["ops"]
+    assert vertex["fragment"]["atan"] == 0 and vertex["fragment"]["asin"] == 0  # the angles moved ...
+    assert vertex["vertex"]["atan"] == 3 and vertex["vertex"]["asin"] == 3      # ... to the vertex shader
+    assert m["tbn-deriv"]["ops"]["fragment"]["fddx_fddy"] > 0
+
+
+def test_outputs_written(quick, tmp_path):
+    paths = bench.write_outputs(quick, tmp_path)
+    data = json.loads(paths["json"].read_text())
+    assert data["scenes"].keys() == quick["scenes"].keys()
+    rows = list(csv.DictReader(open(paths["csv"])))
+    assert len(rows) == len(bench.QUICK_SCENES) * len(METHODS)
+    md = paths["md"].read_text()
+    assert all(f"| {n} |" in md or f"| **{n}** |" in md for n in METHODS)
+    front = quick["analysis"]["pareto"]["default"]
+    fastest = min(quick["scenes"]["default"]["results"].items(), key=lambda kv: kv[1]["time"]["median_ms"])[0]
+    assert front[0] == fastest  # the fastest variant is never dominated
+
+
+def test_pareto():
+    pts = {"a": (1.0, 10.0), "b": (2.0, 1.0), "c": (3.0, 5.0), "d": (4.0, 0.5)}
+    assert bench.pareto(pts) == ["a", "b", "d"]  # c is slower and worse than b
+
+
+def test_nir_count_parses_mesa_lines():
+    text = "\n".join([
+        "\tvec1 32 ssa_1 = load_const (0x3f7ffea5 = 0.999979)",
+        "\tvec1 32 ssa_2 = load_const (0xbcfe31af = -0.031030)",
+        "\tvec1 32 ssa_3 = fmul ssa_0, ssa_1",
+        "\tvec1 32 ssa_4 = fmul ssa_3, ssa_2",
+        "\tvec1 32 ssa_5 = fadd ssa_4, ssa_3",
+        "\tvec1 32 ssa_6 = fsin ssa_5",
+        "\tvec3 32 ssa_7 = vec3 ssa_6, ssa_6, ssa_6",
+        "\tvec4 32 ssa_8 = (float32)tex ssa_9 (coord), 0 (texture), 0 (sampler)",
+        "\tvec1 32 ssa_10 = fddx ssa_5",
+        "\tvec1 32 ssa_11 = b32csel ssa_1, ssa_2, ssa_3",
+    ])
+    c = nir.count(text)
+    assert (c["fmul"], c["fadd"], c["fsin_fcos"], c["tex"], c["fddx_fddy"], c["other"]) == (2, 1, 1, 1, 1, 1)
+    assert c["alu"] == 6  # vec3 is a move, tex is not ALU
+    assert (c["atan"], c["asin"]) == (1, 1)
+
+
+def test_trig_table_matches_sin_cos():
+    """Linear filtering between entries 4pi/N apart: error <= (4pi/N)^2 / 8 for sin and cos."""
+    theta = np.linspace(-2 * np.pi, 2 * np.pi, 10001)[:-1]
+    for n in trig_table.SIZES:
+        got = trig_table.lookup(theta, n, "linear")
+        bound = (4 * np.pi / n) ** 2 / 8 + 1e-6  # + float32 storage of the entries
+        assert np.abs(got - np.stack([np.sin(theta), np.cos(theta)], -1)).max() < bound
+
+
+def test_bad_scene_is_one_line_exit_2(capsys):
+    assert bench.main(["--quick", "--scenes", "nope", "--out", "/tmp/never"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown scene 'nope'" in err and "Traceback" not in err
+
+
+def test_report_is_written_from_the_result(quick, tmp_path):
+    from polarbump_gl import bench_report
+
+    doc = tmp_path / "benchmark.md"
+    bench_report.write(quick, doc, tmp_path / "img")
+    text = doc.read_text()
+    assert quick["meta"]["machine"]["gl_renderer"] in text  # the machine line
+    assert all(f"Scene `{s}`" in text for s in bench.QUICK_SCENES)
+    assert "## Conclusions" in text and "## What a GPU run would need to confirm" in text
