@@ -880,7 +880,7 @@ def _summary_9(r):
     return (f"(0.5, 0.5, 1) exact: tilt 0; 8-bit (128, 128, 255): {_f(d['8-bit (128, 128, 255)']['tilt_deg'], 3)} deg, "
             f"{_f(d['8-bit (128, 128, 255)']['lighting_vs_no_map_max_levels'])} levels on a low-lit plane; 16-bit "
             f"{_f(d['16-bit (32768, 32768, 65535)']['lighting_vs_no_map_max_levels'], 3)} levels. Near-zero: exact 0 -> +Z; "
-            f"8-bit (128, 128, 128) and 16-bit 32768 decode to a unit vector {_f(d['8-bit (128, 128, 128)']['tilt_deg'], 1)} deg "
+            f"8-bit (128, 128, 128) and 16-bit 32768 decode to a vector {_f(d['8-bit (128, 128, 128)']['tilt_deg'], 1)} deg "
             f"off +Z; a bilinear average that cancels -> +Z. Quantisation of the bump map: 8-bit max "
             f"{_f(q['8-bit']['max_angle_deg'], 3)} deg -> {_f(q['8-bit']['lighting_max_levels'])} levels max; 16-bit "
             f"{_f(q['16-bit']['max_angle_deg'], 4)} deg -> {_f(q['16-bit']['lighting_max_levels'], 3)} levels")
@@ -934,16 +934,16 @@ ROWS = [
      "(a comparison, so an undefined H cannot leak)", _summary_5),
     ("6", "Degenerate H: L = -V", "L + V = 0: normalize(0) is undefined (NaN on some drivers); eq. 5 of a zero "
      "vector returns a unit vector (asin(0) = 0, atan(0, 0) arbitrary)", "halfway() returns 0 for |L + V|^2 <= 1e-12; "
-     "polar-stable/-safe/-twist rotate 0 to 0, so pow(0, n) = 0. tbn and polar: see the figures", _summary_6),
+     "scene.frag asks no method to rotate a zero H (h_t = 0 there), so pow(0, n) = 0 and the reference mirrors it", _summary_6),
     ("7", "Non-unit interpolated normals", "interpolated unit normals are shorter than 1 inside a triangle: asin(y) "
      "and length(xz) are then the angles of a different vector", "scene.frag normalises N (one inversesqrt) before "
      "any method takes its angles; the reference does the same", _summary_7),
     ("8", "Degenerate UVs for tbn", "zero-area or collinear UV triangles give 0/0 tangents; mirrored islands flip "
      "handedness; a seam's duplicated vertices get one-sided tangents", "tangents.py: zero-area UV faces contribute "
      "nothing; no tangent -> T = cross(B, N); neither -> the world axis least aligned with N; w from the bitangent; "
-     "seam duplicates welded modulo whole UV tiles", _summary_8),
+     "seam duplicates welded modulo whole UV tiles, but never across a mirror (the weld key holds the UV orientation)", _summary_8),
     ("9", "Normal-map texels", "8 bits cannot store 0.5, so a 'flat' texel tilts the normal; near-zero texels "
-     "decode to a direction picked by rounding noise", "decode n = normalize(2t - 1) on the CPU (zero length -> +Z), "
+     "decode to a direction picked by rounding noise", "decode n = normalize(2t - 1) on the CPU (decoded length < 0.5, no normal, -> +Z), "
      "renormalise after filtering in GLSL (cancelling average -> +Z); 16-bit PNGs read at full depth", _summary_9),
     ("10", "Extreme scales (1e-4 and 1e4 units)", "near/far, tangent thresholds and welding tolerances in absolute "
      "units would break at other scales", "near/far from the bounds; tangent and weld thresholds relative to "
