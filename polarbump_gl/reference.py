@@ -96,9 +96,7 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
     l = np.broadcast_to(light.direction, n.shape)
     h = shading.halfway(l, shading.normalize(scene.camera.eye - s.position))
     ts = shading.tangent_space(method.name, s, scene)
-    l_t = shading.to_tangent(method.name, ts, l)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        h_t = np.where((shading.dot(h, h) > 0.0)[:, None], shading.to_tangent(method.name, ts, h), 0.0)
+    l_t, h_t = shading.light_to_tangent(method.name, ts, l, h)
     if method.uses_normal_map and mat.normal_map is not None:
         n_map = shading.sample_normal(mat.normal_map, s.uv)
     else:

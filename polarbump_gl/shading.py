@@ -244,15 +244,17 @@ def polar_vertex_space(s, scene):
     def interp(per_vertex):
         return np.einsum("pk,pkc->pc", s.bary, per_vertex[corners])
     return {"n": interp(polar_angles(normalize(mesh.normals))), "h": interp(polar_angles(h)),
-            "l": np.broadcast_to(polar_angles(l), s.normal.shape[:-1] + (2,)), "light": l}
+            "l": np.broadcast_to(polar_angles(l), s.normal.shape[:-1] + (2,))}
 
 
-def polar_vertex_to_tangent(ts, v):
-    """The GLSL picks L's or H's angles by the argument's name; here L is recognised by value
-    (reference.fragment passes the light direction itself, then H, which varies per pixel)."""
-    angles_v = ts["l"] if np.array_equal(v, np.broadcast_to(ts["light"], v.shape)) else ts["h"]
-    an = ts["n"]
-    return polar_rotate(_sin_cos(angles_v[..., 0]), _sin_cos(angles_v[..., 1] - an[..., 1]), _sin_cos(an[..., 0]))
+def polar_angles_to_tangent(angles_v, angles_n):
+    return polar_rotate(_sin_cos(angles_v[..., 0]), _sin_cos(angles_v[..., 1] - angles_n[..., 1]),
+                        _sin_cos(angles_n[..., 0]))
+
+
+def polar_vertex_light_to_tangent(ts):
+    """light_to_tangent's METHOD_POLAR_VERTEX branch: from the interpolated angles alone."""
+    return polar_angles_to_tangent(ts["l"], ts["n"]), polar_angles_to_tangent(ts["h"], ts["n"])
 
 
 # -- tangent_space_pars.glsl: the dispatch ------------------------------------------------
@@ -271,8 +273,10 @@ TANGENT_SPACES = {
     "fetch": (lambda s, scene: s.normal, fetch_to_tangent),
     "tbn-deriv": (cotangent_frame, tbn_to_tangent),
     **{_lut_name(n, f): polar_lut_space(n, f) for n in _LUT_SIZES for f in _LUT_FILTERS},
-    "polar-vertex": (polar_vertex_space, polar_vertex_to_tangent),
+    "polar-vertex": (polar_vertex_space, None),  # no to_tangent(ts, v): see light_to_tangent
 }
+# methods whose light_to_tangent does not go through to_tangent(ts, v)
+LIGHT_TO_TANGENT = {"polar-vertex": polar_vertex_light_to_tangent}
 
 
 def tangent_space(method: str, surface, scene):
@@ -284,3 +288,12 @@ def tangent_space(method: str, surface, scene):
 
 def to_tangent(method: str, ts, v):
     return TANGENT_SPACES[method][1](ts, v)
+
+
+def light_to_tangent(method: str, ts, l, h):
+    """(L'', H''); H'' = 0 where H = 0 (L = -V), as tangent_space_pars.glsl does."""
+    if method in LIGHT_TO_TANGENT:
+        return LIGHT_TO_TANGENT[method](ts)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        h_t = np.where((dot(h, h) > 0.0)[..., None], to_tangent(method, ts, h), 0.0)
+    return to_tangent(method, ts, l), h_t

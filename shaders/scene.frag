@@ -16,6 +16,14 @@ in vec2 v_uv;
 #ifdef HAS_TANGENT
 in vec4 v_tangent;
 #endif
+#ifdef HAS_TWIST
+in vec4 v_twist;       // polar-twist: (cos, sin) of the twist in two charts
+in float v_handedness; // and w
+#endif
+#ifdef METHOD_POLAR_VERTEX
+in vec2 v_angles_n;    // polar-vertex: alpha_N, beta_N
+in vec4 v_angles_lh;   // xy: alpha_L, beta_L; zw: alpha_H, beta_H
+#endif
 
 uniform vec3 u_eye;
 uniform vec3 u_light_dir;       // unit, towards the light
@@ -46,14 +54,20 @@ void main() {
     vec3 n = face * normalize(v_normal);
     vec3 l = u_light_dir;
     vec3 h = halfway(l, normalize(u_eye - v_position));
-#ifdef HAS_TANGENT
+    // each method's tangent_space() takes exactly the inputs it uses
+#if defined(HAS_TANGENT)
     TangentSpace ts = tangent_space(n, face * v_tangent);
+#elif defined(HAS_TWIST)
+    TangentSpace ts = tangent_space(n, v_twist, v_handedness);
+#elif defined(METHOD_TBN_DERIV)
+    TangentSpace ts = tangent_space(n, v_position, v_uv);
+#elif defined(METHOD_POLAR_VERTEX)
+    TangentSpace ts = tangent_space(v_angles_n, v_angles_lh);
 #else
     TangentSpace ts = tangent_space(n);
 #endif
-    vec3 l_t = to_tangent(ts, l);
-    // H is zero when L = -V: no specular, and no method is asked to rotate a zero vector
-    vec3 h_t = dot(h, h) > 0.0 ? to_tangent(ts, h) : vec3(0.0);
+    vec3 l_t, h_t;
+    light_to_tangent(ts, l, h, l_t, h_t);
 #ifdef NO_NORMAL_MAP
     vec3 n_map = vec3(0.0, 0.0, 1.0);
 #else

@@ -4,9 +4,6 @@
 // on a triangle that straddles beta = +-pi (direction -Z): both are this variant's method
 // error, left in on purpose and measured by the benchmark.
 
-in vec2 v_angles_n;   // alpha_N, beta_N
-in vec4 v_angles_lh;  // xy: alpha_L, beta_L; zw: alpha_H, beta_H
-
 vec3 polar_angles_to_tangent(vec2 angles_v, vec2 angles_n) {
     return polar_rotate(vec2(sin(angles_v.x), cos(angles_v.x)),
                         vec2(sin(angles_v.y - angles_n.y), cos(angles_v.y - angles_n.y)),

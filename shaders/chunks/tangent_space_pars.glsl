@@ -36,11 +36,6 @@ TangentSpace tangent_space(vec3 n, vec4 twists, float w) {
 #endif
     return TangentSpace(polar_twist_chart(n, twists), w);
 }
-#ifdef HAS_TWIST
-in vec4 v_twist;       // scene.vert passes the twist and handedness attributes through;
-in float v_handedness; // scene.frag calls tangent_space(n), which reads them here
-TangentSpace tangent_space(vec3 n) { return tangent_space(n, v_twist, v_handedness); }
-#endif
 vec3 to_tangent(TangentSpace ts, vec3 v) {
     return twist_to_uv(polar_stable_to_tangent(ts.chart.rotation * v, ts.chart.sc_n), ts.chart.twist, ts.w);
 }
@@ -64,9 +59,9 @@ vec3 to_tangent(TangentSpace ts, vec3 v) { return vec3(v.xy, dot(ts.n, v)); }
 #include "chunks/tbn_pars.glsl"
 #include "chunks/tbn_deriv_pars.glsl"
 struct TangentSpace { mat3 tbn; };
-// v_position and v_uv are scene.frag's inputs, declared after this chunk: the macro reads
-// them where main() calls tangent_space(n).
-#define tangent_space(n) TangentSpace(cotangent_frame(n, v_position, v_uv))
+TangentSpace tangent_space(vec3 n, vec3 position, vec2 uv) {
+    return TangentSpace(cotangent_frame(n, position, uv));
+}
 vec3 to_tangent(TangentSpace ts, vec3 v) { return tbn_to_tangent(ts.tbn, v); }
 
 #elif defined(METHOD_POLAR_LUT)
@@ -83,15 +78,23 @@ vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_lut_to_tangent(v, ts.ang
 #elif defined(METHOD_POLAR_VERTEX)
 #include "chunks/polar_sincos_pars.glsl"
 #include "chunks/polar_vertex_pars.glsl"
-struct TangentSpace { vec2 angles_n; };
-TangentSpace tangent_space(vec3 n) { return TangentSpace(v_angles_n); }
-// scene.frag calls to_tangent(ts, l) and to_tangent(ts, h); the argument's name picks that
-// vector's interpolated angles, so L and H themselves are never needed per fragment (and
-// the compiler drops them). Another name fails to compile, loudly.
-#define POLAR_VERTEX_ANGLES_l v_angles_lh.xy
-#define POLAR_VERTEX_ANGLES_h v_angles_lh.zw
-#define to_tangent(ts, v) polar_angles_to_tangent(POLAR_VERTEX_ANGLES_##v, (ts).angles_n)
+// The interpolated angles of N, and of L (xy) and H (zw): L and H themselves are not needed
+// per fragment, so this method has no to_tangent(ts, v), only light_to_tangent below.
+struct TangentSpace { vec2 angles_n; vec4 angles_lh; };
+TangentSpace tangent_space(vec2 angles_n, vec4 angles_lh) { return TangentSpace(angles_n, angles_lh); }
 
 #else
 #error "no METHOD_* define"
 #endif
+
+// L'' and H'' for main(). H is zero when L = -V: then H'' = 0 (no specular), and no method
+// is asked to rotate a zero vector (eq. 5 would turn it into a unit one).
+void light_to_tangent(TangentSpace ts, vec3 l, vec3 h, out vec3 l_t, out vec3 h_t) {
+#if defined(METHOD_POLAR_VERTEX)
+    l_t = polar_angles_to_tangent(ts.angles_lh.xy, ts.angles_n);
+    h_t = polar_angles_to_tangent(ts.angles_lh.zw, ts.angles_n);  // H per vertex: never zero there
+#else
+    l_t = to_tangent(ts, l);
+    h_t = dot(h, h) > 0.0 ? to_tangent(ts, h) : vec3(0.0);
+#endif
+}
