@@ -10,7 +10,7 @@ import shutil
 import time
 from pathlib import Path
 
-from . import bench, nir
+from . import bench
 
 LUT = ("polar-lut256", "polar-lut1024", "polar-lut4096")
 
@@ -157,14 +157,12 @@ def conclusions(result: dict) -> str:
             f"\"look-ups\" are {ops['polar']['fsin_fcos']} sin/cos per fragment when done natively.")
     lat = result.get("opcost_latency") or {}
     if costs:
-        sc = (costs["fsin"] + costs["fcos"]) / 2
-        lsc = (lat["fsin"] + lat["fcos"]) / 2 if lat else None
         rng = (lambda k: f"{costs[k]:.2f}–{lat[k]:.2f}") if lat else (lambda k: f"{costs[k]:.2f}")
         res0 = next(iter(res_all.values()))["results"]
         nm = ""
         if "flat" in res0 and "fetch" in res0:
-            nm = (f" The costliest single step in every normal-mapped shader is the normal-map read itself: "
-                  f"`fetch` minus `flat` (one trilinear RGB32F fetch) is " + ", ".join(
+            nm = (" The costliest single step in every normal-mapped shader is the normal-map read itself: "
+                  "`fetch` minus `flat` (one trilinear RGB32F fetch) is " + ", ".join(
                       f"{(s['results']['fetch']['time']['median_ms'] - s['results']['flat']['time']['median_ms']) * 1e6 / s['covered_pixels']:.0f}"
                       for s in res_all.values()) + " ns per covered pixel on the four scenes, more than the whole "
                   "TBN transform.")
@@ -197,7 +195,7 @@ def conclusions(result: dict) -> str:
     dense = res_all.get("dense")
     worst = {sn: s["results"]["polar"]["method"]["p99"] for sn, s in res_all.items() if "polar" in s["results"]}
     if worst:
-        txt = (f"4. **\"Accuracy is not reduced\" holds only where the UV frame is the latitude/longitude frame.** "
+        txt = ("4. **\"Accuracy is not reduced\" holds only where the UV frame is the latitude/longitude frame.** "
                "Method error p99 of `polar` against reference `tbn`: " +
                ", ".join(f"{sn} {v:.2f} levels" for sn, v in worst.items()) + ". ")
         if dense:

@@ -3,7 +3,7 @@ where their frames coincide and differ where they do not."""
 import numpy as np
 import pytest
 
-from polarbump_gl import assets, scenes
+from polarbump_gl import scenes
 from polarbump_gl.image import to_srgb8
 from polarbump_gl.methods import METHODS
 from polarbump_gl.material import Material
