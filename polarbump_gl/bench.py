@@ -7,7 +7,7 @@
 
 Per scene and variant (every method in methods.METHODS, so new ones are measured too):
 - errors against the float64 reference, first: implementation (GL X vs reference X) and
-  method (GL X vs reference tbn): max, p99 and mean in 8-bit sRGB levels, and the max angle
+  method (GL X vs reference tbn): max, p99 and mean in 8-bit levels (linear x 255), and the max angle
   of L'' in degrees. A variant whose implementation p99 is over 1 level is flagged;
 - frame time: median over --frames frames after warm-up, wall clock around draw + finish,
   the variants interleaved round-robin (and pyrender's frame with them when installed);
@@ -33,13 +33,13 @@ import numpy as np
 
 from . import assets, nir, opcost, reference
 from .camera import Camera
+from .compare import displayable
 from .errors import InputError
 from .light import Light
 from .material import Material
 from .methods import METHODS, Method, parse_methods
 from .renderer import Renderer, bytes_per_vertex, method_defines
 from .scene import Scene
-from .textures import linear_to_srgb
 
 FULL_SCENES = ("default", "sphere-pole", "torus", "dense")
 QUICK_SCENES = ("default", "sphere-pole")
@@ -116,13 +116,9 @@ class Progress:
 
 
 # -- errors ------------------------------------------------------------------------------
-def _srgb_levels(color: np.ndarray) -> np.ndarray:
-    return linear_to_srgb(np.clip(np.nan_to_num(color, nan=0.0), 0.0, 1.0)) * 255.0
-
-
 def error_stats(color, light_t, ref_color, ref_light_t) -> dict:
-    """Per-pixel rows: 8-bit sRGB levels (before rounding, worst channel) and L'' angles."""
-    levels = np.abs(_srgb_levels(color) - _srgb_levels(ref_color)).max(axis=-1)
+    """Per-pixel rows: levels (linear x 255, as compare.py; worst channel) and L'' angles."""
+    levels = np.abs(displayable(color) - displayable(ref_color)).max(axis=-1) * 255.0
     a, b = np.nan_to_num(light_t.astype(np.float64)), np.nan_to_num(ref_light_t)
     angle = np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.sum(a * b, axis=-1)))
     if levels.size == 0:
@@ -475,7 +471,7 @@ def markdown_tables(result: dict) -> str:
             lines.append(f"| pyrender (peer) | {_f(p['median_ms'])} ({_f(p['min_ms'])}–{_f(p['max_ms'])}) | "
                          f"{_f(p['mpix_s'], 1)} | {_f(p['median_ms'] / s['results']['tbn']['time']['median_ms'])} | "
                          f"– | not comparable | not comparable | – | 32 | – |")
-        lines += ["", "Bold: on the Pareto front of frame time against method error p99. Levels: 8-bit sRGB, "
+        lines += ["", "Bold: on the Pareto front of frame time against method error p99. Levels: linear intensity x 255, "
               "1 = 1/255; 'pixels > 1' is the share of covered pixels more than one level off.", ""]
     lines += [ops_table(result), ""]
     return "\n".join(lines)

@@ -322,8 +322,9 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "× tbn and × fetch are ratios of medians from the same run.",
         "- **Errors** against the float64 NumPy reference (visibility buffer, `reference.py`), each variant first: "
         "*implementation* error is GL X against reference X (is the GLSL what it says?), *method* error is GL X "
-        "against reference `tbn` (what does the method cost against the classic one?). Levels are 8-bit sRGB "
-        "levels before rounding, the worst channel per pixel, so 1.0 = 1/255; max, p99 and mean over covered "
+        "against reference `tbn` (what does the method cost against the classic one?). Levels are linear "
+        "intensity (clipped to the displayable [0, 1]) x 255, the worst channel per pixel, as `render.py "
+        "compare` and the regression tests count them, so 1.0 = 1/255; max, p99 and mean over covered "
         "pixels. L'' max ° is the largest angle between the GL and reference light vectors in tangent space. "
         "Error frames use bilinear filtering, which the reference emulates exactly. *verified* = implementation "
         "p99 under one level. A max much larger than p99 comes from a few pixels where a hard threshold flips "

@@ -35,14 +35,17 @@ def silhouette(mask: np.ndarray) -> np.ndarray:
     return mask & ~all_covered
 
 
+def displayable(color: np.ndarray) -> np.ndarray:
+    """Linear colour clipped to [0, 1], float64: the one definition of error every report uses
+    (x 255 for levels). Above 1 every 8-bit output saturates, and a float32 rounding of an
+    overexposed 1673.44 (fetch's unnormalised H'') is no error anyone sees."""
+    return np.clip(np.nan_to_num(np.asarray(color, dtype=np.float64)), 0.0, 1.0)
+
+
 def pixel_error(a: Frame, b: Frame) -> np.ndarray:
-    """(H, W) max-over-channels absolute difference of linear colour clipped to [0, 1]; 0 where
-    uncovered. Levels exist only in the displayable range: above 1 every 8-bit output
-    saturates, and a float32 rounding of an overexposed 1673.44 (fetch's unnormalised H'')
-    is no error anyone sees."""
+    """(H, W) max-over-channels absolute difference of displayable colour; 0 where uncovered."""
     both = a.mask & b.mask
-    ca, cb = np.clip(a.color.astype(np.float64), 0.0, 1.0), np.clip(b.color, 0.0, 1.0)
-    return np.where(both, np.abs(ca - cb).max(axis=2), 0.0)
+    return np.where(both, np.abs(displayable(a.color) - displayable(b.color)).max(axis=2), 0.0)
 
 
 def angular_error_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
