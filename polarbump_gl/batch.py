@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputError, PolarbumpError
+from .files import save_npy
 
 PATH_KEYS = ("mesh", "normal-map", "height-map")  # relative to the JSON file
 OUT_KEYS = ("output", "save-float")               # relative to --out
@@ -119,10 +120,7 @@ def render_turntable(args, scene, methods) -> int:
         frame = renderer.render(scene.with_(camera=turntable_camera(scene.camera, i, n)), m, args.size, args.filter)
         save_png(png, to_srgb8(frame.color, frame.mask, args.background))
         if npy is not None:
-            npy.parent.mkdir(parents=True, exist_ok=True)
-            tmp = npy.with_name(f".{npy.name}.tmp.npy")
-            np.save(tmp, frame.with_background(np.nan))
-            tmp.replace(npy)
+            save_npy(npy, frame.with_background(np.nan))
         progress.update()
     for m in methods:
         first = [j[2] for j in jobs if j[0] is m]
@@ -302,10 +300,7 @@ def _render_task(task: Task) -> tuple[Task, str | None]:
         frame = _STATE["renderer"].render(scene, task.method, args.size, args.filter)
         save_png(task.png, to_srgb8(frame.color, frame.mask, args.background))
         if task.npy is not None:
-            task.npy.parent.mkdir(parents=True, exist_ok=True)
-            tmp = task.npy.with_name(f".{task.npy.name}.tmp.npy")
-            np.save(tmp, frame.with_background(np.nan))
-            tmp.replace(task.npy)
+            save_npy(task.npy, frame.with_background(np.nan))
         return task, None
     except PolarbumpError as err:
         return task, str(err)

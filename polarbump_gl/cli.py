@@ -22,6 +22,7 @@ from .methods import METHODS, parse_methods
 from .renderer import FILTERS, MAX_SIZE, Renderer
 
 PROG = "render.py"
+log = logging.getLogger("polarbump_gl")
 # Subcommands live in their own modules, each with add_arguments(parser) and run(args) -> int.
 SUBCOMMANDS = {
     "compare": ("polarbump_gl.compare", "GL frames against the float64 NumPy reference"),
@@ -59,15 +60,25 @@ def size(text: str) -> tuple[int, int]:
     return w, h
 
 
+def finite(text: str) -> float:
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+    if not np.isfinite(v):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return v
+
+
 def positive(text: str) -> float:
-    v = float(text)
+    v = finite(text)
     if not (np.isfinite(v) and v > 0):
         raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
     return v
 
 
 def non_negative(text: str) -> float:
-    v = float(text)
+    v = finite(text)
     if not (np.isfinite(v) and v >= 0):
         raise argparse.ArgumentTypeError(f"expected a number >= 0, got {text!r}")
     return v
@@ -82,12 +93,12 @@ def add_scene_args(p: argparse.ArgumentParser, default_size="800x600") -> None:
     from .scenes import BUILTIN
     src.add_argument("--scene", choices=list(BUILTIN), help="a built-in scene instead of --mesh")
     g.add_argument("--normal-map", type=Path, help="tangent-space normal map; overrides the material's")
-    g.add_argument("--normal-scale", type=float, default=1.0, help="scale of the map's xy (default 1)")
+    g.add_argument("--normal-scale", type=finite, default=1.0, help="scale of the map's xy (default 1)")
     g.add_argument("--normal-y", choices=("up", "down"), default="up",
                    help="green channel: up = OpenGL/glTF (default), down = DirectX")
     g.add_argument("--height-map", type=Path, help="greyscale height (bump) map, converted to a tangent-space "
                    "normal map; overrides the material's")
-    g.add_argument("--bump-strength", type=float, metavar="S", help="height-map slope: a 0 -> 1 step between "
+    g.add_argument("--bump-strength", type=finite, metavar="S", help="height-map slope: a 0 -> 1 step between "
                    "neighbouring texels is S texels tall (default 10; MTL -bm multiplies it)")
     c = p.add_argument_group("camera and light")
     c.add_argument("--size", type=size, default=size(default_size), metavar="WxH",
@@ -95,7 +106,7 @@ def add_scene_args(p: argparse.ArgumentParser, default_size="800x600") -> None:
     c.add_argument("--eye", type=vec3, metavar="X,Y,Z", help="camera position (default: three-quarter view)")
     c.add_argument("--target", type=vec3, metavar="X,Y,Z", help="look-at point (default: bounds centre)")
     c.add_argument("--up", type=vec3, default=np.array([0.0, 1.0, 0.0]), metavar="X,Y,Z", help="(default 0,1,0)")
-    c.add_argument("--fov", type=float, help="vertical field of view in degrees (default 40)")
+    c.add_argument("--fov", type=positive, help="vertical field of view in degrees (default 40)")
     c.add_argument("--light-dir", type=vec3, metavar="X,Y,Z", help="direction towards the light")
     c.add_argument("--light-intensity", type=non_negative, help="I_l (default 1)")
     c.add_argument("--ambient", type=non_negative, help="I_a (default 0.08)")
@@ -194,6 +205,7 @@ def guard_inputs(outputs: list[Path], inputs: list[Path]) -> None:
 
 
 def run_render(args) -> int:
+    from .files import save_npy
     from .image import heatmap, save_png, to_srgb8
 
     methods = parse_methods(args.method)
@@ -216,10 +228,12 @@ def run_render(args) -> int:
         frames[m.name] = frame
         save_png(png, to_srgb8(frame.color, frame.mask, args.background))
         if npy is not None:
-            npy.parent.mkdir(parents=True, exist_ok=True)
-            np.save(npy, frame.with_background(np.nan))
+            save_npy(npy, frame.with_background(np.nan))
         print(f"{m.name:<12} {frame.seconds * 1e3:8.2f} ms  {args.size[0]}x{args.size[1]}  -> {png}")
-    if many:
+    if not any(f.mask.any() for f in frames.values()):
+        log.warning("no pixel of %s is in view: the frames are background only (check --eye, --target, --fov)",
+                    scene.name)
+    elif many:
         ref_name = methods[0].name
         ref = frames[ref_name]
         for m in methods[1:]:

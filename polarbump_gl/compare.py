@@ -11,12 +11,13 @@ neighbour) are reported on their own.
 """
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 
 from . import reference
+from .errors import InputError
+from .files import save_json
 from .image import heatmap, save_png
 from .methods import parse_methods
 from .renderer import Frame, Renderer
@@ -125,6 +126,9 @@ def run(args) -> int:
     scene = scene_from_args(args)
     guard_inputs([args.output / "compare.json"], [args.mesh, args.normal_map])
     renderer = make_renderer(args)
+    if not reference.visibility_buffer(renderer, scene, args.size)[0].any():
+        raise InputError("camera", f"no pixel of {scene.name} is in view, so there is nothing to compare "
+                                   "(check --eye, --target, --fov)")
     results, frames = compare_scene(renderer, scene, methods, args.size)
     print(f"scene {scene.name}, {args.size[0]}x{args.size[1]}, GL filter bilinear; errors over "
           f"{next(iter(results.values()))['implementation']['covered_pixels']} covered pixels, "
@@ -142,6 +146,6 @@ def run(args) -> int:
         results[name][f"{kind}_heatmap"] = str(path)
     out = {"scene": scene.name, "size": list(args.size), "filter": "bilinear",
            "levels": "linear x 255", "tolerance_levels": TOLERANCE * 255, "methods": results}
-    (args.output / "compare.json").write_text(json.dumps(out, indent=2))
+    save_json(args.output / "compare.json", out)
     print(f"heatmaps and compare.json -> {args.output}/")
     return 0

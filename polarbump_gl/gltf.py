@@ -25,6 +25,7 @@ import numpy as np
 from PIL import Image
 
 from .errors import InputError
+from .files import note_read
 
 _COMPONENTS = {5120: "<i1", 5121: "<u1", 5122: "<i2", 5123: "<u2", 5125: "<u4", 5126: "<f4"}
 _NCOMP = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4}
@@ -58,8 +59,8 @@ class GltfPrimitive:
 
 def read_gltf(path) -> list[GltfPrimitive]:
     """Read every triangle primitive of the default scene, in world space."""
-    reader = _Reader(Path(path))
     try:
+        reader = _Reader(Path(path))
         return reader.primitives()
     except (KeyError, TypeError, ValueError, AttributeError) as err:
         # Safety net for structurally wrong JSON (a string where a list belongs, ...).
@@ -150,6 +151,7 @@ class _Reader:
             except ValueError:
                 self.fail(f"{what} has a bad base64 data: URI")
         file = self.path.parent / urllib.parse.unquote(uri)
+        note_read(file)
         try:
             return file.read_bytes()
         except OSError as err:
@@ -304,6 +306,8 @@ class _Reader:
         if index in path:
             self.fail(f"node graph has a cycle through node {index}")
         world = parent @ _local_matrix(node, index, self)
+        if abs(np.linalg.det(world[:3, :3])) < 1e-300:
+            return  # a zero scale hides the node and its children (valid glTF): nothing to draw
         if "mesh" in node:
             out += self.mesh_primitives(node["mesh"], world)
         for child in node.get("children", []):

@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
+from .files import write_atomic
 from .textures import srgb_to_linear
 
 
@@ -24,13 +25,8 @@ def to_srgb8(color: np.ndarray, mask: np.ndarray, background=(0.12, 0.12, 0.14))
 
 
 def save_png(path, pixels: np.ndarray) -> Path:
-    """Write an 8-bit PNG atomically: a temporary name, then a rename."""
-    p = Path(path)
-    p.parent.mkdir(parents=True, exist_ok=True)
-    tmp = p.with_name(f".{p.name}.tmp")
-    Image.fromarray(pixels).save(tmp, format="PNG")
-    tmp.replace(p)
-    return p
+    """Write an 8-bit PNG atomically (files.write_atomic: never over an input file)."""
+    return write_atomic(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG"))
 
 
 def _inferno_like(t: np.ndarray) -> np.ndarray:

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import InputError
+from .files import note_read
 from .material import Material
 from .mesh import Mesh, merge
 from .scene import Scene
@@ -96,6 +97,7 @@ def parse_mtl(mtl: Path) -> dict[str, MaterialSource]:
     """newmtl name -> MaterialSource, in file order."""
     out: dict[str, MaterialSource] = {}
     cur = None
+    note_read(mtl)
     for ln in mtl.read_text(errors="replace").splitlines():
         parts = ln.strip().split(None, 1)
         if not parts or parts[0].startswith("#"):
@@ -120,9 +122,15 @@ def parse_mtl(mtl: Path) -> dict[str, MaterialSource]:
                     cur.height_map = tex
                     cur.bump_multiplier = float(opts.get("-bm", ["1"])[0]) if opts.get("-bm") else 1.0
             elif key in ("kd", "ks"):
-                setattr(cur, key, float(np.mean([float(x) for x in rest.split()[:3]])))
+                vals = [float(x) for x in rest.split()[:3]]
+                if not all(np.isfinite(v) and v >= 0 for v in vals):
+                    raise ValueError(f"{key} must be finite and >= 0")
+                setattr(cur, key, float(np.mean(vals)))
             elif key == "ns":
-                cur.shininess = float(rest.split()[0])
+                ns = float(rest.split()[0])
+                if not (np.isfinite(ns) and ns > 0):  # pow(0, 0) is undefined in GLSL
+                    raise ValueError(f"Ns must be positive, got {ns}")
+                cur.shininess = ns
         except ValueError:
             log.warning("%s: cannot read %r; ignoring it", mtl, ln.strip())
     return out
@@ -305,6 +313,7 @@ def load_mesh_file(path) -> MeshFile:
     if p.suffix.lower() not in MESH_SUFFIXES:
         raise InputError(p, f"unsupported mesh format {p.suffix or '(no suffix)'}; "
                             f"use one of {', '.join(sorted(MESH_SUFFIXES))}")
+    note_read(p)
     return _load_gltf(p) if p.suffix.lower() in (".glb", ".gltf") else _load_trimesh(p)
 
 

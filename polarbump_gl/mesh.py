@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -46,8 +47,10 @@ class Mesh:
             self.face_materials = np.asarray(self.face_materials, dtype=np.int64).reshape(-1)
         validate(self)
 
-    @property
+    @cached_property
     def bounds(self) -> np.ndarray:
+        """(2, 3) min and max corner. Cached: a Mesh is validated once, on construction, and its
+        arrays are not to be changed after (make a new Mesh, as transformed() does)."""
         return np.stack([self.positions.min(axis=0), self.positions.max(axis=0)])
 
     def transformed(self, matrix: np.ndarray) -> "Mesh":

@@ -57,9 +57,10 @@ def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarra
 
     def make():
         corners = mesh.positions[mesh.indices].reshape(-1, 3).astype(np.float32)
-        return ctx.vertex_array(prog, [(ctx.buffer(corners.tobytes()), "3f", "in_position")])
+        vbo = ctx.buffer(corners.tobytes())
+        return ctx.vertex_array(prog, [(vbo, "3f", "in_position")]), vbo  # both, so both are released
 
-    vao = renderer._cached(mesh, ("visibility", id(prog)), make)
+    vao, _ = renderer.cached(mesh, ("visibility", id(prog)), make)
     fbo = renderer.target(size, 1)
     fbo.use()
     fbo.clear(-1.0, 0.0, 0.0, 0.0, depth=1.0)

@@ -6,6 +6,7 @@ Renderer.render or Renderer.draw; there is no other copy of the drawing code.
 from __future__ import annotations
 
 import time
+import weakref
 from dataclasses import dataclass
 
 import moderngl
@@ -94,7 +95,8 @@ class Renderer:
     def __init__(self, ctx: moderngl.Context | None = None, backend: str = "auto"):
         self.ctx = ctx if ctx is not None else create_context(backend)
         self._programs: dict[tuple, moderngl.Program] = {}
-        self._resources: dict[tuple, tuple[object, object]] = {}  # key -> (owner, GL object)
+        self._resources: dict[tuple, object] = {}  # (id(owner), tag) -> GL object(s)
+        self._orphans: list = []  # GL objects whose owner died; released with our context current
         self._targets: dict[tuple, moderngl.Framebuffer] = {}
 
     def make_current(self) -> None:
@@ -114,13 +116,24 @@ class Renderer:
                 vertex_shader=shaders.source(vert, key[2]), fragment_shader=shaders.source(frag, key[2]))
         return self._programs[key]
 
-    def _cached(self, owner, tag, make):
+    def cached(self, owner, tag, make):
+        """make() once per live `owner` (a Mesh or an array) and `tag`. When the owner is garbage
+        collected its GL objects are queued and released at the next draw, with this context
+        current (a finalizer may run while another context is), so a long batch does not
+        accumulate buffers and textures for meshes it no longer holds."""
         key = (id(owner), tag)
-        hit = self._resources.get(key)
-        if hit is None or hit[0] is not owner:  # the owner check guards against id() reuse
-            hit = (owner, make())
-            self._resources[key] = hit
-        return hit[1]
+        if key not in self._resources:
+            self._resources[key] = make()
+            weakref.finalize(owner, self._orphan, key)  # runs before id(owner) can be reused
+        return self._resources[key]
+
+    def _orphan(self, key) -> None:
+        if key in self._resources:
+            self._orphans.append(self._resources.pop(key))
+
+    def _release_orphans(self) -> None:
+        while self._orphans:
+            _release(self._orphans.pop())
 
     def texture(self, array: np.ndarray, repeat: bool = True) -> moderngl.Texture:
         """(H, W, C) float32, row 0 = top of the image; GL's row 0 is v = 0, the bottom."""
@@ -130,7 +143,7 @@ class Renderer:
             tex.repeat_x = tex.repeat_y = repeat
             tex.build_mipmaps()
             return tex
-        return self._cached(array, "texture", make)
+        return self.cached(array, "texture", make)
 
     def vertex_array(self, scene: Scene, method: Method, prog: moderngl.Program) -> moderngl.VertexArray:
         mesh = scene.mesh
@@ -142,10 +155,10 @@ class Renderer:
             return self.ctx.buffer(data.tobytes()), self.ctx.buffer(mesh.indices.astype(np.uint32).tobytes())
 
         def make():
-            vbo, ibo = self._cached(mesh, ("buffers", fmt), make_buffers)
+            vbo, ibo = self.cached(mesh, ("buffers", fmt), make_buffers)
             # no skip_errors: a buffer input the program does not read is a layout bug, not noise
             return self.ctx.vertex_array(prog, [(vbo, fmt, *names)], index_buffer=ibo, index_element_size=4)
-        return self._cached(mesh, ("vao", id(prog)), make)
+        return self.cached(mesh, ("vao", id(prog)), make)
 
     def target(self, size: tuple[int, int], attachments: int) -> moderngl.Framebuffer:
         key = (size, attachments)
@@ -156,11 +169,13 @@ class Renderer:
         return self._targets[key]
 
     def release(self) -> None:
+        """Release every GL object this renderer made (the context stays)."""
         self.make_current()
-        for _, obj in self._resources.values():
-            for o in obj if isinstance(obj, tuple) else (obj,):
-                o.release()
+        self._orphans += list(self._resources.values()) + list(self._programs.values()) + list(self._targets.values())
         self._resources.clear()
+        self._programs.clear()
+        self._targets.clear()
+        self._release_orphans()
 
     # -- drawing ----------------------------------------------------------------------
     def draw(self, scene: Scene, method: Method | str = "tbn", size=(800, 600), filter: str = "trilinear",
@@ -169,6 +184,7 @@ class Renderer:
         method = get_method(method) if isinstance(method, str) else method
         size = check_size(size)
         self.make_current()
+        self._release_orphans()
         fbo = self.target(size, 2 if write_light_t else 1)
         fbo.use()
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
@@ -219,6 +235,16 @@ class Renderer:
         rgba = read_attachment(fbo, 0)
         light_t = read_attachment(fbo, 1)[:, :, :3] if write_light_t else None
         return Frame(rgba[:, :, :3].copy(), rgba[:, :, 3] > 0.5, light_t, seconds)
+
+
+def _release(obj) -> None:
+    """A GL object, or a tuple of them; a framebuffer takes its attachments along."""
+    for o in obj if isinstance(obj, tuple) else (obj,):
+        if isinstance(o, moderngl.Framebuffer):
+            for a in list(o.color_attachments) + [o.depth_attachment]:
+                if a is not None:
+                    a.release()
+        o.release()
 
 
 def read_attachment(fbo: moderngl.Framebuffer, index: int) -> np.ndarray:

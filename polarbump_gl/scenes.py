@@ -37,9 +37,10 @@ def _mirrored() -> Mesh:
     """Two UV islands on a plane facing +Z; the right one is mirrored in u (w = -1)."""
     left = assets.plane(1.0, 4, name="left").transformed(assets.translation((-0.5, 0.0, 0.0)))
     right = assets.plane(1.0, 4, name="right").transformed(assets.translation((0.5, 0.0, 0.0)))
-    right.uvs[:, 0] = 1.0 - right.uvs[:, 0]
+    right = Mesh(right.positions, right.normals, np.column_stack([1.0 - right.uvs[:, 0], right.uvs[:, 1]]),
+                 right.indices, None, "right")
     m = merge([left, right], "mirrored")
-    m.uvs *= 2.0
+    m = Mesh(m.positions, m.normals, m.uvs * 2.0, m.indices, None, m.name)
     return m.transformed(assets.rotation((0.0, 1.0, 0.0), 25.0) @ assets.rotation((1.0, 0.0, 0.0), -20.0))
 
 

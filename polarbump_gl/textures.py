@@ -1,12 +1,15 @@
 """Images as linear data: loading (8 or 16 bits), normal-map decoding, sRGB conversion."""
 from __future__ import annotations
 
+import struct
+import zlib
 from pathlib import Path
 
 import numpy as np
 from PIL import Image, UnidentifiedImageError
 
 from .errors import InputError
+from .files import note_read
 from .png16 import read_png16
 
 FLAT_NORMAL = np.array([0.0, 0.0, 1.0])
@@ -37,6 +40,7 @@ def load_image(path) -> np.ndarray:
     p = Path(path)
     if not p.is_file():
         raise InputError(p, "no such file" if not p.exists() else "not a file")
+    note_read(p)
     try:
         px16 = read_png16(p)
         if px16 is not None:
@@ -46,7 +50,7 @@ def load_image(path) -> np.ndarray:
             return image_to_array(img, p)
     except InputError:
         raise
-    except (UnidentifiedImageError, OSError, ValueError, SyntaxError) as err:
+    except (UnidentifiedImageError, OSError, ValueError, SyntaxError, zlib.error, struct.error) as err:
         raise InputError(p, f"cannot decode image ({type(err).__name__}: {err})") from None
 
 

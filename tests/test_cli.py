@@ -134,3 +134,31 @@ def test_outputs_png_float_and_creates_folders(capsys, tmp_path):
     assert tuple(png[0, 0]) == (255, 0, 0)  # the background colour, row 0 at the top
     # sRGB encoding of 0.75 linear is 0.8808 -> 225 in 8 bits
     assert tuple(png[15, 20]) == (225, 225, 225)
+
+
+def test_outputs_never_overwrite_a_file_the_mesh_referenced(capsys, tmp_path):
+    """The MTL's normal map is an input even though the command line never named it."""
+    import shutil
+    for name in ("default.obj", "default.mtl", "bumps_normal.png"):
+        shutil.copy(ROOT / "assets" / name, tmp_path / name)
+    nm = tmp_path / "bumps_normal.png"
+    before = nm.read_bytes()
+    code, _, err = run_cli(capsys, "--mesh", tmp_path / "default.obj", "--method", "tbn", "--size", "32x24",
+                           "-o", nm)
+    _assert_one_line_error(code, err, "bumps_normal.png", "overwrite")
+    assert nm.read_bytes() == before
+
+
+def test_nothing_in_view_is_a_warning_for_render_and_an_error_for_compare(capsys, caplog, tmp_path):
+    away = ("--eye", "0,0,5", "--target", "0,0,10", "--size", "32x24")
+    code, _, _ = run_cli(capsys, *away, "-o", tmp_path / "x.png")
+    assert code == 0 and "no pixel of default is in view" in caplog.text
+    assert not (tmp_path / "x_diff.png").exists()  # no difference of two empty frames
+    code, _, err = run_cli(capsys, "compare", *away, "-o", tmp_path / "c")
+    _assert_one_line_error(code, err, "no pixel of default is in view")
+
+
+@pytest.mark.parametrize("option", ["--normal-scale", "--fov", "--kd"])
+def test_non_finite_numbers_are_refused(capsys, option):
+    code, _, err = run_cli(capsys, option, "nan")
+    _assert_one_line_error(code, err, option)

@@ -81,3 +81,12 @@ def test_difference_polar_twists_when_the_pole_faces_the_camera(renderer):
     # from the wrong side, so a large share of pixels differ by tens of levels
     assert covered.max() > 60
     assert np.mean(covered > 8) > 0.1
+
+
+def test_gl_objects_of_dead_meshes_are_released(renderer):
+    """A batch renders many scenes with one Renderer: buffers must not pile up."""
+    renderer.render(scenes.builtin_scene("plane"), "tbn", (16, 16))
+    held = len(renderer._resources)
+    for _ in range(4):
+        renderer.render(scenes.builtin_scene("plane"), "tbn", (16, 16))
+    assert len(renderer._resources) == held
