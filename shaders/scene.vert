@@ -18,6 +18,9 @@ out float v_handedness;
 #endif
 
 uniform mat4 u_view_proj;
+// the reference's visibility pass must cover exactly these pixels: GLSL guarantees equal
+// positions across two different shaders only for an invariant output
+invariant gl_Position;
 
 #ifdef METHOD_POLAR_VERTEX
 // polar-vertex (chunks/polar_vertex_pars.glsl): the angles of N, L and H per vertex.

@@ -5,6 +5,7 @@
 
 in vec3 in_position;
 uniform mat4 u_view_proj;
+invariant gl_Position;  // as in scene.vert, so both passes rasterise identically
 out vec3 v_bary;
 
 void main() {
