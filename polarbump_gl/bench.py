@@ -358,10 +358,11 @@ def analyse(result: dict) -> dict:
         for n, meta in result["methods"].items():
             if not meta["ops"]:
                 continue
-            parts = opcost.model(meta["ops"]["fragment"], costs)
+            table = "nearest" if n.endswith("-nearest") else "linear"
+            parts = opcost.model(meta["ops"]["fragment"], costs, table)
             base = opcost.model(fetch_ops["fragment"], costs)
             lat = result.get("opcost_latency")
-            lat_parts = opcost.model(meta["ops"]["fragment"], lat) if lat else None
+            lat_parts = opcost.model(meta["ops"]["fragment"], lat, table) if lat else None
             lat_base = opcost.model(fetch_ops["fragment"], lat) if lat else None
             measured = {}
             for sname, s in result["scenes"].items():
@@ -672,6 +673,7 @@ def run(args) -> int:
         except (OSError, ValueError) as err:
             raise InputError(args.from_json, f"cannot read a bench result: {err}") from None
         pictures = args.from_json.parent  # where the run left bench_peer.png
+        result["analysis"] = analyse(result)  # derived figures follow the current analysis code
     else:
         result = run_bench(config_from_args(args), Renderer(backend=args.backend))
         pictures = args.out

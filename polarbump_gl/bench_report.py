@@ -10,6 +10,8 @@ import shutil
 import time
 from pathlib import Path
 
+import numpy as np
+
 from . import bench
 
 LUT = ("polar-lut256", "polar-lut1024", "polar-lut4096")
@@ -107,9 +109,7 @@ def profile_section(result: dict) -> str:
               f"dominated by **{top}** ({100 * parts[top] / total:.0f}% at throughput" +
               (f", {top_lat} {100 * lat[top_lat] / lat_total:.0f}% at latency)" if lat else ")") +
               (f"; its {f['atan']} atan2 and {f['asin']} asin expansions are inside the fmul/fadd/fdiv/other "
-               "rows" if f["atan"] or f["asin"] else "") + ". The table look-ups cost more than the native sin "
-              "and cos they replace: on llvmpipe a filtered fetch is per-lane address arithmetic, a gather of "
-              "two texels and a lerp, where sin is a short polynomial in registers.",
+               "rows" if f["atan"] or f["asin"] else "") + "." + _table_vs_trig(result),
               "", "Model against measurement, every variant: the extra cost over `fetch` per covered pixel "
               "(ns), priced from the op counts (throughput – latency) and as measured (frame-time difference / "
               "covered pixels, from the medians). The measurement also holds what op counts miss (register "
@@ -127,14 +127,80 @@ def profile_section(result: dict) -> str:
                     for sn in m["measured_vs_fetch_ns_px"])
     if ratios:
         med = ratios[len(ratios) // 2]
-        lines += ["", f"Read honestly, the model explains the ranking but not the size: measured differences are a "
-                  f"median {med:.1f}x the latency-priced model (range {ratios[0]:.1f}x to {ratios[-1]:.1f}x over "
+        rho = _rank_correlation(a["model"])
+        ranking = ("explains the ranking" if rho is not None and rho >= 0.7 else
+                   "does not reliably reproduce even the ranking")
+        lines += ["", f"Read honestly, the model {ranking} (Spearman rank correlation of model and measured "
+                  f"cost over the variants, averaged over scenes: {_fmt(rho, 2)}) and not the size: measured "
+                  f"differences are a median {med:.1f}x the latency-priced model (range {ratios[0]:.1f}x to {ratios[-1]:.1f}x over "
                   "variants and scenes). Ops priced one kind at a time in a short probe shader are cheaper than "
                   "the same ops inside a long shader, where llvmpipe's generated code runs out of the 16 AVX "
                   "registers and spills, evaluates both sides of the lighting branch under a mask, and shades "
                   "whole 2x2 quads along every triangle edge. So the op counts are the deterministic part of the "
                   "cost and the frame times the real one; where they disagree, the frame times win."]
     return "\n".join(lines)
+
+
+def _per_pixel_ns(scene: dict, a: str, b: str) -> float:
+    """Frame-time difference of variants a and b per covered pixel, ns (medians, same run)."""
+    r = scene["results"]
+    return (r[a]["time"]["median_ms"] - r[b]["time"]["median_ms"]) * 1e6 / scene["covered_pixels"]
+
+
+def _map_read_vs_transform(res_all: dict) -> str:
+    """The normal-map read (fetch - flat) against the TBN transform (tbn - fetch), as measured."""
+    read = [_per_pixel_ns(s, "fetch", "flat") for s in res_all.values()]
+    transform = [_per_pixel_ns(s, "tbn", "fetch") for s in res_all.values()]
+    more = sum(r > t for r, t in zip(read, transform))
+    verdict = ("more than the whole TBN transform on every scene" if more == len(read) else
+               "less than the whole TBN transform on every scene" if more == 0 else
+               f"more than the whole TBN transform on {more} of {len(read)} scenes")
+    return (f" The normal-map read itself (`fetch` minus `flat`, one trilinear RGB32F fetch) costs "
+            f"{', '.join(f'{x:.0f}' for x in read)} ns per covered pixel on the {len(read)} scenes, against "
+            f"{', '.join(f'{x:.0f}' for x in transform)} for the TBN transform (`tbn` minus `fetch`): {verdict}.")
+
+
+def _table_vs_trig(result: dict) -> str:
+    """Whether a table look-up is dearer than the sin/cos it replaces, from the measured op costs."""
+    c = result.get("opcost") or {}
+    if not all(k in c for k in ("tex-nearest", "tex-linear", "fsin", "fcos")):
+        return ""
+    trig = (c["fsin"] + c["fcos"]) / 2
+    cheaper = [k.split("-")[1] for k in ("tex-nearest", "tex-linear") if c[k] < trig]
+    said = ("Both nearest and linear table look-ups cost more than the native sin and cos they replace"
+            if not cheaper else f"A {' and a '.join(cheaper)} table look-up costs less than native sin/cos")
+    return (f" {said} ({c['tex-nearest']:.2f} and {c['tex-linear']:.2f} ns against {trig:.2f} ns at throughput): "
+            "on llvmpipe a fetch is per-lane address arithmetic, a gather of texels and (linear) a lerp, where "
+            "sin is a short polynomial in registers.")
+
+
+def _saving_vs_additions(c: dict) -> str:
+    """The normalization eq. 5 saves (frsq + 3 fmul) against each op it adds, as measured."""
+    saved = c["frsq"] + 3 * c["fmul"]
+    added = {"sin/cos": (c["fsin"] + c["fcos"]) / 2, "atan2": c["atan2"], "asin": c["asin"],
+             "a nearest look-up": c["tex-nearest"], "a linear look-up": c["tex-linear"]}
+    dearer = [k for k, v in added.items() if v > saved]
+    cheaper = [k for k in added if k not in dearer]
+    def listed(names):
+        return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+    if not dearer:
+        return f"So the normalization the paper saves (frsq + 3 fmul, {saved:.2f} ns) costs more than any op eq. 5 adds."
+    return (f"So the normalization the paper saves (frsq + 3 fmul, {saved:.2f} ns) is cheaper than each of "
+            f"{listed(dearer)}, which eq. 5 adds" + (f" (only {listed(cheaper)} costs less)" if cheaper else "") + ".")
+
+
+def _rank_correlation(model: dict) -> float | None:
+    """Spearman's rho between modelled and measured cost over the variants, averaged over scenes."""
+    scenes = sorted({sn for m in model.values() for sn in m["measured_vs_fetch_ns_px"]})
+    rhos = []
+    for sn in scenes:
+        pairs = [(m["vs_fetch_ns_px"], m["measured_vs_fetch_ns_px"][sn]) for m in model.values()
+                 if m["measured_vs_fetch_ns_px"].get(sn) is not None]
+        if len(pairs) < 3:
+            continue
+        ranks = [np.argsort(np.argsort(col)) for col in zip(*pairs)]
+        rhos.append(float(np.corrcoef(ranks[0], ranks[1])[0, 1]))
+    return float(np.mean(rhos)) if rhos else None
 
 
 def conclusions(result: dict) -> str:
@@ -147,8 +213,10 @@ def conclusions(result: dict) -> str:
     if ops.get("tbn") and ops.get("polar") and fetch:
         dt = ops["tbn"]["alu"] - fetch["alu"]
         dp = ops["polar"]["alu"] - fetch["alu"]
+        verdict = ("does not hold once the angles are counted" if dp > dt else
+                   "holds, even with the angles counted")
         out.append(
-            f"1. **\"Fewer operations than the TBN matrix\" does not hold once the angles are counted.** "
+            f"1. **\"Fewer operations than the TBN matrix\" {verdict}.** "
             f"Taking L and H into tangent space costs `tbn` {dt} ALU ops over `fetch` (frame build with "
             f"Gram-Schmidt and the fallback, two 3x3 products, two normalizations) and `polar` {dp}. "
             f"The paper counts only eq. 5 itself (6 multiplications, 3 additions and 6 look-ups per vector), "
@@ -160,12 +228,8 @@ def conclusions(result: dict) -> str:
         rng = (lambda k: f"{costs[k]:.2f}–{lat[k]:.2f}") if lat else (lambda k: f"{costs[k]:.2f}")
         res0 = next(iter(res_all.values()))["results"]
         nm = ""
-        if "flat" in res0 and "fetch" in res0:
-            nm = (" The costliest single step in every normal-mapped shader is the normal-map read itself: "
-                  "`fetch` minus `flat` (one trilinear RGB32F fetch) is " + ", ".join(
-                      f"{(s['results']['fetch']['time']['median_ms'] - s['results']['flat']['time']['median_ms']) * 1e6 / s['covered_pixels']:.0f}"
-                      for s in res_all.values()) + " ns per covered pixel on the four scenes, more than the whole "
-                  "TBN transform.")
+        if all(k in res0 for k in ("flat", "fetch", "tbn")):
+            nm = _map_read_vs_transform(res_all)
         out.append(
             "2. **On llvmpipe the ops are not equally priced.** Measured here, ns per op per pixel "
             "(throughput–latency): fmul " + rng("fmul") + ", fadd " + rng("fadd") + ", frsq " + rng("frsq") +
@@ -174,8 +238,7 @@ def conclusions(result: dict) -> str:
             "llvmpipe runs 8 fragments per AVX2 instruction; fmul and fadd are single instructions that "
             "mostly hide under the fixed per-pixel work, while sin, cos and atan2 are range reduction plus a "
             "polynomial, and a texture fetch is per-lane address arithmetic, a gather and (linear) a lerp. "
-            "So the normalization the paper saves (frsq + 3 fmul) is among the cheapest things in the "
-            "shader, and every sin/cos, atan2 or look-up it adds costs more than it." + nm)
+            + _saving_vs_additions(costs) + nm)
     # 3. tables
     lut_lin = [n for n in res_all[next(iter(res_all))]["results"] if n.startswith(LUT) and n.endswith("linear")]
     if lut_lin and costs and ops.get("polar"):

@@ -458,8 +458,8 @@ def case6_degenerate_h(renderer) -> dict:
     for m in ALL_METHODS:
         space, third = spaces.get(m, ("tangent_space(in0.xyz)", l))
         helper = (f"vec4 degenerate_h(vec4 in0, vec4 in1, vec4 in2, vec4 in3) {{\n"
-                  f"    vec3 h = halfway(in1.xyz, -in1.xyz);  // L = in1, V = -L\n"
-                  f"    vec3 h_t = dot(h, h) > 0.0 ? to_tangent({space}, h) : vec3(0.0);  // as scene.frag\n"
+                  f"    vec3 l = in1.xyz, h = halfway(l, -l), l_t, h_t;  // V = -L\n"
+                  f"    light_to_tangent({space}, l, h, l_t, h_t);  // what scene.frag calls\n"
                   f"    return vec4(length(h_t), pow(max(dot(in3.xyz, h_t), 0.0), 40.0), 0.0, 0.0);\n}}")
         res = probe(renderer, m, "degenerate_h(in0, in1, in2, in3)", [n, l, third, nm],
                     {"u_polar_rotation": ax.rotation, "u_polar_rotation2": ax.rotation2}, helper)
@@ -788,6 +788,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     if args.doc is not None and not args.doc.is_file():
         ap.error(f"--doc {args.doc}: no such file")
+    if args.doc is not None and args.case:
+        ap.error("--doc rewrites the whole table: run every case (leave out --case)")
     names = args.case or list(CASES)
     from .hard_cases_doc import ROWS, methods_markdown, update_doc
     renderer = Renderer()

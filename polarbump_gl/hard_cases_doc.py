@@ -5,8 +5,6 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import numpy as np
-
 from .errors import InputError
 from .hard_cases import ALL_METHODS
 
@@ -86,7 +84,7 @@ def _summary_6(r):
             f"{_f(max(p[m]['max_specular'] for m in ('polar-stable', 'polar-safe', 'polar-twist')))}, polar "
             f"{_f(p['polar']['max_specular'])} (its H'' of a zero H has length {_f(p['polar'][H_LEN])}). "
             f"Frame (plane from behind, L = -V at the centre pixel): centre pixel GL vs reference polar "
-            f"{_f(f['polar']['centre_gl_minus_ref_levels'], 0)} levels, tbn {'NaN in the reference' if not np.isfinite(f['tbn']['centre_gl_minus_ref_levels']) else _f(f['tbn']['centre_gl_minus_ref_levels'])}, "
+            f"{_f(f['polar']['centre_gl_minus_ref_levels'], 0)} levels, tbn {_f(f['tbn']['centre_gl_minus_ref_levels'])}, "
             f"polar-stable/-safe/-twist {_f(max(f[m]['centre_gl_minus_ref_levels'] for m in ('polar-stable', 'polar-safe', 'polar-twist')))}")
 
 

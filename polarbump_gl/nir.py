@@ -104,6 +104,9 @@ def dump(variants: list[tuple[str, ...]], backend: str = "auto", timeout: float 
                               cwd=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     except (OSError, subprocess.TimeoutExpired):
         return {k: None for k in keys}
+    if proc.returncode != 0:  # a crash is a bug to see, not "this driver prints no NIR"
+        tail = proc.stderr.strip().splitlines()[-1:] or ["(no output)"]
+        raise RuntimeError(f"the NIR dump child failed with code {proc.returncode}: {tail[0]}")
     out = {}
     for i, k in enumerate(keys):
         a, b = proc.stderr.find(_BEGIN.format(i)), proc.stderr.find(_END.format(i))

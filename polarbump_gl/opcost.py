@@ -117,20 +117,23 @@ def measure(ctx: moderngl.Context, size=(1920, 1080), rounds: int = 9, progress=
             obj.release()
 
 
-def model(fragment_ops: dict, costs: dict) -> dict[str, float]:
+def model(fragment_ops: dict, costs: dict, table_filter: str = "linear") -> dict[str, float]:
     """ns per pixel, by op kind, of one shader's NIR counts (nir.count) at these costs.
 
     atan/asin are expansions whose ops nir.count already files under fmul, fadd, ...; they
     are not added again. 'other' (selects, compares, min/max, abs/neg) is costed as fadd.
+    The normal-map read is priced as a linear fetch; any further fetches (sine tables) at
+    `table_filter`'s price, since a nearest look-up costs a third of a linear one here.
     """
     f = fragment_ops
+    tex = costs["tex-linear"] * min(f["tex"], 1) + costs[f"tex-{table_filter}"] * max(f["tex"] - 1, 0)
     return {
         "fmul": f["fmul"] * costs["fmul"],
         "fadd/ffma": (f["fadd"] + f["ffma"]) * costs["fadd"],
         "fsin/fcos": f["fsin_fcos"] * (costs["fsin"] + costs["fcos"]) / 2,
         "frsq/fsqrt": f["frsq_fsqrt"] * (costs["frsq"] + costs["fsqrt"]) / 2,
         "fdiv/frcp": f["fdiv_frcp"] * costs["fdiv"],
-        "tex": f["tex"] * costs["tex-linear"],
+        "tex": tex,
         "fddx/fddy": f["fddx_fddy"] * costs["fddx"],
         "other": f["other"] * costs["fadd"],
     }

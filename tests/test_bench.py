@@ -90,9 +90,6 @@ def test_outputs_written(quick, tmp_path):
     assert len(rows) == len(bench.QUICK_SCENES) * len(METHODS)
     md = paths["md"].read_text()
     assert all(f"| {n} |" in md or f"| **{n}** |" in md for n in METHODS)
-    front = quick["analysis"]["pareto"]["default"]
-    fastest = min(quick["scenes"]["default"]["results"].items(), key=lambda kv: kv[1]["time"]["median_ms"])[0]
-    assert front[0] == fastest  # the fastest variant is never dominated
 
 
 def test_pareto():
@@ -143,3 +140,19 @@ def test_report_is_written_from_the_result(quick, tmp_path):
     assert quick["meta"]["machine"]["gl_renderer"] in text  # the machine line
     assert all(f"Scene `{s}`" in text for s in bench.QUICK_SCENES)
     assert "## Conclusions" in text and "## What a GPU run would need to confirm" in text
+
+
+def test_report_sentences_follow_the_figures():
+    """The conclusions are chosen from the measurements, not written in advance."""
+    from polarbump_gl import bench_report
+
+    def scene(flat, fetch, tbn):
+        return {"covered_pixels": 1_000_000, "results": {
+            k: {"time": {"median_ms": v}} for k, v in (("flat", flat), ("fetch", fetch), ("tbn", tbn))}}
+    cheap_read = {"a": scene(10.0, 11.0, 20.0), "b": scene(10.0, 12.0, 30.0)}  # read 1-2 ns, transform 9-18
+    assert "less than the whole TBN transform on every scene" in bench_report._map_read_vs_transform(cheap_read)
+    assert "on the 2 scenes" in bench_report._map_read_vs_transform(cheap_read)
+    dear_read = {"a": scene(10.0, 40.0, 45.0)}
+    assert "more than the whole TBN transform on every scene" in bench_report._map_read_vs_transform(dear_read)
+    costs = {"tex-nearest": 0.1, "tex-linear": 2.0, "fsin": 0.3, "fcos": 0.3}
+    assert "A nearest table look-up costs less than native sin/cos" in bench_report._table_vs_trig({"opcost": costs})

@@ -7,7 +7,7 @@ has a unit roundoff of 6e-8 (so a handful of operations on unit vectors stays be
 import numpy as np
 import pytest
 
-from polarbump_gl import assets, hard_cases as hc, reference
+from polarbump_gl import assets, hard_cases as hc
 from polarbump_gl.material import Material
 from polarbump_gl.methods import METHODS
 from polarbump_gl.polar_frame import choose_axis, polar_axis, rotation_to_y
@@ -132,16 +132,13 @@ def test_case6_degenerate_halfway_no_nan_no_specular(case, method):
     assert r["probe"][method]["finite"]
     assert r["probe"][method]["max_specular"] == 0.0
     assert r["frame"][method]["finite"]
-    if method != "tbn":
-        assert r["frame"][method]["centre_gl_minus_ref_levels"] < 0.25
+    # GL against the float64 reference at the L = -V pixel itself: both zero H'', so only the
+    # ambient and diffuse terms remain, equal to float32 rounding
+    assert r["frame"][method]["centre_gl_minus_ref_levels"] < 0.25
 
 
 def test_case6_polar_paper_form_has_no_specular_at_degenerate_halfway(case):
     assert case("6")["probe"]["polar"]["max_specular"] == 0.0
-
-
-def test_case6_reference_tbn_is_finite_at_degenerate_halfway(case):
-    assert np.isfinite(case("6")["frame"]["tbn"]["centre_gl_minus_ref_levels"])
 
 
 def test_case7_interpolated_normals_must_be_normalised(case):
@@ -287,15 +284,14 @@ def test_polar_safe_axis_choice():
     assert abs(polar_axis(mirrored).axis2 @ ax.axis) < 1e-12  # the second chart is perpendicular
 
 
-# -- every new variant renders finite on every built-in scene ----------------------------------------
+# -- every new variant renders finite on every built-in scene (trilinear: the user's path; the
+# values against the reference are test_reference.py's, on the same scenes) -------------------
 @pytest.mark.parametrize("method", NEW)
 def test_new_variants_render_finite_on_every_builtin_scene(renderer, method):
     assert method in METHODS
     for name in BUILTIN:
         f = renderer.render(builtin_scene(name), method, (160, 120))
         assert np.isfinite(f.color).all() and f.mask.mean() > 0.05, name
-        ref = reference.render(renderer, builtin_scene(name), method, (160, 120))
-        assert np.isfinite(ref.color).all(), name
 
 
 def test_render_cli_accepts_the_new_methods(tmp_path):
