@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .mesh import Mesh
+from .shading import polar_sincos
 from .tangents import tangents_for
 
 CANDIDATES = 2048
@@ -167,11 +168,7 @@ def polar_axis(mesh: Mesh) -> PolarAxis:
 def polar_axes_of(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """T and B of the polar frame at unit normals n (chart space), as polar_stable_pars.glsl
     implies them: T = (cos b, 0, -sin b), B = (-sin a sin b, cos a, -sin a cos b)."""
-    cos_a = np.hypot(n[:, 0], n[:, 2])
-    safe = np.where(cos_a > 0, cos_a, 1.0)
-    sb = np.where(cos_a > 0, n[:, 0] / safe, 0.0)
-    cb = np.where(cos_a > 0, n[:, 2] / safe, 1.0)
-    sa = n[:, 1]
+    sa, cos_a, sb, cb = polar_sincos(n).T
     t = np.column_stack([cb, np.zeros_like(cb), -sb])
     b = np.column_stack([-sa * sb, cos_a, -sa * cb])
     return t, b

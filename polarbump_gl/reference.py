@@ -148,9 +148,7 @@ def flip_back_faces(scene: Scene, s: Surface) -> Surface:
     triangle faces away from the eye. gl_FrontFacing is the sign of the triangle's winding
     in window space (CCW = front), which for a triangle in front of a perspective camera is
     the sign of dot(cross(p1 - p0, p2 - p0), eye - p)."""
-    p = scene.mesh.positions[scene.mesh.indices[s.triangle]]
-    face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-    sign = np.where(shading.dot(face_n, scene.camera.eye - s.position) >= 0.0, 1.0, -1.0)[:, None]
+    sign = np.where(shading.front_facing(s, scene), 1.0, -1.0)[:, None]
     attrs = dict(s.attributes)
     if "tangent" in attrs:
         attrs["tangent"] = attrs["tangent"] * sign

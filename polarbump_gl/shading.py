@@ -145,8 +145,9 @@ def _polar_rotation(scene):
     return _polar_axes(scene).rotation
 
 
-def _front_facing(surface, scene):
-    """gl_FrontFacing per pixel, as reference.flip_back_faces derives it."""
+def front_facing(surface, scene):
+    """gl_FrontFacing per pixel: the sign of the triangle's window-space winding (CCW = front),
+    which for a triangle in front of a perspective camera is that of dot(face normal, eye - p)."""
     p = scene.mesh.positions[scene.mesh.indices[surface.triangle]]
     face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
     return dot(face_n, scene.camera.eye - surface.position) >= 0.0
@@ -155,7 +156,7 @@ def _front_facing(surface, scene):
 def _polar_twist_space(surface, scene):
     twists, w = surface.attributes["twist"], surface.attributes["handedness"][:, 0]
     if scene.material.double_sided:  # the DOUBLE_SIDED branch: gamma and w negated on back faces
-        back = ~_front_facing(surface, scene)
+        back = ~front_facing(surface, scene)
         twists = np.where(back[:, None], twists * [1.0, -1.0, 1.0, -1.0], twists)
         w = np.where(back, -w, w)
     return polar_twist_chart(surface.normal, twists, _polar_axes(scene)) + (w,)

@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 
 from .mesh import Mesh
+from .shading import any_perpendicular
 
 
 def _unit_rows(v: np.ndarray, eps: float) -> tuple[np.ndarray, np.ndarray]:
@@ -98,8 +99,7 @@ def orthonormal_tangents(nrm: np.ndarray, acc_t: np.ndarray, acc_b: np.ndarray) 
     t, ok_t = _unit_rows(acc_t - nrm * np.sum(nrm * acc_t, axis=1, keepdims=True), eps)
     b, ok_b = _unit_rows(acc_b - nrm * np.sum(nrm * acc_b, axis=1, keepdims=True), eps)
     from_b, _ = _unit_rows(np.cross(b, nrm), 0.0)
-    axis = np.eye(3)[np.argmin(np.abs(nrm), axis=1)]
-    from_axis, _ = _unit_rows(axis - nrm * np.sum(nrm * axis, axis=1, keepdims=True), 0.0)
+    from_axis = any_perpendicular(nrm)  # the same fallback tbn_pars.glsl takes per fragment
     t = np.where(ok_t[:, None], t, np.where(ok_b[:, None], from_b, from_axis))
     w = np.sign(np.sum(np.cross(nrm, t) * b, axis=1))
     w = np.where(ok_b & (w != 0), w, 1.0)
