@@ -36,40 +36,13 @@ import numpy as np
 
 from .errors import InputError, PolarbumpError
 from .files import save_npy
+from .progress import Progress
 
 PATH_KEYS = ("mesh", "normal-map", "height-map")  # relative to the JSON file
 OUT_KEYS = ("output", "save-float")               # relative to --out
 
 
-# -- progress and turntable cameras ------------------------------------------------------
-class Progress:
-    """A one-line progress bar on a terminal; elsewhere a line per tenth of the work."""
-
-    def __init__(self, total: int, label: str = "frames", stream=None):
-        self.total, self.label, self.done = max(total, 0), label, 0
-        self.stream = stream or sys.stderr
-        self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
-        self.start = time.perf_counter()
-        self._tenth = -1
-
-    def update(self, n: int = 1) -> None:
-        self.done += n
-        if self.total == 0:
-            return
-        frac = self.done / self.total
-        rate = self.done / max(time.perf_counter() - self.start, 1e-9)
-        if self.tty:
-            bar = "#" * int(30 * frac)
-            self.stream.write(f"\r[{bar:<30}] {self.done}/{self.total} {self.label}  {rate:.1f}/s")
-            if self.done >= self.total:
-                self.stream.write("\n")
-            self.stream.flush()
-        elif int(10 * frac) > self._tenth:
-            self._tenth = int(10 * frac)
-            self.stream.write(f"{self.done}/{self.total} {self.label} ({100 * frac:.0f}%)\n")
-            self.stream.flush()
-
-
+# -- turntable cameras ------------------------------------------------------
 def turntable_camera(camera, index: int, frames: int):
     """`camera` with its eye turned index/frames of a full turn about camera.up, round the target."""
     from .assets import rotation
@@ -114,7 +87,7 @@ def render_turntable(args, scene, methods) -> int:
     guard_inputs([j[2] for j in jobs] + [j[3] for j in jobs if j[3]],
                  [args.mesh, args.normal_map, getattr(args, "height_map", None)])
     renderer = make_renderer(args)
-    progress = Progress(len(jobs))
+    progress = Progress(len(jobs), "frames")
     start = time.perf_counter()
     for m, i, png, npy in jobs:
         frame = renderer.render(scene.with_(camera=turntable_camera(scene.camera, i, n)), m, args.size, args.filter)
@@ -315,7 +288,7 @@ def run_batch(list_path: Path, out: Path, jobs: int = 1, resume: bool = False, b
     arg_map = {it.index: it.args for it in items if it.error is None}
     failed: dict[int, str] = {}
     written = 0
-    progress = Progress(len(tasks), stream=stream)
+    progress = Progress(len(tasks), "frames", stream=stream)
 
     def collect(result):
         nonlocal written

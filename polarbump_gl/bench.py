@@ -38,6 +38,7 @@ from .errors import InputError
 from .light import Light
 from .material import Material
 from .methods import METHODS, Method, parse_methods
+from .progress import Progress
 from .renderer import Renderer, bytes_per_vertex, method_defines
 from .scene import Scene
 
@@ -81,38 +82,6 @@ def bench_scene(name: str) -> Scene:
     if name not in BUILTIN:
         raise InputError("--scenes", f"unknown scene {name!r}; choose from {', '.join((*BUILTIN, 'dense'))}")
     return builtin_scene(name)
-
-
-# -- progress ----------------------------------------------------------------------------
-class Progress:
-    """A one-line bar on stderr: [#####-----] 50% what is running."""
-
-    def __init__(self, total: int, stream=sys.stderr, width: int = 28):
-        self.total, self.done, self.stream, self.width = max(total, 1), 0, stream, width
-        self.start = time.perf_counter()
-
-    def step(self, label: str, n: int = 1) -> None:
-        self.done = min(self.done + n, self.total)
-        f = self.done / self.total
-        tty = getattr(self.stream, "isatty", lambda: False)()
-        if not tty:  # a log file: one line per tenth, not a carriage-return animation
-            tenth = int(f * 10)
-            if tenth == getattr(self, "_tenth", -1):
-                return
-            self._tenth = tenth
-            self.stream.write(f"[{tenth * 10:3d}%] {time.perf_counter() - self.start:5.0f}s {label}\n")
-            self.stream.flush()
-            return
-        bar = "#" * int(f * self.width) + "-" * (self.width - int(f * self.width))
-        line = f"\r[{bar}] {f * 100:3.0f}% {time.perf_counter() - self.start:5.0f}s {label[:60]:<60}"
-        self.stream.write(line)
-        self.stream.flush()
-
-    def close(self) -> None:
-        if not getattr(self.stream, "isatty", lambda: False)():
-            return
-        self.stream.write("\n")
-        self.stream.flush()
 
 
 # -- errors ------------------------------------------------------------------------------
@@ -231,14 +200,14 @@ def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) 
 
         peer_reason = peers.unavailable()
     steps = len(scenes) * (len(methods) + cfg.frames + 1) + 2
-    bar = Progress(steps, stream)
+    bar = Progress(steps, stream=stream)
     result = {"meta": {"machine": machine_info(renderer), "config": _config_json(cfg), "peer": None,
                        "peer_unavailable": peer_reason if cfg.peer else "not requested (--no-peer or --quick)"},
               "methods": {}, "scenes": {}, "opcost": None}
     material = scenes[0].material
     ops = {}
     if cfg.ops:
-        bar.step("op counts from Mesa's NIR")
+        bar.update(1, "op counts from Mesa's NIR")
         ops = nir.dump([method_defines(m, material) for m in methods])
     for m in methods:
         counts = ops.get(method_defines(m, material)) if cfg.ops else None
@@ -247,23 +216,23 @@ def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) 
     for scene in scenes:
         tri = len(scene.mesh.indices)
         entry = {"triangles": tri, "vertices": len(scene.mesh.positions), "results": {}, "peer": None}
-        errs, covered = measure_errors(renderer, scene, methods, cfg.size, lambda label: bar.step(label))
+        errs, covered = measure_errors(renderer, scene, methods, cfg.size, lambda label: bar.update(1, label))
         entry["covered_pixels"] = covered
         peer = None
         if cfg.peer and peer_reason is None:
             from .peers import PyrenderPeer
 
-            bar.step(f"{scene.name}: starting pyrender")
+            bar.update(1, f"{scene.name}: starting pyrender")
             try:
                 peer = PyrenderPeer(scene, cfg.size)
             except (RuntimeError, OSError) as err:
                 peer_reason = f"pyrender failed to start: {err}"
                 result["meta"]["peer_unavailable"] = peer_reason
         else:
-            bar.step(f"{scene.name}: timing")
+            bar.update(1, f"{scene.name}: timing")
         try:
             samples = time_frames(renderer, scene, methods, cfg.size, cfg.frames, cfg.warmup, cfg.filter, peer,
-                                  lambda label: bar.step(label))
+                                  lambda label: bar.update(1, label))
             if peer is not None:
                 entry["peer"] = {"name": "pyrender", "renderer": peer.renderer,
                                  **timing_stats(samples.pop("pyrender"), covered),
@@ -286,10 +255,10 @@ def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) 
         _ratios(entry["results"])
         result["scenes"][scene.name] = entry
     if cfg.opcost:
-        bar.step("per-op costs (full-screen probes)")
+        bar.update(1, "per-op costs (full-screen probes)")
         result["opcost"] = opcost.measure(renderer.ctx, cfg.opcost_size, cfg.opcost_rounds)
         result["opcost_latency"] = opcost.measure(renderer.ctx, cfg.opcost_size, cfg.opcost_rounds, chain=True)
-    bar.step("analysis")
+    bar.update(1, "analysis")
     bar.close()
     result["analysis"] = analyse(result)
     result["meta"]["wall_s"] = time.perf_counter() - started
