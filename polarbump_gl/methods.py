@@ -32,10 +32,6 @@ class Method:
     uses_normal_map: bool = True
     uniforms: Callable[[object], dict] | None = field(default=None, compare=False)  # scene -> values
 
-    @property
-    def needs_tangent(self) -> bool:
-        return "tangent" in self.attributes
-
 
 def _trig_table_uniform(size: int, filter: str):
     """polar-lut's table texture (trig_table.py); GL_LINEAR is TextureInput's "bilinear"."""

@@ -90,3 +90,14 @@ def test_gl_objects_of_dead_meshes_are_released(renderer):
     for _ in range(4):
         renderer.render(scenes.builtin_scene("plane"), "tbn", (16, 16))
     assert len(renderer._resources) == held
+
+
+def test_srgb8_encoding_is_the_srgb_curve_rounded():
+    """to_srgb8's binary search over level edges equals rounding the sRGB curve itself."""
+    from polarbump_gl.image import to_srgb8
+    from polarbump_gl.textures import linear_to_srgb
+    c = np.linspace(-0.1, 1.1, 600_000).reshape(-1, 1, 3)
+    want = np.clip(np.rint(linear_to_srgb(c) * 255), 0, 255)
+    got = to_srgb8(c, np.ones(c.shape[:2], bool))
+    assert (got == want).all()  # exact: both are the same monotone function, rounded
+    assert tuple(to_srgb8(np.full((1, 1, 3), 0.75), np.ones((1, 1), bool))[0, 0]) == (225, 225, 225)
