@@ -256,6 +256,7 @@ def run_render(args) -> int:
 def main(argv=None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     logging.basicConfig(format=f"{PROG}: warning: %(message)s", level=logging.WARNING)
+    logging.getLogger("trimesh").setLevel(logging.ERROR)  # its fallbacks log tracebacks as warnings
     try:
         if argv and argv[0] in SUBCOMMANDS:
             module = importlib.import_module(SUBCOMMANDS[argv[0]][0])

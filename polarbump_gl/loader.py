@@ -197,9 +197,13 @@ def _check_ply_indices(loaded, p: Path) -> None:
     last vertex) and loads the file; reject it, as an index past the end is (hard case 11)."""
     raw = (getattr(loaded, "metadata", None) or {}).get("_ply_raw") or {}
     faces, nv = raw.get("face", {}).get("data", {}), raw.get("vertex", {}).get("length")
+    # ASCII PLY gives a dict of arrays, binary PLY one structured array (count f0, indices f1)
+    names = faces.dtype.names or () if isinstance(faces, np.ndarray) else tuple(faces)
     for key in ("vertex_indices", "vertex_index"):
-        if key in faces and nv is not None:
+        if key in names and nv is not None:
             arr = faces[key]
+            if arr.dtype.names:
+                arr = arr[arr.dtype.names[-1]]
             idx = np.concatenate([np.ravel(f) for f in arr]) if arr.dtype == object else np.ravel(arr)
             bad = idx[(idx < 0) | (idx >= nv)]
             if bad.size:

@@ -162,3 +162,30 @@ def test_nothing_in_view_is_a_warning_for_render_and_an_error_for_compare(capsys
 def test_non_finite_numbers_are_refused(capsys, option):
     code, _, err = run_cli(capsys, option, "nan")
     _assert_one_line_error(code, err, option)
+
+
+def _binary_ply(path, face):
+    """A unit quad as binary little-endian PLY with UVs (s, t), as trimesh and Blender write it."""
+    import struct
+    verts = [(-0.5, -0.5, 0, 0, 0), (0.5, -0.5, 0, 1, 0), (-0.5, 0.5, 0, 0, 1), (0.5, 0.5, 0, 1, 1)]
+    head = ("ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+            "property float z\nproperty float s\nproperty float t\nelement face 2\n"
+            "property list uchar int vertex_indices\nend_header\n").encode()
+    body = b"".join(struct.pack("<5f", *v) for v in verts)
+    body += b"".join(struct.pack("<B3i", 3, *f) for f in ((0, 1, 3), face))
+    path.write_bytes(head + body)
+
+
+def test_binary_ply_renders_and_a_bad_index_is_refused(capsys, tmp_path):
+    good, bad = tmp_path / "quad.ply", tmp_path / "bad.ply"
+    _binary_ply(good, (0, 3, 2))
+    _binary_ply(bad, (0, 3, 7))
+    npy = tmp_path / "q.npy"
+    code, _, _ = run_cli(capsys, "--mesh", good, "--method", "tbn", "--size", "40x30", "--eye", "0,0,3",
+                         "--light-dir", "0,0,1", "--ambient", "0", "--kd", "1", "--ks", "0",
+                         "-o", tmp_path / "q.png", "--save-float", npy)
+    assert code == 0
+    # the quad faces the light head-on, no normal map: k_d * C = 0.75 (float32 shading, 1e-6)
+    assert np.abs(np.load(npy)[15, 20] - 0.75).max() < 1e-6
+    code, _, err = run_cli(capsys, "--mesh", bad, "--size", "40x30")
+    _assert_one_line_error(code, err, "bad.ply", "out of range")
