@@ -29,33 +29,29 @@ def _paeth(a, b, c):
 
 
 def _unfilter(raw: bytes, h: int, stride: int, bpp: int) -> np.ndarray:
+    """Undo PNG's per-row filters. (h, stride) uint8.
+
+    Average and Paeth predict each byte from the reconstructed left, up and upper-left bytes,
+    so a row cannot be done in one vector step. Instead every pixel on an anti-diagonal
+    r + i = k is reconstructed at once (its three neighbours lie on diagonals k - 1, k - 2):
+    h + w vector steps for the whole image, whatever the filters, where a loop over pixels
+    would take h * w Python steps (about 60 s for a 4096 x 4096 map).
+    """
     rows = np.frombuffer(raw, dtype=np.uint8)[: h * (stride + 1)].reshape(h, stride + 1)
-    out = np.zeros((h, stride), dtype=np.int32)
-    prev = np.zeros(stride, dtype=np.int32)
-    for r in range(h):  # each row depends on the previous one
-        kind, line = rows[r, 0], rows[r, 1:].astype(np.int32)
-        if kind == 0:
-            cur = line
-        elif kind == 2:
-            cur = (line + prev) & 255
-        elif kind == 1:  # Sub: a running sum per byte lane
-            lanes = line.reshape(-1, bpp)
-            cur = (np.cumsum(lanes, axis=0) & 255).reshape(-1)
-        elif kind in (3, 4):  # Average, Paeth: a loop over pixels, vectorised over the bpp lanes
-            cur = line.copy()
-            left = np.zeros(bpp, dtype=np.int32)
-            up_left = np.zeros(bpp, dtype=np.int32)
-            for i in range(0, stride, bpp):
-                up = prev[i:i + bpp]
-                pred = (left + up) >> 1 if kind == 3 else _paeth(left, up, up_left)
-                left = (cur[i:i + bpp] + pred) & 255
-                cur[i:i + bpp] = left
-                up_left = up
-        else:
-            raise ValueError(f"bad PNG filter type {kind}")
-        out[r] = cur
-        prev = cur
-    return out.astype(np.uint8)
+    kinds = rows[:, 0].astype(np.int32)
+    if kinds.max(initial=0) > 4:
+        raise ValueError(f"bad PNG filter type {int(kinds.max())}")
+    w = stride // bpp
+    line = rows[:, 1:].astype(np.int32).reshape(h, w, bpp)
+    out = np.zeros((h + 1, w + 1, bpp), dtype=np.int32)  # a zero row above, a zero column left
+    for k in range(h + w - 1):
+        r = np.arange(max(0, k - w + 1), min(h, k + 1))
+        i = k - r
+        a, b, c = out[r + 1, i], out[r, i + 1], out[r, i]  # left, up, upper-left
+        t = kinds[r][:, None]
+        pred = np.select([t == 1, t == 2, t == 3, t == 4], [a, b, (a + b) >> 1, _paeth(a, b, c)], 0)
+        out[r + 1, i + 1] = (line[r, i] + pred) & 255
+    return out[1:, 1:].reshape(h, stride).astype(np.uint8)
 
 
 def read_png16(path) -> np.ndarray | None:
