@@ -189,3 +189,20 @@ def test_binary_ply_renders_and_a_bad_index_is_refused(capsys, tmp_path):
     assert np.abs(np.load(npy)[15, 20] - 0.75).max() < 1e-6
     code, _, err = run_cli(capsys, "--mesh", bad, "--size", "40x30")
     _assert_one_line_error(code, err, "bad.ply", "out of range")
+
+
+@pytest.mark.parametrize("backend", ["egl", "osmesa"])
+def test_each_backend_renders_the_same_frame(renderer, tmp_path, backend):
+    """OSMesa is the fallback: it must give the frame EGL gives (CI installs libosmesa6)."""
+    from polarbump_gl.scenes import builtin_scene
+    npy = tmp_path / "f.npy"
+    out = subprocess.run([sys.executable, "render.py", "--scene", "torus", "--method", "tbn", "--size", "96x72",
+                          "--backend", backend, "-v", "-o", str(tmp_path / "f.png"), "--save-float", str(npy)],
+                         cwd=ROOT, capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert f"OpenGL {backend}: " in out.stdout and "Core Profile" in out.stdout  # --verbose names the GL
+    f = renderer.render(builtin_scene("torus"), "tbn", (96, 72))
+    got = np.load(npy)
+    assert (np.isnan(got[..., 0]) == ~f.mask).all()
+    # the same llvmpipe behind both backends: the same float32 results; 1e-6 allows a rounding
+    assert np.nanmax(np.abs(got - f.color)) < 1e-6

@@ -101,3 +101,26 @@ def test_srgb8_encoding_is_the_srgb_curve_rounded():
     got = to_srgb8(c, np.ones(c.shape[:2], bool))
     assert (got == want).all()  # exact: both are the same monotone function, rounded
     assert tuple(to_srgb8(np.full((1, 1, 3), 0.75), np.ones((1, 1), bool))[0, 0]) == (225, 225, 225)
+
+
+def test_trilinear_filtering_averages_a_minified_normal_map(renderer):
+    """Seen from far away, a map whose texels tilt alternately left and right must average
+    towards flat under trilinear mipmapping, while bilinear level 0 aliases."""
+    from polarbump_gl.camera import Camera
+    from polarbump_gl.light import Light
+    from polarbump_gl.material import Material
+    from polarbump_gl import assets
+    x = np.where(np.arange(256) % 2 == 0, 0.6, -0.6)
+    nm = np.zeros((256, 256, 3), np.float32)
+    nm[..., 0] = x[None, :]
+    nm[..., 2] = np.sqrt(1 - 0.36)
+    scene = Scene(assets.plane(2.0, 1, uv_repeat=(8.0, 8.0)), Material(normal_map=nm, ks=0.0, kd=1.0),
+                  Light(np.array([1.0, 0.0, 1.0]), 1.0, 0.0),
+                  Camera(np.array([0.0, 0.0, 6.0]), np.zeros(3), (0.0, 1.0, 0.0), 20.0))
+    tri, bil = (renderer.render(scene, "tbn", (64, 64), f) for f in ("trilinear", "bilinear"))
+    flat = np.cos(np.pi / 4) * 0.75  # the flat normal lit at 45 degrees: k_d C cos(45)
+    tri_px, bil_px = tri.color[tri.mask][:, 0], bil.color[bil.mask][:, 0]
+    # 2048 texels across ~20 pixels: the mip level that covers a pixel averages the +-0.6 tilts
+    # to ~0, so trilinear lands within a few percent of flat; bilinear samples single texels
+    assert abs(np.mean(tri_px) - flat) < 0.03 and np.std(tri_px) < 0.02
+    assert np.std(bil_px) > 5 * np.std(tri_px)
