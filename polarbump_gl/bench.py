@@ -33,7 +33,7 @@ import numpy as np
 
 from . import assets, nir, opcost, reference
 from .camera import Camera
-from .compare import displayable
+from .compare import angular_error_deg, displayable
 from .errors import InputError
 from .light import Light
 from .material import Material
@@ -88,8 +88,7 @@ def bench_scene(name: str) -> Scene:
 def error_stats(color, light_t, ref_color, ref_light_t) -> dict:
     """Per-pixel rows: levels (linear x 255, as compare.py; worst channel) and L'' angles."""
     levels = np.abs(displayable(color) - displayable(ref_color)).max(axis=-1) * 255.0
-    a, b = np.nan_to_num(light_t.astype(np.float64)), np.nan_to_num(ref_light_t)
-    angle = np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.sum(a * b, axis=-1)))
+    angle = angular_error_deg(light_t, ref_light_t)
     if levels.size == 0:
         return {"max": 0.0, "p99": 0.0, "mean": 0.0, "over1_pct": 0.0, "angle_max": 0.0, "angle_p99": 0.0}
     return {"max": float(levels.max()), "p99": float(np.percentile(levels, 99)), "mean": float(levels.mean()),

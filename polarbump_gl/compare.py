@@ -50,9 +50,9 @@ def pixel_error(a: Frame, b: Frame) -> np.ndarray:
 
 
 def angular_error_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    na = a / np.linalg.norm(a, axis=-1, keepdims=True)
-    nb = b / np.linalg.norm(b, axis=-1, keepdims=True)
-    return np.degrees(np.arccos(np.clip(np.sum(na * nb, axis=-1), -1.0, 1.0)))
+    """Angle between row vectors, degrees: atan2(|a x b|, a.b), accurate near 0 where acos is not."""
+    a, b = np.nan_to_num(np.asarray(a, dtype=np.float64)), np.nan_to_num(np.asarray(b, dtype=np.float64))
+    return np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.sum(a * b, axis=-1)))
 
 
 def error_stats(gl: Frame, ref: Frame, tolerance: float = TOLERANCE) -> dict:
