@@ -26,13 +26,25 @@ class Camera:
             raise ValueError("fov must be between 0 and 180 degrees")
 
     @classmethod
-    def framing(cls, bounds: np.ndarray, direction=(1.0, 0.75, 1.35), fov_y: float = 40.0) -> "Camera":
-        """A camera that looks at the centre of `bounds` from `direction` and fits its sphere."""
-        lo, hi = np.asarray(bounds, dtype=np.float64)
-        centre, radius = (lo + hi) / 2, max(np.linalg.norm(hi - lo) / 2, 1e-30)
+    def framing(cls, points: np.ndarray, direction=(1.0, 0.75, 1.35), fov_y: float = 40.0,
+                margin: float = 1.05) -> "Camera":
+        """A camera that looks at the centre of the points' bounding box from `direction`, as
+        close as it can while every point stays in view, with `margin`. It fits a square frame,
+        so every landscape frame (800x600, 1920x1080) shows everything too."""
+        p = np.asarray(points, dtype=np.float64).reshape(-1, 3)
+        centre = (p.min(axis=0) + p.max(axis=0)) / 2
         d = np.asarray(direction, dtype=np.float64)
-        dist = radius / np.sin(np.radians(fov_y) / 2) * 1.02
-        return cls(centre + d / np.linalg.norm(d) * dist, centre, (0.0, 1.0, 0.0), fov_y)
+        d = d / np.linalg.norm(d)
+        side = np.cross(-d, (0.0, 1.0, 0.0))
+        side /= np.linalg.norm(side)
+        up = np.cross(side, -d)
+        rel = p - centre
+        tan_half = np.tan(np.radians(fov_y) / 2) / margin
+        # a point at depth `rel . d` towards the eye is in view from distance D when
+        # max(|x|, |y|) <= (D - rel . d) * tan_half
+        dist = float(np.max(np.maximum(np.abs(rel @ side), np.abs(rel @ up)) / tan_half + rel @ d))
+        dist = max(dist, 1e-30, float(np.linalg.norm(rel, axis=1).max()) * 1.01)  # the eye stays outside
+        return cls(centre + d * dist, centre, (0.0, 1.0, 0.0), fov_y)
 
     def view_matrix(self) -> np.ndarray:
         f = self.target - self.eye

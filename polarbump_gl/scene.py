@@ -14,14 +14,14 @@ class Scene:
     mesh: Mesh
     material: Material = field(default_factory=Material)
     light: Light = field(default_factory=Light)
-    camera: Camera | None = None  # None: Camera.framing(mesh.bounds)
+    camera: Camera | None = None  # None: Camera.framing(mesh.positions)
     name: str = "scene"
     # Materials 1, 2, ... for a mesh with face_materials; `material` is number 0.
     extra_materials: tuple[Material, ...] = ()
 
     def __post_init__(self):
         if self.camera is None:
-            self.camera = Camera.framing(self.mesh.bounds)
+            self.camera = Camera.framing(self.mesh.positions)
 
     @property
     def materials(self) -> list[Material]:
