@@ -15,6 +15,7 @@ import numpy as np
 from PIL import Image
 
 from .errors import InputError
+from .files import write_atomic
 from .png16 import write_png16
 from .textures import load_image
 
@@ -81,12 +82,12 @@ def encode_normal_map(n: np.ndarray, bits: int = 8) -> Image.Image:
 
 
 def save_normal_map(n: np.ndarray, path, bits: int = 8) -> None:
-    """Write t = (n + 1) / 2 as an 8- or 16-bit RGB PNG."""
+    """Write t = (n + 1) / 2 as an 8- or 16-bit RGB PNG (atomically, never over an input file)."""
     q = _quantize(n, bits)
     if bits == 8:
-        Image.fromarray(q, "RGB").save(path, format="PNG")
+        write_atomic(path, lambda tmp: Image.fromarray(q, "RGB").save(tmp, format="PNG"))
     else:
-        write_png16(path, q)
+        write_atomic(path, lambda tmp: write_png16(tmp, q))
 
 
 def main(argv=None) -> int:
@@ -104,8 +105,6 @@ def main(argv=None) -> int:
     ap.add_argument("--bits", type=int, choices=(8, 16), default=8)
     args = ap.parse_args(argv)
     try:
-        if args.normal.resolve() == args.height.resolve():
-            raise InputError(args.normal, "refusing to overwrite the input")
         n = height_to_normal(load_height(args.height), args.strength, y_up=args.green == "up")
         save_normal_map(n, args.normal, args.bits)
     except InputError as err:
