@@ -32,10 +32,7 @@ import types
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from .errors import InputError, PolarbumpError
-from .files import save_npy
 from .progress import Progress
 
 PATH_KEYS = ("mesh", "normal-map", "height-map")  # relative to the JSON file
@@ -72,11 +69,9 @@ def check_turntable(n) -> int:
 def render_turntable(args, scene, methods) -> int:
     """The render command's --turntable N: N frames per method, in this process."""
     from .cli import guard_inputs, make_renderer, output_path
-    from .image import save_png, to_srgb8
+    from .image import save_frame
 
     n = check_turntable(args.turntable)
-    if args.background.min() < 0 or args.background.max() > 1:
-        raise InputError("--background", "each channel must be in 0..1")
     many = len(methods) > 1
     jobs = []
     for m in methods:
@@ -91,9 +86,7 @@ def render_turntable(args, scene, methods) -> int:
     start = time.perf_counter()
     for m, i, png, npy in jobs:
         frame = renderer.render(scene.with_(camera=turntable_camera(scene.camera, i, n)), m, args.size, args.filter)
-        save_png(png, to_srgb8(frame.color, frame.mask, args.background))
-        if npy is not None:
-            save_npy(npy, frame.with_background(np.nan))
+        save_frame(frame, png, npy, args.background)
         progress.update()
     for m in methods:
         first = [j[2] for j in jobs if j[0] is m]
@@ -197,8 +190,6 @@ def plan(list_path: Path, out: Path, resume: bool) -> tuple[list[Item], list[Tas
             args = parser.parse_args(item_argv(merged, list_path.parent, out))
             methods = parse_methods(args.method)
             frames = check_turntable(args.turntable) if args.turntable is not None else 1
-            if args.background.min() < 0 or args.background.max() > 1:
-                raise InputError("background", "each channel must be in 0..1")
             name = str(merged.get("name") or (Path(args.mesh).stem if args.mesh else args.scene or "default"))
             many = len(methods) > 1
             mine = []
@@ -260,7 +251,7 @@ def _scene(item: int):
 
 
 def _render_task(task: Task) -> tuple[Task, str | None]:
-    from .image import save_png, to_srgb8
+    from .image import save_frame
     from .renderer import Renderer
 
     try:
@@ -271,9 +262,7 @@ def _render_task(task: Task) -> tuple[Task, str | None]:
         if task.frame is not None:
             scene = scene.with_(camera=turntable_camera(scene.camera, task.frame, task.frames))
         frame = _STATE["renderer"].render(scene, task.method, args.size, args.filter)
-        save_png(task.png, to_srgb8(frame.color, frame.mask, args.background))
-        if task.npy is not None:
-            save_npy(task.npy, frame.with_background(np.nan))
+        save_frame(frame, task.png, task.npy, args.background)
         return task, None
     except PolarbumpError as err:
         return task, str(err)

@@ -50,6 +50,14 @@ def vec3(text: str) -> np.ndarray:
     return v
 
 
+def rgb01(text: str) -> np.ndarray:
+    """A colour r,g,b with each channel in 0..1 (sRGB, as the PNG stores it)."""
+    v = vec3(text)
+    if v.min() < 0 or v.max() > 1:
+        raise argparse.ArgumentTypeError(f"each channel must be in 0..1, got {text!r}")
+    return v
+
+
 def size(text: str) -> tuple[int, int]:
     try:
         w, h = (int(x) for x in text.lower().split("x"))
@@ -183,7 +191,7 @@ def build_render_parser() -> argparse.ArgumentParser:
                    "(default out/SCENE_METHOD.png)")
     o.add_argument("--save-float", type=Path, metavar="FILE.npy",
                    help="also save the linear float32 HxWx3 frame (background NaN)")
-    o.add_argument("--background", type=vec3, default=np.array([0.12, 0.12, 0.14]),
+    o.add_argument("--background", type=rgb01, default=np.array([0.12, 0.12, 0.14]),
                    metavar="R,G,B", help="background colour, sRGB 0..1 (default 0.12,0.12,0.14)")
     o.add_argument("--turntable", type=int, metavar="N", help="N frames around the target (camera turned "
                    "about --up), named ..._000.png onwards, with a progress bar")
@@ -205,12 +213,9 @@ def guard_inputs(outputs: list[Path], inputs: list[Path]) -> None:
 
 
 def run_render(args) -> int:
-    from .files import save_npy
-    from .image import heatmap, save_png, to_srgb8
+    from .image import heatmap, save_frame, save_png, to_srgb8
 
     methods = parse_methods(args.method)
-    if args.background.min() < 0 or args.background.max() > 1:
-        raise InputError("--background", "each channel must be in 0..1")
     scene = scene_from_args(args)
     if args.turntable is not None:
         from .batch import render_turntable
@@ -226,9 +231,7 @@ def run_render(args) -> int:
         renderer.render(scene, m, args.size, args.filter)  # warm-up: compiles and uploads
         frame = renderer.render(scene, m, args.size, args.filter)
         frames[m.name] = frame
-        save_png(png, to_srgb8(frame.color, frame.mask, args.background))
-        if npy is not None:
-            save_npy(npy, frame.with_background(np.nan))
+        save_frame(frame, png, npy, args.background)
         print(f"{m.name:<12} {frame.seconds * 1e3:8.2f} ms  {args.size[0]}x{args.size[1]}  -> {png}")
     if not any(f.mask.any() for f in frames.values()):
         log.warning("no pixel of %s is in view: the frames are background only (check --eye, --target, --fov)",

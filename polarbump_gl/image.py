@@ -6,7 +6,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
-from .files import write_atomic
+from .files import save_npy, write_atomic
 from .textures import srgb_to_linear
 
 
@@ -27,6 +27,14 @@ def to_srgb8(color: np.ndarray, mask: np.ndarray, background=(0.12, 0.12, 0.14))
 def save_png(path, pixels: np.ndarray) -> Path:
     """Write an 8-bit PNG atomically (files.write_atomic: never over an input file)."""
     return write_atomic(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG"))
+
+
+def save_frame(frame, png, npy=None, background=(0.12, 0.12, 0.14)) -> None:
+    """A rendered Frame as its 8-bit sRGB PNG and, when `npy` is given, its linear float32
+    frame with NaN background: what render.py, turntables and batches write per frame."""
+    save_png(png, to_srgb8(frame.color, frame.mask, background))
+    if npy is not None:
+        save_npy(npy, frame.with_background(np.nan))
 
 
 def _inferno_like(t: np.ndarray) -> np.ndarray:

@@ -69,7 +69,7 @@ _ACTIONS = ("key", "drag", "scroll", "resize", "screenshot")
 def add_arguments(p) -> None:
     cli.add_scene_args(p)
     w = p.add_argument_group("preview")
-    w.add_argument("--background", type=cli.vec3, default=np.array([0.12, 0.12, 0.14]), metavar="R,G,B",
+    w.add_argument("--background", type=cli.rgb01, default=np.array([0.12, 0.12, 0.14]), metavar="R,G,B",
                    help="background colour, sRGB 0..1 (default 0.12,0.12,0.14)")
     w.add_argument("--diff-max", type=cli.positive, default=32.0, metavar="LEVELS",
                    help="the difference view's brightest colour, in 8-bit sRGB levels (default 32)")
@@ -351,7 +351,7 @@ class Preview:
     def draw(self) -> None:
         size = tuple(self.wnd.buffer_size)
         if size != self.size:
-            self._drop_targets(size)
+            self.renderer.release_targets(size)
             self.size = size
         full = (0, 0, size[0], size[1])
         if self.diff:
@@ -383,14 +383,6 @@ class Preview:
         ctx.blend_func = self.moderngl.SRC_ALPHA, self.moderngl.ONE_MINUS_SRC_ALPHA
         self._present("rgba", (margin, size[1] - margin - h, w, h), {"u_image": tex})
         ctx.disable(self.moderngl.BLEND)
-
-    def _drop_targets(self, keep) -> None:
-        # Renderer caches one float target per size; a window resized by hand would pile them up.
-        for key in [k for k in self.renderer._targets if k[0] != keep]:
-            fbo = self.renderer._targets.pop(key)
-            for att in (*fbo.color_attachments, fbo.depth_attachment):
-                att.release()
-            fbo.release()
 
     def read_screen(self) -> np.ndarray:
         w, h = self.size
@@ -482,8 +474,6 @@ def run(args) -> int:
     if args.frames is not None and args.frames < 1:
         raise InputError("--frames", "must be at least 1")
     events = load_script(args.script, args.frames) if args.script else []
-    if args.background.min() < 0 or args.background.max() > 1:
-        raise InputError("--background", "each channel must be in 0..1")
     if args.screenshot:
         cli.guard_inputs([args.screenshot], [args.mesh, args.normal_map])
     scene = cli.scene_from_args(args)

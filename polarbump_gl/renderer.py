@@ -168,6 +168,12 @@ class Renderer:
             self._targets[key] = self.ctx.framebuffer(color_attachments=colors, depth_attachment=depth)
         return self._targets[key]
 
+    def release_targets(self, keep_size=None) -> None:
+        """Release the cached offscreen targets, except those of `keep_size` (a window that
+        is resized by hand would otherwise leave one per size behind)."""
+        for key in [k for k in self._targets if k[0] != keep_size]:
+            _release(self._targets.pop(key))
+
     def release(self) -> None:
         """Release every GL object this renderer made (the context stays)."""
         self.make_current()

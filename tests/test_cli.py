@@ -206,3 +206,9 @@ def test_each_backend_renders_the_same_frame(renderer, tmp_path, backend):
     assert (np.isnan(got[..., 0]) == ~f.mask).all()
     # the same llvmpipe behind both backends: the same float32 results; 1e-6 allows a rounding
     assert np.nanmax(np.abs(got - f.color)) < 1e-6
+
+
+def test_background_outside_0_1_is_refused(capsys, tmp_path):
+    code, _, err = run_cli(capsys, "--background", "2,0,0", "-o", tmp_path / "x.png")
+    _assert_one_line_error(code, err, "--background", "0..1")
+    assert not (tmp_path / "x_tbn.png").exists()
