@@ -32,11 +32,15 @@ def load_height(path) -> np.ndarray:
     """
     if not Path(path).exists():
         raise InputError(path, "height map file not found")
-    arr = load_image(path)  # (H, W, C) float64 in [0, 1], 8 or 16 bits, no sRGB decode
-    c = arr.shape[2]
-    arr = arr[..., :3].mean(axis=2) if c >= 3 else arr[..., 0]  # LA: grey plus alpha
+    return height_from_texels(load_image(path), path)  # 8 or 16 bits, no sRGB decode
+
+
+def height_from_texels(texels: np.ndarray, source) -> np.ndarray:
+    """(H, W, C) linear image data (textures.load_image) -> (H, W) heights in [0, 1]."""
+    c = texels.shape[2]
+    arr = texels[..., :3].mean(axis=2) if c >= 3 else texels[..., 0]  # LA: grey plus alpha
     if not np.isfinite(arr).all():
-        raise InputError(path, "height map contains NaN or Inf")
+        raise InputError(source, "height map contains NaN or Inf")
     return np.clip(arr, 0.0, 1.0)
 
 

@@ -342,14 +342,15 @@ def looks_like_normal_map(texels: np.ndarray) -> bool:
 
 def _decode_bump(src: MaterialSource, owner: str, strength: float, normal_y: str) -> np.ndarray:
     """An MTL bump map: a height map (Blinn 1978) unless it is plainly a normal map."""
-    from .heightmap import height_to_normal, load_height
+    from .heightmap import height_from_texels, height_to_normal
 
-    texels = load_image(src.height_map)
+    texels = load_image(src.height_map)  # read once: sniffed, then used as whichever it is
     if looks_like_normal_map(texels):
         log.warning("%s: material %s: bump map %s holds a tangent-space normal map (as Blender's OBJ "
                     "exporter writes); using it as one, -bm as its scale", owner, src.name, src.height_map)
         return decode_normal_map(texels, src.height_map, src.bump_multiplier, normal_y == "up")
-    return height_to_normal(load_height(src.height_map), strength * src.bump_multiplier).astype(np.float32)
+    return height_to_normal(height_from_texels(texels, src.height_map),
+                            strength * src.bump_multiplier).astype(np.float32)
 
 
 def material_from(src: MaterialSource, owner: str, normal_map=None, normal_scale: float = 1.0,
