@@ -47,6 +47,14 @@ class Mesh:
             self.face_materials = np.asarray(self.face_materials, dtype=np.int64).reshape(-1)
         validate(self)
 
+    def derived(self, name: str, make):
+        """make(self), computed once per Mesh and kept with it (it dies with the mesh): data
+        derived from arrays that do not change after construction (tangents, polar axes)."""
+        cache = self.__dict__.setdefault("_derived", {})
+        if name not in cache:
+            cache[name] = make(self)
+        return cache[name]
+
     @cached_property
     def bounds(self) -> np.ndarray:
         """(2, 3) min and max corner. Cached: a Mesh is validated once, on construction, and its

@@ -29,7 +29,6 @@ the twist's interpolation error only, measured in docs/hard_cases.md).
 """
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -148,21 +147,16 @@ def rotation_to_y(a: np.ndarray) -> np.ndarray:
     return np.eye(3) + kx + kx @ kx / (1.0 + c)
 
 
-_CACHE: dict[int, tuple[weakref.ref, PolarAxis]] = {}
-
-
 def polar_axis(mesh: Mesh) -> PolarAxis:
-    """The mesh's axis, computed once per Mesh object (the renderer caches buffers the same way)."""
-    hit = _CACHE.get(id(mesh))
-    if hit is not None and hit[0]() is mesh:
-        return hit[1]
+    """The mesh's axes, computed once per Mesh (Mesh.derived)."""
+    return mesh.derived("polar_axis", _polar_axis)
+
+
+def _polar_axis(mesh: Mesh) -> PolarAxis:
     axis, cos_min = choose_axis(mesh.normals)
     axis2 = second_axis(mesh.normals, axis)
-    result = PolarAxis(axis, rotation_to_y(axis), float(np.degrees(np.arccos(min(cos_min, 1.0)))),
-                       axis2, rotation_to_y(axis2))
-    key = id(mesh)
-    _CACHE[key] = (weakref.ref(mesh, lambda _r, key=key: _CACHE.pop(key, None)), result)
-    return result
+    return PolarAxis(axis, rotation_to_y(axis), float(np.degrees(np.arccos(min(cos_min, 1.0)))),
+                     axis2, rotation_to_y(axis2))
 
 
 def polar_axes_of(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

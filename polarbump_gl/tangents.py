@@ -109,9 +109,4 @@ def orthonormal_tangents(nrm: np.ndarray, acc_t: np.ndarray, acc_b: np.ndarray) 
 def tangents_for(mesh: Mesh) -> np.ndarray:
     """Supplied tangents when the mesh has them, generated ones otherwise (computed once per
     mesh: the reference, tbn's buffer and polar-twist's twist all ask for them)."""
-    if mesh.tangents is not None:
-        return mesh.tangents
-    generated = mesh.__dict__.get("_generated_tangents")
-    if generated is None:
-        generated = mesh.__dict__["_generated_tangents"] = compute_tangents(mesh)
-    return generated
+    return mesh.tangents if mesh.tangents is not None else mesh.derived("tangents", compute_tangents)
