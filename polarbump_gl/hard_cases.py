@@ -350,16 +350,8 @@ def case3_wrap(renderer) -> dict:
     unwrapped = av.copy()
     unwrapped[:, 1] = av[:, 1] + 2 * np.pi  # beta_L taken on the other branch: d in (-0.6, 0)
     out["numpy_wrapped_vs_unwrapped"] = float(np.abs(
-        shading.polar_to_tangent(v, an) - _eq5_from_angles(unwrapped, an)).max())
+        shading.polar_to_tangent(v, an) - shading.polar_angles_to_tangent(unwrapped, an)).max())
     return out
-
-
-def _eq5_from_angles(angles_v, angles_n):
-    d = angles_v[:, 1] - angles_n[:, 1]
-    cos_av, sin_av = np.cos(angles_v[:, 0]), np.sin(angles_v[:, 0])
-    cos_an, sin_an = np.cos(angles_n[:, 0]), np.sin(angles_n[:, 0])
-    lyz = np.cos(d) * cos_av
-    return np.stack([cos_av * np.sin(d), sin_av * cos_an - lyz * sin_an, sin_av * sin_an + lyz * cos_an], -1)
 
 
 def case4_near_y(renderer) -> dict:
