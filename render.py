@@ -2,7 +2,7 @@
 """Render normal-mapped meshes headlessly; see `python render.py --help`."""
 import sys
 
-from polarbump_gl.cli import main
+from polarbump_gl.tools.cli import main
 
 if __name__ == "__main__":
     sys.exit(main())

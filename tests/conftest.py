@@ -1,7 +1,7 @@
 """Shared fixtures: one GL context (and Renderer) for the whole session, as moderngl's tests do."""
 import pytest
 
-from polarbump_gl.renderer import Renderer
+from polarbump_gl.gl.renderer import Renderer
 
 
 @pytest.fixture(scope="session")

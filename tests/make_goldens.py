@@ -11,8 +11,8 @@ import json
 
 from PIL import Image
 
-from polarbump_gl.methods import METHODS
-from polarbump_gl.renderer import Renderer
+from polarbump_gl.methods.registry import METHODS
+from polarbump_gl.gl.renderer import Renderer
 
 from . import regress
 

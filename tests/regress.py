@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl import reference
-from polarbump_gl.compare import error_stats, pixel_error
-from polarbump_gl.image import heatmap, save_png, to_srgb8
-from polarbump_gl.scenes import builtin_scene
+from polarbump_gl.reference import frame as reference
+from polarbump_gl.tools.compare import error_stats, pixel_error
+from polarbump_gl.formats.image import heatmap, save_png, to_srgb8
+from polarbump_gl.builtin.scenes import builtin_scene
 
 GOLDEN_DIR = Path(__file__).resolve().parent / "goldens"
 BOUNDS_FILE = GOLDEN_DIR / "method_bounds.json"

@@ -7,13 +7,19 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from polarbump_gl import assets, cli, reference, validation
-from polarbump_gl.camera import Camera
+from polarbump_gl.builtin import primitives as assets
+
+from polarbump_gl.tools import cli
+
+from polarbump_gl.reference import frame as reference
+
+from polarbump_gl.tools import validation
+from polarbump_gl.scene.camera import Camera
 from polarbump_gl.errors import InputError
-from polarbump_gl.heightmap import height_to_normal
-from polarbump_gl.light import Light
-from polarbump_gl.loader import parse_texture_statement, scene_from_file
-from polarbump_gl.textures import srgb_to_linear
+from polarbump_gl.formats.heightmap import height_to_normal
+from polarbump_gl.scene.light import Light
+from polarbump_gl.formats.loader import parse_texture_statement, scene_from_file
+from polarbump_gl.formats.textures import srgb_to_linear
 from .test_gltf import Builder, glb_bytes, png_bytes
 
 SIZE = (64, 64)
@@ -316,7 +322,7 @@ def test_greyscale_normal_map_is_refused_with_the_reason(tmp_path, mode):
 # -- the normal-tangent validation scene ---------------------------------------------------------
 @pytest.fixture(scope="module")
 def figures(renderer):
-    from polarbump_gl.methods import METHODS
+    from polarbump_gl.methods.registry import METHODS
     return validation.measure(renderer, [METHODS["tbn"], METHODS["polar"]])
 
 

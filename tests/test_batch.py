@@ -5,9 +5,13 @@ import json
 import numpy as np
 from PIL import Image
 
-from polarbump_gl import batch, cli, scenes
-from polarbump_gl.camera import Camera
-from polarbump_gl.image import to_srgb8
+from polarbump_gl.tools import batch
+
+from polarbump_gl.tools import cli
+
+from polarbump_gl.builtin import scenes
+from polarbump_gl.scene.camera import Camera
+from polarbump_gl.formats.image import to_srgb8
 from .test_gltf import glb_bytes, scene as gltf_scene
 
 SMALL = ["--size", "48x36"]

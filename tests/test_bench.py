@@ -12,8 +12,12 @@ import json
 import numpy as np
 import pytest
 
-from polarbump_gl import bench, nir, trig_table
-from polarbump_gl.methods import METHODS
+from polarbump_gl.tools.bench import run as bench
+
+from polarbump_gl.tools.bench import nir
+
+from polarbump_gl.geometry import trig_table
+from polarbump_gl.methods.registry import METHODS
 
 
 @pytest.fixture(scope="module")
@@ -132,7 +136,7 @@ def test_bad_scene_is_one_line_exit_2(capsys):
 
 
 def test_report_is_written_from_the_result(quick, tmp_path):
-    from polarbump_gl import bench_report
+    from polarbump_gl.tools.bench import report as bench_report
 
     doc = tmp_path / "benchmark.md"
     bench_report.write(quick, doc, tmp_path / "img")
@@ -144,7 +148,7 @@ def test_report_is_written_from_the_result(quick, tmp_path):
 
 def test_report_sentences_follow_the_figures():
     """The conclusions are chosen from the measurements, not written in advance."""
-    from polarbump_gl import bench_report
+    from polarbump_gl.tools.bench import report as bench_report
 
     def scene(flat, fetch, tbn):
         return {"covered_pixels": 1_000_000, "results": {

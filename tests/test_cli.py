@@ -7,8 +7,10 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from polarbump_gl import cli, context
-from polarbump_gl.assets import plane, write_obj
+from polarbump_gl.tools import cli
+
+from polarbump_gl.gl import context
+from polarbump_gl.builtin.primitives import plane, write_obj
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -194,7 +196,7 @@ def test_binary_ply_renders_and_a_bad_index_is_refused(capsys, tmp_path):
 @pytest.mark.parametrize("backend", ["egl", "osmesa"])
 def test_each_backend_renders_the_same_frame(renderer, tmp_path, backend):
     """OSMesa is the fallback: it must give the frame EGL gives (CI installs libosmesa6)."""
-    from polarbump_gl.scenes import builtin_scene
+    from polarbump_gl.builtin.scenes import builtin_scene
     npy = tmp_path / "f.npy"
     out = subprocess.run([sys.executable, "render.py", "--scene", "torus", "--method", "tbn", "--size", "96x72",
                           "--backend", backend, "-v", "-o", str(tmp_path / "f.png"), "--save-float", str(npy)],

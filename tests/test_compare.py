@@ -5,10 +5,12 @@ import json
 import numpy as np
 from PIL import Image
 
-from polarbump_gl import cli, reference
-from polarbump_gl.compare import error_stats, silhouette
-from polarbump_gl.mesh import Mesh
-from polarbump_gl.scenes import builtin_scene
+from polarbump_gl.tools import cli
+
+from polarbump_gl.reference import frame as reference
+from polarbump_gl.tools.compare import error_stats, silhouette
+from polarbump_gl.scene.mesh import Mesh
+from polarbump_gl.builtin.scenes import builtin_scene
 
 
 def test_compare_writes_figures_and_heatmaps(tmp_path, capsys):

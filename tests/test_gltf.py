@@ -8,7 +8,7 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.gltf import read_gltf
+from polarbump_gl.formats.gltf import read_gltf
 
 # float32 storage of exact small values, then float64 maths: 1e-6 covers rounding.
 TOL = 1e-6

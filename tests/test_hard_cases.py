@@ -1,5 +1,5 @@
 """Hard cases of the paper's formulas (issue 4), one named test per case, on the figures that
-python -m polarbump_gl.hard_cases prints and docs/hard_cases.md tabulates.
+python -m polarbump_gl.tools.hard_cases.cases prints and docs/hard_cases.md tabulates.
 
 Units: "levels" are linear intensity x 255 (compare.py); vector errors are absolute, float32
 has a unit roundoff of 6e-8 (so a handful of operations on unit vectors stays below 2e-7).
@@ -7,11 +7,13 @@ has a unit roundoff of 6e-8 (so a handful of operations on unit vectors stays be
 import numpy as np
 import pytest
 
-from polarbump_gl import assets, hard_cases as hc
-from polarbump_gl.material import Material
-from polarbump_gl.methods import METHODS
-from polarbump_gl.polar_frame import choose_axis, polar_axis, rotation_to_y
-from polarbump_gl.scenes import BUILTIN, builtin_scene, bump_map
+from polarbump_gl.builtin import primitives as assets
+
+from polarbump_gl.tools.hard_cases import cases as hc
+from polarbump_gl.scene.material import Material
+from polarbump_gl.methods.registry import METHODS
+from polarbump_gl.geometry.polar_frame import choose_axis, polar_axis, rotation_to_y
+from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene, bump_map
 
 NEW = ("polar-stable", "polar-safe", "polar-twist")
 F32 = 2e-7  # a few float32 roundings of unit-vector arithmetic (unit roundoff 6e-8)

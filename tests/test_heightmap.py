@@ -6,8 +6,8 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.heightmap import encode_normal_map, height_to_normal, load_height, save_normal_map
-from polarbump_gl.png16 import read_png16
+from polarbump_gl.formats.heightmap import encode_normal_map, height_to_normal, load_height, save_normal_map
+from polarbump_gl.formats.png16 import read_png16
 
 H, W, A, S = 32, 64, 0.5, 3.0
 KX, KY = 2 * np.pi / W, 2 * np.pi / H

@@ -1,7 +1,7 @@
 """Eq. 5 of the paper against an explicit rotation matrix, in float64 (NumPy mirror of the GLSL)."""
 import numpy as np
 
-from polarbump_gl import shading
+from polarbump_gl.reference import shading
 
 
 def _random_unit(rng, n):

@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from polarbump_gl.compare import TOLERANCE
-from polarbump_gl.methods import METHODS
+from polarbump_gl.tools.compare import TOLERANCE
+from polarbump_gl.methods.registry import METHODS
 
 from . import regress
 

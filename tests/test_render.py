@@ -3,12 +3,12 @@ where their frames coincide and differ where they do not."""
 import numpy as np
 import pytest
 
-from polarbump_gl import scenes
-from polarbump_gl.image import to_srgb8
-from polarbump_gl.methods import METHODS
-from polarbump_gl.material import Material
-from polarbump_gl.renderer import bytes_per_vertex, method_defines, vertex_layout
-from polarbump_gl.scene import Scene
+from polarbump_gl.builtin import scenes
+from polarbump_gl.formats.image import to_srgb8
+from polarbump_gl.methods.registry import METHODS
+from polarbump_gl.scene.material import Material
+from polarbump_gl.gl.renderer import bytes_per_vertex, method_defines, vertex_layout
+from polarbump_gl.scene.scene import Scene
 
 SIZE = (160, 120)
 
@@ -53,7 +53,7 @@ def _sphere_scene(pole_to_camera: bool) -> Scene:
 
 def _latitude_mask(renderer, scene, frame, degrees_from_pole):
     """Pixels whose surface point is more than `degrees_from_pole` from either pole (+-Y of the mesh)."""
-    from polarbump_gl.reference import visible_surface
+    from polarbump_gl.reference.frame import visible_surface
     s = visible_surface(renderer, scene, frame.mask.shape[::-1])
     n = s.image(s.normal, 0.0)
     return frame.mask & s.mask & (np.abs(n[..., 1]) < np.cos(np.radians(degrees_from_pole)))
@@ -94,8 +94,8 @@ def test_gl_objects_of_dead_meshes_are_released(renderer):
 
 def test_srgb8_encoding_is_the_srgb_curve_rounded():
     """to_srgb8's binary search over level edges equals rounding the sRGB curve itself."""
-    from polarbump_gl.image import to_srgb8
-    from polarbump_gl.textures import linear_to_srgb
+    from polarbump_gl.formats.image import to_srgb8
+    from polarbump_gl.formats.textures import linear_to_srgb
     c = np.linspace(-0.1, 1.1, 600_000).reshape(-1, 1, 3)
     want = np.clip(np.rint(linear_to_srgb(c) * 255), 0, 255)
     got = to_srgb8(c, np.ones(c.shape[:2], bool))
@@ -106,10 +106,10 @@ def test_srgb8_encoding_is_the_srgb_curve_rounded():
 def test_trilinear_filtering_averages_a_minified_normal_map(renderer):
     """Seen from far away, a map whose texels tilt alternately left and right must average
     towards flat under trilinear mipmapping, while bilinear level 0 aliases."""
-    from polarbump_gl.camera import Camera
-    from polarbump_gl.light import Light
-    from polarbump_gl.material import Material
-    from polarbump_gl import assets
+    from polarbump_gl.scene.camera import Camera
+    from polarbump_gl.scene.light import Light
+    from polarbump_gl.scene.material import Material
+    from polarbump_gl.builtin import primitives as assets
     x = np.where(np.arange(256) % 2 == 0, 0.6, -0.6)
     nm = np.zeros((256, 256, 3), np.float32)
     nm[..., 0] = x[None, :]

@@ -1,9 +1,9 @@
 """Generated tangents: analytic on the UV sphere, w = -1 on mirrored UVs, always a unit frame."""
 import numpy as np
 
-from polarbump_gl import assets
-from polarbump_gl.mesh import Mesh
-from polarbump_gl.tangents import compute_tangents
+from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.scene.mesh import Mesh
+from polarbump_gl.geometry.tangents import compute_tangents
 
 
 def _check_frame(mesh, tan):

@@ -3,11 +3,11 @@ a float64 point-in-triangle test at pixel centres with a depth test."""
 import numpy as np
 import pytest
 
-from polarbump_gl import assets
-from polarbump_gl.camera import Camera
-from polarbump_gl.mesh import Mesh
-from polarbump_gl.reference import visibility_buffer
-from polarbump_gl.scene import Scene
+from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.scene.camera import Camera
+from polarbump_gl.scene.mesh import Mesh
+from polarbump_gl.reference.frame import visibility_buffer
+from polarbump_gl.scene.scene import Scene
 
 
 def _overlap_scene():

@@ -1,0 +1,89 @@
+"""Images as linear data: loading (8 or 16 bits), normal-map decoding, sRGB conversion."""
+from __future__ import annotations
+
+import struct
+import zlib
+from pathlib import Path
+
+import numpy as np
+from PIL import Image, UnidentifiedImageError
+
+from polarbump_gl.errors import InputError
+from polarbump_gl.formats.files import note_read
+from polarbump_gl.formats.png16 import read_png16
+
+FLAT_NORMAL = np.array([0.0, 0.0, 1.0])
+NOT_A_NORMAL = 0.5  # decoded length below which a texel holds no direction
+
+
+def image_to_array(img: Image.Image, source) -> np.ndarray:
+    """(H, W, C) float64 in [0, 1], row 0 = top, values untouched (no sRGB decode)."""
+    if img.mode == "P":
+        img = img.convert("RGBA" if "transparency" in img.info else "RGB")
+    if img.mode in ("I;16", "I;16B", "I;16L", "I;16N"):
+        return np.asarray(img, dtype=np.float64)[:, :, None] / 65535.0
+    if img.mode in ("I", "F"):
+        a = np.asarray(img, dtype=np.float64)
+        scale = 65535.0 if img.mode == "I" and a.max() > 255 else (255.0 if img.mode == "I" else 1.0)
+        return np.clip(a / scale, 0.0, 1.0)[:, :, None]
+    if img.mode not in ("L", "LA", "RGB", "RGBA"):
+        try:
+            img = img.convert("RGB")
+        except (ValueError, OSError) as err:
+            raise InputError(source, f"unsupported image mode {img.mode} ({err})") from None
+    a = np.asarray(img, dtype=np.float64) / 255.0
+    return a[:, :, None] if a.ndim == 2 else a
+
+
+def load_image(path) -> np.ndarray:
+    """Read an image file as linear data, 8 or 16 bits per channel."""
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(p, "no such file" if not p.exists() else "not a file")
+    note_read(p)
+    try:
+        px16 = read_png16(p)
+        if px16 is not None:
+            return px16.astype(np.float64) / 65535.0
+        with Image.open(p) as img:
+            img.load()
+            return image_to_array(img, p)
+    except InputError:
+        raise
+    except (UnidentifiedImageError, OSError, ValueError, SyntaxError, zlib.error, struct.error) as err:
+        raise InputError(p, f"cannot decode image ({type(err).__name__}: {err})") from None
+
+
+def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool = True) -> np.ndarray:
+    """Stored texels t in [0,1] -> unit tangent-space normals n = normalize(2t - 1), float32.
+
+    xy is scaled by `scale`; y is negated for DirectX-style (green down) maps. A texel that
+    is no normal becomes the flat normal (0, 0, 1): one whose decoded length, before the
+    scale, is below NOT_A_NORMAL. That includes the length-below-1e-6 rule, and also 8-bit
+    mid-grey (128, 128, 128), which decodes to length 0.0068 (8 bits cannot hold 0.5) and
+    would otherwise become a unit normal 54.7 degrees off +Z. A real texel has length 1 up
+    to quantisation (within 0.01 for 8 bits).
+    """
+    c = texels.shape[2]
+    if c < 3:
+        raise InputError(source, f"a normal map needs RGB channels, this image has {c} "
+                                 "(greyscale: pass it as a height map instead)")
+    n = 2.0 * texels[:, :, :3] - 1.0
+    ok = np.linalg.norm(n, axis=2, keepdims=True) >= NOT_A_NORMAL
+    n[:, :, :2] *= scale
+    if not y_up:
+        n[:, :, 1] *= -1.0
+    length = np.linalg.norm(n, axis=2, keepdims=True)
+    ok &= length > 1e-6  # a scale of 0 on a texel with z = 0
+    n = np.where(ok, n / np.where(ok, length, 1.0), FLAT_NORMAL)
+    return n.astype(np.float32)
+
+
+def srgb_to_linear(c: np.ndarray) -> np.ndarray:
+    c = np.asarray(c, dtype=np.float64)
+    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+def linear_to_srgb(c: np.ndarray) -> np.ndarray:
+    c = np.clip(np.asarray(c, dtype=np.float64), 0.0, 1.0)
+    return np.where(c <= 0.0031308, c * 12.92, 1.055 * c ** (1 / 2.4) - 0.055)

@@ -1,0 +1,197 @@
+"""Where the polar frame's singular axis goes (polar-safe), and the per-vertex twist that turns
+the polar frame into the UV tangent frame (polar-twist).
+
+The paper's frame is latitude/longitude around world +Y: singular where N = +-Y. polar-safe
+turns the whole frame by a per-mesh rotation R (the uniform u_polar_rotation) that takes a
+chosen axis A to +Y, so the singularity sits at N = +-A instead. A is the direction least
+aligned with any vertex normal: over candidate axes a, maximise min_i angle(a, +-n_i), i.e.
+minimise max_i |a . n_i|. The search tries world +Y first (so a mesh that leaves +Y clear
+keeps the paper's frame exactly), then 2048 directions on a Fibonacci sphere, then refines
+the best by a shrinking ring search. Ties keep the earliest candidate, so the choice is
+deterministic. It depends on the mesh only, never on the camera, so the frame does not
+move when the view does and the per-vertex twist can be precomputed.
+
+What it buys: no vertex sits at (or within `min_angle` of) the singularity, so per-vertex
+quantities are defined everywhere, and a mesh with a normal-free direction (an open mesh: a
+plane, a terrain, a dome) has no singularity on its surface at all. What it cannot buy: on
+a closed surface the interpolated normals take every direction (and, by the hairy-ball
+theorem, no tangent field on a sphere is continuous everywhere), so the singular point
+still lies inside some triangle, with its antipode on the far side; it is merely put where
+the vertex normals are sparsest. See docs/hard_cases.md for where it lands on each scene.
+
+polar-twist therefore uses two charts: A and a second axis A2 perpendicular to it (the
+direction on that great circle least aligned with any normal). Each vertex stores the twist
+of its UV tangent in both charts; each fragment uses the chart whose axis is farther from
+its N. Since (N.A)^2 + (N.A2)^2 <= 1, the chosen axis is always at least 45 degrees away, so
+no fragment evaluates a polar frame near its singularity. Both charts turned by their own
+twist give the same UV frame, so the switch between them is invisible (it moves a pixel by
+the twist's interpolation error only, measured in docs/hard_cases.md).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from polarbump_gl.scene.mesh import Mesh
+from polarbump_gl.reference.shading import polar_sincos
+from polarbump_gl.geometry.tangents import tangents_for
+
+CANDIDATES = 2048
+_PAPER_AXIS = np.array([0.0, 1.0, 0.0])
+
+
+@dataclass(frozen=True)
+class PolarAxis:
+    axis: np.ndarray        # unit A: the frame is singular where N = +-A
+    rotation: np.ndarray    # 3x3 R, R @ A = +Y: world -> chart
+    min_angle_deg: float    # min over vertices of angle(A, +-n): how far the nearest normal is
+    axis2: np.ndarray       # polar-twist's second chart: A2 perpendicular to A
+    rotation2: np.ndarray   # R2 @ A2 = +Y
+
+
+def fibonacci_sphere(n: int) -> np.ndarray:
+    """(n, 3) nearly uniform unit directions (the golden-angle spiral)."""
+    i = np.arange(n) + 0.5
+    z = 1.0 - 2.0 * i / n
+    r = np.sqrt(np.maximum(0.0, 1.0 - z * z))
+    phi = i * np.pi * (3.0 - np.sqrt(5.0))
+    return np.column_stack([r * np.cos(phi), z, r * np.sin(phi)])
+
+
+def max_abs_dot(axes: np.ndarray, normals: np.ndarray, chunk: int = 256) -> np.ndarray:
+    """(K,) max_i |axes[k] . normals[i]|: the cosine of the angle to the nearest +-normal."""
+    out = np.empty(len(axes))
+    for s in range(0, len(axes), chunk):
+        out[s:s + chunk] = np.abs(axes[s:s + chunk] @ normals.T).max(axis=1)
+    return out
+
+
+def _distinct(normals: np.ndarray) -> np.ndarray:
+    """Unique directions up to sign, coarsened on very large meshes (score moves < 0.06 deg)."""
+    n = normals / np.linalg.norm(normals, axis=1, keepdims=True)
+    n = np.where((n[:, 1:2] < 0) | ((n[:, 1:2] == 0) & (n[:, 0:1] < 0)), -n, n)  # |a.n| ignores sign
+    n = np.unique(n, axis=0)  # seam and pole duplicates are exact copies
+    if len(n) > 200_000:
+        n = np.unique(np.round(n, 3), axis=0)
+    return n
+
+
+def _perpendiculars(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    helper = np.eye(3)[np.argmin(np.abs(a))]
+    u = np.cross(a, helper)
+    u /= np.linalg.norm(u)
+    return u, np.cross(a, u)
+
+
+def choose_axis(normals: np.ndarray, candidates: int = CANDIDATES) -> tuple[np.ndarray, float]:
+    """(unit axis, cos of its angle to the nearest +-normal); see the module docstring."""
+    n = _distinct(normals)
+    first = [_PAPER_AXIS]
+    mean = normals.mean(axis=0)
+    if np.linalg.norm(mean) > 0.9:  # normals clustered about m: the axis nearest +Y that is
+        m = mean / np.linalg.norm(mean)  # perpendicular to m keeps the frame nearest the paper's
+        p = _PAPER_AXIS - m * m[1]
+        if np.linalg.norm(p) > 1e-6:
+            first.append(p / np.linalg.norm(p))
+    cands = np.vstack(first + [fibonacci_sphere(candidates)])
+    score = max_abs_dot(cands, n)
+    k = int(np.argmin(score))  # first minimum: +Y wins a tie
+    best, best_score = cands[k], score[k]
+    step = np.sqrt(4.0 * np.pi / candidates)  # the Fibonacci spacing, radians
+    ring = np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
+    for _ in range(40):
+        if step < 1e-7:
+            break
+        u, v = _perpendiculars(best)
+        trial = best * np.cos(step) + np.sin(step) * (np.outer(np.cos(ring), u) + np.outer(np.sin(ring), v))
+        s = max_abs_dot(trial, n)
+        j = int(np.argmin(s))
+        if s[j] < best_score - 1e-15:
+            best, best_score = trial[j] / np.linalg.norm(trial[j]), s[j]
+        else:
+            step *= 0.5
+    if best[1] < 0:  # +-A give the same singular set; keep the one nearer +Y so R is a small turn
+        best = -best
+    return best, float(best_score)
+
+
+def second_axis(normals: np.ndarray, a: np.ndarray, samples: int = 720) -> np.ndarray:
+    """The direction perpendicular to `a` least aligned with any +-normal (ring search)."""
+    n = _distinct(normals)
+    u, v = _perpendiculars(a)
+    theta = np.linspace(0.0, np.pi, samples, endpoint=False)  # +-A2 are the same chart pole
+    score = max_abs_dot(np.outer(np.cos(theta), u) + np.outer(np.sin(theta), v), n)
+    k = int(np.argmin(score))
+    best, best_score, step = theta[k], score[k], np.pi / samples
+    while step > 1e-8:
+        trial = np.array([best - step, best + step])
+        s = max_abs_dot(np.outer(np.cos(trial), u) + np.outer(np.sin(trial), v), n)
+        j = int(np.argmin(s))
+        if s[j] < best_score - 1e-15:
+            best, best_score = trial[j], s[j]
+        else:
+            step *= 0.5
+    a2 = np.cos(best) * u + np.sin(best) * v
+    return -a2 if a2[1] < 0 else a2
+
+
+def rotation_to_y(a: np.ndarray) -> np.ndarray:
+    """The smallest rotation R with R @ a = +Y (Rodrigues); a = -Y turns half a circle about X."""
+    a = np.asarray(a, dtype=np.float64) / np.linalg.norm(a)
+    c = float(a[1])
+    if c < -1.0 + 1e-12:
+        return np.diag([1.0, -1.0, -1.0])
+    k = np.cross(a, _PAPER_AXIS)  # rotation axis, |k| = sin(angle)
+    kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.eye(3) + kx + kx @ kx / (1.0 + c)
+
+
+def polar_axis(mesh: Mesh) -> PolarAxis:
+    """The mesh's axes, computed once per Mesh (Mesh.derived)."""
+    return mesh.derived("polar_axis", _polar_axis)
+
+
+def _polar_axis(mesh: Mesh) -> PolarAxis:
+    axis, cos_min = choose_axis(mesh.normals)
+    axis2 = second_axis(mesh.normals, axis)
+    return PolarAxis(axis, rotation_to_y(axis), float(np.degrees(np.arccos(min(cos_min, 1.0)))),
+                     axis2, rotation_to_y(axis2))
+
+
+def polar_axes_of(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """T and B of the polar frame at unit normals n (chart space), as polar_stable_pars.glsl
+    implies them: T = (cos b, 0, -sin b), B = (-sin a sin b, cos a, -sin a cos b)."""
+    sa, cos_a, sb, cb = polar_sincos(n).T
+    t = np.column_stack([cb, np.zeros_like(cb), -sb])
+    b = np.column_stack([-sa * sb, cos_a, -sa * cb])
+    return t, b
+
+
+def twist_in_chart(normals: np.ndarray, tangents: np.ndarray, rotation: np.ndarray) -> np.ndarray:
+    """(V, 2) (cos gamma, sin gamma): gamma turns the chart's polar T about N onto the tangent."""
+    n = normals / np.linalg.norm(normals, axis=1, keepdims=True)
+    t_p, b_p = polar_axes_of(n @ rotation.T)
+    t = tangents[:, :3] @ rotation.T
+    c, s = np.sum(t * t_p, axis=1), np.sum(t * b_p, axis=1)
+    length = np.hypot(c, s)
+    ok = length > 1e-12  # only where the tangent is parallel to N: no twist is defined
+    return np.column_stack([np.where(ok, c / np.where(ok, length, 1.0), 1.0),
+                            np.where(ok, s / np.where(ok, length, 1.0), 0.0)])
+
+
+def vertex_twist(mesh: Mesh) -> np.ndarray:
+    """(V, 4) (cos g1, sin g1, cos g2, sin g2): the UV tangent's (tangents_for) twist about N
+    from the polar frame of each chart. The angle is stored as its cosine and sine so that
+    the rasteriser interpolates a 2-vector: gamma = pi - e at one corner and -pi + e at the
+    next are neighbours as vectors, while an interpolated angle would sweep the long way
+    round through 0. The handedness w travels beside it (vertex_handedness).
+    """
+    ax, tan = polar_axis(mesh), tangents_for(mesh)
+    return np.hstack([twist_in_chart(mesh.normals, tan, ax.rotation),
+                      twist_in_chart(mesh.normals, tan, ax.rotation2)])
+
+
+def vertex_handedness(mesh: Mesh) -> np.ndarray:
+    """(V, 1) w = +-1 of the UV tangent frame, B = w cross(N, T); -1 on mirrored islands."""
+    return tangents_for(mesh)[:, 3:4]

@@ -1,0 +1,112 @@
+"""Per-vertex tangents from UVs, in the MikkTSpace conventions.
+
+T points along +u, B = w * cross(N, T) points along +v, and w = -1 on mirrored UV islands.
+Each face's UV-derived tangent and bitangent directions are accumulated at its corners,
+weighted by the corner angle (as MikkTSpace does), then T is orthogonalised against N.
+
+Vertices that share position, normal and UV orientation and whose UVs differ by whole tiles
+are welded
+before accumulation: with GL_REPEAT they address the same texel, so the mapping is
+continuous across such a seam (a UV sphere's u = 0 | 1 seam), and a one-sided tangent
+there would be off by half a cell.
+
+Fallbacks, so that T is always finite, unit length and orthogonal to N:
+- a face whose UV triangle has (near) zero area contributes nothing;
+- a vertex left with no tangent direction but a bitangent one gets T = cross(B, N);
+- a vertex with neither gets T = the world axis least aligned with N, projected, w = +1.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from polarbump_gl.scene.mesh import Mesh
+from polarbump_gl.reference.shading import any_perpendicular
+
+
+def _unit_rows(v: np.ndarray, eps: float) -> tuple[np.ndarray, np.ndarray]:
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    ok = n[..., 0] > eps
+    return v / np.where(n > eps, n, 1.0), ok
+
+
+def _corner_angles(p: np.ndarray) -> np.ndarray:
+    """(F, 3) interior angle at each corner of each triangle; 0 for degenerate corners."""
+    ang = np.zeros(p.shape[:2])
+    for k in range(3):
+        a, _ = _unit_rows(p[:, (k + 1) % 3] - p[:, k], 0.0)
+        b, _ = _unit_rows(p[:, (k + 2) % 3] - p[:, k], 0.0)
+        ang[:, k] = np.arccos(np.clip(np.sum(a * b, axis=1), -1.0, 1.0))
+    return ang
+
+
+def face_tangent_dirs(positions, uvs, indices):
+    """Unit +u and +v directions per face, and a mask of faces with a usable UV triangle."""
+    p, t = positions[indices], uvs[indices]
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    d1, d2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+    uv_scale = np.maximum(np.abs(d1).max(axis=1), np.abs(d2).max(axis=1)) ** 2
+    ok = np.abs(det) > 1e-12 * np.maximum(uv_scale, 1e-300)
+    inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)[:, None]
+    sdir = (e1 * d2[:, 1:2] - e2 * d1[:, 1:2]) * inv
+    tdir = (e2 * d1[:, 0:1] - e1 * d2[:, 0:1]) * inv
+    sdir, ok_s = _unit_rows(sdir, 0.0)
+    tdir, ok_t = _unit_rows(tdir, 0.0)
+    return sdir, tdir, ok & ok_s & ok_t
+
+
+def compute_tangents(mesh: Mesh) -> np.ndarray:
+    """(V, 4) float64 tangents: xyz unit and orthogonal to the vertex normal, w = +-1."""
+    pos, nrm, idx = mesh.positions, mesh.normals, mesh.indices
+    sdir, tdir, ok = face_tangent_dirs(pos, mesh.uvs, idx)
+    weight = _corner_angles(pos[idx]) * ok[:, None]
+    group = weld_groups(mesh, uv_orientation(mesh))
+    acc_t = np.zeros((group.max() + 1, 3))
+    acc_b = np.zeros_like(acc_t)
+    for k in range(3):
+        np.add.at(acc_t, group[idx[:, k]], sdir * weight[:, k:k + 1])
+        np.add.at(acc_b, group[idx[:, k]], tdir * weight[:, k:k + 1])
+    return orthonormal_tangents(nrm, acc_t[group], acc_b[group])
+
+
+def uv_orientation(mesh: Mesh) -> np.ndarray:
+    """(V,) +-1 (0 if undefined): the sign of the UV-area sum of the vertex's faces. With a
+    consistent 3D winding it tells a mirrored UV island (-1) from a plain one (+1)."""
+    t = mesh.uvs[mesh.indices]
+    d1, d2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
+    side = np.zeros(len(mesh.positions))
+    for k in range(3):
+        np.add.at(side, mesh.indices[:, k], det)
+    return np.sign(side)
+
+
+def weld_groups(mesh: Mesh, orientation: np.ndarray) -> np.ndarray:
+    """(V,) group id: equal position, normal and UV orientation, and UVs equal modulo whole
+    tiles. The orientation keeps a mirror seam's two islands apart, as MikkTSpace does."""
+    scale = max(float(np.abs(mesh.positions).max()), 1e-30)
+    frac = np.mod(mesh.uvs, 1.0)
+    frac = np.where(frac > 1.0 - 1e-7, 0.0, frac)  # 0.9999999 and 0.0 are the same tile edge
+    key = np.column_stack([np.rint(mesh.positions / scale * 1e7), np.rint(mesh.normals * 1e6),
+                           np.rint(frac * 1e6), orientation])
+    _, group = np.unique(key, axis=0, return_inverse=True)
+    return group.reshape(-1)
+
+
+def orthonormal_tangents(nrm: np.ndarray, acc_t: np.ndarray, acc_b: np.ndarray) -> np.ndarray:
+    """Gram-Schmidt T against N, handedness from the accumulated bitangent, with fallbacks."""
+    eps = 1e-9
+    t, ok_t = _unit_rows(acc_t - nrm * np.sum(nrm * acc_t, axis=1, keepdims=True), eps)
+    b, ok_b = _unit_rows(acc_b - nrm * np.sum(nrm * acc_b, axis=1, keepdims=True), eps)
+    from_b, _ = _unit_rows(np.cross(b, nrm), 0.0)
+    from_axis = any_perpendicular(nrm)  # the same fallback tbn_pars.glsl takes per fragment
+    t = np.where(ok_t[:, None], t, np.where(ok_b[:, None], from_b, from_axis))
+    w = np.sign(np.sum(np.cross(nrm, t) * b, axis=1))
+    w = np.where(ok_b & (w != 0), w, 1.0)
+    return np.column_stack([t, w])
+
+
+def tangents_for(mesh: Mesh) -> np.ndarray:
+    """Supplied tangents when the mesh has them, generated ones otherwise (computed once per
+    mesh: the reference, tbn's buffer and polar-twist's twist all ask for them)."""
+    return mesh.tangents if mesh.tangents is not None else mesh.derived("tangents", compute_tangents)

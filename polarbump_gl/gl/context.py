@@ -1,0 +1,90 @@
+"""Headless OpenGL contexts: EGL first, OSMesa as the fallback."""
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+
+import moderngl
+
+from polarbump_gl.errors import ContextError, InputError
+
+BACKENDS = ("auto", "egl", "osmesa")
+_HINT = {
+    "egl": "EGL needs libegl1, libegl-mesa0 and libgl1-mesa-dri",
+    "osmesa": "OSMesa needs libosmesa6",
+}
+
+# OSMesa constants from GL/osmesa.h
+_OSMESA_FORMAT, _OSMESA_RGBA = 0x22, 0x1908
+_OSMESA_DEPTH_BITS, _OSMESA_PROFILE, _OSMESA_CORE_PROFILE = 0x30, 0x33, 0x34
+_OSMESA_MAJOR, _OSMESA_MINOR = 0x36, 0x37
+
+
+class _OSMesa:
+    """An OSMesa context made current on a 1x1 buffer; moderngl renders into its own FBOs."""
+
+    def __init__(self):
+        name = ctypes.util.find_library("OSMesa") or "libOSMesa.so.8"
+        lib = ctypes.CDLL(name)
+        lib.OSMesaCreateContextAttribs.restype = ctypes.c_void_p
+        lib.OSMesaCreateContextAttribs.argtypes = [ctypes.POINTER(ctypes.c_int), ctypes.c_void_p]
+        lib.OSMesaMakeCurrent.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_uint, ctypes.c_int, ctypes.c_int]
+        lib.OSMesaGetProcAddress.restype = ctypes.c_void_p
+        lib.OSMesaGetProcAddress.argtypes = [ctypes.c_char_p]
+        attrs = (ctypes.c_int * 11)(_OSMESA_FORMAT, _OSMESA_RGBA, _OSMESA_DEPTH_BITS, 24,
+                                    _OSMESA_PROFILE, _OSMESA_CORE_PROFILE, _OSMESA_MAJOR, 3,
+                                    _OSMESA_MINOR, 3, 0)
+        self.ctx = lib.OSMesaCreateContextAttribs(attrs, None)
+        if not self.ctx:
+            raise OSError("OSMesaCreateContextAttribs failed")
+        self.buf = (ctypes.c_ubyte * 4)()
+        if not lib.OSMesaMakeCurrent(self.ctx, self.buf, 0x1401, 1, 1):  # GL_UNSIGNED_BYTE
+            raise OSError("OSMesaMakeCurrent failed")
+        self.lib = lib
+
+    def load(self, name: str) -> int:
+        return self.lib.OSMesaGetProcAddress(name.encode()) or 0
+
+    def __enter__(self):  # moderngl's Context.__enter__ calls this: make the context current again
+        self.lib.OSMesaMakeCurrent(self.ctx, self.buf, 0x1401, 1, 1)
+        return self
+
+    def __exit__(self, *exc):
+        pass
+
+    def release(self):
+        pass
+
+
+def _egl() -> moderngl.Context:
+    return moderngl.create_context(standalone=True, backend="egl", require=330)
+
+
+def _osmesa() -> moderngl.Context:
+    loader = _OSMesa()
+    moderngl.init_context(loader=loader)  # returns None in moderngl 5.x; the context is stored
+    ctx = moderngl.get_context()
+    ctx._osmesa_loader = loader  # keep the ctypes context alive with the moderngl one
+    return ctx
+
+
+def create_context(backend: str = "auto") -> moderngl.Context:
+    if backend not in BACKENDS:
+        raise InputError("--backend", f"unknown backend {backend!r}; choose from {', '.join(BACKENDS)}")
+    order = ("egl", "osmesa") if backend == "auto" else (backend,)
+    failures = []
+    for name in order:
+        try:
+            ctx = _egl() if name == "egl" else _osmesa()
+            ctx.backend_name = name
+            return ctx
+        except Exception as err:  # each backend fails in its own way: OSError, moderngl.Error...
+            failures.append(f"{name}: {str(err).splitlines()[0] if str(err) else type(err).__name__}")
+    hints = "; ".join(_HINT[n] for n in order)
+    raise ContextError(f"no OpenGL context ({' | '.join(failures)}). On Debian: {hints}")
+
+
+def describe(ctx: moderngl.Context) -> str:
+    info = ctx.info
+    return (f"{getattr(ctx, 'backend_name', '?')}: {info['GL_RENDERER']} | {info['GL_VERSION']} | "
+            f"{info['GL_VENDOR']}")

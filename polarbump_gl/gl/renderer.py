@@ -1,0 +1,279 @@
+"""Renderer: one offscreen frame of a Scene with a Method, returned as NumPy arrays.
+
+Every face of the project (render.py, the benchmark, the preview, the tests) calls
+Renderer.render or Renderer.draw; there is no other copy of the drawing code.
+"""
+from __future__ import annotations
+
+import time
+import weakref
+from dataclasses import dataclass
+
+import moderngl
+import numpy as np
+
+from polarbump_gl.methods import attributes
+
+from polarbump_gl.gl import shaders
+from polarbump_gl.gl.context import create_context
+from polarbump_gl.methods.registry import Method, TextureInput, get_method
+from polarbump_gl.scene.scene import Scene
+
+FILTERS = {
+    "trilinear": (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR),
+    "bilinear": (moderngl.LINEAR, moderngl.LINEAR),  # level 0 only: what the reference emulates
+    "nearest": (moderngl.NEAREST, moderngl.NEAREST),
+}
+MAX_SIZE = 16384
+_FLAT_MAP = np.array([[[0.0, 0.0, 1.0]]], dtype=np.float32)
+
+
+@dataclass
+class Frame:
+    """color: (H, W, 3) float32 linear, row 0 = top; mask: (H, W) bool, covered pixels;
+    light_t: (H, W, 3) float32 L'' per pixel when asked for; seconds: draw + finish."""
+
+    color: np.ndarray
+    mask: np.ndarray
+    light_t: np.ndarray | None
+    seconds: float
+
+    def with_background(self, value=np.nan) -> np.ndarray:
+        out = self.color.copy()
+        out[~self.mask] = value
+        return out
+
+
+def reads_uv(method: Method, material=None) -> bool:
+    return method.uses_normal_map or (material is not None and material.base_color_map is not None)
+
+
+def vertex_layout(method: Method, material=None) -> tuple[str, tuple[str, ...]]:
+    """The buffer format and attribute names a method's program reads: nothing more."""
+    return attributes.layout(method.attributes, reads_uv(method, material))
+
+
+def method_defines(method: Method, material, write_light_t: bool = False) -> tuple[str, ...]:
+    """The #define flags of the variant that draws `method` with `material`."""
+    defines = list(method.defines)
+    defines += [f"HAS_{name.upper()}" for name in method.attributes]
+    if not method.uses_normal_map:
+        defines.append("NO_NORMAL_MAP")
+    if material.base_color_map is not None:
+        defines.append("HAS_BASE_MAP")
+    if getattr(material, "double_sided", False):
+        defines.append("DOUBLE_SIDED")
+    if write_light_t:
+        defines.append("WRITE_TANGENT_LIGHT")
+    return tuple(defines)
+
+
+def material_runs(scene: Scene) -> list[tuple[object, int, int]]:
+    """(material, first face, face count) for each run of faces sharing a material."""
+    fm, n = scene.mesh.face_materials, len(scene.mesh.indices)
+    mats = scene.materials
+    if fm is None or len(mats) == 1:
+        return [(scene.material, 0, n)]
+    if fm.max() >= len(mats):
+        raise ValueError(f"mesh {scene.mesh.name} uses material {fm.max()}, scene has {len(mats)}")
+    starts = np.flatnonzero(np.r_[True, fm[1:] != fm[:-1]])
+    ends = np.r_[starts[1:], n]
+    return [(mats[fm[a]], int(a), int(b - a)) for a, b in zip(starts, ends)]
+
+
+def bytes_per_vertex(method: Method, material=None) -> int:
+    fmt, _ = vertex_layout(method, material)
+    return sum(int(part[:-1]) * 4 for part in fmt.split())
+
+
+def check_size(size) -> tuple[int, int]:
+    w, h = (int(size[0]), int(size[1]))
+    if not (0 < w <= MAX_SIZE and 0 < h <= MAX_SIZE):
+        raise ValueError(f"frame size {w}x{h} must be between 1 and {MAX_SIZE} per side")
+    return w, h
+
+
+class Renderer:
+    def __init__(self, ctx: moderngl.Context | None = None, backend: str = "auto"):
+        self.ctx = ctx if ctx is not None else create_context(backend)
+        self._programs: dict[tuple, moderngl.Program] = {}
+        self._resources: dict[tuple, object] = {}  # (id(owner), tag) -> GL object(s)
+        self._orphans: list = []  # GL objects whose owner died; released with our context current
+        self._targets: dict[tuple, moderngl.Framebuffer] = {}
+
+    def make_current(self) -> None:
+        """Send GL calls to this renderer's context. Creating another context in the process
+        (a second Renderer, render.py run in-process) makes that one current, and moderngl
+        never switches back by itself: our cached objects would then be drawn in a context
+        that does not own them (garbage frames). Costs ~0.3 us with EGL."""
+        self.ctx.__enter__()
+
+    # -- cached GL objects -------------------------------------------------------------
+    def program(self, defines: tuple[str, ...], vert: str = "scene.vert",
+                frag: str = "scene.frag") -> moderngl.Program:
+        self.make_current()  # the reference's visibility pass starts here, draw() below
+        key = (vert, frag, tuple(sorted(set(defines))))
+        if key not in self._programs:
+            self._programs[key] = self.ctx.program(
+                vertex_shader=shaders.source(vert, key[2]), fragment_shader=shaders.source(frag, key[2]))
+        return self._programs[key]
+
+    def cached(self, owner, tag, make):
+        """make() once per live `owner` (a Mesh or an array) and `tag`. When the owner is garbage
+        collected its GL objects are queued and released at the next draw, with this context
+        current (a finalizer may run while another context is), so a long batch does not
+        accumulate buffers and textures for meshes it no longer holds."""
+        key = (id(owner), tag)
+        if key not in self._resources:
+            self._resources[key] = make()
+            weakref.finalize(owner, self._orphan, key)  # runs before id(owner) can be reused
+        return self._resources[key]
+
+    def _orphan(self, key) -> None:
+        if key in self._resources:
+            self._orphans.append(self._resources.pop(key))
+
+    def _release_orphans(self) -> None:
+        while self._orphans:
+            _release(self._orphans.pop())
+
+    def texture(self, array: np.ndarray, repeat: bool = True) -> moderngl.Texture:
+        """(H, W, C) float32, row 0 = top of the image; GL's row 0 is v = 0, the bottom."""
+        def make():
+            data = np.ascontiguousarray(np.flipud(array), dtype=np.float32)
+            tex = self.ctx.texture((data.shape[1], data.shape[0]), data.shape[2], data.tobytes(), dtype="f4")
+            tex.repeat_x = tex.repeat_y = repeat
+            tex.build_mipmaps()
+            return tex
+        return self.cached(array, "texture", make)
+
+    def vertex_array(self, scene: Scene, method: Method, prog: moderngl.Program) -> moderngl.VertexArray:
+        mesh = scene.mesh
+        fmt, names = vertex_layout(method, scene.material)
+        with_uv = reads_uv(method, scene.material)
+
+        def make_buffers():
+            data = attributes.vertex_data(mesh, method.attributes, with_uv)
+            return self.ctx.buffer(data.tobytes()), self.ctx.buffer(mesh.indices.astype(np.uint32).tobytes())
+
+        def make():
+            vbo, ibo = self.cached(mesh, ("buffers", fmt), make_buffers)
+            # no skip_errors: a buffer input the program does not read is a layout bug, not noise
+            return self.ctx.vertex_array(prog, [(vbo, fmt, *names)], index_buffer=ibo, index_element_size=4)
+        return self.cached(mesh, ("vao", id(prog)), make)
+
+    def target(self, size: tuple[int, int], attachments: int) -> moderngl.Framebuffer:
+        key = (size, attachments)
+        if key not in self._targets:
+            colors = [self.ctx.texture(size, 4, dtype="f4") for _ in range(attachments)]
+            depth = self.ctx.depth_renderbuffer(size)
+            self._targets[key] = self.ctx.framebuffer(color_attachments=colors, depth_attachment=depth)
+        return self._targets[key]
+
+    def release_targets(self, keep_size=None) -> None:
+        """Release the cached offscreen targets, except those of `keep_size` (a window that
+        is resized by hand would otherwise leave one per size behind)."""
+        for key in [k for k in self._targets if k[0] != keep_size]:
+            _release(self._targets.pop(key))
+
+    def release(self) -> None:
+        """Release every GL object this renderer made (the context stays)."""
+        self.make_current()
+        self._orphans += list(self._resources.values()) + list(self._programs.values()) + list(self._targets.values())
+        self._resources.clear()
+        self._programs.clear()
+        self._targets.clear()
+        self._release_orphans()
+
+    # -- drawing ----------------------------------------------------------------------
+    def draw(self, scene: Scene, method: Method | str = "tbn", size=(800, 600), filter: str = "trilinear",
+             write_light_t: bool = False) -> moderngl.Framebuffer:
+        """Draw into an offscreen float32 target and return it; no readback, no finish."""
+        method = get_method(method) if isinstance(method, str) else method
+        size = check_size(size)
+        self.make_current()
+        self._release_orphans()
+        fbo = self.target(size, 2 if write_light_t else 1)
+        fbo.use()
+        fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
+        self.ctx.enable(moderngl.DEPTH_TEST)
+        self.ctx.disable(moderngl.CULL_FACE)
+        for mat, first, count in material_runs(scene):  # one run unless the mesh has face_materials
+            part = scene if mat is scene.material else scene.with_(material=mat)
+            self._draw_faces(part, method, size, filter, write_light_t, first, count)
+        return fbo
+
+    def _draw_faces(self, scene: Scene, method: Method, size, filter: str, write_light_t: bool,
+                    first: int, count: int) -> None:
+        """Faces first .. first + count - 1, all shaded with scene.material."""
+        mat = scene.material
+        prog = self.program(method_defines(method, mat, write_light_t))
+        values = {
+            "u_view_proj": scene.camera.view_projection(size[0] / size[1], scene.mesh.bounds),
+            "u_eye": scene.camera.eye,
+            "u_light_dir": scene.light.direction,
+            "u_light_intensity": scene.light.intensity,
+            "u_ambient": scene.light.ambient,
+            "u_kd": mat.kd, "u_ks": mat.ks, "u_shininess": mat.shininess,
+            "u_normal_map": TextureInput(mat.normal_map if mat.normal_map is not None else _FLAT_MAP, filter),
+        }
+        if mat.base_color_map is not None:
+            values["u_base_map"] = TextureInput(mat.base_color_map, filter)
+        else:
+            values["u_base_color"] = mat.base_color
+        if method.uniforms is not None:
+            values.update(method.uniforms(scene))
+        unit = 0
+        for name, v in values.items():
+            if isinstance(v, TextureInput) and name in prog:
+                tex = self.texture(v.array, v.repeat)
+                tex.filter = FILTERS[v.filter]
+                tex.use(unit)
+                values[name] = unit
+                unit += 1
+        set_uniforms(prog, values)
+        self.vertex_array(scene, method, prog).render(moderngl.TRIANGLES, vertices=3 * count, first=3 * first)
+
+    def render(self, scene: Scene, method: Method | str = "tbn", size=(800, 600), filter: str = "trilinear",
+               write_light_t: bool = False) -> Frame:
+        start = time.perf_counter()
+        fbo = self.draw(scene, method, size, filter, write_light_t)
+        self.ctx.finish()
+        seconds = time.perf_counter() - start
+        rgba = read_attachment(fbo, 0)
+        light_t = read_attachment(fbo, 1)[:, :, :3] if write_light_t else None
+        return Frame(rgba[:, :, :3].copy(), rgba[:, :, 3] > 0.5, light_t, seconds)
+
+
+def _release(obj) -> None:
+    """A GL object, or a tuple of them; a framebuffer takes its attachments along."""
+    for o in obj if isinstance(obj, tuple) else (obj,):
+        if isinstance(o, moderngl.Framebuffer):
+            for a in list(o.color_attachments) + [o.depth_attachment]:
+                if a is not None:
+                    a.release()
+        o.release()
+
+
+def read_attachment(fbo: moderngl.Framebuffer, index: int) -> np.ndarray:
+    w, h = fbo.size
+    raw = fbo.read(components=4, dtype="f4", attachment=index)
+    return np.flipud(np.frombuffer(raw, dtype=np.float32).reshape(h, w, 4))
+
+
+def set_uniforms(prog: moderngl.Program, values: dict) -> None:
+    """Set every uniform the program uses, and fail loudly on one left unset.
+
+    The compiler drops uniforms a variant does not use, so extra values are skipped;
+    a uniform the program has but `values` lacks is a bug in the caller.
+    """
+    active = {name for name in prog if isinstance(prog[name], moderngl.Uniform)}
+    missing = active - values.keys()
+    if missing:
+        raise RuntimeError(f"uniforms not set: {sorted(missing)}")
+    for name in active:
+        v = values[name]
+        if isinstance(v, np.ndarray):
+            prog[name].write(np.ascontiguousarray(v.T if v.ndim == 2 else v, dtype=np.float32).tobytes())
+        else:
+            prog[name].value = tuple(float(x) for x in v) if isinstance(v, (tuple, list)) else v

@@ -1,0 +1,46 @@
+"""Per-vertex attributes a method may ask for, beyond position, normal and uv.
+
+Each entry: GLSL input name, moderngl format, and a function mesh -> (V, k) float64 array.
+Results are cached by the renderer per mesh.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from polarbump_gl.scene.mesh import Mesh
+from polarbump_gl.geometry.polar_frame import vertex_handedness, vertex_twist
+from polarbump_gl.geometry.tangents import tangents_for
+
+
+@dataclass(frozen=True)
+class Attribute:
+    glsl_name: str
+    fmt: str  # e.g. "4f"
+    compute: Callable[[Mesh], np.ndarray]
+
+
+ATTRIBUTES: dict[str, Attribute] = {
+    "tangent": Attribute("in_tangent", "4f", tangents_for),
+    # polar-twist (polar_frame.py): the UV tangent's twist in two polar charts, and w
+    "twist": Attribute("in_twist", "4f", vertex_twist),
+    "handedness": Attribute("in_handedness", "1f", vertex_handedness),
+}
+BASE = (("in_position", "3f"), ("in_normal", "3f"))
+UV = ("in_uv", "2f")  # only when a texture is read: flat without a base-colour map needs none
+
+
+def layout(names: tuple[str, ...], with_uv: bool = True) -> tuple[str, tuple[str, ...]]:
+    """moderngl buffer format and GLSL attribute names for the base plus `names`."""
+    base = BASE + ((UV,) if with_uv else ())
+    fmts = [f for _, f in base] + [ATTRIBUTES[n].fmt for n in names]
+    glsl = [g for g, _ in base] + [ATTRIBUTES[n].glsl_name for n in names]
+    return " ".join(fmts), tuple(glsl)
+
+
+def vertex_data(mesh: Mesh, names: tuple[str, ...], with_uv: bool = True) -> np.ndarray:
+    cols = [mesh.positions, mesh.normals] + ([mesh.uvs] if with_uv else [])
+    cols += [ATTRIBUTES[n].compute(mesh) for n in names]
+    return np.hstack(cols).astype(np.float32)

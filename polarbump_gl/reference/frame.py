@@ -1,0 +1,155 @@
+"""The float64 NumPy reference: the same frame as the GL path, shaded in double precision.
+
+Design (b), a visibility buffer. GL draws each triangle's id and its perspective-correct
+barycentrics (float32) into a float target; everything after that is float64 NumPy:
+attribute interpolation, tangent frames, normal-map sampling and shading (shading.py,
+which mirrors the GLSL function by function). Chosen over an own rasteriser because it
+covers exactly the pixels the GL pass covers (same rasteriser, same fill rule, same
+gl_Position), so frame comparisons measure shading and never coverage, and because a
+NumPy rasteriser with a depth test is slow at 1920x1080. The price: the reference trusts
+GL's coverage and depth test, which tests/test_reference.py checks on its own.
+
+Normal-map sampling is emulated exactly for GL_LINEAR on level 0 with GL_REPEAT, so
+comparisons render the GL side with filter="bilinear".
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import moderngl
+import numpy as np
+
+from polarbump_gl.reference import shading
+from polarbump_gl.methods.attributes import ATTRIBUTES
+from polarbump_gl.methods.registry import Method, get_method
+from polarbump_gl.gl.renderer import Frame, Renderer, check_size, read_attachment, set_uniforms
+from polarbump_gl.scene.scene import Scene
+
+
+@dataclass
+class Surface:
+    """Per-pixel interpolated inputs of fragment(), for covered pixels in row-major order."""
+
+    mask: np.ndarray        # (H, W) bool
+    triangle: np.ndarray    # (P,) int64 triangle index
+    bary: np.ndarray        # (P, 3) float64 barycentrics
+    position: np.ndarray    # (P, 3) world position
+    normal: np.ndarray      # (P, 3) normalised interpolated normal (H, W, 3 via .image())
+    uv: np.ndarray          # (P, 2)
+    attributes: dict        # name -> (P, k) interpolated extra attribute (attributes.py)
+
+    def image(self, values: np.ndarray, fill=np.nan) -> np.ndarray:
+        """Scatter per-pixel rows back into an (H, W, C) image."""
+        out = np.full(self.mask.shape + values.shape[1:], fill, dtype=np.float64)
+        out[self.mask] = values
+        return out
+
+
+def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(mask (H, W), triangle id (H, W) int64, barycentrics (H, W, 3) float64), row 0 = top."""
+    size = check_size(size)
+    mesh = scene.mesh
+    if len(mesh.indices) >= 2 ** 24:
+        raise ValueError("the visibility buffer stores ids as float32: at most 2^24 triangles")
+    ctx = renderer.ctx
+    prog = renderer.program((), "visibility.vert", "visibility.frag")
+
+    def make():
+        corners = mesh.positions[mesh.indices].reshape(-1, 3).astype(np.float32)
+        vbo = ctx.buffer(corners.tobytes())
+        return ctx.vertex_array(prog, [(vbo, "3f", "in_position")]), vbo  # both, so both are released
+
+    vao, _ = renderer.cached(mesh, ("visibility", id(prog)), make)
+    fbo = renderer.target(size, 1)
+    fbo.use()
+    fbo.clear(-1.0, 0.0, 0.0, 0.0, depth=1.0)
+    ctx.enable(moderngl.DEPTH_TEST)
+    ctx.disable(moderngl.CULL_FACE)
+    set_uniforms(prog, {"u_view_proj": scene.camera.view_projection(size[0] / size[1], mesh.bounds)})
+    vao.render(moderngl.TRIANGLES)
+    px = read_attachment(fbo, 0).astype(np.float64)
+    mask = px[:, :, 0] >= 0.0
+    tri = np.where(mask, px[:, :, 0], 0).astype(np.int64)
+    bary = px[:, :, 1:4]
+    bary = bary / np.where(mask, bary.sum(axis=2), 1.0)[..., None]  # float32 sums to 1 +- 1e-7
+    return mask, tri, bary
+
+
+def visible_surface(renderer: Renderer, scene: Scene, size, attribute_names: tuple[str, ...] = ()) -> Surface:
+    mask, tri_img, bary_img = visibility_buffer(renderer, scene, size)
+    mesh = scene.mesh
+    tri, bary = tri_img[mask], bary_img[mask]
+    corners = mesh.indices[tri]  # (P, 3) vertex ids
+
+    def interp(attr):
+        return np.einsum("pk,pkc->pc", bary, attr[corners])
+
+    extra = {name: interp(ATTRIBUTES[name].compute(mesh)) for name in attribute_names}
+    return Surface(mask, tri, bary, interp(mesh.positions), shading.normalize(interp(mesh.normals)),
+                   interp(mesh.uvs), extra)
+
+
+def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.ndarray]:
+    """scene.frag's main(), for all covered pixels at once: (color (P, 3), L'' (P, 3))."""
+    mat, light = scene.material, scene.light
+    n = s.normal
+    l = np.broadcast_to(light.direction, n.shape)
+    h = shading.halfway(l, shading.normalize(scene.camera.eye - s.position))
+    ts = shading.tangent_space(method.name, s, scene)
+    l_t, h_t = shading.light_to_tangent(method.name, ts, l, h)
+    if method.uses_normal_map and mat.normal_map is not None:
+        n_map = shading.sample_normal(mat.normal_map, s.uv)
+    else:
+        n_map = np.broadcast_to([0.0, 0.0, 1.0], n.shape)
+    if mat.base_color_map is not None:
+        base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), s.uv)
+    else:
+        base = np.broadcast_to(np.asarray(mat.base_color, dtype=np.float64), n.shape)
+    color = shading.blinn_phong(n_map, l_t, h_t, base, mat.kd, mat.ks, mat.shininess,
+                                light.intensity, light.ambient)
+    return color, l_t
+
+
+def render(renderer: Renderer, scene: Scene, method: Method | str = "tbn", size=(800, 600)) -> Frame:
+    """The reference frame: color and light_t are float64, background pixels zero."""
+    method = get_method(method) if isinstance(method, str) else method
+    start = time.perf_counter()
+    s = visible_surface(renderer, scene, size, method.attributes)
+    color, l_t = shade(method, scene, s)
+    seconds = time.perf_counter() - start
+    return Frame(s.image(color, 0.0), s.mask, s.image(l_t, 0.0), seconds)
+
+
+def shade(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.ndarray]:
+    """fragment() with each pixel's own material (mesh.face_materials), as the renderer's
+    per-material draws do, and DOUBLE_SIDED's flip on back faces."""
+    mats, fm = scene.materials, scene.mesh.face_materials
+    if (fm is None or len(mats) == 1) and not scene.material.double_sided:
+        return fragment(method, scene, s)
+    ids = fm[s.triangle] if fm is not None and len(mats) > 1 else np.zeros(len(s.triangle), np.int64)
+    color, l_t = np.zeros((len(ids), 3)), np.zeros((len(ids), 3))
+    for k, mat in enumerate(mats):
+        sel = ids == k
+        if not sel.any():
+            continue
+        sub_mask = np.zeros_like(s.mask)
+        sub_mask[s.mask] = sel  # rows stay in row-major order, so Surface.image() still works
+        sub = replace(s, mask=sub_mask, triangle=s.triangle[sel], bary=s.bary[sel], position=s.position[sel],
+                      normal=s.normal[sel], uv=s.uv[sel], attributes={k2: v[sel] for k2, v in s.attributes.items()})
+        if mat.double_sided:
+            sub = flip_back_faces(scene, sub)
+        color[sel], l_t[sel] = fragment(method, scene.with_(material=mat), sub)
+    return color, l_t
+
+
+def flip_back_faces(scene: Scene, s: Surface) -> Surface:
+    """scene.frag's DOUBLE_SIDED: N and the whole vec4 tangent negated where the pixel's
+    triangle faces away from the eye. gl_FrontFacing is the sign of the triangle's winding
+    in window space (CCW = front), which for a triangle in front of a perspective camera is
+    the sign of dot(cross(p1 - p0, p2 - p0), eye - p)."""
+    sign = np.where(shading.front_facing(s, scene), 1.0, -1.0)[:, None]
+    attrs = dict(s.attributes)
+    if "tangent" in attrs:
+        attrs["tangent"] = attrs["tangent"] * sign
+    return replace(s, normal=s.normal * sign, attributes=attrs)

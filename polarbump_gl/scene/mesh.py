@@ -1,0 +1,146 @@
+"""Mesh: the geometry a normal-mapped frame needs, validated on construction."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from polarbump_gl.errors import InputError
+
+
+@dataclass
+class Mesh:
+    """Triangle mesh in world space.
+
+    uvs follow the OpenGL convention (v = 0 at the bottom of the image).
+    tangents, when supplied, are (V, 4): xyz unit, w = +-1 with B = w * cross(N, T).
+    face_materials, when supplied, is (F,) int: face f is shaded with
+    Scene.materials[face_materials[f]]; None means every face uses Scene.material.
+    """
+
+    positions: np.ndarray
+    normals: np.ndarray
+    uvs: np.ndarray
+    indices: np.ndarray
+    tangents: np.ndarray | None = None
+    name: str = "mesh"
+    face_materials: np.ndarray | None = None
+
+    def __post_init__(self):
+        self.positions = np.asarray(self.positions, dtype=np.float64).reshape(-1, 3)
+        self.uvs = np.asarray(self.uvs, dtype=np.float64).reshape(-1, 2)
+        self.indices = np.asarray(self.indices, dtype=np.int64).reshape(-1, 3)
+        _validate_faces(self)  # before smooth_normals indexes with them
+        if self.normals is None:
+            self.normals = smooth_normals(self.positions, self.indices)
+        self.normals = np.asarray(self.normals, dtype=np.float64).reshape(-1, 3)
+        length = np.linalg.norm(self.normals, axis=1)
+        if len(self.normals) == len(self.positions) and np.any(length == 0):
+            # a zero normal from a file (often beside a degenerate face): use the smooth one there
+            zero = length == 0
+            self.normals = self.normals.copy()
+            self.normals[zero] = smooth_normals(self.positions, self.indices)[zero]
+        if self.tangents is not None:
+            self.tangents = np.asarray(self.tangents, dtype=np.float64).reshape(-1, 4)
+        if self.face_materials is not None:
+            self.face_materials = np.asarray(self.face_materials, dtype=np.int64).reshape(-1)
+        validate(self)
+
+    def derived(self, name: str, make):
+        """make(self), computed once per Mesh and kept with it (it dies with the mesh): data
+        derived from arrays that do not change after construction (tangents, polar axes)."""
+        cache = self.__dict__.setdefault("_derived", {})
+        if name not in cache:
+            cache[name] = make(self)
+        return cache[name]
+
+    @cached_property
+    def bounds(self) -> np.ndarray:
+        """(2, 3) min and max corner. Cached: a Mesh is validated once, on construction, and its
+        arrays are not to be changed after (make a new Mesh, as transformed() does)."""
+        return np.stack([self.positions.min(axis=0), self.positions.max(axis=0)])
+
+    def transformed(self, matrix: np.ndarray) -> "Mesh":
+        """The mesh under a 4x4 affine transform; normals by the inverse-transpose."""
+        m = np.asarray(matrix, dtype=np.float64)
+        lin = m[:3, :3]
+        pos = self.positions @ lin.T + m[:3, 3]
+        nrm = _unit(self.normals @ np.linalg.inv(lin))  # row vectors: n' = n M^-1 == (M^-T n)^T
+        tan = None
+        if self.tangents is not None:
+            flip = np.sign(np.linalg.det(lin)) or 1.0  # a mirror flips handedness
+            tan = np.column_stack([_unit(self.tangents[:, :3] @ lin.T), self.tangents[:, 3] * flip])
+        return Mesh(pos, nrm, self.uvs.copy(), self.indices.copy(), tan, self.name,
+                    None if self.face_materials is None else self.face_materials.copy())
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    return v / np.where(n > 0, n, 1.0)
+
+
+def smooth_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals; a vertex touching only zero-area faces gets +Z."""
+    p = positions[indices]
+    face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # length = 2 * area
+    acc = np.zeros_like(positions)
+    for k in range(3):
+        np.add.at(acc, indices[:, k], face_n)
+    length = np.linalg.norm(acc, axis=1)
+    acc[length == 0] = (0.0, 0.0, 1.0)
+    return _unit(acc)
+
+
+def _validate_faces(mesh: Mesh) -> None:
+    nv = len(mesh.positions)
+    if len(mesh.indices) == 0:
+        raise InputError(mesh.name, "mesh has no faces")
+    lo, hi = int(mesh.indices.min()), int(mesh.indices.max())
+    if lo < 0 or hi >= nv:
+        raise InputError(mesh.name, f"face index {hi if hi >= nv else lo} out of range for {nv} vertices")
+
+
+def validate(mesh: Mesh) -> None:
+    src = mesh.name
+    nv = len(mesh.positions)
+    _validate_faces(mesh)
+    if len(mesh.uvs) != nv:
+        raise InputError(src, "mesh has no UV coordinates (normal mapping needs them)"
+                         if len(mesh.uvs) == 0 else f"{len(mesh.uvs)} UVs for {nv} vertices")
+    if len(mesh.normals) != nv:
+        raise InputError(src, f"{len(mesh.normals)} normals for {nv} vertices")
+    for label, arr in (("vertex positions", mesh.positions), ("normals", mesh.normals),
+                       ("UVs", mesh.uvs), ("tangents", mesh.tangents)):
+        if arr is not None and not np.isfinite(arr).all():
+            bad = int(np.flatnonzero(~np.isfinite(arr).all(axis=1))[0])
+            raise InputError(src, f"NaN or Inf in {label} (first at vertex {bad})")
+    if mesh.tangents is not None and len(mesh.tangents) != nv:
+        raise InputError(src, f"{len(mesh.tangents)} tangents for {nv} vertices")
+    fm = mesh.face_materials
+    if fm is not None and (len(fm) != len(mesh.indices) or fm.min() < 0):
+        raise InputError(src, f"face_materials needs one index >= 0 per face ({len(fm)} for "
+                              f"{len(mesh.indices)} faces)")
+
+
+def merge(meshes: list[Mesh], name: str) -> Mesh:
+    """One mesh from several; tangents are kept only when every part has them, and
+    face_materials when any part has them (a part without counts as material 0)."""
+    if len(meshes) == 1:
+        m = meshes[0]
+        return Mesh(m.positions, m.normals, m.uvs, m.indices, m.tangents, name, m.face_materials)
+    offsets = np.cumsum([0] + [len(m.positions) for m in meshes[:-1]])
+    tangents = None
+    if all(m.tangents is not None for m in meshes):
+        tangents = np.concatenate([m.tangents for m in meshes])
+    return Mesh(
+        np.concatenate([m.positions for m in meshes]),
+        np.concatenate([m.normals for m in meshes]),
+        np.concatenate([m.uvs for m in meshes]),
+        np.concatenate([m.indices + o for m, o in zip(meshes, offsets)]),
+        tangents,
+        name,
+        None if all(m.face_materials is None for m in meshes) else np.concatenate(
+            [m.face_materials if m.face_materials is not None else np.zeros(len(m.indices), np.int64)
+             for m in meshes]),
+    )

@@ -1,0 +1,32 @@
+"""Scene: what one frame needs, and nothing more."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+from polarbump_gl.scene.camera import Camera
+from polarbump_gl.scene.light import Light
+from polarbump_gl.scene.material import Material
+from polarbump_gl.scene.mesh import Mesh
+
+
+@dataclass
+class Scene:
+    mesh: Mesh
+    material: Material = field(default_factory=Material)
+    light: Light = field(default_factory=Light)
+    camera: Camera | None = None  # None: Camera.framing(mesh.positions)
+    name: str = "scene"
+    # Materials 1, 2, ... for a mesh with face_materials; `material` is number 0.
+    extra_materials: tuple[Material, ...] = ()
+
+    def __post_init__(self):
+        if self.camera is None:
+            self.camera = Camera.framing(self.mesh.positions)
+
+    @property
+    def materials(self) -> list[Material]:
+        """Every material, numbered as mesh.face_materials numbers them."""
+        return [self.material, *self.extra_materials]
+
+    def with_(self, **changes) -> "Scene":
+        return replace(self, **changes)

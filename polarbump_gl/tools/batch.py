@@ -1,0 +1,332 @@
+"""render.py batch LIST.json: many scenes, methods and turntables from one description.
+
+LIST.json is a list of items, or {"defaults": {...}, "items": [...]}; each item is a set of
+render-command options without the leading dashes, and "defaults" applies to every item:
+
+    {"defaults": {"size": "320x240", "method": "tbn,polar"},
+     "items": [
+       {"mesh": "models/duck.glb", "turntable": 36},
+       {"scene": "torus", "method": "all", "name": "torus-all"},
+       {"mesh": "wall.obj", "height-map": "wall_h.png", "bump-strength": 6, "eye": [0, 0, 3]}]}
+
+Values are strings or numbers; a list is joined with commas (eye, target, light-dir, ...);
+true sets a flag. "name" (default: the mesh's stem or the scene's name) names the outputs
+OUT/NAME_METHOD.png, or OUT/NAME_METHOD_000.png ... with "turntable". "output" instead gives
+the PNG path (relative to OUT), with _METHOD added when there are several methods. Input
+paths (mesh, normal-map, height-map) are relative to the JSON file.
+
+Each frame is written to a temporary name and renamed, so a frame under its final name is
+complete: --resume skips those. An item that fails (a corrupt GLB, a bad option, a greyscale
+normal map, ...) is reported at the end with its reason and the batch goes on; the exit code
+is then 1. With --jobs J, J worker processes render, each with its own GL context.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing
+import os
+import sys
+import time
+import types
+from dataclasses import dataclass
+from pathlib import Path
+
+from polarbump_gl.errors import InputError, PolarbumpError
+from polarbump_gl.progress import Progress
+
+PATH_KEYS = ("mesh", "normal-map", "height-map")  # relative to the JSON file
+OUT_KEYS = ("output", "save-float")               # relative to --out
+
+
+# -- turntable cameras ------------------------------------------------------
+def turntable_camera(camera, index: int, frames: int):
+    """`camera` with its eye turned index/frames of a full turn about camera.up, round the target."""
+    from polarbump_gl.builtin.primitives import rotation
+    from polarbump_gl.scene.camera import Camera
+
+    rot = rotation(camera.up, 360.0 * index / frames)[:3, :3]
+    return Camera(camera.target + rot @ (camera.eye - camera.target), camera.target, camera.up, camera.fov_y)
+
+
+def frame_digits(frames: int) -> int:
+    return max(3, len(str(frames - 1)))
+
+
+def frame_path(path: Path, index: int | None, frames: int) -> Path:
+    """path, or path with _INDEX (zero-padded) before the suffix for a turntable frame."""
+    if index is None:
+        return path
+    return path.with_name(f"{path.stem}_{index:0{frame_digits(frames)}d}{path.suffix}")
+
+
+def check_turntable(n) -> int:
+    if n is None or not 1 <= int(n) <= 100000:
+        raise InputError("--turntable", f"expected a number of frames from 1 to 100000, got {n}")
+    return int(n)
+
+
+def render_turntable(args, scene, methods) -> int:
+    """The render command's --turntable N: N frames per method, in this process."""
+    from polarbump_gl.tools.cli import guard_inputs, make_renderer, output_path
+    from polarbump_gl.formats.image import save_frame
+
+    n = check_turntable(args.turntable)
+    many = len(methods) > 1
+    jobs = []
+    for m in methods:
+        png = output_path(args.output, scene.name, m.name, many)
+        npy = output_path(args.save_float, scene.name, m.name, many, ".npy") if args.save_float else None
+        for i in range(n):
+            jobs.append((m, i, frame_path(png, i, n), frame_path(npy, i, n) if npy else None))
+    guard_inputs([j[2] for j in jobs] + [j[3] for j in jobs if j[3]],
+                 [args.mesh, args.normal_map, getattr(args, "height_map", None)])
+    renderer = make_renderer(args)
+    progress = Progress(len(jobs), "frames")
+    start = time.perf_counter()
+    for m, i, png, npy in jobs:
+        frame = renderer.render(scene.with_(camera=turntable_camera(scene.camera, i, n)), m, args.size, args.filter)
+        save_frame(frame, png, npy, args.background)
+        progress.update()
+    for m in methods:
+        first = [j[2] for j in jobs if j[0] is m]
+        print(f"{m.name:<12} {n} frames  -> {first[0]} .. {first[-1].name}")
+    print(f"{len(jobs)} frames in {time.perf_counter() - start:.2f} s")
+    return 0
+
+
+# -- the batch description ---------------------------------------------------------------
+@dataclass
+class Item:
+    index: int
+    label: str               # what the report calls it
+    args: object = None      # the parsed render options
+    name: str = ""
+    error: str | None = None
+
+
+@dataclass
+class Task:
+    item: int
+    method: str
+    frame: int | None
+    frames: int
+    png: Path
+    npy: Path | None
+
+
+def _raise_usage(self, message):
+    raise InputError("options", message)
+
+
+def item_parser():
+    from polarbump_gl.tools.cli import build_render_parser
+
+    p = build_render_parser()
+    p.error = types.MethodType(_raise_usage, p)  # a bad option fails the item, not the batch
+    return p
+
+
+def item_argv(options: dict, base: Path, out: Path) -> list[str]:
+    argv = []
+    for key, value in options.items():
+        if key == "name":
+            continue
+        flag = key.replace("_", "-")
+        if value is False or value is None:
+            continue
+        if value is True:
+            argv.append(f"--{flag}")
+            continue
+        if isinstance(value, list):
+            value = ",".join(str(v) for v in value)
+        text = str(value)
+        if flag in PATH_KEYS:
+            text = str(base / text)
+        elif flag in OUT_KEYS:
+            text = str(out / text)
+        argv += [f"--{flag}", text]
+    return argv
+
+
+def read_list(path: Path) -> tuple[dict, list]:
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as err:
+        raise InputError(path, f"cannot read ({err.strerror or err})") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as err:
+        raise InputError(path, f"not valid JSON ({err})") from None
+    if isinstance(doc, list):
+        doc = {"items": doc}
+    if not isinstance(doc, dict) or not isinstance(doc.get("items"), list):
+        raise InputError(path, 'expected a list of items or {"defaults": {...}, "items": [...]}')
+    defaults = doc.get("defaults", {})
+    if not isinstance(defaults, dict):
+        raise InputError(path, '"defaults" must be an object')
+    unknown = set(doc) - {"defaults", "items"}
+    if unknown:
+        raise InputError(path, f"unknown top-level keys {sorted(unknown)}")
+    return defaults, doc["items"]
+
+
+def plan(list_path: Path, out: Path, resume: bool) -> tuple[list[Item], list[Task], int]:
+    """Items (failed ones carry their reason), the frames to render, and how many were skipped."""
+    from polarbump_gl.tools.cli import output_path
+    from polarbump_gl.methods.registry import parse_methods
+
+    defaults, raw = read_list(list_path)
+    parser = item_parser()
+    items, tasks, skipped, owners = [], [], 0, {}
+    for k, options in enumerate(raw):
+        label = f"item {k}"
+        if not isinstance(options, dict):
+            items.append(Item(k, label, error="an item must be a JSON object of options"))
+            continue
+        merged = {**defaults, **options}
+        src = merged.get("mesh") or merged.get("scene") or "default scene"
+        item = Item(k, f"{label} ({merged.get('name') or src})")
+        items.append(item)
+        try:
+            args = parser.parse_args(item_argv(merged, list_path.parent, out))
+            methods = parse_methods(args.method)
+            frames = check_turntable(args.turntable) if args.turntable is not None else 1
+            name = str(merged.get("name") or (Path(args.mesh).stem if args.mesh else args.scene or "default"))
+            many = len(methods) > 1
+            mine = []
+            for m in methods:
+                png = output_path(args.output, name, m.name, many)
+                png = png if args.output is not None else out / png.name
+                npy = output_path(args.save_float, name, m.name, many, ".npy") if args.save_float else None
+                for i in (range(frames) if args.turntable is not None else [None]):
+                    mine.append(Task(k, m.name, i, frames, frame_path(png, i, frames),
+                                     frame_path(npy, i, frames) if npy else None))
+            for t in mine:
+                for p in (t.png, t.npy):
+                    if p is not None and p.resolve() in owners:
+                        raise InputError(p, f"also written by item {owners[p.resolve()]}; give this item "
+                                            'its own "name" or "output"')
+            for t in mine:
+                for p in (t.png, t.npy):
+                    if p is not None:
+                        owners[p.resolve()] = k
+        except PolarbumpError as err:
+            item.error = str(err)
+            continue
+        item.args, item.name = args, name
+        for t in mine:
+            if resume and t.png.is_file() and (t.npy is None or t.npy.is_file()):
+                skipped += 1
+            else:
+                tasks.append(t)
+    return items, tasks, skipped
+
+
+# -- workers ------------------------------------------------------------------------------
+_STATE: dict = {"renderer": None, "backend": "auto", "items": {}, "scenes": {}}
+
+
+def _init_worker(backend: str, items: dict, threads: int | None) -> None:
+    if threads and "LP_NUM_THREADS" not in os.environ:
+        os.environ["LP_NUM_THREADS"] = str(threads)  # read by llvmpipe when the context is made
+    keep = _STATE["renderer"] if _STATE["backend"] == backend else None  # one context per process
+    _STATE.update(renderer=keep, backend=backend, items=items, scenes={})
+
+
+def _scene(item: int):
+    """The item's scene, built once per worker; a failure is kept so later frames fail fast."""
+    from polarbump_gl.tools.cli import scene_from_args
+
+    cache = _STATE["scenes"]
+    if item not in cache:
+        if len(cache) >= 2:
+            cache.pop(next(iter(cache)))
+        try:
+            cache[item] = scene_from_args(_STATE["items"][item])
+        except PolarbumpError as err:
+            cache[item] = err
+    hit = cache[item]
+    if isinstance(hit, Exception):
+        raise hit
+    return hit
+
+
+def _render_task(task: Task) -> tuple[Task, str | None]:
+    from polarbump_gl.formats.image import save_frame
+    from polarbump_gl.gl.renderer import Renderer
+
+    try:
+        if _STATE["renderer"] is None:
+            _STATE["renderer"] = Renderer(backend=_STATE["backend"])
+        args = _STATE["items"][task.item]
+        scene = _scene(task.item)
+        if task.frame is not None:
+            scene = scene.with_(camera=turntable_camera(scene.camera, task.frame, task.frames))
+        frame = _STATE["renderer"].render(scene, task.method, args.size, args.filter)
+        save_frame(frame, task.png, task.npy, args.background)
+        return task, None
+    except PolarbumpError as err:
+        return task, str(err)
+    except Exception as err:  # a failed item must not stop the batch; report what it was
+        return task, f"{type(err).__name__}: {err}"
+
+
+def run_batch(list_path: Path, out: Path, jobs: int = 1, resume: bool = False, backend: str = "auto",
+              threads: int | None = None, stream=None) -> tuple[list[Item], int, int]:
+    """Render everything; returns (items, frames written, frames skipped)."""
+    items, tasks, skipped = plan(Path(list_path), Path(out), resume)
+    arg_map = {it.index: it.args for it in items if it.error is None}
+    failed: dict[int, str] = {}
+    written = 0
+    progress = Progress(len(tasks), "frames", stream=stream)
+
+    def collect(result):
+        nonlocal written
+        task, error = result
+        if error is None:
+            written += 1
+        else:
+            failed.setdefault(task.item, error)
+        progress.update()
+
+    if tasks and jobs <= 1:
+        _init_worker(backend, arg_map, threads)
+        for t in tasks:
+            collect(_render_task(t))
+    elif tasks:
+        spawn = multiprocessing.get_context("spawn")  # never fork a process that may hold a GL context
+        with spawn.Pool(jobs, _init_worker, (backend, arg_map, threads)) as pool:
+            for result in pool.imap_unordered(_render_task, tasks, chunksize=1):
+                collect(result)
+    for it in items:
+        if it.error is None and it.index in failed:
+            it.error = failed[it.index]
+    return items, written, skipped
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("list", type=Path, metavar="LIST.json", help="the batch description (see above)")
+    p.add_argument("--out", type=Path, default=Path("out/batch"), help="output folder (default out/batch)")
+    p.add_argument("--jobs", "-j", type=int, default=1, metavar="J",
+                   help="worker processes, each with its own GL context (default 1)")
+    p.add_argument("--resume", action="store_true", help="skip frames already written under their final name")
+    p.add_argument("--threads", type=int, metavar="T",
+                   help="llvmpipe threads per worker (LP_NUM_THREADS; default Mesa's, one per core)")
+    from polarbump_gl.gl.context import BACKENDS
+    p.add_argument("--backend", choices=BACKENDS, default="auto",
+                   help="GL backend of every worker (default auto)")
+
+
+def run(args) -> int:
+    if args.jobs < 1:
+        raise InputError("--jobs", f"expected at least 1, got {args.jobs}")
+    start = time.perf_counter()
+    items, written, skipped = run_batch(args.list, args.out, args.jobs, args.resume, args.backend, args.threads)
+    seconds = time.perf_counter() - start
+    print(f"{written} frames written, {skipped} skipped (already complete) in {seconds:.2f} s "
+          f"with {args.jobs} job{'s' if args.jobs > 1 else ''} -> {args.out}")
+    bad = [it for it in items if it.error is not None]
+    for it in bad:
+        print(f"render.py batch: failed: {it.label}: {it.error}", file=sys.stderr)
+    if bad:
+        print(f"render.py batch: {len(bad)} of {len(items)} items failed", file=sys.stderr)
+    return 1 if bad else 0
