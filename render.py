@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """Render normal-mapped meshes headlessly; see `python render.py --help`."""
+
 import sys
 
 from polarbump_gl.tools.cli import main

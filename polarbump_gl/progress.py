@@ -1,5 +1,6 @@
 """Progress of long work on stderr: a one-line bar on a terminal, a line per tenth elsewhere
 (a log file, CI), so long runs show they are alive without flooding a log."""
+
 from __future__ import annotations
 
 import sys

@@ -1,4 +1,5 @@
 """Shared fixtures: one GL context (and Renderer) for the whole session, as moderngl's tests do."""
+
 import pytest
 
 from polarbump_gl.gl.renderer import Renderer

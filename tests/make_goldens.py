@@ -6,13 +6,14 @@
   bounds tests/test_reference.py holds each method to, so they cannot grow silently.
 Run it only after a deliberate change, and say why in the commit message.
 """
+
 import argparse
 import json
 
 from PIL import Image
 
-from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.gl.renderer import Renderer
+from polarbump_gl.methods.registry import METHODS
 
 from . import regress
 
@@ -26,8 +27,9 @@ def bound_entry(st: dict) -> dict:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m tests.make_goldens", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        prog="python -m tests.make_goldens", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("--methods", help="comma list: only re-measure these methods' bounds (others kept)")
     args = ap.parse_args(argv)
     renderer = Renderer()
@@ -43,9 +45,13 @@ def main(argv=None) -> int:
         for method in chosen:
             m = regress.measure(renderer, scene_name, method)
             bounds.setdefault(scene_name, {})[method] = {
-                "implementation": bound_entry(m["implementation"]), "method": bound_entry(m["method"])}
-            print(f"{scene_name:15s} {method:22s} impl max {m['implementation']['all']['max_levels']:8.3f}  "
-                  f"method p99.9 {m['method']['all']['p99_9_levels']:8.3f} levels")
+                "implementation": bound_entry(m["implementation"]),
+                "method": bound_entry(m["method"]),
+            }
+            print(
+                f"{scene_name:15s} {method:22s} impl max {m['implementation']['all']['max_levels']:8.3f}  "
+                f"method p99.9 {m['method']['all']['p99_9_levels']:8.3f} levels"
+            )
     regress.BOUNDS_FILE.write_text(json.dumps(bounds, indent=1, sort_keys=True) + "\n")
     print(f"wrote {regress.BOUNDS_FILE}")
     return 0

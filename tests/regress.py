@@ -1,4 +1,5 @@
 """What the regression tests and `python -m tests.make_goldens` share: scenes, sizes, measures."""
+
 from __future__ import annotations
 
 import json
@@ -7,10 +8,10 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl.reference import frame as reference
-from polarbump_gl.tools.compare import error_stats, pixel_error
-from polarbump_gl.formats.image import heatmap, save_png, to_srgb8
 from polarbump_gl.builtin.scenes import builtin_scene
+from polarbump_gl.formats.image import heatmap, save_png, to_srgb8
+from polarbump_gl.metrics import error_stats, pixel_error
+from polarbump_gl.reference import frame as reference
 
 GOLDEN_DIR = Path(__file__).resolve().parent / "goldens"
 BOUNDS_FILE = GOLDEN_DIR / "method_bounds.json"
@@ -34,8 +35,7 @@ def measure(renderer, scene_name: str, method: str) -> dict:
     gl = renderer.render(sc, method, SIZE, "bilinear", write_light_t=True)
     ref = reference.render(renderer, sc, method, SIZE)
     ref_tbn = ref if method == "tbn" else reference.render(renderer, sc, "tbn", SIZE)
-    return {"implementation": error_stats(gl, ref), "method": error_stats(gl, ref_tbn),
-            "frames": (gl, ref, ref_tbn)}
+    return {"implementation": error_stats(gl, ref), "method": error_stats(gl, ref_tbn), "frames": (gl, ref, ref_tbn)}
 
 
 def golden_path(scene_name: str, method: str) -> Path:

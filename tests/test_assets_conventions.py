@@ -1,6 +1,7 @@
 """Real-asset conventions: glTF tangents, normalTexture scale and texCoord, doubleSided, node
 transforms, several materials; OBJ/MTL maps; height maps; bad normal-map images; the
 normal-tangent validation scene. Each test checks a lighting result worked out by hand."""
+
 import logging
 
 import numpy as np
@@ -8,19 +9,18 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.builtin import primitives as assets
-
-from polarbump_gl.tools import cli
-
-from polarbump_gl.reference import frame as reference
-
-from polarbump_gl.tools import validation
-from polarbump_gl.scene.camera import Camera
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.heightmap import height_to_normal
-from polarbump_gl.scene.light import Light
 from polarbump_gl.formats.loader import parse_texture_statement, scene_from_file
 from polarbump_gl.formats.textures import srgb_to_linear
+from polarbump_gl.reference import frame as reference
+from polarbump_gl.scene.camera import Camera
+from polarbump_gl.scene.light import Light
+from polarbump_gl.tools import cli, make_assets, validation
+
 from .test_gltf import Builder, glb_bytes, png_bytes
+
+pytestmark = pytest.mark.gl
 
 SIZE = (64, 64)
 # A quad of side 2 in z = 0 facing +Z; glTF UVs have v down, so the bottom-left corner has v = 1.
@@ -43,8 +43,18 @@ def diffuse(scene, n_world, material=None):
     return scene.light.ambient * c + scene.light.intensity * m.kd * c * max(0.0, float(n_world @ scene.light.direction))
 
 
-def quad_glb(tmp_path, name="q.glb", tangent=None, texel=TILT, scale=None, texcoord=0, double_sided=False,
-             node=None, second=False, drop_uv1=False):
+def quad_glb(
+    tmp_path,
+    name="q.glb",
+    tangent=None,
+    texel=TILT,
+    scale=None,
+    texcoord=0,
+    double_sided=False,
+    node=None,
+    second=False,
+    drop_uv1=False,
+):
     """A GLB quad with a constant normal map; optional TANGENT, normalTexture.scale/texCoord,
     doubleSided, node transform, and a second primitive (material 1, untextured) to the right."""
     b = Builder()
@@ -64,21 +74,45 @@ def quad_glb(tmp_path, name="q.glb", tangent=None, texel=TILT, scale=None, texco
     normal = {"index": 0, "texCoord": texcoord}
     if scale is not None:
         normal["scale"] = scale
-    mats = [{"name": "bumpy", "doubleSided": double_sided, "normalTexture": normal,
-             "pbrMetallicRoughness": {"baseColorFactor": [1, 0.25, 0.25, 1]}}]
+    mats = [
+        {
+            "name": "bumpy",
+            "doubleSided": double_sided,
+            "normalTexture": normal,
+            "pbrMetallicRoughness": {"baseColorFactor": [1, 0.25, 0.25, 1]},
+        }
+    ]
     images = [{"bufferView": b.view(png_bytes(img)), "mimeType": "image/png"}]
     textures = [{"source": 0}]
     if second:
         grey = np.full((1, 1, 3), 128, np.uint8)
         images.append({"bufferView": b.view(png_bytes(grey)), "mimeType": "image/png"})
         textures.append({"source": 1})
-        prims.append({"attributes": {"POSITION": b.add(QUAD + [2.2, 0, 0]), "NORMAL": b.add(np.tile([0, 0, 1.0], (4, 1))),
-                                     "TEXCOORD_0": b.add(GLTF_UV)},
-                      "indices": b.add(np.array([0, 1, 2, 0, 2, 3]), 5123), "material": 1})
-        mats.append({"name": "plain", "pbrMetallicRoughness": {"baseColorFactor": [0.5, 1, 1, 1],
-                                                               "baseColorTexture": {"index": 1}}})
-    doc = b.doc(meshes=[{"primitives": prims}], nodes=[node or {"mesh": 0}], scenes=[{"nodes": [0]}],
-                images=images, textures=textures, materials=mats)
+        prims.append(
+            {
+                "attributes": {
+                    "POSITION": b.add(QUAD + [2.2, 0, 0]),
+                    "NORMAL": b.add(np.tile([0, 0, 1.0], (4, 1))),
+                    "TEXCOORD_0": b.add(GLTF_UV),
+                },
+                "indices": b.add(np.array([0, 1, 2, 0, 2, 3]), 5123),
+                "material": 1,
+            }
+        )
+        mats.append(
+            {
+                "name": "plain",
+                "pbrMetallicRoughness": {"baseColorFactor": [0.5, 1, 1, 1], "baseColorTexture": {"index": 1}},
+            }
+        )
+    doc = b.doc(
+        meshes=[{"primitives": prims}],
+        nodes=[node or {"mesh": 0}],
+        scenes=[{"nodes": [0]}],
+        images=images,
+        textures=textures,
+        materials=mats,
+    )
     p = tmp_path / name
     p.write_bytes(glb_bytes(doc, b.bin))
     return p
@@ -88,8 +122,9 @@ def lit(scene, eye=(0.0, 0.0, 3.0), light=(0.6, 0.3, 0.75), target=(0.0, 0.0, 0.
     """The scene with a head-on camera, a fixed light and no specular term."""
     for m in scene.materials:
         m.ks = 0.0
-    return scene.with_(camera=Camera(np.array(eye, float), np.array(target, float), up, 40.0),
-                       light=Light(np.array(light)))
+    return scene.with_(
+        camera=Camera(np.array(eye, float), np.array(target, float), up, 40.0), light=Light(np.array(light))
+    )
 
 
 def centre(renderer, scene, method="tbn"):
@@ -133,7 +168,9 @@ def test_double_sided_flips_n_t_and_b(renderer, tmp_path, double_sided):
     got = centre(renderer, back)
     n_t = decoded(TILT)
     if double_sided:  # N, T, B all negated: the perturbed normal is -(n.x T + n.y B + n.z N)
-        expected = diffuse(back, -(n_t[0] * np.array([1, 0, 0]) + n_t[1] * np.array([0, 1, 0]) + n_t[2] * np.array([0, 0, 1])))
+        expected = diffuse(
+            back, -(n_t[0] * np.array([1, 0, 0]) + n_t[1] * np.array([0, 1, 0]) + n_t[2] * np.array([0, 0, 1]))
+        )
     else:  # the front's frame: the light is below its horizon, so ambient only
         expected = back.light.ambient * np.asarray(back.material.base_color)
     np.testing.assert_allclose(got, expected, atol=F32)
@@ -166,8 +203,9 @@ def test_node_transform_with_mirror(renderer, tmp_path):
 
 
 def test_several_primitives_and_materials(renderer, tmp_path):
-    scene = lit(scene_from_file(quad_glb(tmp_path, tangent=(1, 0, 0, 1), second=True)),
-                eye=(1.1, 0, 5.0), target=(1.1, 0, 0))
+    scene = lit(
+        scene_from_file(quad_glb(tmp_path, tangent=(1, 0, 0, 1), second=True)), eye=(1.1, 0, 5.0), target=(1.1, 0, 0)
+    )
     assert [m.name for m in scene.materials] == ["bumpy", "plain"]
     np.testing.assert_array_equal(np.bincount(scene.mesh.face_materials), [2, 2])
     plain = scene.materials[1]
@@ -188,8 +226,11 @@ def test_several_primitives_and_materials(renderer, tmp_path):
 def test_missing_normals_are_flat_and_missing_uv_sets_are_refused(tmp_path):
     b = Builder()
     tri = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 1]], float)
-    doc = b.doc(meshes=[{"primitives": [{"attributes": {"POSITION": b.add(tri), "TEXCOORD_0": b.add(GLTF_UV[:3])}}]}],
-                nodes=[{"mesh": 0}], scenes=[{"nodes": [0]}])
+    doc = b.doc(
+        meshes=[{"primitives": [{"attributes": {"POSITION": b.add(tri), "TEXCOORD_0": b.add(GLTF_UV[:3])}}]}],
+        nodes=[{"mesh": 0}],
+        scenes=[{"nodes": [0]}],
+    )
     (tmp_path / "flat.glb").write_bytes(glb_bytes(doc, b.bin))
     mesh = scene_from_file(tmp_path / "flat.glb").mesh
     face_n = np.cross(tri[1] - tri[0], tri[2] - tri[0])
@@ -211,14 +252,15 @@ def _two_material_obj(tmp_path):
     (tmp_path / "sub" / "m.mtl").write_text(
         "newmtl a\nKd 0.5 0.5 0.5\nnorm tex/n.png\n"
         "newmtl b\nmap_Bump -bm 0.5 tex/h.png\nmap_Kd -o 0 0 kd.png\nNs 12\n"
-        "newmtl c\nnorm tex/missing.png\n")
+        "newmtl c\nnorm tex/missing.png\n"
+    )
     lines = ["mtllib sub/m.mtl"]
-    for k, x in enumerate((-2.2, 0.0, 2.2)):
+    for x in (-2.2, 0.0, 2.2):
         lines += [f"v {x + dx} {dy} 0" for dx, dy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
     lines += ["vt 0 0", "vt 1 0", "vt 1 1", "vt 0 1", "vn 0 0 1"]
     for k, name in enumerate("abc"):
         o = 4 * k
-        lines += [f"usemtl {name}", f"f {o+1}/1/1 {o+2}/2/1 {o+3}/3/1", f"f {o+1}/1/1 {o+3}/3/1 {o+4}/4/1"]
+        lines += [f"usemtl {name}", f"f {o + 1}/1/1 {o + 2}/2/1 {o + 3}/3/1", f"f {o + 1}/1/1 {o + 3}/3/1 {o + 4}/4/1"]
     (tmp_path / "m.obj").write_text("\n".join(lines) + "\n")
     return tmp_path / "m.obj"
 
@@ -251,8 +293,9 @@ def test_texture_statement_options():
 def test_map_bump_holding_a_normal_map_is_used_as_one(tmp_path, caplog):
     Image.fromarray(np.zeros((4, 4, 3), np.uint8) + np.array(TILT, np.uint8), "RGB").save(tmp_path / "n.png")
     (tmp_path / "m.mtl").write_text("newmtl a\nmap_Bump -bm 1 n.png\n")
-    (tmp_path / "m.obj").write_text("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
-                                    "usemtl a\nf 1/1 2/2 3/3\n")
+    (tmp_path / "m.obj").write_text(
+        "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl a\nf 1/1 2/2 3/3\n"
+    )
     with caplog.at_level(logging.WARNING, logger="polarbump_gl"):
         scene = scene_from_file(tmp_path / "m.obj")
     assert any("normal map" in r.getMessage() for r in caplog.records)
@@ -264,10 +307,38 @@ def test_height_map_option_gives_the_analytic_normal(tmp_path, capsys):
     ramp = (np.abs(np.arange(64) - 32) * 4).astype(np.uint8)
     Image.fromarray(np.tile(ramp, (64, 1)), "L").save(tmp_path / "h.png")
     npy = tmp_path / "f.npy"
-    code = cli.main(["--scene", "plane", "--height-map", str(tmp_path / "h.png"), "--bump-strength", str(255 / 8),
-                     "--method", "tbn", "--size", "64x64", "--eye", "0,0,3", "--target", "0,0,0",
-                     "--light-dir", "0,0,1", "--ks", "0", "--ambient", "0", "--kd", "1", "--filter", "bilinear",
-                     "-o", str(tmp_path / "x.png"), "--save-float", str(npy)])
+    code = cli.main(
+        [
+            "--scene",
+            "plane",
+            "--height-map",
+            str(tmp_path / "h.png"),
+            "--bump-strength",
+            str(255 / 8),
+            "--method",
+            "tbn",
+            "--size",
+            "64x64",
+            "--eye",
+            "0,0,3",
+            "--target",
+            "0,0,0",
+            "--light-dir",
+            "0,0,1",
+            "--ks",
+            "0",
+            "--ambient",
+            "0",
+            "--kd",
+            "1",
+            "--filter",
+            "bilinear",
+            "-o",
+            str(tmp_path / "x.png"),
+            "--save-float",
+            str(npy),
+        ]
+    )
     assert code == 0
     f = np.load(npy)
     # the plane repeats its UVs twice: u = 0.25 .. 0.5 of a tile is texels 16..32, the rising
@@ -283,8 +354,18 @@ def test_height_map_option_gives_the_analytic_normal(tmp_path, capsys):
 def test_height_and_normal_map_together_is_refused(tmp_path, capsys):
     Image.new("L", (4, 4), 0).save(tmp_path / "h.png")
     Image.new("RGB", (4, 4), (128, 128, 255)).save(tmp_path / "n.png")
-    code = cli.main(["--scene", "plane", "--height-map", str(tmp_path / "h.png"), "--normal-map",
-                     str(tmp_path / "n.png"), "-o", str(tmp_path / "x.png")])
+    code = cli.main(
+        [
+            "--scene",
+            "plane",
+            "--height-map",
+            str(tmp_path / "h.png"),
+            "--normal-map",
+            str(tmp_path / "n.png"),
+            "-o",
+            str(tmp_path / "x.png"),
+        ]
+    )
     assert code == 2 and "not both" in capsys.readouterr().err
 
 
@@ -292,8 +373,9 @@ def test_height_and_normal_map_together_is_refused(tmp_path, capsys):
 def _obj_with_norm(tmp_path, image: Image.Image, name: str):
     image.save(tmp_path / name)
     (tmp_path / "m.mtl").write_text(f"newmtl a\nnorm {name}\n")
-    (tmp_path / "m.obj").write_text("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
-                                    "usemtl a\nf 1/1 2/2 3/3\n")
+    (tmp_path / "m.obj").write_text(
+        "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nusemtl a\nf 1/1 2/2 3/3\n"
+    )
     return tmp_path / "m.obj"
 
 
@@ -305,7 +387,8 @@ def test_rgba_normal_map_ignores_alpha(tmp_path):
 
 def test_palette_normal_map_uses_its_colours(tmp_path):
     img = Image.fromarray(np.zeros((2, 2, 3), np.uint8) + np.array(TILT, np.uint8), "RGB").convert(
-        "P", palette=Image.ADAPTIVE, colors=4)
+        "P", palette=Image.ADAPTIVE, colors=4
+    )
     assert img.mode == "P"
     scene = scene_from_file(_obj_with_norm(tmp_path, img, "pal.png"))
     np.testing.assert_allclose(scene.material.normal_map[0, 0], decoded(TILT), atol=1e-7)
@@ -323,6 +406,7 @@ def test_greyscale_normal_map_is_refused_with_the_reason(tmp_path, mode):
 @pytest.fixture(scope="module")
 def figures(renderer):
     from polarbump_gl.methods.registry import METHODS
+
     return validation.measure(renderer, [METHODS["tbn"], METHODS["polar"]])
 
 
@@ -346,7 +430,7 @@ def test_validation_polar_holds_only_where_the_frames_coincide(figures):
 
 
 def test_validation_glb_round_trip(renderer, tmp_path):
-    glb, png = assets.write_validation_scene(tmp_path)
+    glb, png = make_assets.write_validation_scene(tmp_path)
     loaded = scene_from_file(glb)
     scene, layout = assets.validation_scene()
     assert [m.name for m in loaded.materials] == ["hemisphere-map", "plain"]

@@ -1,18 +1,22 @@
 """render.py --turntable and render.py batch: file names, frame content, resume, workers, and
+
 bad items reported at the end without stopping the batch."""
+
 import json
 
 import numpy as np
+import pytest
 from PIL import Image
 
-from polarbump_gl.tools import batch
-
-from polarbump_gl.tools import cli
-
 from polarbump_gl.builtin import scenes
-from polarbump_gl.scene.camera import Camera
 from polarbump_gl.formats.image import to_srgb8
-from .test_gltf import glb_bytes, scene as gltf_scene
+from polarbump_gl.scene.camera import Camera
+from polarbump_gl.tools import batch, cli
+
+from .test_gltf import glb_bytes
+from .test_gltf import scene as gltf_scene
+
+pytestmark = pytest.mark.gl
 
 SMALL = ["--size", "48x36"]
 
@@ -34,8 +38,9 @@ def expected_png(renderer, scene, method, size, camera=None):
 
 
 def test_turntable_names_and_frames(renderer, tmp_path, capsys):
-    code, out, err = run_cli(capsys, "--scene", "torus", "--method", "tbn", "--turntable", 4, *SMALL,
-                             "-o", tmp_path / "t.png")
+    code, out, err = run_cli(
+        capsys, "--scene", "torus", "--method", "tbn", "--turntable", 4, *SMALL, "-o", tmp_path / "t.png"
+    )
     assert code == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == [f"t_00{i}.png" for i in range(4)]
     assert "4/4 frames" in err  # the progress report (a bar on a terminal)
@@ -72,13 +77,15 @@ def _write_list(tmp_path, items, defaults=None):
 
 def test_batch_renders_good_items_and_reports_bad_ones(renderer, tmp_path, capsys):
     _bad_inputs(tmp_path)
-    items = [{"scene": "plane", "turntable": 3},
-             {"mesh": "corrupt.glb"},
-             {"mesh": "past.glb"},
-             {"mesh": "texidx.glb"},
-             {"scene": "torus", "normal-map": "grey.png", "name": "grey"},
-             {"scene": "torus", "size": "nonsense"},
-             {"scene": "sphere-pole", "method": "tbn,polar", "eye": [0, 0, 4.2], "name": "pole"}]
+    items = [
+        {"scene": "plane", "turntable": 3},
+        {"mesh": "corrupt.glb"},
+        {"mesh": "past.glb"},
+        {"mesh": "texidx.glb"},
+        {"scene": "torus", "normal-map": "grey.png", "name": "grey"},
+        {"scene": "torus", "size": "nonsense"},
+        {"scene": "sphere-pole", "method": "tbn,polar", "eye": [0, 0, 4.2], "name": "pole"},
+    ]
     out = tmp_path / "out"
     code, stdout, err = run_cli(capsys, "batch", _write_list(tmp_path, items), "--out", out)
     assert code == 1  # some items failed

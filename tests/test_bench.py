@@ -5,6 +5,7 @@ the bench computes deterministically: every variant is verified against its own 
 mirror, the floors are honestly far from the reference, and Mesa's op counts of the
 variants are what their GLSL says.
 """
+
 import csv
 import io
 import json
@@ -12,12 +13,13 @@ import json
 import numpy as np
 import pytest
 
-from polarbump_gl.tools.bench import run as bench
-
-from polarbump_gl.tools.bench import nir
-
 from polarbump_gl.geometry import trig_table
 from polarbump_gl.methods.registry import METHODS
+from polarbump_gl.tools.bench import cli as bench_cli
+from polarbump_gl.tools.bench import nir, tables
+from polarbump_gl.tools.bench import run as bench
+
+pytestmark = pytest.mark.gl
 
 
 @pytest.fixture(scope="module")
@@ -82,12 +84,12 @@ def test_op_counts_follow_the_glsl(quick):
     assert lut["fsin_fcos"] == 0 and lut["tex"] == 6  # the map + one RG look-up per sin/cos pair (5)
     vertex = m["polar-vertex"]["ops"]
     assert vertex["fragment"]["atan"] == 0 and vertex["fragment"]["asin"] == 0  # the angles moved ...
-    assert vertex["vertex"]["atan"] == 3 and vertex["vertex"]["asin"] == 3      # ... to the vertex shader
+    assert vertex["vertex"]["atan"] == 3 and vertex["vertex"]["asin"] == 3  # ... to the vertex shader
     assert m["tbn-deriv"]["ops"]["fragment"]["fddx_fddy"] > 0
 
 
 def test_outputs_written(quick, tmp_path):
-    paths = bench.write_outputs(quick, tmp_path)
+    paths = tables.write_outputs(quick, tmp_path)
     data = json.loads(paths["json"].read_text())
     assert data["scenes"].keys() == quick["scenes"].keys()
     rows = list(csv.DictReader(open(paths["csv"])))
@@ -102,18 +104,20 @@ def test_pareto():
 
 
 def test_nir_count_parses_mesa_lines():
-    text = "\n".join([
-        "\tvec1 32 ssa_1 = load_const (0x3f7ffea5 = 0.999979)",
-        "\tvec1 32 ssa_2 = load_const (0xbcfe31af = -0.031030)",
-        "\tvec1 32 ssa_3 = fmul ssa_0, ssa_1",
-        "\tvec1 32 ssa_4 = fmul ssa_3, ssa_2",
-        "\tvec1 32 ssa_5 = fadd ssa_4, ssa_3",
-        "\tvec1 32 ssa_6 = fsin ssa_5",
-        "\tvec3 32 ssa_7 = vec3 ssa_6, ssa_6, ssa_6",
-        "\tvec4 32 ssa_8 = (float32)tex ssa_9 (coord), 0 (texture), 0 (sampler)",
-        "\tvec1 32 ssa_10 = fddx ssa_5",
-        "\tvec1 32 ssa_11 = b32csel ssa_1, ssa_2, ssa_3",
-    ])
+    text = "\n".join(
+        [
+            "\tvec1 32 ssa_1 = load_const (0x3f7ffea5 = 0.999979)",
+            "\tvec1 32 ssa_2 = load_const (0xbcfe31af = -0.031030)",
+            "\tvec1 32 ssa_3 = fmul ssa_0, ssa_1",
+            "\tvec1 32 ssa_4 = fmul ssa_3, ssa_2",
+            "\tvec1 32 ssa_5 = fadd ssa_4, ssa_3",
+            "\tvec1 32 ssa_6 = fsin ssa_5",
+            "\tvec3 32 ssa_7 = vec3 ssa_6, ssa_6, ssa_6",
+            "\tvec4 32 ssa_8 = (float32)tex ssa_9 (coord), 0 (texture), 0 (sampler)",
+            "\tvec1 32 ssa_10 = fddx ssa_5",
+            "\tvec1 32 ssa_11 = b32csel ssa_1, ssa_2, ssa_3",
+        ]
+    )
     c = nir.count(text)
     assert (c["fmul"], c["fadd"], c["fsin_fcos"], c["tex"], c["fddx_fddy"], c["other"]) == (2, 1, 1, 1, 1, 1)
     assert c["alu"] == 6  # vec3 is a move, tex is not ALU
@@ -130,7 +134,7 @@ def test_trig_table_matches_sin_cos():
 
 
 def test_bad_scene_is_one_line_exit_2(capsys):
-    assert bench.main(["--quick", "--scenes", "nope", "--out", "/tmp/never"]) == 2
+    assert bench_cli.main(["--quick", "--scenes", "nope", "--out", "/tmp/never"]) == 2
     err = capsys.readouterr().err
     assert "unknown scene 'nope'" in err and "Traceback" not in err
 
@@ -151,8 +155,11 @@ def test_report_sentences_follow_the_figures():
     from polarbump_gl.tools.bench import report as bench_report
 
     def scene(flat, fetch, tbn):
-        return {"covered_pixels": 1_000_000, "results": {
-            k: {"time": {"median_ms": v}} for k, v in (("flat", flat), ("fetch", fetch), ("tbn", tbn))}}
+        return {
+            "covered_pixels": 1_000_000,
+            "results": {k: {"time": {"median_ms": v}} for k, v in (("flat", flat), ("fetch", fetch), ("tbn", tbn))},
+        }
+
     cheap_read = {"a": scene(10.0, 11.0, 20.0), "b": scene(10.0, 12.0, 30.0)}  # read 1-2 ns, transform 9-18
     assert "less than the whole TBN transform on every scene" in bench_report._map_read_vs_transform(cheap_read)
     assert "on the 2 scenes" in bench_report._map_read_vs_transform(cheap_read)

@@ -1,4 +1,5 @@
 """render.py: help, outputs, and one-line errors with exit code 2 for each kind of bad input."""
+
 import subprocess
 import sys
 from pathlib import Path
@@ -7,10 +8,13 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from polarbump_gl.builtin.primitives import plane
+from polarbump_gl.formats.obj import write_obj
+from polarbump_gl.gl import context
+from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.tools import cli
 
-from polarbump_gl.gl import context
-from polarbump_gl.builtin.primitives import plane, write_obj
+pytestmark = pytest.mark.gl
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -49,7 +53,7 @@ def test_help_lists_methods_and_subcommands():
 def test_bad_method_in_a_subprocess_has_no_traceback():
     out = subprocess.run([sys.executable, "render.py", "--method", "nope"], cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 2 and "Traceback" not in out.stderr
-    assert out.stderr.strip() == "render.py: error: --method: unknown method 'nope'; choose from " + ", ".join(cli.METHODS)
+    assert out.stderr.strip() == "render.py: error: --method: unknown method 'nope'; choose from " + ", ".join(METHODS)
 
 
 def test_missing_mesh(capsys, tmp_path):
@@ -102,6 +106,7 @@ def test_unknown_backend(capsys):
 def test_no_context_names_the_missing_libraries(capsys, monkeypatch, tmp_path):
     def fail():
         raise OSError("cannot open shared object")
+
     monkeypatch.setattr(context, "_egl", fail)
     monkeypatch.setattr(context, "_osmesa", fail)
     code, _, err = run_cli(capsys, "-o", tmp_path / "x.png")
@@ -122,9 +127,31 @@ def test_outputs_png_float_and_creates_folders(capsys, tmp_path):
     write_obj(tmp_path / "quad.obj", [mesh], "none.mtl", "none")
     out = tmp_path / "new" / "dir" / "q.png"
     npy = tmp_path / "f" / "q.npy"
-    code, stdout, _ = run_cli(capsys, "--mesh", tmp_path / "quad.obj", "--method", "tbn", "-o", out,
-                              "--save-float", npy, "--size", "40x30", "--eye", "0,0,3", "--light-dir", "0,0,1",
-                              "--ambient", "0", "--kd", "1", "--ks", "0", "--background", "1,0,0")
+    code, stdout, _ = run_cli(
+        capsys,
+        "--mesh",
+        tmp_path / "quad.obj",
+        "--method",
+        "tbn",
+        "-o",
+        out,
+        "--save-float",
+        npy,
+        "--size",
+        "40x30",
+        "--eye",
+        "0,0,3",
+        "--light-dir",
+        "0,0,1",
+        "--ambient",
+        "0",
+        "--kd",
+        "1",
+        "--ks",
+        "0",
+        "--background",
+        "1,0,0",
+    )
     assert code == 0 and out.exists() and "tbn" in stdout
     f = np.load(npy)
     assert f.shape == (30, 40, 3) and f.dtype == np.float32
@@ -141,12 +168,12 @@ def test_outputs_png_float_and_creates_folders(capsys, tmp_path):
 def test_outputs_never_overwrite_a_file_the_mesh_referenced(capsys, tmp_path):
     """The MTL's normal map is an input even though the command line never named it."""
     import shutil
+
     for name in ("default.obj", "default.mtl", "bumps_normal.png"):
         shutil.copy(ROOT / "assets" / name, tmp_path / name)
     nm = tmp_path / "bumps_normal.png"
     before = nm.read_bytes()
-    code, _, err = run_cli(capsys, "--mesh", tmp_path / "default.obj", "--method", "tbn", "--size", "32x24",
-                           "-o", nm)
+    code, _, err = run_cli(capsys, "--mesh", tmp_path / "default.obj", "--method", "tbn", "--size", "32x24", "-o", nm)
     _assert_one_line_error(code, err, "bumps_normal.png", "overwrite")
     assert nm.read_bytes() == before
 
@@ -169,10 +196,13 @@ def test_non_finite_numbers_are_refused(capsys, option):
 def _binary_ply(path, face):
     """A unit quad as binary little-endian PLY with UVs (s, t), as trimesh and Blender write it."""
     import struct
+
     verts = [(-0.5, -0.5, 0, 0, 0), (0.5, -0.5, 0, 1, 0), (-0.5, 0.5, 0, 0, 1), (0.5, 0.5, 0, 1, 1)]
-    head = ("ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
-            "property float z\nproperty float s\nproperty float t\nelement face 2\n"
-            "property list uchar int vertex_indices\nend_header\n").encode()
+    head = (
+        b"ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+        b"property float z\nproperty float s\nproperty float t\nelement face 2\n"
+        b"property list uchar int vertex_indices\nend_header\n"
+    )
     body = b"".join(struct.pack("<5f", *v) for v in verts)
     body += b"".join(struct.pack("<B3i", 3, *f) for f in ((0, 1, 3), face))
     path.write_bytes(head + body)
@@ -183,9 +213,29 @@ def test_binary_ply_renders_and_a_bad_index_is_refused(capsys, tmp_path):
     _binary_ply(good, (0, 3, 2))
     _binary_ply(bad, (0, 3, 7))
     npy = tmp_path / "q.npy"
-    code, _, _ = run_cli(capsys, "--mesh", good, "--method", "tbn", "--size", "40x30", "--eye", "0,0,3",
-                         "--light-dir", "0,0,1", "--ambient", "0", "--kd", "1", "--ks", "0",
-                         "-o", tmp_path / "q.png", "--save-float", npy)
+    code, _, _ = run_cli(
+        capsys,
+        "--mesh",
+        good,
+        "--method",
+        "tbn",
+        "--size",
+        "40x30",
+        "--eye",
+        "0,0,3",
+        "--light-dir",
+        "0,0,1",
+        "--ambient",
+        "0",
+        "--kd",
+        "1",
+        "--ks",
+        "0",
+        "-o",
+        tmp_path / "q.png",
+        "--save-float",
+        npy,
+    )
     assert code == 0
     # the quad faces the light head-on, no normal map: k_d * C = 0.75 (float32 shading, 1e-6)
     assert np.abs(np.load(npy)[15, 20] - 0.75).max() < 1e-6
@@ -197,10 +247,30 @@ def test_binary_ply_renders_and_a_bad_index_is_refused(capsys, tmp_path):
 def test_each_backend_renders_the_same_frame(renderer, tmp_path, backend):
     """OSMesa is the fallback: it must give the frame EGL gives (CI installs libosmesa6)."""
     from polarbump_gl.builtin.scenes import builtin_scene
+
     npy = tmp_path / "f.npy"
-    out = subprocess.run([sys.executable, "render.py", "--scene", "torus", "--method", "tbn", "--size", "96x72",
-                          "--backend", backend, "-v", "-o", str(tmp_path / "f.png"), "--save-float", str(npy)],
-                         cwd=ROOT, capture_output=True, text=True)
+    out = subprocess.run(
+        [
+            sys.executable,
+            "render.py",
+            "--scene",
+            "torus",
+            "--method",
+            "tbn",
+            "--size",
+            "96x72",
+            "--backend",
+            backend,
+            "-v",
+            "-o",
+            str(tmp_path / "f.png"),
+            "--save-float",
+            str(npy),
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+    )
     assert out.returncode == 0, out.stderr
     assert f"OpenGL {backend}: " in out.stdout and "Core Profile" in out.stdout  # --verbose names the GL
     f = renderer.render(builtin_scene("torus"), "tbn", (96, 72))

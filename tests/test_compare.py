@@ -1,16 +1,20 @@
 """render.py compare: both error kinds for each method, a JSON with the same figures, heatmaps;
+
 and supplied tangents really drive tbn."""
+
 import json
 
 import numpy as np
+import pytest
 from PIL import Image
 
+from polarbump_gl.builtin.scenes import builtin_scene
+from polarbump_gl.metrics import error_stats, silhouette
+from polarbump_gl.reference import frame as reference
+from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.tools import cli
 
-from polarbump_gl.reference import frame as reference
-from polarbump_gl.tools.compare import error_stats, silhouette
-from polarbump_gl.scene.mesh import Mesh
-from polarbump_gl.builtin.scenes import builtin_scene
+pytestmark = pytest.mark.gl
 
 
 def test_compare_writes_figures_and_heatmaps(tmp_path, capsys):
@@ -51,4 +55,4 @@ def test_supplied_tangents_are_used(renderer):
     gl, gl2 = renderer.render(sc, "tbn", size, "bilinear"), renderer.render(sc2, "tbn", size, "bilinear")
     ref2 = reference.render(renderer, sc2, "tbn", size)
     assert np.abs(gl.color - gl2.color)[gl.mask].max() > 0.3  # bumps lit from a side 90 degrees away
-    assert error_stats(gl2, ref2)["all"]["max_levels"] < 2      # and the reference agrees with GL
+    assert error_stats(gl2, ref2)["all"]["max_levels"] < 2  # and the reference agrees with GL

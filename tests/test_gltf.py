@@ -33,13 +33,25 @@ class Builder:
         dtype = {5126: "<f4", 5123: "<u2", 5125: "<u4", 5121: "<u1"}[ctype]
         arr2 = arr.reshape(len(arr), -1)
         kind = {1: "SCALAR", 2: "VEC2", 3: "VEC3", 4: "VEC4"}[arr2.shape[1]]
-        self.accessors.append({"bufferView": self.view(arr2.astype(dtype).tobytes()),
-                               "componentType": ctype, "count": len(arr2), "type": kind, **extra})
+        self.accessors.append(
+            {
+                "bufferView": self.view(arr2.astype(dtype).tobytes()),
+                "componentType": ctype,
+                "count": len(arr2),
+                "type": kind,
+                **extra,
+            }
+        )
         return len(self.accessors) - 1
 
     def doc(self, **rest) -> dict:
-        return {"asset": {"version": "2.0"}, "buffers": [{"byteLength": len(self.bin)}],
-                "bufferViews": self.views, "accessors": self.accessors, **rest}
+        return {
+            "asset": {"version": "2.0"},
+            "buffers": [{"byteLength": len(self.bin)}],
+            "bufferViews": self.views,
+            "accessors": self.accessors,
+            **rest,
+        }
 
 
 def glb_bytes(doc: dict, binary: bytes) -> bytes:
@@ -68,26 +80,40 @@ QUAD_TAN = np.array([[1, 0, 0, 1]] * 3 + [[1, 0, 0, -1]], float)
 def scene(mutate=None):
     """Two primitives (two materials), one mesh used by a transformed and an identity node."""
     b = Builder()
-    quad = {"attributes": {"POSITION": b.add(QUAD_POS), "NORMAL": b.add(QUAD_NRM),
-                           "TEXCOORD_0": b.add(QUAD_UV), "TEXCOORD_1": b.add(QUAD_UV * 0.5),
-                           "TANGENT": b.add(QUAD_TAN)},
-            "indices": b.add(np.array([0, 1, 2, 0, 2, 3]), 5123), "material": 0}
+    quad = {
+        "attributes": {
+            "POSITION": b.add(QUAD_POS),
+            "NORMAL": b.add(QUAD_NRM),
+            "TEXCOORD_0": b.add(QUAD_UV),
+            "TEXCOORD_1": b.add(QUAD_UV * 0.5),
+            "TANGENT": b.add(QUAD_TAN),
+        },
+        "indices": b.add(np.array([0, 1, 2, 0, 2, 3]), 5123),
+        "material": 0,
+    }
     tri = {"attributes": {"POSITION": b.add(QUAD_POS[:3] + 5)}, "material": 1}
     image_view = b.view(png_bytes(NORMAL_PIXELS))
     doc = b.doc(
         meshes=[{"primitives": [quad, tri]}],
-        nodes=[{"children": [1]},
-               # 90 degrees about z, mirroring scale: det = 2 * 3 * -1 < 0.
-               {"mesh": 0, "translation": [1, 2, 3], "rotation": [0, 0, S2, S2], "scale": [2, 3, -1]},
-               {"mesh": 0}],
-        scenes=[{"nodes": [0, 2]}], scene=0,
+        nodes=[
+            {"children": [1]},
+            # 90 degrees about z, mirroring scale: det = 2 * 3 * -1 < 0.
+            {"mesh": 0, "translation": [1, 2, 3], "rotation": [0, 0, S2, S2], "scale": [2, 3, -1]},
+            {"mesh": 0},
+        ],
+        scenes=[{"nodes": [0, 2]}],
+        scene=0,
         images=[{"bufferView": image_view, "mimeType": "image/png"}],
         textures=[{"source": 0}],
-        materials=[{"name": "bumpy", "doubleSided": True,
-                    "pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.25, 1, 1],
-                                             "baseColorTexture": {"index": 0}},
-                    "normalTexture": {"index": 0, "scale": 0.5, "texCoord": 1}},
-                   {"name": "plain"}],
+        materials=[
+            {
+                "name": "bumpy",
+                "doubleSided": True,
+                "pbrMetallicRoughness": {"baseColorFactor": [0.5, 0.25, 1, 1], "baseColorTexture": {"index": 0}},
+                "normalTexture": {"index": 0, "scale": 0.5, "texCoord": 1},
+            },
+            {"name": "plain"},
+        ],
     )
     if mutate:
         mutate(doc, b)
@@ -171,8 +197,9 @@ def test_gltf_with_external_bin_and_data_uri(tmp_path):
     (tmp_path / "data.bin").write_bytes(bytes(binary))
     doc["buffers"] = [{"uri": "data.bin", "byteLength": len(binary)}]
     (tmp_path / "a.gltf").write_text(json.dumps(doc))
-    doc["buffers"] = [{"uri": "data:application/octet-stream;base64," + base64.b64encode(binary).decode(),
-                       "byteLength": len(binary)}]
+    doc["buffers"] = [
+        {"uri": "data:application/octet-stream;base64," + base64.b64encode(binary).decode(), "byteLength": len(binary)}
+    ]
     (tmp_path / "b.gltf").write_text(json.dumps(doc))
     ref = read_gltf(write(tmp_path, *scene()))
     for name in ("a.gltf", "b.gltf"):
@@ -192,6 +219,7 @@ def test_matrix_node(tmp_path):
     def mutate(doc, b):
         # Column-major: translation lives in elements 12..14.
         doc["nodes"][1] = {"mesh": 0, "matrix": [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 7, 8, 9, 1]}
+
     prims = read_gltf(write(tmp_path, *scene(mutate)))
     np.testing.assert_allclose(prims[0].positions, QUAD_POS + [7, 8, 9], atol=TOL)
 
@@ -199,15 +227,18 @@ def test_matrix_node(tmp_path):
 def test_normalized_uint8_texcoords(tmp_path):
     def mutate(doc, b):
         prim = doc["meshes"][0]["primitives"][0]
-        prim["attributes"]["TEXCOORD_0"] = b.add(np.array([[0, 0], [255, 0], [255, 51], [0, 255]]),
-                                                 5121, normalized=True)
+        prim["attributes"]["TEXCOORD_0"] = b.add(
+            np.array([[0, 0], [255, 0], [255, 51], [0, 255]]), 5121, normalized=True
+        )
         doc["buffers"][0]["byteLength"] = len(b.bin)
+
     prims = read_gltf(write(tmp_path, *scene(mutate)))
     # 51/255 = 0.2 exactly in decimal; float64 division error is ~1e-16.
     np.testing.assert_allclose(prims[0].texcoords[0][2], [1, 0.8], atol=1e-12)
 
 
 # --- bad input --------------------------------------------------------------------
+
 
 def expect_error(path, *words):
     with pytest.raises(InputError) as info:
@@ -240,7 +271,7 @@ def test_accessor_past_buffer(tmp_path):
 
 
 def test_buffer_view_past_buffer(tmp_path):
-    doc, binary = scene(lambda d, b: d["bufferViews"][0].__setitem__("byteLength", 10 ** 6))
+    doc, binary = scene(lambda d, b: d["bufferViews"][0].__setitem__("byteLength", 10**6))
     expect_error(write(tmp_path, doc, binary), "bufferView 0", "past the end of buffer 0")
 
 
@@ -258,6 +289,7 @@ def test_vertex_index_out_of_range(tmp_path):
     def mutate(doc, b):
         doc["meshes"][0]["primitives"][0]["indices"] = b.add(np.array([0, 1, 7]), 5125)
         doc["buffers"][0]["byteLength"] = len(b.bin)
+
     expect_error(write(tmp_path, *scene(mutate)), "index 7", "out of range of 4 vertices")
 
 
@@ -265,6 +297,7 @@ def test_undecodable_image(tmp_path):
     def mutate(doc, b):
         doc["images"] = [{"bufferView": b.view(b"\x89PNG not really"), "mimeType": "image/png"}]
         doc["buffers"][0]["byteLength"] = len(b.bin)
+
     expect_error(write(tmp_path, *scene(mutate)), "image 0", "cannot be decoded")
 
 
@@ -274,6 +307,7 @@ def test_nan_position(tmp_path):
         pos[2, 1] = np.nan
         doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = b.add(pos)
         doc["buffers"][0]["byteLength"] = len(b.bin)
+
     expect_error(write(tmp_path, *scene(mutate)), "POSITION", "NaN")
 
 

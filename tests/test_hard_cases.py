@@ -4,16 +4,18 @@ python -m polarbump_gl.tools.hard_cases.cases prints and docs/hard_cases.md tabu
 Units: "levels" are linear intensity x 255 (compare.py); vector errors are absolute, float32
 has a unit roundoff of 6e-8 (so a handful of operations on unit vectors stays below 2e-7).
 """
+
 import numpy as np
 import pytest
 
 from polarbump_gl.builtin import primitives as assets
-
-from polarbump_gl.tools.hard_cases import cases as hc
-from polarbump_gl.scene.material import Material
-from polarbump_gl.methods.registry import METHODS
-from polarbump_gl.geometry.polar_frame import choose_axis, polar_axis, rotation_to_y
 from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene, bump_map
+from polarbump_gl.geometry.polar_frame import choose_axis, polar_axis, rotation_to_y
+from polarbump_gl.methods.registry import METHODS
+from polarbump_gl.scene.material import Material
+from polarbump_gl.tools.hard_cases import cases as hc
+
+pytestmark = pytest.mark.gl
 
 NEW = ("polar-stable", "polar-safe", "polar-twist")
 F32 = 2e-7  # a few float32 roundings of unit-vector arithmetic (unit roundoff 6e-8)
@@ -28,6 +30,7 @@ def case(renderer):
         if name not in cache:
             cache[name] = hc.CASES[name](renderer)
         return cache[name]
+
     return get
 
 
@@ -43,7 +46,7 @@ def test_case1_pole_no_nan_and_the_polar_frame_turns_with_a_tiny_tilt(case):
             # the frame is singular at the pole in both forms of eq. 5
             assert r["probe"][f"+Y tilt {tilt}"][m]["T_turn_deg"] > 350
             assert r["probe"][f"-Y tilt {tilt}"][m]["T_turn_deg"] > 350
-    for key, per_method in r["probe"].items():
+    for per_method in r["probe"].values():
         assert per_method["polar-stable"]["N_to_z_err"] < F32  # L''.z = N.L to float32 rounding
         assert per_method["polar"]["N_to_z_err"] < MESA_ASIN
     for tilt, per_method in r["plane"].items():
@@ -89,7 +92,7 @@ def test_case2_atan2_quadrants_against_the_rotation_matrix(case):
     assert r["polar"]["gl_max_err"] < MESA_ASIN
     naive = r["naive_atan"]
     assert naive["wrong_when_z_signs_differ"] == 1.0  # off by pi for one of the two vectors
-    assert naive["wrong_when_z_signs_agree"] == 0.0   # both off by pi: d is unchanged
+    assert naive["wrong_when_z_signs_agree"] == 0.0  # both off by pi: d is unchanged
     assert naive["max_err"] > 1.9 and naive["nan_for_x_eq_z_eq_0"]
 
 
@@ -108,8 +111,8 @@ def test_case4_near_y_asin_loses_the_horizontal_part_polar_stable_keeps_it(case)
         assert r[key]["polar-stable"]["max_err"] < F32
         assert r[key]["polar"]["max_err"] > 1e-4  # more than the whole 1e-4 horizontal part
     ex = r["example_L''"]
-    assert abs(ex["polar"][0]) < 1e-6                      # METHOD.md: 4e-8 instead of 1e-4
-    assert abs(ex["polar-stable"][0] - 1e-4) < 1e-10       # exact to float32 rounding of 1e-4
+    assert abs(ex["polar"][0]) < 1e-6  # METHOD.md: 4e-8 instead of 1e-4
+    assert abs(ex["polar-stable"][0] - 1e-4) < 1e-10  # exact to float32 rounding of 1e-4
     frame = r["render_light_1e-4_from_Y"]
     assert frame["polar-stable"]["L''_max_angle_deg"] < 1e-3
     assert frame["polar"]["L''_max_angle_deg"] > 10 * frame["polar-stable"]["L''_max_angle_deg"]
@@ -148,7 +151,7 @@ def test_case7_interpolated_normals_must_be_normalised(case):
     assert r["min_length"] < 0.95  # a 12 x 6 sphere: the mid-face normal is 6.5 % short
     for m, v in r["methods"].items():
         assert v["unnormalised_max_levels"] > 5, m  # skipping the normalisation is visible
-        assert v["gl_impl_max_levels"] < 0.25, m    # scene.frag normalises: GL = reference
+        assert v["gl_impl_max_levels"] < 0.25, m  # scene.frag normalises: GL = reference
     assert r["methods"]["polar-stable"]["unnormalised_max_levels"] > 50  # |L''| = |N|, then ^40
 
 
@@ -209,9 +212,11 @@ def test_case11_adversarial_input_rejected_on_load(case):
             continue
         assert problem != "loaded", label
         if "NaN" in label or "Inf" in label:
-            kind = {"position": "POSITION" if label.startswith("GLB") else "positions",
-                    "normal": "NORMAL" if label.startswith("GLB") else "normals",
-                    "UV": "TEXCOORD" if label.startswith("GLB") else "UVs"}[label.split()[-1]]
+            kind = {
+                "position": "POSITION" if label.startswith("GLB") else "positions",
+                "normal": "NORMAL" if label.startswith("GLB") else "normals",
+                "UV": "TEXCOORD" if label.startswith("GLB") else "UVs",
+            }[label.split()[-1]]
             assert "NaN or Inf" in problem and kind in problem, (label, problem)
         else:
             assert "index" in problem and "range" in problem, (label, problem)
@@ -259,8 +264,13 @@ def test_polar_twist_on_mirrored_uvs(renderer, case):
 
 def test_polar_twist_double_sided_back_faces(renderer):
     quad = assets.plane(2.0, 8, uv_repeat=(2.0, 2.0)).transformed(assets.rotation((0, 1, 0), 30))
-    sc = hc._scene(quad, (0.4, 0.3, -3.2), (0.3, 0.5, -1.0), name="back",
-                   material=Material(normal_map=bump_map(), double_sided=True))
+    sc = hc._scene(
+        quad,
+        (0.4, 0.3, -3.2),
+        (0.3, 0.5, -1.0),
+        name="back",
+        material=Material(normal_map=bump_map(), double_sided=True),
+    )
     st = hc.measure_scene(renderer, sc, ("polar-twist",))["polar-twist"]
     assert st["implementation"]["max"] < 0.25 and st["method"]["max"] < 0.25
 
@@ -300,11 +310,27 @@ def test_render_cli_accepts_the_new_methods(tmp_path):
     import subprocess
     import sys
     from pathlib import Path
+
     from PIL import Image
+
     root = Path(__file__).resolve().parent.parent
-    res = subprocess.run([sys.executable, str(root / "render.py"), "--scene", "sphere-pole", "--method",
-                          ",".join(NEW), "--size", "96x72", "-o", str(tmp_path / "f.png")],
-                         capture_output=True, text=True, cwd=root)
+    res = subprocess.run(
+        [
+            sys.executable,
+            str(root / "render.py"),
+            "--scene",
+            "sphere-pole",
+            "--method",
+            ",".join(NEW),
+            "--size",
+            "96x72",
+            "-o",
+            str(tmp_path / "f.png"),
+        ],
+        capture_output=True,
+        text=True,
+        cwd=root,
+    )
     assert res.returncode == 0, res.stderr
     for m in NEW:
         px = np.asarray(Image.open(tmp_path / f"f_{m}.png").convert("RGB")).astype(int)

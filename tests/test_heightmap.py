@@ -33,7 +33,7 @@ def test_matches_analytic_gradient():
     # Central differences of sin(k c) give exactly sin(k)/k times the derivative, so the
     # gradient error is |g| * (1 - sin(k)/k) <= |g| k^2 / 6.  normalize(-g, 1) is 1-Lipschitz
     # in g, so each component differs by at most S * max|g| * k^2 / 6 (10% margin for rounding).
-    tol = 1.1 * S * max(np.abs(dx).max() * KX ** 2, np.abs(dy).max() * KY ** 2) / 6
+    tol = 1.1 * S * max(np.abs(dx).max() * KX**2, np.abs(dy).max() * KY**2) / 6
     assert np.abs(n - normal_from(dx, dy)).max() <= tol
     # With the known sin(k)/k factor the match is exact up to float64 rounding (~1e-15).
     exact = normal_from(dx * np.sin(KX) / KX, dy * np.sin(KY) / KY)
@@ -62,8 +62,9 @@ def test_wraps_around_borders():
     assert (n[:, -1, 0] < 0).all() and (n[:, 1, 0] > 0).all()  # neighbours across the seam
     # Shifting the height shifts the normals exactly (no special border case).
     h, _, _ = wave()
-    np.testing.assert_array_equal(height_to_normal(np.roll(h, (5, 9), (0, 1)), S),
-                                  np.roll(height_to_normal(h, S), (5, 9), (0, 1)))
+    np.testing.assert_array_equal(
+        height_to_normal(np.roll(h, (5, 9), (0, 1)), S), np.roll(height_to_normal(h, S), (5, 9), (0, 1))
+    )
 
 
 def test_bad_height_input():
@@ -127,8 +128,13 @@ def _filtered_png16(samples, filters):
 
     def chunk(k, d):
         return struct.pack(">I", len(d)) + k + d + struct.pack(">I", zlib.crc32(k + d))
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 16, {3: 2, 4: 6}[c], 0, 0, 0))
-            + chunk(b"IDAT", zlib.compress(bytes(out))) + chunk(b"IEND", b""))
+
+    return (
+        b"\x89PNG\r\n\x1a\n"
+        + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 16, {3: 2, 4: 6}[c], 0, 0, 0))
+        + chunk(b"IDAT", zlib.compress(bytes(out)))
+        + chunk(b"IEND", b"")
+    )
 
 
 @pytest.mark.parametrize("channels", [3, 4])
@@ -146,7 +152,7 @@ def test_load_height_modes(tmp_path):
     Image.fromarray(g8, "L").save(tmp_path / "l.png")
     np.testing.assert_allclose(load_height(tmp_path / "l.png"), g8 / 255, atol=1e-15)  # one division
 
-    g16 = (np.arange(12, dtype=np.uint16).reshape(3, 4) * 5000 + 7)
+    g16 = np.arange(12, dtype=np.uint16).reshape(3, 4) * 5000 + 7
     Image.fromarray(g16).save(tmp_path / "i16.png")
     np.testing.assert_allclose(load_height(tmp_path / "i16.png"), g16 / 65535, atol=1e-15)
 

@@ -1,4 +1,5 @@
 """Eq. 5 of the paper against an explicit rotation matrix, in float64 (NumPy mirror of the GLSL)."""
+
 import numpy as np
 
 from polarbump_gl.reference import shading

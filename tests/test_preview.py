@@ -4,6 +4,7 @@ One scripted run (module fixture) walks through the keys and mouse moves and sav
 screenshot after each step; each test replays the same camera, light and method offscreen
 (Renderer.render + to_srgb8, the PNG path) and compares.
 """
+
 import json
 import os
 import select
@@ -17,15 +18,16 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from polarbump_gl.scene import orbit
-
-from polarbump_gl.tools import preview
 from polarbump_gl.builtin.primitives import ASSETS_DIR
-from polarbump_gl.formats.image import heatmap, to_srgb8
-from polarbump_gl.scene.light import Light
-from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.builtin.scenes import builtin_scene
+from polarbump_gl.formats.image import heatmap, to_srgb8
 from polarbump_gl.formats.textures import decode_normal_map, load_image
+from polarbump_gl.methods.registry import METHODS
+from polarbump_gl.scene import orbit
+from polarbump_gl.scene.light import Light
+from polarbump_gl.tools import preview
+
+pytestmark = [pytest.mark.gl, pytest.mark.window]
 
 ROOT = Path(__file__).resolve().parent.parent
 SIZE = (160, 120)
@@ -48,8 +50,14 @@ def _env(display=None):
 
 
 def _preview(args, env, cwd, timeout=60):
-    return subprocess.run([sys.executable, str(ROOT / "render.py"), "preview", *map(str, args)],
-                          env=env, cwd=cwd, capture_output=True, text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, str(ROOT / "render.py"), "preview", *map(str, args)],
+        env=env,
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -60,8 +68,12 @@ def display():
     if xvfb is None:
         pytest.skip("Xvfb is not installed (Debian: apt-get install xvfb; .ci/run installs it)")
     rd, wr = os.pipe()
-    proc = subprocess.Popen([xvfb, "-displayfd", str(wr), "-screen", "0", "640x480x24", "-nolisten", "tcp"],
-                            pass_fds=(wr,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [xvfb, "-displayfd", str(wr), "-screen", "0", "640x480x24", "-nolisten", "tcp"],
+        pass_fds=(wr,),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     os.close(wr)
     try:
         ready, _, _ = select.select([rd], [], [], 30)
@@ -76,9 +88,9 @@ def display():
 
 
 # -- the scripted run --------------------------------------------------------------------
-DRAG = (40, 20)          # left-drag: orbit
-LIGHT_DRAG = (30, -15)   # right-drag: turn the light (right and up)
-SCROLL = 2               # wheel steps: zoom in
+DRAG = (40, 20)  # left-drag: orbit
+LIGHT_DRAG = (30, -15)  # right-drag: turn the light (right and up)
+SCROLL = 2  # wheel steps: zoom in
 RESIZED = (200, 100)
 
 
@@ -89,30 +101,58 @@ def _shot_event(shots, frame, name):
 def _equator_script(shots: Path) -> list:
     return [
         _shot_event(shots, 0, "tbn"),
-        {"frame": 1, "key": POLAR_KEY}, {"frame": 1, "key": "d"}, _shot_event(shots, 1, "equator_diff"),
-        {"frame": 2, "key": "d"}, {"frame": 2, "key": TBN_KEY}, {"frame": 2, "drag": list(DRAG)},
+        {"frame": 1, "key": POLAR_KEY},
+        {"frame": 1, "key": "d"},
+        _shot_event(shots, 1, "equator_diff"),
+        {"frame": 2, "key": "d"},
+        {"frame": 2, "key": TBN_KEY},
+        {"frame": 2, "drag": list(DRAG)},
         _shot_event(shots, 2, "orbit"),
-        {"frame": 3, "drag": list(LIGHT_DRAG), "button": "right"}, {"frame": 3, "key": "left"},
-        {"frame": 3, "scroll": SCROLL}, _shot_event(shots, 3, "light_zoom"),
-        {"frame": 4, "key": "+"}, {"frame": 4, "key": "s"}, _shot_event(shots, 4, "scale"),
-        {"frame": 5, "key": "r"}, _shot_event(shots, 5, "reset"),
-        {"frame": 6, "resize": list(RESIZED)}, _shot_event(shots, 6, "resized"),
+        {"frame": 3, "drag": list(LIGHT_DRAG), "button": "right"},
+        {"frame": 3, "key": "left"},
+        {"frame": 3, "scroll": SCROLL},
+        _shot_event(shots, 3, "light_zoom"),
+        {"frame": 4, "key": "+"},
+        {"frame": 4, "key": "s"},
+        _shot_event(shots, 4, "scale"),
+        {"frame": 5, "key": "r"},
+        _shot_event(shots, 5, "reset"),
+        {"frame": 6, "resize": list(RESIZED)},
+        _shot_event(shots, 6, "resized"),
     ]
 
 
 def _pole_script(shots: Path) -> list:
     return [
         _shot_event(shots, 0, "pole_tbn"),
-        {"frame": 1, "key": POLAR_KEY}, _shot_event(shots, 1, "pole_polar"),
-        {"frame": 2, "key": "d"}, _shot_event(shots, 2, "pole_diff"),
+        {"frame": 1, "key": POLAR_KEY},
+        _shot_event(shots, 1, "pole_polar"),
+        {"frame": 2, "key": "d"},
+        _shot_event(shots, 2, "pole_diff"),
     ]
 
 
 def _run(display, tmp, scene, script, frames):
     path = tmp / "script.json"
     path.write_text(json.dumps(script))
-    res = _preview(["--scene", scene, "--size", f"{SIZE[0]}x{SIZE[1]}", "--script", path, "--frames", frames,
-                    "--screenshot", tmp / "final.png", "--shots", tmp / "shots"], _env(display), tmp)
+    res = _preview(
+        [
+            "--scene",
+            scene,
+            "--size",
+            f"{SIZE[0]}x{SIZE[1]}",
+            "--script",
+            path,
+            "--frames",
+            frames,
+            "--screenshot",
+            tmp / "final.png",
+            "--shots",
+            tmp / "shots",
+        ],
+        _env(display),
+        tmp,
+    )
     assert res.returncode == 0, res.stderr
     return tmp
 
@@ -151,8 +191,9 @@ def home():
 
 
 def _orbited(scene):
-    return scene.with_(camera=orbit.orbit(scene.camera, -DRAG[0] * preview.ORBIT_DEG_PER_PX,
-                                          DRAG[1] * preview.ORBIT_DEG_PER_PX))
+    return scene.with_(
+        camera=orbit.orbit(scene.camera, -DRAG[0] * preview.ORBIT_DEG_PER_PX, DRAG[1] * preview.ORBIT_DEG_PER_PX)
+    )
 
 
 def _lit_and_zoomed(scene):
@@ -161,7 +202,7 @@ def _lit_and_zoomed(scene):
     d = orbit.turn_light(s.light.direction, s.camera, LIGHT_DRAG[0] * k, -LIGHT_DRAG[1] * k)
     d = orbit.turn_light(d, s.camera, -preview.LIGHT_DEG_PER_KEY, 0.0)
     dist = np.linalg.norm(s.camera.eye - s.camera.target)
-    cam = orbit.zoom(s.camera, preview.ZOOM_PER_STEP ** SCROLL, 0.0, 1e9)
+    cam = orbit.zoom(s.camera, preview.ZOOM_PER_STEP**SCROLL, 0.0, 1e9)
     assert np.linalg.norm(cam.eye - cam.target) < dist  # the wheel moved the eye in
     return s.with_(camera=cam, light=Light(d, s.light.intensity, s.light.ambient))
 
@@ -265,8 +306,21 @@ def test_resize_keeps_the_aspect_and_screenshot_saves_the_last_frame(run, render
 def test_esc_quits_and_a_timed_event_fires(display, tmp_path, renderer, home):
     script = tmp_path / "esc.json"
     script.write_text(json.dumps([{"t": 0.0, "key": "esc"}]))  # no --frames: only Esc ends the run
-    res = _preview(["--scene", "sphere-equator", "--size", f"{SIZE[0]}x{SIZE[1]}", "--script", script,
-                    "--screenshot", tmp_path / "last.png"], _env(display), tmp_path, timeout=30)
+    res = _preview(
+        [
+            "--scene",
+            "sphere-equator",
+            "--size",
+            f"{SIZE[0]}x{SIZE[1]}",
+            "--script",
+            script,
+            "--screenshot",
+            tmp_path / "last.png",
+        ],
+        _env(display),
+        tmp_path,
+        timeout=30,
+    )
     assert res.returncode == 0, res.stderr
     _assert_matches(_shot(tmp_path, "last"), _offscreen(renderer, home, "tbn"))
 
@@ -281,22 +335,27 @@ def test_no_display_is_one_line_and_exit_2(tmp_path):
 
 
 def test_missing_extra_is_one_line_and_exit_2(tmp_path):
-    code = ("import sys; sys.modules['moderngl_window'] = None; from polarbump_gl.tools.cli import main; "
-            "sys.exit(main(['preview', '--frames', '1']))")
+    code = (
+        "import sys; sys.modules['moderngl_window'] = None; from polarbump_gl.tools.cli import main; "
+        "sys.exit(main(['preview', '--frames', '1']))"
+    )
     res = subprocess.run([sys.executable, "-c", code], env=_env(None), cwd=ROOT, capture_output=True, text=True)
     assert res.returncode == 2
     lines = res.stderr.strip().splitlines()
     assert len(lines) == 1 and "`preview` extra" in lines[0], res.stderr
 
 
-@pytest.mark.parametrize("events, problem", [
-    ([{"frame": 1}], "exactly one action"),
-    ([{"key": "2"}], '"frame" or "t"'),
-    ([{"frame": 1, "key": "F13"}], "unknown key"),
-    ([{"frame": 5, "key": "2"}], "never drawn"),
-    ([{"frame": 0, "drag": [1]}], "2 numbers"),
-    ({"frame": 0}, "JSON list"),
-])
+@pytest.mark.parametrize(
+    "events, problem",
+    [
+        ([{"frame": 1}], "exactly one action"),
+        ([{"key": "2"}], '"frame" or "t"'),
+        ([{"frame": 1, "key": "F13"}], "unknown key"),
+        ([{"frame": 5, "key": "2"}], "never drawn"),
+        ([{"frame": 0, "drag": [1]}], "2 numbers"),
+        ({"frame": 0}, "JSON list"),
+    ],
+)
 def test_bad_script_is_one_line_and_exit_2(tmp_path, events, problem):
     script = tmp_path / "s.json"
     script.write_text(json.dumps(events))

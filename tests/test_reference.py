@@ -1,12 +1,15 @@
 """Regression tests: GL against the float64 reference, method x scene, plus golden GL frames."""
+
 import numpy as np
 import pytest
 from PIL import Image
 
-from polarbump_gl.tools.compare import TOLERANCE
 from polarbump_gl.methods.registry import METHODS
+from polarbump_gl.metrics import TOLERANCE
 
 from . import regress
+
+pytestmark = pytest.mark.gl
 
 BOUNDS = regress.load_bounds()
 CASES = [(s, m) for s in regress.SCENES for m in METHODS]
@@ -16,8 +19,10 @@ def _bound(scene_name, method, kind):
     try:
         return BOUNDS[scene_name][method][kind]
     except KeyError:
-        pytest.fail(f"no committed bound for {scene_name}/{method}: run python -m tests.make_goldens "
-                    f"--methods {method} and commit tests/goldens/method_bounds.json")
+        pytest.fail(
+            f"no committed bound for {scene_name}/{method}: run python -m tests.make_goldens "
+            f"--methods {method} and commit tests/goldens/method_bounds.json"
+        )
 
 
 # Margin on a committed, measured figure: the measurement is deterministic on one machine; 10 %
@@ -35,6 +40,7 @@ def measured(renderer):
         if (scene_name, method) not in cache:
             cache[(scene_name, method)] = regress.measure(renderer, scene_name, method)
         return cache[(scene_name, method)]
+
     return get
 
 
@@ -49,8 +55,11 @@ def test_implementation_error(measured, scene_name, method, request):
     # 256 entries over [-2pi, 2pi] (0.049 rad each) that is at most 2 x 4e-4 / 0.049 = 1.6 %
     # of angles, measured 0.17 % of pixels at worst; 0.5 % is allowed for these variants.
     need = 0.995 if method.endswith("-nearest") else 0.999
-    where = regress.dump_failure(request.node.name, gl, ref) if (
-        st["interior"]["fraction_within_tolerance"] < need) else None
+    where = (
+        regress.dump_failure(request.node.name, gl, ref)
+        if (st["interior"]["fraction_within_tolerance"] < need)
+        else None
+    )
     # Interior pixels: float32 GLSL against float64 NumPy on the same visibility, same bilinear
     # texel weights: the issue allows 2/255 on 99.9 % of covered pixels. The 0.1 % admits the
     # pole of the polar frame, where beta_N is ill-conditioned and float32 rounding of the
@@ -98,4 +107,5 @@ def test_golden_frames(renderer, scene_name, method, request):
     # any change in the GL path (a changed formula moves hundreds of pixels by tens of levels).
     assert np.mean(diff <= 2) >= 0.999 and diff.max() <= 8, (
         f"GL frame moved from tests/goldens/{scene_name}_{method}.png (max {diff.max()} levels); "
-        "if deliberate, regenerate with python -m tests.make_goldens")
+        "if deliberate, regenerate with python -m tests.make_goldens"
+    )

@@ -1,14 +1,17 @@
 """The core renderer: every variant compiles, the default scene renders, polar and tbn agree
 where their frames coincide and differ where they do not."""
+
 import numpy as np
 import pytest
 
 from polarbump_gl.builtin import scenes
 from polarbump_gl.formats.image import to_srgb8
+from polarbump_gl.gl.renderer import bytes_per_vertex, method_defines, vertex_layout
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.scene.material import Material
-from polarbump_gl.gl.renderer import bytes_per_vertex, method_defines, vertex_layout
 from polarbump_gl.scene.scene import Scene
+
+pytestmark = pytest.mark.gl
 
 SIZE = (160, 120)
 
@@ -26,8 +29,8 @@ def test_every_variant_compiles_and_links(renderer, method, base_map, write_ligh
 
 def test_polar_vertex_buffer_carries_no_tangent():
     assert bytes_per_vertex(METHODS["polar"]) == 32  # position 12 + normal 12 + uv 8
-    assert bytes_per_vertex(METHODS["tbn"]) == 48    # + tangent xyz w 16
-    assert bytes_per_vertex(METHODS["flat"]) == 24   # no texture read: no uv either
+    assert bytes_per_vertex(METHODS["tbn"]) == 48  # + tangent xyz w 16
+    assert bytes_per_vertex(METHODS["flat"]) == 24  # no texture read: no uv either
 
 
 @pytest.fixture(scope="module")
@@ -54,6 +57,7 @@ def _sphere_scene(pole_to_camera: bool) -> Scene:
 def _latitude_mask(renderer, scene, frame, degrees_from_pole):
     """Pixels whose surface point is more than `degrees_from_pole` from either pole (+-Y of the mesh)."""
     from polarbump_gl.reference.frame import visible_surface
+
     s = visible_surface(renderer, scene, frame.mask.shape[::-1])
     n = s.image(s.normal, 0.0)
     return frame.mask & s.mask & (np.abs(n[..., 1]) < np.cos(np.radians(degrees_from_pole)))
@@ -96,6 +100,7 @@ def test_srgb8_encoding_is_the_srgb_curve_rounded():
     """to_srgb8's binary search over level edges equals rounding the sRGB curve itself."""
     from polarbump_gl.formats.image import to_srgb8
     from polarbump_gl.formats.textures import linear_to_srgb
+
     c = np.linspace(-0.1, 1.1, 600_000).reshape(-1, 1, 3)
     want = np.clip(np.rint(linear_to_srgb(c) * 255), 0, 255)
     got = to_srgb8(c, np.ones(c.shape[:2], bool))
@@ -106,17 +111,21 @@ def test_srgb8_encoding_is_the_srgb_curve_rounded():
 def test_trilinear_filtering_averages_a_minified_normal_map(renderer):
     """Seen from far away, a map whose texels tilt alternately left and right must average
     towards flat under trilinear mipmapping, while bilinear level 0 aliases."""
+    from polarbump_gl.builtin import primitives as assets
     from polarbump_gl.scene.camera import Camera
     from polarbump_gl.scene.light import Light
     from polarbump_gl.scene.material import Material
-    from polarbump_gl.builtin import primitives as assets
+
     x = np.where(np.arange(256) % 2 == 0, 0.6, -0.6)
     nm = np.zeros((256, 256, 3), np.float32)
     nm[..., 0] = x[None, :]
     nm[..., 2] = np.sqrt(1 - 0.36)
-    scene = Scene(assets.plane(2.0, 1, uv_repeat=(8.0, 8.0)), Material(normal_map=nm, ks=0.0, kd=1.0),
-                  Light(np.array([1.0, 0.0, 1.0]), 1.0, 0.0),
-                  Camera(np.array([0.0, 0.0, 6.0]), np.zeros(3), (0.0, 1.0, 0.0), 20.0))
+    scene = Scene(
+        assets.plane(2.0, 1, uv_repeat=(8.0, 8.0)),
+        Material(normal_map=nm, ks=0.0, kd=1.0),
+        Light(np.array([1.0, 0.0, 1.0]), 1.0, 0.0),
+        Camera(np.array([0.0, 0.0, 6.0]), np.zeros(3), (0.0, 1.0, 0.0), 20.0),
+    )
     tri, bil = (renderer.render(scene, "tbn", (64, 64), f) for f in ("trilinear", "bilinear"))
     flat = np.cos(np.pi / 4) * 0.75  # the flat normal lit at 45 degrees: k_d C cos(45)
     tri_px, bil_px = tri.color[tri.mask][:, 0], bil.color[bil.mask][:, 0]

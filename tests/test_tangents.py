@@ -1,9 +1,10 @@
 """Generated tangents: analytic on the UV sphere, w = -1 on mirrored UVs, always a unit frame."""
+
 import numpy as np
 
 from polarbump_gl.builtin import primitives as assets
-from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.geometry.tangents import compute_tangents
+from polarbump_gl.scene.mesh import Mesh
 
 
 def _check_frame(mesh, tan):
@@ -28,8 +29,7 @@ def test_uv_sphere_tangent_within_1_degree_of_analytic():
 
 def test_mirrored_quad_gets_w_minus_one():
     quad = assets.plane(1.0, 1)
-    mirrored = Mesh(quad.positions, quad.normals, np.column_stack([1 - quad.uvs[:, 0], quad.uvs[:, 1]]),
-                    quad.indices)
+    mirrored = Mesh(quad.positions, quad.normals, np.column_stack([1 - quad.uvs[:, 0], quad.uvs[:, 1]]), quad.indices)
     t_plain, t_mirror = compute_tangents(quad), compute_tangents(mirrored)
     _check_frame(quad, t_plain)
     _check_frame(mirrored, t_mirror)

@@ -1,20 +1,34 @@
 """The visibility buffer the reference stands on, checked independently on small scenes:
 a float64 point-in-triangle test at pixel centres with a depth test."""
+
 import numpy as np
 import pytest
 
 from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.reference.frame import visibility_buffer
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.mesh import Mesh
-from polarbump_gl.reference.frame import visibility_buffer
 from polarbump_gl.scene.scene import Scene
+
+pytestmark = pytest.mark.gl
 
 
 def _overlap_scene():
     """Two overlapping triangles at different depths, plus one behind both."""
-    p = np.array([[-1, -1, 0], [1, -1, 0], [0, 1, 0],
-                  [-0.5, -0.8, 0.5], [1.2, 0.2, 0.5], [-0.3, 1.0, 0.5],
-                  [-1.5, -0.5, -0.5], [1.5, -0.6, -0.5], [0.0, 0.4, -0.5]], float)
+    p = np.array(
+        [
+            [-1, -1, 0],
+            [1, -1, 0],
+            [0, 1, 0],
+            [-0.5, -0.8, 0.5],
+            [1.2, 0.2, 0.5],
+            [-0.3, 1.0, 0.5],
+            [-1.5, -0.5, -0.5],
+            [1.5, -0.6, -0.5],
+            [0.0, 0.4, -0.5],
+        ],
+        float,
+    )
     mesh = Mesh(p, np.tile([0, 0, 1.0], (9, 1)), np.zeros((9, 2)), np.arange(9).reshape(3, 3))
     return Scene(mesh, camera=Camera([0.3, 0.2, 4.0], [0, 0, 0], [0, 1, 0], 45.0))
 

@@ -1,32 +1,38 @@
 """Built-in scenes: the committed default scene, and procedural ones for tests and benchmarks."""
+
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
 from polarbump_gl.builtin import primitives as assets
-from polarbump_gl.scene.camera import Camera
 from polarbump_gl.errors import InputError
-from polarbump_gl.scene.light import Light
 from polarbump_gl.formats.loader import scene_from_file
+from polarbump_gl.formats.textures import decode_normal_map, load_image
+from polarbump_gl.scene.camera import Camera
+from polarbump_gl.scene.light import Light
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.mesh import Mesh, merge
 from polarbump_gl.scene.scene import Scene
-from polarbump_gl.formats.textures import decode_normal_map, load_image
 
 DEFAULT_MESH = assets.ASSETS_DIR / "default.obj"
 
 
-@lru_cache(maxsize=None)
+@cache
 def bump_map() -> np.ndarray:
     """The committed bump normal map, decoded (read once per process)."""
     return decode_normal_map(load_image(assets.ASSETS_DIR / "bumps_normal.png"), "bumps_normal.png")
 
 
 def _front(mesh: Mesh, name: str, eye=(0.0, 0.0, 4.2), light=(0.35, 0.45, 1.0)) -> Scene:
-    return Scene(mesh, Material(normal_map=bump_map()), Light(np.array(light)),
-                 Camera(np.array(eye), np.zeros(3), (0.0, 1.0, 0.0), 36.0), name)
+    return Scene(
+        mesh,
+        Material(normal_map=bump_map()),
+        Light(np.array(light)),
+        Camera(np.array(eye), np.zeros(3), (0.0, 1.0, 0.0), 36.0),
+        name,
+    )
 
 
 def _sphere() -> Mesh:
@@ -37,8 +43,14 @@ def _mirrored() -> Mesh:
     """Two UV islands on a plane facing +Z; the right one is mirrored in u (w = -1)."""
     left = assets.plane(1.0, 4, name="left").transformed(assets.translation((-0.5, 0.0, 0.0)))
     right = assets.plane(1.0, 4, name="right").transformed(assets.translation((0.5, 0.0, 0.0)))
-    right = Mesh(right.positions, right.normals, np.column_stack([1.0 - right.uvs[:, 0], right.uvs[:, 1]]),
-                 right.indices, None, "right")
+    right = Mesh(
+        right.positions,
+        right.normals,
+        np.column_stack([1.0 - right.uvs[:, 0], right.uvs[:, 1]]),
+        right.indices,
+        None,
+        "right",
+    )
     m = merge([left, right], "mirrored")
     m = Mesh(m.positions, m.normals, m.uvs * 2.0, m.indices, None, m.name)
     return m.transformed(assets.rotation((0.0, 1.0, 0.0), 25.0) @ assets.rotation((1.0, 0.0, 0.0), -20.0))
@@ -63,8 +75,10 @@ BUILTIN = {
     "sphere-equator": lambda: _front(_sphere(), "sphere-equator"),
     "sphere-pole": lambda: _front(_sphere().transformed(assets.rotation((1.0, 0.0, 0.0), 90.0)), "sphere-pole"),
     "plane": lambda: _front(assets.plane(2.0, 8, uv_repeat=(2.0, 2.0)), "plane", eye=(0.6, -0.4, 3.2)),
-    "torus": lambda: _front(assets.torus(0.8, 0.32, 96, 48, uv_repeat=(8.0, 2.0)).transformed(
-        assets.rotation((1.0, 0.0, 0.0), 50.0)), "torus"),
+    "torus": lambda: _front(
+        assets.torus(0.8, 0.32, 96, 48, uv_repeat=(8.0, 2.0)).transformed(assets.rotation((1.0, 0.0, 0.0), 50.0)),
+        "torus",
+    ),
     "mirrored": lambda: _front(_mirrored(), "mirrored", eye=(0.0, 0.0, 3.4)),
     "tangents": lambda: _front(_with_tangents(), "tangents"),
 }

@@ -6,11 +6,12 @@ which refuses to replace a noted input. So no option, MTL line or batch item can
 output overwrite what the user gave, whatever path spelling it uses. Outputs are written under
 a temporary name and then renamed, so no partial file is ever left under the final name.
 """
+
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 

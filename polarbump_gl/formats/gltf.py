@@ -11,6 +11,7 @@ texture transforms and texture extensions.  Images are what Pillow gives
 (a 16-bit RGB PNG arrives as 8-bit).  A zero-length NORMAL/TANGENT stays zero
 rather than NaN.
 """
+
 from __future__ import annotations
 
 import base64
@@ -26,6 +27,7 @@ from PIL import Image
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import note_read
+from polarbump_gl.geometry.vectors import unit_rows
 
 _COMPONENTS = {5120: "<i1", 5121: "<u1", 5122: "<i2", 5123: "<u2", 5125: "<u4", 5126: "<f4"}
 _NCOMP = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4}
@@ -103,8 +105,11 @@ class _Reader:
         try:
             doc = json.loads(json_bytes.decode("utf-8-sig"))
         except (UnicodeDecodeError, json.JSONDecodeError):
-            what = "GLB JSON chunk is not valid JSON" if data[:4] == b"glTF" else \
-                "not a glTF/GLB file (no GLB magic and not valid JSON)"
+            what = (
+                "GLB JSON chunk is not valid JSON"
+                if data[:4] == b"glTF"
+                else "not a glTF/GLB file (no GLB magic and not valid JSON)"
+            )
             self.fail(what)
         if not isinstance(doc, dict):
             self.fail("not a glTF file (top-level JSON is not an object)")
@@ -124,9 +129,8 @@ class _Reader:
                 self.fail(f"truncated GLB chunk header at byte {offset}")
             clen, ctype = struct.unpack_from("<II", data, offset)
             if offset + 8 + clen > length:
-                self.fail(f"truncated GLB chunk {len(chunks)}: needs {clen} bytes, "
-                          f"{length - offset - 8} left")
-            chunks.append((ctype, data[offset + 8:offset + 8 + clen]))
+                self.fail(f"truncated GLB chunk {len(chunks)}: needs {clen} bytes, {length - offset - 8} left")
+            chunks.append((ctype, data[offset + 8 : offset + 8 + clen]))
             offset += 8 + clen
         if not chunks or chunks[0][0] != _GLB_JSON:
             self.fail("GLB has no JSON chunk first")
@@ -180,8 +184,9 @@ class _Reader:
         start = int(view.get("byteOffset", 0))
         end = start + int(view["byteLength"])
         if start < 0 or end > len(data):
-            self.fail(f"bufferView {index} reads bytes {start}..{end} past the end of "
-                      f"buffer {buf_index} ({len(data)} bytes)")
+            self.fail(
+                f"bufferView {index} reads bytes {start}..{end} past the end of buffer {buf_index} ({len(data)} bytes)"
+            )
         return data, start, end, view.get("byteStride")
 
     # --- accessors ---------------------------------------------------------
@@ -211,11 +216,12 @@ class _Reader:
             start = vstart + int(acc.get("byteOffset", 0))
             end = start + stride * (count - 1) + elem
             if end > vend:
-                self.fail(f"accessor {index} reads bytes {start}..{end} past the end of "
-                          f"bufferView {acc['bufferView']} (bytes {vstart}..{vend}, "
-                          f"buffer of {len(data)} bytes)")
-            arr = np.ndarray((count, ncomp), dtype, buffer=data, offset=start,
-                             strides=(stride, dtype.itemsize)).copy()
+                self.fail(
+                    f"accessor {index} reads bytes {start}..{end} past the end of "
+                    f"bufferView {acc['bufferView']} (bytes {vstart}..{vend}, "
+                    f"buffer of {len(data)} bytes)"
+                )
+            arr = np.ndarray((count, ncomp), dtype, buffer=data, offset=start, strides=(stride, dtype.itemsize)).copy()
         if dtype.kind == "f":
             out = arr.astype(np.float64)
         elif acc.get("normalized", False):
@@ -278,8 +284,15 @@ class _Reader:
             normal, normal_tc = self.texture_image(normal_info, "normal")
             scale = float(normal_info.get("scale", 1.0)) if normal_info else 1.0
             self._materials[index] = GltfMaterial(
-                str(mat.get("name", f"material_{index}")), factor, base, base_tc,
-                normal, scale, normal_tc, bool(mat.get("doubleSided", False)))
+                str(mat.get("name", f"material_{index}")),
+                factor,
+                base,
+                base_tc,
+                normal,
+                scale,
+                normal_tc,
+                bool(mat.get("doubleSided", False)),
+            )
         return self._materials[index]
 
     # --- scene graph ---------------------------------------------------------
@@ -315,8 +328,7 @@ class _Reader:
 
     def mesh_primitives(self, mesh_index: int, world: np.ndarray) -> list[GltfPrimitive]:
         mesh = self.item("meshes", mesh_index, "mesh")
-        return [self.primitive(p, f"mesh {mesh_index} primitive {i}", world)
-                for i, p in enumerate(mesh["primitives"])]
+        return [self.primitive(p, f"mesh {mesh_index} primitive {i}", world) for i, p in enumerate(mesh["primitives"])]
 
     def primitive(self, prim: dict, where: str, world: np.ndarray) -> GltfPrimitive:
         mode = prim.get("mode", 4)
@@ -332,12 +344,12 @@ class _Reader:
         normals = tangents = None
         if "NORMAL" in attrs:
             nrm = self.attribute(attrs, "NORMAL", 3, where, count)
-            normals = _unit(nrm @ np.linalg.inv(m3))  # row-vector form of inv(M)^T @ n
+            normals = unit_rows(nrm @ np.linalg.inv(m3))[0]  # row-vector form of inv(M)^T @ n
         if "TANGENT" in attrs:
             tan = self.attribute(attrs, "TANGENT", 4, where, count)
             flip = -1.0 if np.linalg.det(m3) < 0 else 1.0
             w = np.where(tan[:, 3] < 0, -1.0, 1.0) * flip
-            tangents = np.column_stack([_unit(tan[:, :3] @ m3.T), w])
+            tangents = np.column_stack([unit_rows(tan[:, :3] @ m3.T)[0], w])
         texcoords, k = [], 0
         while f"TEXCOORD_{k}" in attrs:
             uv = self.attribute(attrs, f"TEXCOORD_{k}", 2, where, count)
@@ -355,13 +367,14 @@ class _Reader:
         if len(idx) and (idx.max() >= count or idx.min() < 0):
             bad = int(idx.max() if idx.max() >= count else idx.min())
             self.fail(f"{where}: index {bad} out of range of {count} vertices")
-        return GltfPrimitive(positions, normals, texcoords, tangents,
-                             idx.reshape(-1, 3).astype(np.int64), self.material(prim.get("material")))
-
-
-def _unit(v: np.ndarray) -> np.ndarray:
-    length = np.linalg.norm(v, axis=1, keepdims=True)
-    return np.divide(v, length, out=np.zeros_like(v), where=length > 0)
+        return GltfPrimitive(
+            positions,
+            normals,
+            texcoords,
+            tangents,
+            idx.reshape(-1, 3).astype(np.int64),
+            self.material(prim.get("material")),
+        )
 
 
 def _local_matrix(node: dict, index: int, reader: _Reader) -> np.ndarray:
@@ -379,11 +392,13 @@ def _local_matrix(node: dict, index: int, reader: _Reader) -> np.ndarray:
     if qn == 0:
         reader.fail(f"node {index}: rotation quaternion has zero length")
     x, y, z, w = q / qn
-    rot = np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    rot = np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
     m = np.eye(4)
     m[:3, :3] = rot * s  # R @ diag(s)
     m[:3, 3] = t
@@ -409,8 +424,12 @@ def write_glb(path, parts: list, materials: list[dict]) -> Path:
 
     def accessor(arr: np.ndarray, ctype: int, kind: str, bounds: bool = False) -> int:
         dtype = "<f4" if ctype == 5126 else "<u4"
-        acc = {"bufferView": view(np.ascontiguousarray(arr, dtype=dtype).tobytes()), "componentType": ctype,
-               "count": len(arr), "type": kind}
+        acc = {
+            "bufferView": view(np.ascontiguousarray(arr, dtype=dtype).tobytes()),
+            "componentType": ctype,
+            "count": len(arr),
+            "type": kind,
+        }
         if bounds:
             acc["min"], acc["max"] = arr.min(axis=0).tolist(), arr.max(axis=0).tolist()
         accessors.append(acc)
@@ -418,9 +437,14 @@ def write_glb(path, parts: list, materials: list[dict]) -> Path:
 
     images, textures, mats = [], [], []
     for m in materials:
-        entry = {"name": m.get("name", f"material_{len(mats)}"), "doubleSided": bool(m.get("double_sided", False)),
-                 "pbrMetallicRoughness": {"baseColorFactor": [*map(float, m.get("base_color", (1, 1, 1))), 1.0],
-                                          "metallicFactor": 0.0}}
+        entry = {
+            "name": m.get("name", f"material_{len(mats)}"),
+            "doubleSided": bool(m.get("double_sided", False)),
+            "pbrMetallicRoughness": {
+                "baseColorFactor": [*map(float, m.get("base_color", (1, 1, 1))), 1.0],
+                "metallicFactor": 0.0,
+            },
+        }
         if m.get("normal_png") is not None:
             images.append({"bufferView": view(m["normal_png"]), "mimeType": "image/png"})
             textures.append({"source": len(images) - 1})
@@ -429,20 +453,33 @@ def write_glb(path, parts: list, materials: list[dict]) -> Path:
     meshes, nodes = [], []
     for mesh, material in parts:
         pos = mesh.positions.astype(np.float32)
-        attrs = {"POSITION": accessor(pos, 5126, "VEC3", bounds=True),
-                 "NORMAL": accessor(mesh.normals, 5126, "VEC3"),
-                 "TEXCOORD_0": accessor(np.column_stack([mesh.uvs[:, 0], 1.0 - mesh.uvs[:, 1]]), 5126, "VEC2")}
+        attrs = {
+            "POSITION": accessor(pos, 5126, "VEC3", bounds=True),
+            "NORMAL": accessor(mesh.normals, 5126, "VEC3"),
+            "TEXCOORD_0": accessor(np.column_stack([mesh.uvs[:, 0], 1.0 - mesh.uvs[:, 1]]), 5126, "VEC2"),
+        }
         if mesh.tangents is not None:
             attrs["TANGENT"] = accessor(mesh.tangents, 5126, "VEC4")
-        prim = {"attributes": attrs, "indices": accessor(mesh.indices.reshape(-1), 5125, "SCALAR"),
-                "material": int(material), "mode": 4}
+        prim = {
+            "attributes": attrs,
+            "indices": accessor(mesh.indices.reshape(-1), 5125, "SCALAR"),
+            "material": int(material),
+            "mode": 4,
+        }
         meshes.append({"name": mesh.name, "primitives": [prim]})
         nodes.append({"mesh": len(meshes) - 1, "name": mesh.name})
     binary.extend(b"\0" * (-len(binary) % 4))
-    doc = {"asset": {"version": "2.0", "generator": "polarbump_gl"}, "scene": 0,
-           "scenes": [{"nodes": list(range(len(nodes)))}], "nodes": nodes, "meshes": meshes,
-           "materials": mats, "accessors": accessors, "bufferViews": views,
-           "buffers": [{"byteLength": len(binary)}]}
+    doc = {
+        "asset": {"version": "2.0", "generator": "polarbump_gl"},
+        "scene": 0,
+        "scenes": [{"nodes": list(range(len(nodes)))}],
+        "nodes": nodes,
+        "meshes": meshes,
+        "materials": mats,
+        "accessors": accessors,
+        "bufferViews": views,
+        "buffers": [{"byteLength": len(binary)}],
+    }
     if images:
         doc["images"], doc["textures"] = images, textures
     js = json.dumps(doc, separators=(",", ":")).encode()

@@ -7,6 +7,7 @@ convention; ``y_up=False`` gives DirectX "green down".
 Pillow cannot hold 16-bit-per-channel RGB, so 16-bit PNGs go through png16.py
 (reading happens in textures.load_image).
 """
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -92,31 +93,3 @@ def save_normal_map(n: np.ndarray, path, bits: int = 8) -> None:
         write_atomic(path, lambda tmp: Image.fromarray(q, "RGB").save(tmp, format="PNG"))
     else:
         write_atomic(path, lambda tmp: write_png16(tmp, q))
-
-
-def main(argv=None) -> int:
-    """python -m polarbump_gl.formats.heightmap HEIGHT.png NORMAL.png: bake a height map into a normal map."""
-    import argparse
-    import sys
-
-    ap = argparse.ArgumentParser(prog="python -m polarbump_gl.formats.heightmap", description=main.__doc__)
-    ap.add_argument("height", type=Path, help="greyscale height map (8 or 16 bits; colour is averaged)")
-    ap.add_argument("normal", type=Path, help="output PNG: t = (n + 1) / 2")
-    ap.add_argument("--strength", type=float, default=DEFAULT_STRENGTH,
-                    help=f"a 0 -> 1 step between neighbouring texels is S texels tall (default {DEFAULT_STRENGTH:g})")
-    ap.add_argument("--green", choices=("up", "down"), default="up",
-                    help="up = OpenGL/glTF/Blender (default), down = DirectX/Unreal")
-    ap.add_argument("--bits", type=int, choices=(8, 16), default=8)
-    args = ap.parse_args(argv)
-    try:
-        n = height_to_normal(load_height(args.height), args.strength, y_up=args.green == "up")
-        save_normal_map(n, args.normal, args.bits)
-    except InputError as err:
-        print(f"{ap.prog}: error: {err}", file=sys.stderr)
-        return 2
-    print(f"wrote {args.normal} ({n.shape[1]}x{n.shape[0]}, {args.bits}-bit, green {args.green})")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,4 +1,5 @@
 """Frames to pictures: sRGB encoding, PNG writing, difference heatmaps with a legend."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -8,7 +9,6 @@ from PIL import Image, ImageDraw, ImageFont
 
 from polarbump_gl.formats.files import save_npy, write_atomic
 from polarbump_gl.formats.textures import srgb_to_linear
-
 
 # The linear value at which each 8-bit sRGB level k = 1..255 starts: rint(srgb(c) * 255) is
 # the number of edges <= c, so a binary search replaces a float64 pow per channel (2x faster
@@ -57,7 +57,7 @@ def heatmap(diff: np.ndarray, mask: np.ndarray, vmax: float, title: str, unit: s
     canvas[:h, :w] = body
     bar_h = max(h - 40, 40)
     ramp = _inferno_like(np.linspace(1.0, 0.0, bar_h))[:, None, :]
-    canvas[20:20 + bar_h, w + pad:w + pad + 16] = ramp
+    canvas[20 : 20 + bar_h, w + pad : w + pad + 16] = ramp
     img = Image.fromarray(np.clip(canvas, 0, 255).astype(np.uint8))
     draw = ImageDraw.Draw(img)
     font = ImageFont.load_default()

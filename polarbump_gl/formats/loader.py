@@ -6,6 +6,7 @@ through trimesh; for OBJ the MTL is parsed here (norm, map_Bump/bump with -bm, m
 Kd/Ks/Ns), paths relative to the MTL file. Several materials in one file become
 Mesh.face_materials plus Scene.extra_materials. See docs/conventions.md.
 """
+
 from __future__ import annotations
 
 import logging
@@ -17,10 +18,13 @@ import numpy as np
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import note_read
+from polarbump_gl.formats.gltf import read_gltf
+from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_from_texels, height_to_normal, load_height
+from polarbump_gl.formats.textures import decode_normal_map, image_to_array, load_image, srgb_to_linear
+from polarbump_gl.geometry.tangents import compute_tangents
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.mesh import Mesh, merge
 from polarbump_gl.scene.scene import Scene
-from polarbump_gl.formats.textures import decode_normal_map, image_to_array, load_image, srgb_to_linear
 
 log = logging.getLogger("polarbump_gl")
 
@@ -32,11 +36,11 @@ class MaterialSource:
     """One material as the file describes it, before its images are decoded."""
 
     name: str = "material"
-    normal_map: object = None        # a Path, a PIL image (embedded in a glTF), or None
-    normal_scale: float = 1.0        # glTF normalTexture.scale (scales the map's xy)
-    height_map: Path | None = None   # MTL map_Bump / bump
-    bump_multiplier: float = 1.0     # MTL -bm
-    base_color_map: object = None    # sRGB-encoded; a Path or a PIL image
+    normal_map: object = None  # a Path, a PIL image (embedded in a glTF), or None
+    normal_scale: float = 1.0  # glTF normalTexture.scale (scales the map's xy)
+    height_map: Path | None = None  # MTL map_Bump / bump
+    bump_multiplier: float = 1.0  # MTL -bm
+    base_color_map: object = None  # sRGB-encoded; a Path or a PIL image
     base_color: tuple | None = None  # linear RGB (glTF baseColorFactor)
     kd: float | None = None
     ks: float | None = None
@@ -54,8 +58,21 @@ class MeshFile:
 
 # -- OBJ / MTL -----------------------------------------------------------------------------
 # Texture-statement options and how many arguments each takes (-o, -s, -t take 1 to 3 numbers).
-_MTL_OPTIONS = {"-blendu": 1, "-blendv": 1, "-bm": 1, "-boost": 1, "-cc": 1, "-clamp": 1,
-                "-imfchan": 1, "-mm": 2, "-texres": 1, "-type": 1, "-o": 3, "-s": 3, "-t": 3}
+_MTL_OPTIONS = {
+    "-blendu": 1,
+    "-blendv": 1,
+    "-bm": 1,
+    "-boost": 1,
+    "-cc": 1,
+    "-clamp": 1,
+    "-imfchan": 1,
+    "-mm": 2,
+    "-texres": 1,
+    "-type": 1,
+    "-o": 3,
+    "-s": 3,
+    "-t": 3,
+}
 
 
 def _is_number(tok: str) -> bool:
@@ -253,17 +270,26 @@ def _load_trimesh(p: Path) -> MeshFile:
 def _gltf_part(prim, mat, path: Path, where: str) -> Mesh:
     """One glTF primitive as a Mesh: the normal map's TEXCOORD set as uv, flat normals if none."""
     uv_set = mat.normal_texcoord if mat.normal_image is not None else mat.base_color_texcoord
-    if (mat.normal_image is not None and mat.base_color_image is not None
-            and mat.normal_texcoord != mat.base_color_texcoord):
-        log.warning("%s: material %s: baseColorTexture reads TEXCOORD_%d, normalTexture TEXCOORD_%d; "
-                    "both use TEXCOORD_%d here", path, mat.name, mat.base_color_texcoord,
-                    mat.normal_texcoord, uv_set)
+    if (
+        mat.normal_image is not None
+        and mat.base_color_image is not None
+        and mat.normal_texcoord != mat.base_color_texcoord
+    ):
+        log.warning(
+            "%s: material %s: baseColorTexture reads TEXCOORD_%d, normalTexture TEXCOORD_%d; both use TEXCOORD_%d here",
+            path,
+            mat.name,
+            mat.base_color_texcoord,
+            mat.normal_texcoord,
+            uv_set,
+        )
     pos, idx, tan = prim.positions, prim.indices, prim.tangents
     if uv_set < len(prim.texcoords):
         uv = prim.texcoords[uv_set]
     elif mat.normal_image is not None or mat.base_color_image is not None:
-        raise InputError(path, f"{where}: material {mat.name!r} reads TEXCOORD_{uv_set}, "
-                               f"which the primitive does not have")
+        raise InputError(
+            path, f"{where}: material {mat.name!r} reads TEXCOORD_{uv_set}, which the primitive does not have"
+        )
     else:
         uv = np.zeros((len(pos), 2))  # untextured: nothing follows the UVs
     nrm = prim.normals
@@ -280,8 +306,6 @@ def _gltf_part(prim, mat, path: Path, where: str) -> Mesh:
 
 
 def _load_gltf(p: Path) -> MeshFile:
-    from polarbump_gl.formats.gltf import read_gltf
-    from polarbump_gl.geometry.tangents import compute_tangents
 
     prims = read_gltf(p)
     if not prims:
@@ -297,16 +321,21 @@ def _load_gltf(p: Path) -> MeshFile:
     meshes = [m for _, m in parts]
     if any(m.tangents is not None for m in meshes) and not all(m.tangents is not None for m in meshes):
         # merge() keeps tangents only when every part has them: generate the missing ones
-        meshes = [m if m.tangents is not None else
-                  Mesh(m.positions, m.normals, m.uvs, m.indices, compute_tangents(m), m.name) for m in meshes]
+        meshes = [
+            m if m.tangents is not None else Mesh(m.positions, m.normals, m.uvs, m.indices, compute_tangents(m), m.name)
+            for m in meshes
+        ]
     if len(gl_mats) > 1:
         for (k, _), m in zip(parts, meshes):
             m.face_materials = np.full(len(m.indices), k, np.int64)
     sources = []
     for m in gl_mats:
         base = tuple(float(x) for x in m.base_color_factor[:3])
-        sources.append(MaterialSource(m.name, m.normal_image, m.normal_scale, None, 1.0, m.base_color_image,
-                                      base, double_sided=m.double_sided))
+        sources.append(
+            MaterialSource(
+                m.name, m.normal_image, m.normal_scale, None, 1.0, m.base_color_image, base, double_sided=m.double_sided
+            )
+        )
     return MeshFile(merge(meshes, str(p)), sources)
 
 
@@ -315,8 +344,9 @@ def load_mesh_file(path) -> MeshFile:
     if not p.is_file():
         raise InputError(p, "no such file" if not p.exists() else "not a file")
     if p.suffix.lower() not in MESH_SUFFIXES:
-        raise InputError(p, f"unsupported mesh format {p.suffix or '(no suffix)'}; "
-                            f"use one of {', '.join(sorted(MESH_SUFFIXES))}")
+        raise InputError(
+            p, f"unsupported mesh format {p.suffix or '(no suffix)'}; use one of {', '.join(sorted(MESH_SUFFIXES))}"
+        )
     note_read(p)
     return _load_gltf(p) if p.suffix.lower() in (".glb", ".gltf") else _load_trimesh(p)
 
@@ -342,39 +372,57 @@ def looks_like_normal_map(texels: np.ndarray) -> bool:
 
 def _decode_bump(src: MaterialSource, owner: str, strength: float, normal_y: str) -> np.ndarray:
     """An MTL bump map: a height map (Blinn 1978) unless it is plainly a normal map."""
-    from polarbump_gl.formats.heightmap import height_from_texels, height_to_normal
 
     texels = load_image(src.height_map)  # read once: sniffed, then used as whichever it is
     if looks_like_normal_map(texels):
-        log.warning("%s: material %s: bump map %s holds a tangent-space normal map (as Blender's OBJ "
-                    "exporter writes); using it as one, -bm as its scale", owner, src.name, src.height_map)
+        log.warning(
+            "%s: material %s: bump map %s holds a tangent-space normal map (as Blender's OBJ "
+            "exporter writes); using it as one, -bm as its scale",
+            owner,
+            src.name,
+            src.height_map,
+        )
         return decode_normal_map(texels, src.height_map, src.bump_multiplier, normal_y == "up")
-    return height_to_normal(height_from_texels(texels, src.height_map),
-                            strength * src.bump_multiplier).astype(np.float32)
+    return height_to_normal(height_from_texels(texels, src.height_map), strength * src.bump_multiplier).astype(
+        np.float32
+    )
 
 
-def material_from(src: MaterialSource, owner: str, normal_map=None, normal_scale: float = 1.0,
-                  normal_y: str = "up", bump_strength: float | None = None) -> Material:
+def material_from(
+    src: MaterialSource,
+    owner: str,
+    normal_map=None,
+    normal_scale: float = 1.0,
+    normal_y: str = "up",
+    bump_strength: float | None = None,
+) -> Material:
     """The decoded Material. `normal_map`, when given, is an already decoded (H, W, 3) map that
     replaces the file's; the file's normal map is scaled by normal_scale times its own scale."""
-    from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH
 
     mat = Material(name=src.name, double_sided=src.double_sided)
     if normal_map is not None:
         mat.normal_map = normal_map
     elif src.normal_map is not None:
-        label = src.normal_map if isinstance(src.normal_map, (str, Path)) else \
-            f"{owner} (material {src.name!r}, embedded normal map)"
-        mat.normal_map = decode_normal_map(_texels(src.normal_map, label), label,
-                                           normal_scale * src.normal_scale, normal_y == "up")
+        label = (
+            src.normal_map
+            if isinstance(src.normal_map, (str, Path))
+            else f"{owner} (material {src.name!r}, embedded normal map)"
+        )
+        mat.normal_map = decode_normal_map(
+            _texels(src.normal_map, label), label, normal_scale * src.normal_scale, normal_y == "up"
+        )
     elif src.height_map is not None:
-        mat.normal_map = _decode_bump(src, owner, DEFAULT_STRENGTH if bump_strength is None else bump_strength,
-                                      normal_y)
+        mat.normal_map = _decode_bump(
+            src, owner, DEFAULT_STRENGTH if bump_strength is None else bump_strength, normal_y
+        )
     if src.base_color is not None:
         mat.base_color = src.base_color
     if src.base_color_map is not None:
-        label = src.base_color_map if isinstance(src.base_color_map, (str, Path)) else \
-            f"{owner} (material {src.name!r}, embedded base colour)"
+        label = (
+            src.base_color_map
+            if isinstance(src.base_color_map, (str, Path))
+            else f"{owner} (material {src.name!r}, embedded base colour)"
+        )
         factor = np.asarray(src.base_color if src.base_color is not None else (1.0, 1.0, 1.0))  # glTF's factor
         base = srgb_to_linear(_texels(src.base_color_map, label)[:, :, :3]) * factor
         mat.base_color_map = base.astype(np.float32)
@@ -384,27 +432,36 @@ def material_from(src: MaterialSource, owner: str, normal_map=None, normal_scale
     return mat
 
 
-def override_normal_map(normal_map=None, normal_scale: float = 1.0, normal_y: str = "up",
-                        height_map=None, bump_strength: float | None = None) -> np.ndarray | None:
+def override_normal_map(
+    normal_map=None,
+    normal_scale: float = 1.0,
+    normal_y: str = "up",
+    height_map=None,
+    bump_strength: float | None = None,
+) -> np.ndarray | None:
     """--normal-map or --height-map decoded once, for every material of the scene."""
     if normal_map is not None and height_map is not None:
         raise InputError("--height-map", "give either --normal-map or --height-map, not both")
     if normal_map is not None:
         return decode_normal_map(load_image(normal_map), normal_map, normal_scale, normal_y == "up")
     if height_map is not None:
-        from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_to_normal, load_height
-
         strength = DEFAULT_STRENGTH if bump_strength is None else bump_strength
         return height_to_normal(load_height(height_map), strength).astype(np.float32)
     return None
 
 
-def scene_from_file(path, normal_map=None, normal_scale: float = 1.0, normal_y: str = "up",
-                    name: str | None = None, height_map=None, bump_strength: float | None = None) -> Scene:
+def scene_from_file(
+    path,
+    normal_map=None,
+    normal_scale: float = 1.0,
+    normal_y: str = "up",
+    name: str | None = None,
+    height_map=None,
+    bump_strength: float | None = None,
+) -> Scene:
     mf = load_mesh_file(path)
     override = override_normal_map(normal_map, normal_scale, normal_y, height_map, bump_strength)
-    mats = [material_from(src, mf.mesh.name, override, normal_scale, normal_y, bump_strength)
-            for src in mf.materials]
+    mats = [material_from(src, mf.mesh.name, override, normal_scale, normal_y, bump_strength) for src in mf.materials]
     if all(m.normal_map is None for m in mats):
         log.warning("%s: no normal map; shading with the geometric normals only", mf.mesh.name)
     return Scene(mf.mesh, mats[0], name=name or Path(path).stem, extra_materials=tuple(mats[1:]))

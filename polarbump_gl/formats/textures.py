@@ -1,4 +1,5 @@
 """Images as linear data: loading (8 or 16 bits), normal-map decoding, sRGB conversion."""
+
 from __future__ import annotations
 
 import struct
@@ -66,8 +67,9 @@ def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool
     """
     c = texels.shape[2]
     if c < 3:
-        raise InputError(source, f"a normal map needs RGB channels, this image has {c} "
-                                 "(greyscale: pass it as a height map instead)")
+        raise InputError(
+            source, f"a normal map needs RGB channels, this image has {c} (greyscale: pass it as a height map instead)"
+        )
     n = 2.0 * texels[:, :, :3] - 1.0
     ok = np.linalg.norm(n, axis=2, keepdims=True) >= NOT_A_NORMAL
     n[:, :, :2] *= scale

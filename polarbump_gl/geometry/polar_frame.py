@@ -27,15 +27,16 @@ no fragment evaluates a polar frame near its singularity. Both charts turned by 
 twist give the same UV frame, so the switch between them is invisible (it moves a pixel by
 the twist's interpolation error only, measured in docs/hard_cases.md).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
 
-from polarbump_gl.scene.mesh import Mesh
-from polarbump_gl.reference.shading import polar_sincos
 from polarbump_gl.geometry.tangents import tangents_for
+from polarbump_gl.geometry.vectors import polar_sincos
+from polarbump_gl.scene.mesh import Mesh
 
 CANDIDATES = 2048
 _PAPER_AXIS = np.array([0.0, 1.0, 0.0])
@@ -43,11 +44,11 @@ _PAPER_AXIS = np.array([0.0, 1.0, 0.0])
 
 @dataclass(frozen=True)
 class PolarAxis:
-    axis: np.ndarray        # unit A: the frame is singular where N = +-A
-    rotation: np.ndarray    # 3x3 R, R @ A = +Y: world -> chart
-    min_angle_deg: float    # min over vertices of angle(A, +-n): how far the nearest normal is
-    axis2: np.ndarray       # polar-twist's second chart: A2 perpendicular to A
-    rotation2: np.ndarray   # R2 @ A2 = +Y
+    axis: np.ndarray  # unit A: the frame is singular where N = +-A
+    rotation: np.ndarray  # 3x3 R, R @ A = +Y: world -> chart
+    min_angle_deg: float  # min over vertices of angle(A, +-n): how far the nearest normal is
+    axis2: np.ndarray  # polar-twist's second chart: A2 perpendicular to A
+    rotation2: np.ndarray  # R2 @ A2 = +Y
 
 
 def fibonacci_sphere(n: int) -> np.ndarray:
@@ -63,7 +64,7 @@ def max_abs_dot(axes: np.ndarray, normals: np.ndarray, chunk: int = 256) -> np.n
     """(K,) max_i |axes[k] . normals[i]|: the cosine of the angle to the nearest +-normal."""
     out = np.empty(len(axes))
     for s in range(0, len(axes), chunk):
-        out[s:s + chunk] = np.abs(axes[s:s + chunk] @ normals.T).max(axis=1)
+        out[s : s + chunk] = np.abs(axes[s : s + chunk] @ normals.T).max(axis=1)
     return out
 
 
@@ -155,8 +156,9 @@ def polar_axis(mesh: Mesh) -> PolarAxis:
 def _polar_axis(mesh: Mesh) -> PolarAxis:
     axis, cos_min = choose_axis(mesh.normals)
     axis2 = second_axis(mesh.normals, axis)
-    return PolarAxis(axis, rotation_to_y(axis), float(np.degrees(np.arccos(min(cos_min, 1.0)))),
-                     axis2, rotation_to_y(axis2))
+    return PolarAxis(
+        axis, rotation_to_y(axis), float(np.degrees(np.arccos(min(cos_min, 1.0)))), axis2, rotation_to_y(axis2)
+    )
 
 
 def polar_axes_of(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -176,8 +178,9 @@ def twist_in_chart(normals: np.ndarray, tangents: np.ndarray, rotation: np.ndarr
     c, s = np.sum(t * t_p, axis=1), np.sum(t * b_p, axis=1)
     length = np.hypot(c, s)
     ok = length > 1e-12  # only where the tangent is parallel to N: no twist is defined
-    return np.column_stack([np.where(ok, c / np.where(ok, length, 1.0), 1.0),
-                            np.where(ok, s / np.where(ok, length, 1.0), 0.0)])
+    return np.column_stack(
+        [np.where(ok, c / np.where(ok, length, 1.0), 1.0), np.where(ok, s / np.where(ok, length, 1.0), 0.0)]
+    )
 
 
 def vertex_twist(mesh: Mesh) -> np.ndarray:
@@ -188,8 +191,7 @@ def vertex_twist(mesh: Mesh) -> np.ndarray:
     round through 0. The handedness w travels beside it (vertex_handedness).
     """
     ax, tan = polar_axis(mesh), tangents_for(mesh)
-    return np.hstack([twist_in_chart(mesh.normals, tan, ax.rotation),
-                      twist_in_chart(mesh.normals, tan, ax.rotation2)])
+    return np.hstack([twist_in_chart(mesh.normals, tan, ax.rotation), twist_in_chart(mesh.normals, tan, ax.rotation2)])
 
 
 def vertex_handedness(mesh: Mesh) -> np.ndarray:

@@ -15,26 +15,21 @@ Fallbacks, so that T is always finite, unit length and orthogonal to N:
 - a vertex left with no tangent direction but a bitangent one gets T = cross(B, N);
 - a vertex with neither gets T = the world axis least aligned with N, projected, w = +1.
 """
+
 from __future__ import annotations
 
 import numpy as np
 
+from polarbump_gl.geometry.vectors import any_perpendicular, unit_rows
 from polarbump_gl.scene.mesh import Mesh
-from polarbump_gl.reference.shading import any_perpendicular
-
-
-def _unit_rows(v: np.ndarray, eps: float) -> tuple[np.ndarray, np.ndarray]:
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
-    ok = n[..., 0] > eps
-    return v / np.where(n > eps, n, 1.0), ok
 
 
 def _corner_angles(p: np.ndarray) -> np.ndarray:
     """(F, 3) interior angle at each corner of each triangle; 0 for degenerate corners."""
     ang = np.zeros(p.shape[:2])
     for k in range(3):
-        a, _ = _unit_rows(p[:, (k + 1) % 3] - p[:, k], 0.0)
-        b, _ = _unit_rows(p[:, (k + 2) % 3] - p[:, k], 0.0)
+        a, _ = unit_rows(p[:, (k + 1) % 3] - p[:, k], 0.0)
+        b, _ = unit_rows(p[:, (k + 2) % 3] - p[:, k], 0.0)
         ang[:, k] = np.arccos(np.clip(np.sum(a * b, axis=1), -1.0, 1.0))
     return ang
 
@@ -50,8 +45,8 @@ def face_tangent_dirs(positions, uvs, indices):
     inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)[:, None]
     sdir = (e1 * d2[:, 1:2] - e2 * d1[:, 1:2]) * inv
     tdir = (e2 * d1[:, 0:1] - e1 * d2[:, 0:1]) * inv
-    sdir, ok_s = _unit_rows(sdir, 0.0)
-    tdir, ok_t = _unit_rows(tdir, 0.0)
+    sdir, ok_s = unit_rows(sdir, 0.0)
+    tdir, ok_t = unit_rows(tdir, 0.0)
     return sdir, tdir, ok & ok_s & ok_t
 
 
@@ -64,8 +59,8 @@ def compute_tangents(mesh: Mesh) -> np.ndarray:
     acc_t = np.zeros((group.max() + 1, 3))
     acc_b = np.zeros_like(acc_t)
     for k in range(3):
-        np.add.at(acc_t, group[idx[:, k]], sdir * weight[:, k:k + 1])
-        np.add.at(acc_b, group[idx[:, k]], tdir * weight[:, k:k + 1])
+        np.add.at(acc_t, group[idx[:, k]], sdir * weight[:, k : k + 1])
+        np.add.at(acc_b, group[idx[:, k]], tdir * weight[:, k : k + 1])
     return orthonormal_tangents(nrm, acc_t[group], acc_b[group])
 
 
@@ -87,8 +82,9 @@ def weld_groups(mesh: Mesh, orientation: np.ndarray) -> np.ndarray:
     scale = max(float(np.abs(mesh.positions).max()), 1e-30)
     frac = np.mod(mesh.uvs, 1.0)
     frac = np.where(frac > 1.0 - 1e-7, 0.0, frac)  # 0.9999999 and 0.0 are the same tile edge
-    key = np.column_stack([np.rint(mesh.positions / scale * 1e7), np.rint(mesh.normals * 1e6),
-                           np.rint(frac * 1e6), orientation])
+    key = np.column_stack(
+        [np.rint(mesh.positions / scale * 1e7), np.rint(mesh.normals * 1e6), np.rint(frac * 1e6), orientation]
+    )
     _, group = np.unique(key, axis=0, return_inverse=True)
     return group.reshape(-1)
 
@@ -96,9 +92,9 @@ def weld_groups(mesh: Mesh, orientation: np.ndarray) -> np.ndarray:
 def orthonormal_tangents(nrm: np.ndarray, acc_t: np.ndarray, acc_b: np.ndarray) -> np.ndarray:
     """Gram-Schmidt T against N, handedness from the accumulated bitangent, with fallbacks."""
     eps = 1e-9
-    t, ok_t = _unit_rows(acc_t - nrm * np.sum(nrm * acc_t, axis=1, keepdims=True), eps)
-    b, ok_b = _unit_rows(acc_b - nrm * np.sum(nrm * acc_b, axis=1, keepdims=True), eps)
-    from_b, _ = _unit_rows(np.cross(b, nrm), 0.0)
+    t, ok_t = unit_rows(acc_t - nrm * np.sum(nrm * acc_t, axis=1, keepdims=True), eps)
+    b, ok_b = unit_rows(acc_b - nrm * np.sum(nrm * acc_b, axis=1, keepdims=True), eps)
+    from_b, _ = unit_rows(np.cross(b, nrm), 0.0)
     from_axis = any_perpendicular(nrm)  # the same fallback tbn_pars.glsl takes per fragment
     t = np.where(ok_t[:, None], t, np.where(ok_b[:, None], from_b, from_axis))
     w = np.sign(np.sum(np.cross(nrm, t) * b, axis=1))

@@ -5,9 +5,10 @@ One row of N texels, RG = (sin, cos) of theta_i = -2pi + 4pi (i + 0.5) / N: the 
 theta to u = theta / (4pi) + 0.5; the NumPy mirror below reads the same float32 texels the
 same way, so the reference shows the table's cost and not a different table.
 """
+
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 
@@ -20,7 +21,7 @@ def variant_name(size: int, filter: str) -> str:
     return f"polar-lut{size}-{filter}"
 
 
-@lru_cache(maxsize=None)
+@cache
 def table(size: int) -> np.ndarray:
     """(1, size, 2) float32, cached: the renderer keys its texture on the array's identity."""
     theta = -2.0 * np.pi + SPAN * (np.arange(size) + 0.5) / size

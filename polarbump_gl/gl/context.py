@@ -1,4 +1,5 @@
 """Headless OpenGL contexts: EGL first, OSMesa as the fallback."""
+
 from __future__ import annotations
 
 import ctypes
@@ -31,9 +32,19 @@ class _OSMesa:
         lib.OSMesaMakeCurrent.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_uint, ctypes.c_int, ctypes.c_int]
         lib.OSMesaGetProcAddress.restype = ctypes.c_void_p
         lib.OSMesaGetProcAddress.argtypes = [ctypes.c_char_p]
-        attrs = (ctypes.c_int * 11)(_OSMESA_FORMAT, _OSMESA_RGBA, _OSMESA_DEPTH_BITS, 24,
-                                    _OSMESA_PROFILE, _OSMESA_CORE_PROFILE, _OSMESA_MAJOR, 3,
-                                    _OSMESA_MINOR, 3, 0)
+        attrs = (ctypes.c_int * 11)(
+            _OSMESA_FORMAT,
+            _OSMESA_RGBA,
+            _OSMESA_DEPTH_BITS,
+            24,
+            _OSMESA_PROFILE,
+            _OSMESA_CORE_PROFILE,
+            _OSMESA_MAJOR,
+            3,
+            _OSMESA_MINOR,
+            3,
+            0,
+        )
         self.ctx = lib.OSMesaCreateContextAttribs(attrs, None)
         if not self.ctx:
             raise OSError("OSMesaCreateContextAttribs failed")
@@ -86,5 +97,4 @@ def create_context(backend: str = "auto") -> moderngl.Context:
 
 def describe(ctx: moderngl.Context) -> str:
     info = ctx.info
-    return (f"{getattr(ctx, 'backend_name', '?')}: {info['GL_RENDERER']} | {info['GL_VERSION']} | "
-            f"{info['GL_VENDOR']}")
+    return f"{getattr(ctx, 'backend_name', '?')}: {info['GL_RENDERER']} | {info['GL_VERSION']} | {info['GL_VENDOR']}"

@@ -3,6 +3,7 @@
 Every face of the project (render.py, the benchmark, the preview, the tests) calls
 Renderer.render or Renderer.draw; there is no other copy of the drawing code.
 """
+
 from __future__ import annotations
 
 import time
@@ -12,10 +13,9 @@ from dataclasses import dataclass
 import moderngl
 import numpy as np
 
-from polarbump_gl.methods import attributes
-
 from polarbump_gl.gl import shaders
 from polarbump_gl.gl.context import create_context
+from polarbump_gl.methods import attributes
 from polarbump_gl.methods.registry import Method, TextureInput, get_method
 from polarbump_gl.scene.scene import Scene
 
@@ -109,13 +109,13 @@ class Renderer:
         self.ctx.__enter__()
 
     # -- cached GL objects -------------------------------------------------------------
-    def program(self, defines: tuple[str, ...], vert: str = "scene.vert",
-                frag: str = "scene.frag") -> moderngl.Program:
+    def program(self, defines: tuple[str, ...], vert: str = "scene.vert", frag: str = "scene.frag") -> moderngl.Program:
         self.make_current()  # the reference's visibility pass starts here, draw() below
         key = (vert, frag, tuple(sorted(set(defines))))
         if key not in self._programs:
             self._programs[key] = self.ctx.program(
-                vertex_shader=shaders.source(vert, key[2]), fragment_shader=shaders.source(frag, key[2]))
+                vertex_shader=shaders.source(vert, key[2]), fragment_shader=shaders.source(frag, key[2])
+            )
         return self._programs[key]
 
     def cached(self, owner, tag, make):
@@ -139,12 +139,14 @@ class Renderer:
 
     def texture(self, array: np.ndarray, repeat: bool = True) -> moderngl.Texture:
         """(H, W, C) float32, row 0 = top of the image; GL's row 0 is v = 0, the bottom."""
+
         def make():
             data = np.ascontiguousarray(np.flipud(array), dtype=np.float32)
             tex = self.ctx.texture((data.shape[1], data.shape[0]), data.shape[2], data.tobytes(), dtype="f4")
             tex.repeat_x = tex.repeat_y = repeat
             tex.build_mipmaps()
             return tex
+
         return self.cached(array, "texture", make)
 
     def vertex_array(self, scene: Scene, method: Method, prog: moderngl.Program) -> moderngl.VertexArray:
@@ -160,6 +162,7 @@ class Renderer:
             vbo, ibo = self.cached(mesh, ("buffers", fmt), make_buffers)
             # no skip_errors: a buffer input the program does not read is a layout bug, not noise
             return self.ctx.vertex_array(prog, [(vbo, fmt, *names)], index_buffer=ibo, index_element_size=4)
+
         return self.cached(mesh, ("vao", id(prog)), make)
 
     def target(self, size: tuple[int, int], attachments: int) -> moderngl.Framebuffer:
@@ -186,8 +189,14 @@ class Renderer:
         self._release_orphans()
 
     # -- drawing ----------------------------------------------------------------------
-    def draw(self, scene: Scene, method: Method | str = "tbn", size=(800, 600), filter: str = "trilinear",
-             write_light_t: bool = False) -> moderngl.Framebuffer:
+    def draw(
+        self,
+        scene: Scene,
+        method: Method | str = "tbn",
+        size=(800, 600),
+        filter: str = "trilinear",
+        write_light_t: bool = False,
+    ) -> moderngl.Framebuffer:
         """Draw into an offscreen float32 target and return it; no readback, no finish."""
         method = get_method(method) if isinstance(method, str) else method
         size = check_size(size)
@@ -203,8 +212,9 @@ class Renderer:
             self._draw_faces(part, method, size, filter, write_light_t, first, count)
         return fbo
 
-    def _draw_faces(self, scene: Scene, method: Method, size, filter: str, write_light_t: bool,
-                    first: int, count: int) -> None:
+    def _draw_faces(
+        self, scene: Scene, method: Method, size, filter: str, write_light_t: bool, first: int, count: int
+    ) -> None:
         """Faces first .. first + count - 1, all shaded with scene.material."""
         mat = scene.material
         prog = self.program(method_defines(method, mat, write_light_t))
@@ -214,7 +224,9 @@ class Renderer:
             "u_light_dir": scene.light.direction,
             "u_light_intensity": scene.light.intensity,
             "u_ambient": scene.light.ambient,
-            "u_kd": mat.kd, "u_ks": mat.ks, "u_shininess": mat.shininess,
+            "u_kd": mat.kd,
+            "u_ks": mat.ks,
+            "u_shininess": mat.shininess,
             "u_normal_map": TextureInput(mat.normal_map if mat.normal_map is not None else _FLAT_MAP, filter),
         }
         if mat.base_color_map is not None:
@@ -234,8 +246,14 @@ class Renderer:
         set_uniforms(prog, values)
         self.vertex_array(scene, method, prog).render(moderngl.TRIANGLES, vertices=3 * count, first=3 * first)
 
-    def render(self, scene: Scene, method: Method | str = "tbn", size=(800, 600), filter: str = "trilinear",
-               write_light_t: bool = False) -> Frame:
+    def render(
+        self,
+        scene: Scene,
+        method: Method | str = "tbn",
+        size=(800, 600),
+        filter: str = "trilinear",
+        write_light_t: bool = False,
+    ) -> Frame:
         start = time.perf_counter()
         fbo = self.draw(scene, method, size, filter, write_light_t)
         self.ctx.finish()

@@ -3,10 +3,11 @@
 shaders/ lives at the top of the checkout. The wheel ships the same files as the package
 data folder polarbump_gl/_shaders (see pyproject.toml); the checkout wins when both exist.
 """
+
 from __future__ import annotations
 
 import re
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from polarbump_gl.resources import data_dir
@@ -18,7 +19,7 @@ def shader_dir() -> Path:
     return data_dir("shaders", "scene.frag")
 
 
-@lru_cache(maxsize=None)
+@cache
 def _read(name: str) -> str:
     return (shader_dir() / name).read_text()
 

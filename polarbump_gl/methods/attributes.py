@@ -3,16 +3,17 @@
 Each entry: GLSL input name, moderngl format, and a function mesh -> (V, k) float64 array.
 Results are cached by the renderer per mesh.
 """
+
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
-from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.geometry.polar_frame import vertex_handedness, vertex_twist
 from polarbump_gl.geometry.tangents import tangents_for
+from polarbump_gl.scene.mesh import Mesh
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ GL's coverage and depth test, which tests/test_reference.py checks on its own.
 Normal-map sampling is emulated exactly for GL_LINEAR on level 0 with GL_REPEAT, so
 comparisons render the GL side with filter="bilinear".
 """
+
 from __future__ import annotations
 
 import time
@@ -20,10 +21,10 @@ from dataclasses import dataclass, replace
 import moderngl
 import numpy as np
 
-from polarbump_gl.reference import shading
+from polarbump_gl.gl.renderer import Frame, Renderer, check_size, read_attachment, set_uniforms
 from polarbump_gl.methods.attributes import ATTRIBUTES
 from polarbump_gl.methods.registry import Method, get_method
-from polarbump_gl.gl.renderer import Frame, Renderer, check_size, read_attachment, set_uniforms
+from polarbump_gl.reference import shading
 from polarbump_gl.scene.scene import Scene
 
 
@@ -31,13 +32,13 @@ from polarbump_gl.scene.scene import Scene
 class Surface:
     """Per-pixel interpolated inputs of fragment(), for covered pixels in row-major order."""
 
-    mask: np.ndarray        # (H, W) bool
-    triangle: np.ndarray    # (P,) int64 triangle index
-    bary: np.ndarray        # (P, 3) float64 barycentrics
-    position: np.ndarray    # (P, 3) world position
-    normal: np.ndarray      # (P, 3) normalised interpolated normal (H, W, 3 via .image())
-    uv: np.ndarray          # (P, 2)
-    attributes: dict        # name -> (P, k) interpolated extra attribute (attributes.py)
+    mask: np.ndarray  # (H, W) bool
+    triangle: np.ndarray  # (P,) int64 triangle index
+    bary: np.ndarray  # (P, 3) float64 barycentrics
+    position: np.ndarray  # (P, 3) world position
+    normal: np.ndarray  # (P, 3) normalised interpolated normal (H, W, 3 via .image())
+    uv: np.ndarray  # (P, 2)
+    attributes: dict  # name -> (P, k) interpolated extra attribute (attributes.py)
 
     def image(self, values: np.ndarray, fill=np.nan) -> np.ndarray:
         """Scatter per-pixel rows back into an (H, W, C) image."""
@@ -50,7 +51,7 @@ def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarra
     """(mask (H, W), triangle id (H, W) int64, barycentrics (H, W, 3) float64), row 0 = top."""
     size = check_size(size)
     mesh = scene.mesh
-    if len(mesh.indices) >= 2 ** 24:
+    if len(mesh.indices) >= 2**24:
         raise ValueError("the visibility buffer stores ids as float32: at most 2^24 triangles")
     ctx = renderer.ctx
     prog = renderer.program((), "visibility.vert", "visibility.frag")
@@ -86,8 +87,9 @@ def visible_surface(renderer: Renderer, scene: Scene, size, attribute_names: tup
         return np.einsum("pk,pkc->pc", bary, attr[corners])
 
     extra = {name: interp(ATTRIBUTES[name].compute(mesh)) for name in attribute_names}
-    return Surface(mask, tri, bary, interp(mesh.positions), shading.normalize(interp(mesh.normals)),
-                   interp(mesh.uvs), extra)
+    return Surface(
+        mask, tri, bary, interp(mesh.positions), shading.normalize(interp(mesh.normals)), interp(mesh.uvs), extra
+    )
 
 
 def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.ndarray]:
@@ -106,8 +108,7 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
         base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), s.uv)
     else:
         base = np.broadcast_to(np.asarray(mat.base_color, dtype=np.float64), n.shape)
-    color = shading.blinn_phong(n_map, l_t, h_t, base, mat.kd, mat.ks, mat.shininess,
-                                light.intensity, light.ambient)
+    color = shading.blinn_phong(n_map, l_t, h_t, base, mat.kd, mat.ks, mat.shininess, light.intensity, light.ambient)
     return color, l_t
 
 
@@ -135,8 +136,16 @@ def shade(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.ndar
             continue
         sub_mask = np.zeros_like(s.mask)
         sub_mask[s.mask] = sel  # rows stay in row-major order, so Surface.image() still works
-        sub = replace(s, mask=sub_mask, triangle=s.triangle[sel], bary=s.bary[sel], position=s.position[sel],
-                      normal=s.normal[sel], uv=s.uv[sel], attributes={k2: v[sel] for k2, v in s.attributes.items()})
+        sub = replace(
+            s,
+            mask=sub_mask,
+            triangle=s.triangle[sel],
+            bary=s.bary[sel],
+            position=s.position[sel],
+            normal=s.normal[sel],
+            uv=s.uv[sel],
+            attributes={k2: v[sel] for k2, v in s.attributes.items()},
+        )
         if mat.double_sided:
             sub = flip_back_faces(scene, sub)
         color[sel], l_t[sel] = fragment(method, scene.with_(material=mat), sub)

@@ -3,19 +3,17 @@
 Every function takes arrays of shape (..., 3) (one row per fragment) where the GLSL takes
 one vec3, so the two files read side by side. Read the GLSL for the comments on the maths.
 """
+
 from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.geometry.trig_table import FILTERS as _LUT_FILTERS, SIZES as _LUT_SIZES, lookup as _lut_lookup, variant_name as _lut_name
-
-
-def dot(a, b):
-    return np.sum(a * b, axis=-1)
-
-
-def normalize(v):
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+from polarbump_gl.geometry.polar_frame import polar_axis
+from polarbump_gl.geometry.trig_table import FILTERS as _LUT_FILTERS
+from polarbump_gl.geometry.trig_table import SIZES as _LUT_SIZES
+from polarbump_gl.geometry.trig_table import lookup as _lut_lookup
+from polarbump_gl.geometry.trig_table import variant_name as _lut_name
+from polarbump_gl.geometry.vectors import any_perpendicular, dot, normalize, polar_sincos  # noqa: F401 (mirrors of GLSL functions)
 
 
 # -- normal_map_pars.glsl ---------------------------------------------------------------
@@ -62,11 +60,6 @@ def blinn_phong(n_map, l_t, h_t, base, kd, ks, shininess, intensity, ambient):
 
 
 # -- tbn_pars.glsl ----------------------------------------------------------------------
-def any_perpendicular(n):
-    a = np.eye(3)[np.argmin(np.abs(n), axis=-1)]  # GLSL: ties go to x, then y, as argmin does
-    return normalize(a - n * dot(n, a)[..., None])
-
-
 def tbn_frame(n, tangent):
     """(..., 3, 3) with columns T, B, N, like GLSL's mat3(t, b, n)."""
     t = tangent[..., :3] - n * dot(n, tangent[..., :3])[..., None]
@@ -97,15 +90,6 @@ def polar_to_tangent(v, angles_n):
 
 
 # -- polar_stable_pars.glsl, polar_safe_pars.glsl, polar_twist_pars.glsl (issue 4) ---------
-def polar_sincos(n):
-    """(..., 4): sin alpha, cos alpha, sin beta, cos beta of unit n; beta = 0 at the pole."""
-    cos_a = np.hypot(n[..., 0], n[..., 2])
-    safe = np.where(cos_a > 0.0, cos_a, 1.0)
-    sb = np.where(cos_a > 0.0, n[..., 0] / safe, 0.0)
-    cb = np.where(cos_a > 0.0, n[..., 2] / safe, 1.0)
-    return np.stack([n[..., 1], cos_a, sb, cb], axis=-1)
-
-
 def polar_stable_to_tangent(v, sc_n):
     sa, ca, sb, cb = (sc_n[..., k] for k in range(4))
     x = v[..., 0] * cb - v[..., 2] * sb
@@ -137,7 +121,6 @@ def twist_to_uv(p, twist, w):
 
 
 def _polar_axes(scene):
-    from polarbump_gl.geometry.polar_frame import polar_axis
     return polar_axis(scene.mesh)
 
 
@@ -164,8 +147,9 @@ def _polar_twist_space(surface, scene):
 
 def _polar_twist_to_tangent(ts, v):
     rot, sc_n, twist, w = ts
-    return twist_to_uv(polar_stable_to_tangent(np.einsum("pij,pj->pi", rot, np.broadcast_to(v, sc_n[:, :3].shape)),
-                                               sc_n), twist, w)
+    return twist_to_uv(
+        polar_stable_to_tangent(np.einsum("pij,pj->pi", rot, np.broadcast_to(v, sc_n[:, :3].shape)), sc_n), twist, w
+    )
 
 
 # -- the benchmark variants (issue 5): flat, fetch, tbn_deriv_pars, polar_*_pars.glsl ------
@@ -195,8 +179,7 @@ def cotangent_frame(s, scene):
     pu = e1 * d2[:, 1:2] - e2 * d1[:, 1:2]
     pv = e2 * d1[:, 0:1] - e1 * d2[:, 0:1]
     h, w = s.mask.shape
-    clip = np.concatenate([p, np.ones(p.shape[:2] + (1,))], -1) @ scene.camera.view_projection(
-        w / h, mesh.bounds).T
+    clip = np.concatenate([p, np.ones(p.shape[:2] + (1,))], -1) @ scene.camera.view_projection(w / h, mesh.bounds).T
     ndc = clip[..., :2] / clip[..., 3:]
     a, b = ndc[:, 1] - ndc[:, 0], ndc[:, 2] - ndc[:, 0]
     sign = np.sign(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]) * (det_uv != 0.0)
@@ -212,8 +195,14 @@ def cotangent_frame(s, scene):
 def polar_rotate(sc_av, sc_d, sc_an):
     """polar_sincos_pars.glsl: eq. 5 from (sin, cos) pairs in the last axis."""
     lyz = sc_d[..., 1] * sc_av[..., 1]
-    return np.stack([sc_av[..., 1] * sc_d[..., 0], sc_av[..., 0] * sc_an[..., 1] - lyz * sc_an[..., 0],
-                     sc_av[..., 0] * sc_an[..., 0] + lyz * sc_an[..., 1]], axis=-1)
+    return np.stack(
+        [
+            sc_av[..., 1] * sc_d[..., 0],
+            sc_av[..., 0] * sc_an[..., 1] - lyz * sc_an[..., 0],
+            sc_av[..., 0] * sc_an[..., 0] + lyz * sc_an[..., 1],
+        ],
+        axis=-1,
+    )
 
 
 def _sin_cos(angle):
@@ -222,6 +211,7 @@ def _sin_cos(angle):
 
 def polar_lut_space(size: int, filter: str):
     """polar_lut_pars.glsl, with trig_table.lookup emulating the table read."""
+
     def space(s, scene):
         a = polar_angles(s.normal)
         return a, _lut_lookup(a[..., 0], size, filter)
@@ -229,8 +219,10 @@ def polar_lut_space(size: int, filter: str):
     def to_tangent(ts, v):
         angles_n, sc_an = ts
         a = polar_angles(v)
-        return polar_rotate(_lut_lookup(a[..., 0], size, filter),
-                            _lut_lookup(a[..., 1] - angles_n[..., 1], size, filter), sc_an)
+        return polar_rotate(
+            _lut_lookup(a[..., 0], size, filter), _lut_lookup(a[..., 1] - angles_n[..., 1], size, filter), sc_an
+        )
+
     return space, to_tangent
 
 
@@ -244,13 +236,18 @@ def polar_vertex_space(s, scene):
 
     def interp(per_vertex):
         return np.einsum("pk,pkc->pc", s.bary, per_vertex[corners])
-    return {"n": interp(polar_angles(normalize(mesh.normals))), "h": interp(polar_angles(h)),
-            "l": np.broadcast_to(polar_angles(l), s.normal.shape[:-1] + (2,))}
+
+    return {
+        "n": interp(polar_angles(normalize(mesh.normals))),
+        "h": interp(polar_angles(h)),
+        "l": np.broadcast_to(polar_angles(l), s.normal.shape[:-1] + (2,)),
+    }
 
 
 def polar_angles_to_tangent(angles_v, angles_n):
-    return polar_rotate(_sin_cos(angles_v[..., 0]), _sin_cos(angles_v[..., 1] - angles_n[..., 1]),
-                        _sin_cos(angles_n[..., 0]))
+    return polar_rotate(
+        _sin_cos(angles_v[..., 0]), _sin_cos(angles_v[..., 1] - angles_n[..., 1]), _sin_cos(angles_n[..., 0])
+    )
 
 
 def polar_vertex_light_to_tangent(ts):
@@ -266,8 +263,10 @@ TANGENT_SPACES = {
     "polar": (lambda s, scene: polar_angles(s.normal), lambda ts, v: polar_to_tangent(v, ts)),
     # -- hard-case variants (issue 4) go here --
     "polar-stable": (lambda s, scene: polar_sincos(s.normal), lambda ts, v: polar_stable_to_tangent(v, ts)),
-    "polar-safe": (lambda s, scene: (_polar_rotation(scene), polar_safe_sincos(s.normal, _polar_rotation(scene))),
-                   lambda ts, v: polar_safe_to_tangent(v, ts[1], ts[0])),
+    "polar-safe": (
+        lambda s, scene: (_polar_rotation(scene), polar_safe_sincos(s.normal, _polar_rotation(scene))),
+        lambda ts, v: polar_safe_to_tangent(v, ts[1], ts[0]),
+    ),
     "polar-twist": (_polar_twist_space, _polar_twist_to_tangent),
     # -- benchmark variants (issue 5) go here --
     "flat": (lambda s, scene: s.normal, flat_to_tangent),

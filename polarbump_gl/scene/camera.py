@@ -1,4 +1,5 @@
 """Camera: a pinhole look-at camera; near/far come from the scene bounds."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -26,8 +27,9 @@ class Camera:
             raise ValueError("fov must be between 0 and 180 degrees")
 
     @classmethod
-    def framing(cls, points: np.ndarray, direction=(1.0, 0.75, 1.35), fov_y: float = 40.0,
-                margin: float = 1.05) -> "Camera":
+    def framing(
+        cls, points: np.ndarray, direction=(1.0, 0.75, 1.35), fov_y: float = 40.0, margin: float = 1.05
+    ) -> Camera:
         """A camera that looks at the centre of the points' bounding box from `direction`, as
         close as it can while every point stays in view, with `margin`. It fits a square frame,
         so every landscape frame (800x600, 1920x1080) shows everything too."""

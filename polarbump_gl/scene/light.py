@@ -1,4 +1,5 @@
 """Light: one directional light plus ambient."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field

@@ -1,4 +1,5 @@
 """Material: a decoded normal map plus the Blinn-Phong constants."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass

@@ -1,4 +1,5 @@
 """Mesh: the geometry a normal-mapped frame needs, validated on construction."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -7,6 +8,7 @@ from functools import cached_property
 import numpy as np
 
 from polarbump_gl.errors import InputError
+from polarbump_gl.geometry.vectors import unit_rows
 
 
 @dataclass
@@ -61,23 +63,25 @@ class Mesh:
         arrays are not to be changed after (make a new Mesh, as transformed() does)."""
         return np.stack([self.positions.min(axis=0), self.positions.max(axis=0)])
 
-    def transformed(self, matrix: np.ndarray) -> "Mesh":
+    def transformed(self, matrix: np.ndarray) -> Mesh:
         """The mesh under a 4x4 affine transform; normals by the inverse-transpose."""
         m = np.asarray(matrix, dtype=np.float64)
         lin = m[:3, :3]
         pos = self.positions @ lin.T + m[:3, 3]
-        nrm = _unit(self.normals @ np.linalg.inv(lin))  # row vectors: n' = n M^-1 == (M^-T n)^T
+        nrm = unit_rows(self.normals @ np.linalg.inv(lin))[0]  # row vectors: n' = n M^-1 == (M^-T n)^T
         tan = None
         if self.tangents is not None:
             flip = np.sign(np.linalg.det(lin)) or 1.0  # a mirror flips handedness
-            tan = np.column_stack([_unit(self.tangents[:, :3] @ lin.T), self.tangents[:, 3] * flip])
-        return Mesh(pos, nrm, self.uvs.copy(), self.indices.copy(), tan, self.name,
-                    None if self.face_materials is None else self.face_materials.copy())
-
-
-def _unit(v: np.ndarray) -> np.ndarray:
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
-    return v / np.where(n > 0, n, 1.0)
+            tan = np.column_stack([unit_rows(self.tangents[:, :3] @ lin.T)[0], self.tangents[:, 3] * flip])
+        return Mesh(
+            pos,
+            nrm,
+            self.uvs.copy(),
+            self.indices.copy(),
+            tan,
+            self.name,
+            None if self.face_materials is None else self.face_materials.copy(),
+        )
 
 
 def smooth_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
@@ -89,7 +93,7 @@ def smooth_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
         np.add.at(acc, indices[:, k], face_n)
     length = np.linalg.norm(acc, axis=1)
     acc[length == 0] = (0.0, 0.0, 1.0)
-    return _unit(acc)
+    return unit_rows(acc)[0]
 
 
 def _validate_faces(mesh: Mesh) -> None:
@@ -106,12 +110,20 @@ def validate(mesh: Mesh) -> None:
     nv = len(mesh.positions)
     _validate_faces(mesh)
     if len(mesh.uvs) != nv:
-        raise InputError(src, "mesh has no UV coordinates (normal mapping needs them)"
-                         if len(mesh.uvs) == 0 else f"{len(mesh.uvs)} UVs for {nv} vertices")
+        raise InputError(
+            src,
+            "mesh has no UV coordinates (normal mapping needs them)"
+            if len(mesh.uvs) == 0
+            else f"{len(mesh.uvs)} UVs for {nv} vertices",
+        )
     if len(mesh.normals) != nv:
         raise InputError(src, f"{len(mesh.normals)} normals for {nv} vertices")
-    for label, arr in (("vertex positions", mesh.positions), ("normals", mesh.normals),
-                       ("UVs", mesh.uvs), ("tangents", mesh.tangents)):
+    for label, arr in (
+        ("vertex positions", mesh.positions),
+        ("normals", mesh.normals),
+        ("UVs", mesh.uvs),
+        ("tangents", mesh.tangents),
+    ):
         if arr is not None and not np.isfinite(arr).all():
             bad = int(np.flatnonzero(~np.isfinite(arr).all(axis=1))[0])
             raise InputError(src, f"NaN or Inf in {label} (first at vertex {bad})")
@@ -119,8 +131,7 @@ def validate(mesh: Mesh) -> None:
         raise InputError(src, f"{len(mesh.tangents)} tangents for {nv} vertices")
     fm = mesh.face_materials
     if fm is not None and (len(fm) != len(mesh.indices) or fm.min() < 0):
-        raise InputError(src, f"face_materials needs one index >= 0 per face ({len(fm)} for "
-                              f"{len(mesh.indices)} faces)")
+        raise InputError(src, f"face_materials needs one index >= 0 per face ({len(fm)} for {len(mesh.indices)} faces)")
 
 
 def merge(meshes: list[Mesh], name: str) -> Mesh:
@@ -140,7 +151,9 @@ def merge(meshes: list[Mesh], name: str) -> Mesh:
         np.concatenate([m.indices + o for m, o in zip(meshes, offsets)]),
         tangents,
         name,
-        None if all(m.face_materials is None for m in meshes) else np.concatenate(
-            [m.face_materials if m.face_materials is not None else np.zeros(len(m.indices), np.int64)
-             for m in meshes]),
+        None
+        if all(m.face_materials is None for m in meshes)
+        else np.concatenate(
+            [m.face_materials if m.face_materials is not None else np.zeros(len(m.indices), np.int64) for m in meshes]
+        ),
     )

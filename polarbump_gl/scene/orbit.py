@@ -4,10 +4,12 @@ Each function returns a new value and leaves its input alone, so the preview's s
 the starting Camera and light plus what the user did, and a test can replay the same moves
 offscreen and compare frames.
 """
+
 from __future__ import annotations
 
 import numpy as np
 
+from polarbump_gl.geometry.vectors import rotation
 from polarbump_gl.scene.camera import Camera
 
 MAX_ELEVATION = 89.0  # degrees from the horizon; stops short of the up axis (Camera rejects up || view)
@@ -15,11 +17,7 @@ MAX_ELEVATION = 89.0  # degrees from the horizon; stops short of the up axis (Ca
 
 def rotate(v: np.ndarray, axis: np.ndarray, degrees: float) -> np.ndarray:
     """Rodrigues: `v` turned by `degrees` about `axis` (right-handed)."""
-    k = np.asarray(axis, dtype=np.float64)
-    k = k / np.linalg.norm(k)
-    v = np.asarray(v, dtype=np.float64)
-    a = np.radians(degrees)
-    return v * np.cos(a) + np.cross(k, v) * np.sin(a) + k * np.dot(k, v) * (1.0 - np.cos(a))
+    return rotation(axis, degrees) @ np.asarray(v, dtype=np.float64)
 
 
 def view_axes(camera: Camera) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -62,5 +60,5 @@ def turn_light(direction: np.ndarray, camera: Camera, right: float, up: float) -
     screen's right (about the view's up axis), `up` degrees towards the screen's top."""
     s, u, _ = view_axes(camera)
     d = rotate(direction, u, right)  # about +up, positive turns back (towards the viewer) into +right
-    d = rotate(d, s, -up)            # about +right, negative turns back into +up
+    d = rotate(d, s, -up)  # about +right, negative turns back into +up
     return d / np.linalg.norm(d)

@@ -1,4 +1,5 @@
 """Scene: what one frame needs, and nothing more."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
@@ -28,5 +29,5 @@ class Scene:
         """Every material, numbered as mesh.face_materials numbers them."""
         return [self.material, *self.extra_materials]
 
-    def with_(self, **changes) -> "Scene":
+    def with_(self, **changes) -> Scene:
         return replace(self, **changes)

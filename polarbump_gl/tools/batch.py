@@ -20,6 +20,7 @@ complete: --resume skips those. An item that fails (a corrupt GLB, a bad option,
 normal map, ...) is reported at the end with its reason and the batch goes on; the exit code
 is then 1. With --jobs J, J worker processes render, each with its own GL context.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -33,19 +34,26 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from polarbump_gl.errors import InputError, PolarbumpError
+from polarbump_gl.formats.image import save_frame
+from polarbump_gl.geometry.vectors import rotation
+from polarbump_gl.gl.context import BACKENDS
+from polarbump_gl.gl.renderer import Renderer
+from polarbump_gl.methods.registry import parse_methods
 from polarbump_gl.progress import Progress
+from polarbump_gl.scene.camera import Camera
+from polarbump_gl.tools.options import build_render_parser
+from polarbump_gl.tools.outputs import guard_inputs, output_path
+from polarbump_gl.tools.scene_args import make_renderer, scene_from_args
 
 PATH_KEYS = ("mesh", "normal-map", "height-map")  # relative to the JSON file
-OUT_KEYS = ("output", "save-float")               # relative to --out
+OUT_KEYS = ("output", "save-float")  # relative to --out
 
 
 # -- turntable cameras ------------------------------------------------------
 def turntable_camera(camera, index: int, frames: int):
     """`camera` with its eye turned index/frames of a full turn about camera.up, round the target."""
-    from polarbump_gl.builtin.primitives import rotation
-    from polarbump_gl.scene.camera import Camera
 
-    rot = rotation(camera.up, 360.0 * index / frames)[:3, :3]
+    rot = rotation(camera.up, 360.0 * index / frames)
     return Camera(camera.target + rot @ (camera.eye - camera.target), camera.target, camera.up, camera.fov_y)
 
 
@@ -68,8 +76,6 @@ def check_turntable(n) -> int:
 
 def render_turntable(args, scene, methods) -> int:
     """The render command's --turntable N: N frames per method, in this process."""
-    from polarbump_gl.tools.cli import guard_inputs, make_renderer, output_path
-    from polarbump_gl.formats.image import save_frame
 
     n = check_turntable(args.turntable)
     many = len(methods) > 1
@@ -79,8 +85,10 @@ def render_turntable(args, scene, methods) -> int:
         npy = output_path(args.save_float, scene.name, m.name, many, ".npy") if args.save_float else None
         for i in range(n):
             jobs.append((m, i, frame_path(png, i, n), frame_path(npy, i, n) if npy else None))
-    guard_inputs([j[2] for j in jobs] + [j[3] for j in jobs if j[3]],
-                 [args.mesh, args.normal_map, getattr(args, "height_map", None)])
+    guard_inputs(
+        [j[2] for j in jobs] + [j[3] for j in jobs if j[3]],
+        [args.mesh, args.normal_map, getattr(args, "height_map", None)],
+    )
     renderer = make_renderer(args)
     progress = Progress(len(jobs), "frames")
     start = time.perf_counter()
@@ -99,8 +107,8 @@ def render_turntable(args, scene, methods) -> int:
 @dataclass
 class Item:
     index: int
-    label: str               # what the report calls it
-    args: object = None      # the parsed render options
+    label: str  # what the report calls it
+    args: object = None  # the parsed render options
     name: str = ""
     error: str | None = None
 
@@ -120,7 +128,6 @@ def _raise_usage(self, message):
 
 
 def item_parser():
-    from polarbump_gl.tools.cli import build_render_parser
 
     p = build_render_parser()
     p.error = types.MethodType(_raise_usage, p)  # a bad option fails the item, not the batch
@@ -171,8 +178,6 @@ def read_list(path: Path) -> tuple[dict, list]:
 
 def plan(list_path: Path, out: Path, resume: bool) -> tuple[list[Item], list[Task], int]:
     """Items (failed ones carry their reason), the frames to render, and how many were skipped."""
-    from polarbump_gl.tools.cli import output_path
-    from polarbump_gl.methods.registry import parse_methods
 
     defaults, raw = read_list(list_path)
     parser = item_parser()
@@ -197,14 +202,23 @@ def plan(list_path: Path, out: Path, resume: bool) -> tuple[list[Item], list[Tas
                 png = output_path(args.output, name, m.name, many)
                 png = png if args.output is not None else out / png.name
                 npy = output_path(args.save_float, name, m.name, many, ".npy") if args.save_float else None
-                for i in (range(frames) if args.turntable is not None else [None]):
-                    mine.append(Task(k, m.name, i, frames, frame_path(png, i, frames),
-                                     frame_path(npy, i, frames) if npy else None))
+                for i in range(frames) if args.turntable is not None else [None]:
+                    mine.append(
+                        Task(
+                            k,
+                            m.name,
+                            i,
+                            frames,
+                            frame_path(png, i, frames),
+                            frame_path(npy, i, frames) if npy else None,
+                        )
+                    )
             for t in mine:
                 for p in (t.png, t.npy):
                     if p is not None and p.resolve() in owners:
-                        raise InputError(p, f"also written by item {owners[p.resolve()]}; give this item "
-                                            'its own "name" or "output"')
+                        raise InputError(
+                            p, f'also written by item {owners[p.resolve()]}; give this item its own "name" or "output"'
+                        )
             for t in mine:
                 for p in (t.png, t.npy):
                     if p is not None:
@@ -234,7 +248,6 @@ def _init_worker(backend: str, items: dict, threads: int | None) -> None:
 
 def _scene(item: int):
     """The item's scene, built once per worker; a failure is kept so later frames fail fast."""
-    from polarbump_gl.tools.cli import scene_from_args
 
     cache = _STATE["scenes"]
     if item not in cache:
@@ -251,8 +264,6 @@ def _scene(item: int):
 
 
 def _render_task(task: Task) -> tuple[Task, str | None]:
-    from polarbump_gl.formats.image import save_frame
-    from polarbump_gl.gl.renderer import Renderer
 
     try:
         if _STATE["renderer"] is None:
@@ -270,8 +281,15 @@ def _render_task(task: Task) -> tuple[Task, str | None]:
         return task, f"{type(err).__name__}: {err}"
 
 
-def run_batch(list_path: Path, out: Path, jobs: int = 1, resume: bool = False, backend: str = "auto",
-              threads: int | None = None, stream=None) -> tuple[list[Item], int, int]:
+def run_batch(
+    list_path: Path,
+    out: Path,
+    jobs: int = 1,
+    resume: bool = False,
+    backend: str = "auto",
+    threads: int | None = None,
+    stream=None,
+) -> tuple[list[Item], int, int]:
     """Render everything; returns (items, frames written, frames skipped)."""
     items, tasks, skipped = plan(Path(list_path), Path(out), resume)
     arg_map = {it.index: it.args for it in items if it.error is None}
@@ -306,14 +324,22 @@ def run_batch(list_path: Path, out: Path, jobs: int = 1, resume: bool = False, b
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("list", type=Path, metavar="LIST.json", help="the batch description (see above)")
     p.add_argument("--out", type=Path, default=Path("out/batch"), help="output folder (default out/batch)")
-    p.add_argument("--jobs", "-j", type=int, default=1, metavar="J",
-                   help="worker processes, each with its own GL context (default 1)")
+    p.add_argument(
+        "--jobs",
+        "-j",
+        type=int,
+        default=1,
+        metavar="J",
+        help="worker processes, each with its own GL context (default 1)",
+    )
     p.add_argument("--resume", action="store_true", help="skip frames already written under their final name")
-    p.add_argument("--threads", type=int, metavar="T",
-                   help="llvmpipe threads per worker (LP_NUM_THREADS; default Mesa's, one per core)")
-    from polarbump_gl.gl.context import BACKENDS
-    p.add_argument("--backend", choices=BACKENDS, default="auto",
-                   help="GL backend of every worker (default auto)")
+    p.add_argument(
+        "--threads",
+        type=int,
+        metavar="T",
+        help="llvmpipe threads per worker (LP_NUM_THREADS; default Mesa's, one per core)",
+    )
+    p.add_argument("--backend", choices=BACKENDS, default="auto", help="GL backend of every worker (default auto)")
 
 
 def run(args) -> int:
@@ -322,8 +348,10 @@ def run(args) -> int:
     start = time.perf_counter()
     items, written, skipped = run_batch(args.list, args.out, args.jobs, args.resume, args.backend, args.threads)
     seconds = time.perf_counter() - start
-    print(f"{written} frames written, {skipped} skipped (already complete) in {seconds:.2f} s "
-          f"with {args.jobs} job{'s' if args.jobs > 1 else ''} -> {args.out}")
+    print(
+        f"{written} frames written, {skipped} skipped (already complete) in {seconds:.2f} s "
+        f"with {args.jobs} job{'s' if args.jobs > 1 else ''} -> {args.out}"
+    )
     bad = [it for it in items if it.error is not None]
     for it in bad:
         print(f"render.py batch: failed: {it.label}: {it.error}", file=sys.stderr)

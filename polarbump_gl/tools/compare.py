@@ -9,92 +9,21 @@ exactly), so mipmap selection is not part of either figure. Errors are linear in
 clipped to the displayable [0, 1]; "levels" are the same numbers times 255. Silhouette pixels (covered, with an uncovered
 neighbour) are reported on their own.
 """
+
 from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
-from polarbump_gl.reference import frame as reference
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import save_json
 from polarbump_gl.formats.image import heatmap, save_png
+from polarbump_gl.gl.renderer import Frame
 from polarbump_gl.methods.registry import parse_methods
-from polarbump_gl.gl.renderer import Frame, Renderer
-
-TOLERANCE = 2 / 255  # the regression tests' bound, in linear units
-
-
-def silhouette(mask: np.ndarray) -> np.ndarray:
-    """Covered pixels with at least one uncovered 8-neighbour (or on the frame border)."""
-    pad = np.pad(mask, 1, constant_values=False)
-    h, w = mask.shape
-    all_covered = np.ones_like(mask)
-    for dy in (-1, 0, 1):
-        for dx in (-1, 0, 1):
-            all_covered &= pad[1 + dy:1 + dy + h, 1 + dx:1 + dx + w]
-    return mask & ~all_covered
-
-
-def displayable(color: np.ndarray) -> np.ndarray:
-    """Linear colour clipped to [0, 1], float64: the one definition of error every report uses
-    (x 255 for levels). Above 1 every 8-bit output saturates, and a float32 rounding of an
-    overexposed 1673.44 (fetch's unnormalised H'') is no error anyone sees."""
-    return np.clip(np.nan_to_num(np.asarray(color, dtype=np.float64)), 0.0, 1.0)
-
-
-def pixel_error(a: Frame, b: Frame) -> np.ndarray:
-    """(H, W) max-over-channels absolute difference of displayable colour; 0 where uncovered."""
-    both = a.mask & b.mask
-    return np.where(both, np.abs(displayable(a.color) - displayable(b.color)).max(axis=2), 0.0)
-
-
-def angular_error_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Angle between row vectors, degrees: atan2(|a x b|, a.b), accurate near 0 where acos is not."""
-    a, b = np.nan_to_num(np.asarray(a, dtype=np.float64)), np.nan_to_num(np.asarray(b, dtype=np.float64))
-    return np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.sum(a * b, axis=-1)))
-
-
-def error_stats(gl: Frame, ref: Frame, tolerance: float = TOLERANCE) -> dict:
-    """Figures over covered pixels; `interior` leaves the silhouette out."""
-    if not (gl.mask == ref.mask).all():
-        raise AssertionError("GL and reference coverage differ; the visibility buffer is broken")
-    err = pixel_error(gl, ref)
-    edge = silhouette(gl.mask)
-    out = {"covered_pixels": int(gl.mask.sum()), "silhouette_pixels": int(edge.sum())}
-    for label, sel in (("all", gl.mask), ("interior", gl.mask & ~edge), ("silhouette", edge)):
-        e = err[sel]
-        if e.size == 0:
-            continue
-        mse = float(np.mean(e ** 2))
-        out[label] = {
-            "max": float(e.max()), "mean": float(e.mean()), "p99_9": float(np.quantile(e, 0.999)),
-            "p99": float(np.quantile(e, 0.99)),
-            "max_levels": float(e.max() * 255), "mean_levels": float(e.mean() * 255),
-            "p99_9_levels": float(np.quantile(e, 0.999) * 255), "p99_levels": float(np.quantile(e, 0.99) * 255),
-            "psnr_db": float(10 * np.log10(1.0 / mse)) if mse > 0 else float("inf"),
-            "over_tolerance": int(np.sum(e > tolerance)),
-            "fraction_within_tolerance": float(np.mean(e <= tolerance)),
-        }
-    if gl.light_t is not None and ref.light_t is not None:
-        ang = angular_error_deg(gl.light_t[gl.mask].astype(np.float64), ref.light_t[gl.mask])
-        out["light_t_max_angle_deg"] = float(np.nanmax(ang))
-        out["light_t_mean_angle_deg"] = float(np.nanmean(ang))
-    return out
-
-
-def compare_scene(renderer: Renderer, scene, methods, size) -> tuple[dict, dict]:
-    """({method: {"implementation": stats, "method": stats}}, {key: (gl, ref) frames})."""
-    results, frames = {}, {}
-    ref_tbn = reference.render(renderer, scene, "tbn", size)
-    for m in methods:
-        gl = renderer.render(scene, m, size, "bilinear", write_light_t=True)
-        ref = ref_tbn if m.name == "tbn" else reference.render(renderer, scene, m, size)
-        results[m.name] = {"implementation": error_stats(gl, ref), "method": error_stats(gl, ref_tbn),
-                           "reference_seconds": ref.seconds}
-        frames[(m.name, "implementation")] = (gl, ref)
-        frames[(m.name, "method")] = (gl, ref_tbn)
-    return results, frames
+from polarbump_gl.metrics import TOLERANCE, compare_scene, pixel_error
+from polarbump_gl.reference import frame as reference
+from polarbump_gl.tools.options import add_scene_args
+from polarbump_gl.tools.outputs import guard_inputs
+from polarbump_gl.tools.scene_args import make_renderer, scene_from_args
 
 
 def write_heatmap(path: Path, gl: Frame, ref: Frame, title: str) -> Path:
@@ -105,47 +34,65 @@ def write_heatmap(path: Path, gl: Frame, ref: Frame, title: str) -> Path:
 
 # -- CLI ---------------------------------------------------------------------------------
 def add_arguments(p) -> None:
-    from polarbump_gl.tools.cli import add_scene_args
     p.add_argument("--method", default="tbn,polar", help="methods to compare (comma list or `all`)")
     add_scene_args(p, default_size="512x512")
-    p.add_argument("-o", "--output", type=Path, default=Path("out/compare"),
-                   help="folder for heatmaps and compare.json (default %(default)s)")
+    p.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=Path("out/compare"),
+        help="folder for heatmaps and compare.json (default %(default)s)",
+    )
 
 
 def _row(name: str, kind: str, st: dict) -> str:
     a = st["all"]
     ang = st.get("light_t_max_angle_deg")
-    return (f"{name:<14} {kind:<15} {a['max']:10.3e} {a['max_levels']:8.3f} {a['mean_levels']:8.4f} "
-            f"{a['p99_9_levels']:8.3f} {a['psnr_db']:8.2f} {a['over_tolerance']:8d}   "
-            f"{'-' if ang is None else f'{ang:.4f}'}")
+    return (
+        f"{name:<14} {kind:<15} {a['max']:10.3e} {a['max_levels']:8.3f} {a['mean_levels']:8.4f} "
+        f"{a['p99_9_levels']:8.3f} {a['psnr_db']:8.2f} {a['over_tolerance']:8d}   "
+        f"{'-' if ang is None else f'{ang:.4f}'}"
+    )
 
 
 def run(args) -> int:
-    from polarbump_gl.tools.cli import guard_inputs, make_renderer, scene_from_args
     methods = parse_methods(args.method)
     scene = scene_from_args(args)
     guard_inputs([args.output / "compare.json"], [args.mesh, args.normal_map])
     renderer = make_renderer(args)
     if not reference.visibility_buffer(renderer, scene, args.size)[0].any():
-        raise InputError("camera", f"no pixel of {scene.name} is in view, so there is nothing to compare "
-                                   "(check --eye, --target, --fov)")
+        raise InputError(
+            "camera",
+            f"no pixel of {scene.name} is in view, so there is nothing to compare (check --eye, --target, --fov)",
+        )
     results, frames = compare_scene(renderer, scene, methods, args.size)
-    print(f"scene {scene.name}, {args.size[0]}x{args.size[1]}, GL filter bilinear; errors over "
-          f"{next(iter(results.values()))['implementation']['covered_pixels']} covered pixels, "
-          f"levels = linear x 255, tolerance {TOLERANCE * 255:.0f} levels")
-    print(f"{'method':<14} {'error':<15} {'max lin':>10} {'max lv':>8} {'mean lv':>8} {'p99.9 lv':>8} "
-          f"{'PSNR dB':>8} {'>tol px':>8}   max L'' angle deg")
+    print(
+        f"scene {scene.name}, {args.size[0]}x{args.size[1]}, GL filter bilinear; errors over "
+        f"{next(iter(results.values()))['implementation']['covered_pixels']} covered pixels, "
+        f"levels = linear x 255, tolerance {TOLERANCE * 255:.0f} levels"
+    )
+    print(
+        f"{'method':<14} {'error':<15} {'max lin':>10} {'max lv':>8} {'mean lv':>8} {'p99.9 lv':>8} "
+        f"{'PSNR dB':>8} {'>tol px':>8}   max L'' angle deg"
+    )
     for name, r in results.items():
         for kind in ("implementation", "method"):
             print(_row(name, kind, r[kind]))
     args.output.mkdir(parents=True, exist_ok=True)
     for (name, kind), (gl, ref) in frames.items():
         against = name if kind == "implementation" else "tbn"
-        path = write_heatmap(args.output / f"{scene.name}_{name}_{kind}.png", gl, ref,
-                             f"{kind}: GL {name} - reference {against}")
+        path = write_heatmap(
+            args.output / f"{scene.name}_{name}_{kind}.png", gl, ref, f"{kind}: GL {name} - reference {against}"
+        )
         results[name][f"{kind}_heatmap"] = str(path)
-    out = {"scene": scene.name, "size": list(args.size), "filter": "bilinear",
-           "levels": "linear x 255", "tolerance_levels": TOLERANCE * 255, "methods": results}
+    out = {
+        "scene": scene.name,
+        "size": list(args.size),
+        "filter": "bilinear",
+        "levels": "linear x 255",
+        "tolerance_levels": TOLERANCE * 255,
+        "methods": results,
+    }
     save_json(args.output / "compare.json", out)
     print(f"heatmaps and compare.json -> {args.output}/")
     return 0

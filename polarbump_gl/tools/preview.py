@@ -23,6 +23,7 @@ apply here: the window brings its own OpenGL context.
            "screenshot": "FILE.png"   (the frame drawn at that time, relative to the cwd)
 e.g. [{"frame": 1, "key": "2"}, {"frame": 2, "screenshot": "polar.png"}, {"frame": 3, "key": "esc"}]
 """
+
 from __future__ import annotations
 
 import json
@@ -35,21 +36,25 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl.tools import cli
-
-from polarbump_gl.scene import orbit
 from polarbump_gl.errors import ContextError, InputError, PolarbumpError
-from polarbump_gl.scene.light import Light
+from polarbump_gl.formats.image import heatmap, save_png
+from polarbump_gl.gl.context import describe
+from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import METHODS
+from polarbump_gl.scene import orbit
+from polarbump_gl.scene.light import Light
+from polarbump_gl.tools import options
+from polarbump_gl.tools.outputs import guard_inputs
+from polarbump_gl.tools.scene_args import scene_from_args
 
 # -- how input maps to motion (tests replay the same numbers offscreen) ---------------
-ORBIT_DEG_PER_PX = 0.4   # left-drag: degrees of orbit per pixel
-LIGHT_DEG_PER_PX = 0.4   # right-drag: degrees the light turns per pixel
+ORBIT_DEG_PER_PX = 0.4  # left-drag: degrees of orbit per pixel
+LIGHT_DEG_PER_PX = 0.4  # right-drag: degrees the light turns per pixel
 LIGHT_DEG_PER_KEY = 5.0  # one arrow-key press
-ZOOM_PER_STEP = 0.9      # one wheel step up multiplies the eye distance by this
+ZOOM_PER_STEP = 0.9  # one wheel step up multiplies the eye distance by this
 ZOOM_RANGE = (0.05, 20.0)  # eye distance limits, as multiples of the starting distance
-SCALE_STEP = 2.0 ** 0.25   # one + / - press multiplies the normal scale by this
-SCALE_STEPS = (-8, 8)      # at most 4x smaller or larger than the starting scale
+SCALE_STEP = 2.0**0.25  # one + / - press multiplies the normal scale by this
+SCALE_STEPS = (-8, 8)  # at most 4x smaller or larger than the starting scale
 DIFF_REFERENCE = "tbn"
 TITLE_EVERY_S = 0.25
 
@@ -62,24 +67,50 @@ HELP = [  # rows of (key, action, key, action)
     ("H", "this help", "Esc", "quit"),
 ]
 
-KEY_NAMES = {**{str(d): f"_{d}" for d in range(10)}, **{c: c.upper() for c in "abcdefghijklmnopqrstuvwxyz"},
-             "+": "PLUS", "-": "MINUS", "=": "EQUAL", "left": "LEFT", "right": "RIGHT", "up": "UP",
-             "down": "DOWN", "tab": "TAB", "esc": "ESCAPE", "escape": "ESCAPE"}
+KEY_NAMES = {
+    **{str(d): f"_{d}" for d in range(10)},
+    **{c: c.upper() for c in "abcdefghijklmnopqrstuvwxyz"},
+    "+": "PLUS",
+    "-": "MINUS",
+    "=": "EQUAL",
+    "left": "LEFT",
+    "right": "RIGHT",
+    "up": "UP",
+    "down": "DOWN",
+    "tab": "TAB",
+    "esc": "ESCAPE",
+    "escape": "ESCAPE",
+}
 _ACTIONS = ("key", "drag", "scroll", "resize", "screenshot")
 
 
 def add_arguments(p) -> None:
-    cli.add_scene_args(p)
+    options.add_scene_args(p)
     w = p.add_argument_group("preview")
-    w.add_argument("--background", type=cli.rgb01, default=np.array([0.12, 0.12, 0.14]), metavar="R,G,B",
-                   help="background colour, sRGB 0..1 (default 0.12,0.12,0.14)")
-    w.add_argument("--diff-max", type=cli.positive, default=32.0, metavar="LEVELS",
-                   help="the difference view's brightest colour, in 8-bit sRGB levels (default 32)")
+    w.add_argument(
+        "--background",
+        type=options.rgb01,
+        default=np.array([0.12, 0.12, 0.14]),
+        metavar="R,G,B",
+        help="background colour, sRGB 0..1 (default 0.12,0.12,0.14)",
+    )
+    w.add_argument(
+        "--diff-max",
+        type=options.positive,
+        default=32.0,
+        metavar="LEVELS",
+        help="the difference view's brightest colour, in 8-bit sRGB levels (default 32)",
+    )
     w.add_argument("--frames", type=int, metavar="N", help="draw N frames, then exit")
     w.add_argument("--script", type=Path, metavar="FILE.json", help="replay timed key and mouse events")
     w.add_argument("--screenshot", type=Path, metavar="FILE.png", help="save the last frame on exit")
-    w.add_argument("--shots", type=Path, default=Path("out"), metavar="DIR",
-                   help="where the S key saves screenshots (default out/)")
+    w.add_argument(
+        "--shots",
+        type=Path,
+        default=Path("out"),
+        metavar="DIR",
+        help="where the S key saves screenshots (default out/)",
+    )
 
 
 # -- scripted input ---------------------------------------------------------------------
@@ -94,9 +125,11 @@ class Event:
 
 
 def _numbers(value, n, what, source):
-    if not (isinstance(value, list) and len(value) == n and all(isinstance(v, (int, float)) and
-                                                                  not isinstance(v, bool) and np.isfinite(v)
-                                                                  for v in value)):
+    if not (
+        isinstance(value, list)
+        and len(value) == n
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) for v in value)
+    ):
         raise InputError(source, f"{what} must be a list of {n} numbers, got {value!r}")
     return tuple(float(v) for v in value)
 
@@ -139,7 +172,7 @@ def load_script(path: Path, frames: int | None = None) -> list[Event]:
             raise InputError(where, f'"scroll" must be a number of steps, got {v!r}')
         if act == "resize":
             v = _numbers(v, 2, '"resize"', where)
-            v = cli.size(f"{int(v[0])}x{int(v[1])}") if all(x == int(x) and x > 0 for x in v) else None
+            v = options.size(f"{int(v[0])}x{int(v[1])}") if all(x == int(x) and x > 0 for x in v) else None
             if v is None:
                 raise InputError(where, '"resize" must be two whole numbers > 0')
         if act == "screenshot":
@@ -179,14 +212,14 @@ class NormalScale:
 
     @property
     def scale(self) -> float:
-        return self.start * SCALE_STEP ** self.step
+        return self.start * SCALE_STEP**self.step
 
     def change(self, steps: int) -> bool:
         k = int(np.clip(self.step + steps, *SCALE_STEPS))
         if k == self.step or not self.materials or self.start == 0:
             return False  # a map decoded at scale 0 is flat: no scale can bring its bumps back
         if k not in self._maps:
-            self._maps[k] = [rescale_normals(n, SCALE_STEP ** k) for n in self._maps[0]]
+            self._maps[k] = [rescale_normals(n, SCALE_STEP**k) for n in self._maps[0]]
         for m, n in zip(self.materials, self._maps[k]):
             m.normal_map = n
         self.step = k
@@ -195,8 +228,10 @@ class NormalScale:
 
 # -- the window -------------------------------------------------------------------------
 def _no_display_message() -> str:
-    return ("preview needs a display and there is none (DISPLAY is not set); "
-            "run it under a virtual X server: xvfb-run -a python render.py preview ...")
+    return (
+        "preview needs a display and there is none (DISPLAY is not set); "
+        "run it under a virtual X server: xvfb-run -a python render.py preview ..."
+    )
 
 
 def open_window(size, title: str):
@@ -205,8 +240,9 @@ def open_window(size, title: str):
         import moderngl_window
         import pyglet  # noqa: F401  (the backend; its import alone needs no display)
     except ImportError as err:
-        raise PolarbumpError(f"preview needs the `preview` extra ({err.name} is missing): "
-                             "pip install -e '.[preview]'") from None
+        raise PolarbumpError(
+            f"preview needs the `preview` extra ({err.name} is missing): pip install -e '.[preview]'"
+        ) from None
     if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
         raise ContextError(_no_display_message())
     try:
@@ -215,8 +251,10 @@ def open_window(size, title: str):
         return cls(title=title, size=size, gl_version=(3, 3), resizable=True, vsync=False, aspect_ratio=None)
     except Exception as err:  # pyglet: NoSuchDisplayException; a GLX failure: its own types
         if type(err).__name__ == "NoSuchDisplayException":
-            raise ContextError(f"preview cannot open the display {os.environ.get('DISPLAY')!r} ({err}); "
-                               "run it under a virtual X server: xvfb-run -a python render.py preview ...") from None
+            raise ContextError(
+                f"preview cannot open the display {os.environ.get('DISPLAY')!r} ({err}); "
+                "run it under a virtual X server: xvfb-run -a python render.py preview ..."
+            ) from None
         raise ContextError(f"preview cannot open an OpenGL 3.3 window: {str(err).splitlines()[0]}") from None
 
 
@@ -224,8 +262,6 @@ class Preview:
     def __init__(self, wnd, scene, args):
         import moderngl
         from pyglet.window import key, mouse
-
-        from polarbump_gl.gl.renderer import Renderer
 
         self.moderngl, self.K, self.mouse = moderngl, key, mouse
         self.wnd, self.ctx = wnd, wnd.ctx
@@ -241,12 +277,14 @@ class Preview:
         self.shots_dir, self.pending_shots = args.shots, []
         self.size = None
         self.frames = 0
-        self._progs = {mode: self.renderer.program(defines, "present.vert", "present.frag")
-                       for mode, defines in (("float", ("FLOAT_FRAME",)), ("diff", ("DIFF_FRAME",)), ("rgba", ()))}
+        self._progs = {
+            mode: self.renderer.program(defines, "present.vert", "present.frag")
+            for mode, defines in (("float", ("FLOAT_FRAME",)), ("diff", ("DIFF_FRAME",)), ("rgba", ()))
+        }
         self._vaos = {mode: self.ctx.vertex_array(p, []) for mode, p in self._progs.items()}
         self._colors = self._rgba_texture(None, diff_colors(self.diff_max)[None])
         self._reference = None  # float copy of the tbn frame, for the difference view
-        self._overlays = {}     # name -> (text, RGBA texture)
+        self._overlays = {}  # name -> (text, RGBA texture)
         self.times = deque(maxlen=60)  # the last frames' end times: ms and FPS average over them
 
         wnd.exit_key = None  # Esc is handled here, so the last frame can still be read back
@@ -267,7 +305,7 @@ class Preview:
         digits = [getattr(K, f"_{i}") for i in range(1, 10)]
         numpad = [getattr(K, f"NUM_{i}") for i in range(1, 10)]
         if symbol in digits or symbol in numpad:
-            i = (digits.index(symbol) if symbol in digits else numpad.index(symbol))
+            i = digits.index(symbol) if symbol in digits else numpad.index(symbol)
             if i < len(self.methods):
                 self.method = i
         elif symbol == K.TAB:  # every method, also past the ninth
@@ -300,8 +338,9 @@ class Preview:
 
     def on_scroll(self, x_offset, y_offset) -> None:
         home = np.linalg.norm(self.home.eye - self.home.target)
-        self.scene.camera = orbit.zoom(self.scene.camera, ZOOM_PER_STEP ** y_offset,
-                                       home * ZOOM_RANGE[0], home * ZOOM_RANGE[1])
+        self.scene.camera = orbit.zoom(
+            self.scene.camera, ZOOM_PER_STEP**y_offset, home * ZOOM_RANGE[0], home * ZOOM_RANGE[1]
+        )
 
     def on_close(self) -> None:
         self.quit = self.gone = True  # the window manager closed it: nothing left to read back
@@ -359,18 +398,30 @@ class Preview:
         if self.diff:
             ref = self._reference_copy(self.renderer.draw(self.scene, DIFF_REFERENCE, size, self.filter))
             fbo = self.renderer.draw(self.scene, self.methods[self.method], size, self.filter)
-            self._present("diff", full, {"u_image": fbo.color_attachments[0], "u_reference": ref,
-                                         "u_colors": self._colors})
-            self._overlay("label", [f"|{self.method_name} - {DIFF_REFERENCE}|  0..{self.diff_max:g} levels"],
-                          0, size, pad=3)
+            self._present(
+                "diff", full, {"u_image": fbo.color_attachments[0], "u_reference": ref, "u_colors": self._colors}
+            )
+            self._overlay(
+                "label", [f"|{self.method_name} - {DIFF_REFERENCE}|  0..{self.diff_max:g} levels"], 0, size, pad=3
+            )
         else:
             fbo = self.renderer.draw(self.scene, self.methods[self.method], size, self.filter)
-            self._present("float", full, {"u_image": fbo.color_attachments[0]},
-                          u_background=tuple(float(c) for c in self.background))
+            self._present(
+                "float",
+                full,
+                {"u_image": fbo.color_attachments[0]},
+                u_background=tuple(float(c) for c in self.background),
+            )
         if self.show_help:
             keys = [(str(i + 1), m.name) for i, m in enumerate(self.methods[:9])]
-            rows = [self.status(), "", *HELP, "", "methods:",
-                    *[sum(keys[i:i + 2], ()) for i in range(0, len(keys), 2)]]
+            rows = [
+                self.status(),
+                "",
+                *HELP,
+                "",
+                "methods:",
+                *[sum(keys[i : i + 2], ()) for i in range(0, len(keys), 2)],
+            ]
             self._overlay("help", rows, 8, size)
 
     def _overlay(self, name, rows, margin, size, pad=8) -> None:
@@ -392,7 +443,6 @@ class Preview:
         return np.flipud(np.frombuffer(raw, np.uint8).reshape(h, w, 3)).copy()
 
     def save_shot(self, path: Path | None) -> Path:
-        from polarbump_gl.formats.image import save_png
 
         if path is None:
             tag = f"{self.scene.name}_{self.method_name}{'_diff' if self.diff else ''}"
@@ -409,8 +459,10 @@ class Preview:
         ms = (ts[-1] - ts[0]) / (len(ts) - 1) * 1e3 if len(ts) > 1 else 0.0
         fps = 1e3 / ms if ms > 0 else 0.0
         view = f"{self.method_name} - {DIFF_REFERENCE} (difference)" if self.diff else self.method_name
-        return (f"{view} [{self.method + 1}/{len(self.methods)}] | {ms:.1f} ms | {fps:.1f} FPS | "
-                f"normal scale {self.scales.scale:.3g}")
+        return (
+            f"{view} [{self.method + 1}/{len(self.methods)}] | {ms:.1f} ms | {fps:.1f} FPS | "
+            f"normal scale {self.scales.scale:.3g}"
+        )
 
     def update_title(self) -> None:
         self.wnd.title = f"polarbump preview: {self.scene.name} | {self.status()} | H help"
@@ -477,17 +529,19 @@ def run(args) -> int:
         raise InputError("--frames", "must be at least 1")
     events = load_script(args.script, args.frames) if args.script else []
     if args.screenshot:
-        cli.guard_inputs([args.screenshot], [args.mesh, args.normal_map])
-    scene = cli.scene_from_args(args)
+        guard_inputs([args.screenshot], [args.mesh, args.normal_map])
+    scene = scene_from_args(args)
     wnd = open_window(args.size, f"polarbump preview: {scene.name}")
     view = None
     try:
         view = Preview(wnd, scene, args)
         if args.verbose:
-            from polarbump_gl.gl.context import describe
             print(f"OpenGL {describe(wnd.ctx)}")
-        print(f"preview: {scene.name}, methods " + " ".join(f"{i + 1}={m.name}" for i, m in enumerate(view.methods[:9]))
-              + "; H for help, Esc to quit")
+        print(
+            f"preview: {scene.name}, methods "
+            + " ".join(f"{i + 1}={m.name}" for i, m in enumerate(view.methods[:9]))
+            + "; H for help, Esc to quit"
+        )
         view.loop(args.frames, events)
         print(f"preview: {view.frames} frames, last: {view.status()}")
         if args.screenshot and not view.gone:
@@ -509,8 +563,10 @@ def text_picture(rows, pad: int = 8, gap: int = 16) -> np.ndarray:
     probe = ImageDraw.Draw(Image.new("RGBA", (1, 1)))
     line = probe.textbbox((0, 0), "Ag|", font=font)[3] + 4
     tables = [r for r in rows if isinstance(r, tuple)]
-    cols = [max((probe.textlength(r[i], font=font) for r in tables if len(r) > i), default=0)
-            for i in range(max((len(r) for r in tables), default=0))]
+    cols = [
+        max((probe.textlength(r[i], font=font) for r in tables if len(r) > i), default=0)
+        for i in range(max((len(r) for r in tables), default=0))
+    ]
     x = np.concatenate([[0.0], np.cumsum(np.asarray(cols) + gap)])
     width = max([x[-1] - gap if cols else 0.0] + [probe.textlength(r, font=font) for r in rows if isinstance(r, str)])
     img = Image.new("RGBA", (int(width) + 2 * pad, line * len(rows) + 2 * pad - 4), (0, 0, 0, 180))
@@ -524,7 +580,6 @@ def text_picture(rows, pad: int = 8, gap: int = 16) -> np.ndarray:
 def diff_colors(vmax: float) -> np.ndarray:
     """(257, 3) uint8: image.heatmap's colour for a difference of 0..255 levels, then its
     colour for an uncovered pixel; the display pass looks its colours up here."""
-    from polarbump_gl.formats.image import heatmap
 
     levels = np.arange(257, dtype=np.float64)[None, :]
     covered = np.arange(257)[None, :] < 256

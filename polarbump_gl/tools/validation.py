@@ -10,6 +10,7 @@ analytic hemisphere shading at that point: Blinn-Phong with the exact normal
 measured the same way, so their figure shows that the analytic shading is the real
 geometry's. Prints a Markdown table for every method in METHODS.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -19,9 +20,15 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.builtin import primitives as assets
-
-from polarbump_gl.reference import shading
+from polarbump_gl.formats.image import save_png, to_srgb8
+from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import METHODS, parse_methods
+from polarbump_gl.reference import shading
+from polarbump_gl.reference.frame import visible_surface
+from polarbump_gl.tools.entry import run_entry
+from polarbump_gl.tools.options import size as parse_size
+
+PROG = "python -m polarbump_gl.tools.validation"
 
 INTERIOR = 0.8  # of the bump radius: the rim, where the quad's flat gate and the dome's differ, is left out
 # Pass mark, linear intensity (I_l = 1). What tbn leaves is bilinear interpolation of the float32
@@ -35,11 +42,11 @@ TOLERANCE = 0.01
 class Figures:
     method: str
     variant: str
-    quad_max: float    # max |quad - analytic| over the bump interior, linear
+    quad_max: float  # max |quad - analytic| over the bump interior, linear
     quad_mean: float
-    dome_max: float    # the same for the real dome geometry beside it
+    dome_max: float  # the same for the real dome geometry beside it
     dome_mean: float
-    pixels: int        # interior quad pixels measured
+    pixels: int  # interior quad pixels measured
 
     @property
     def passed(self) -> bool:
@@ -56,7 +63,6 @@ def analytic_shading(scene, position: np.ndarray, normal: np.ndarray) -> np.ndar
 
 
 def measure(renderer, methods=None, size=(640, 170), interior: float = INTERIOR) -> list[Figures]:
-    from polarbump_gl.reference.frame import visible_surface
 
     scene, layout = assets.validation_scene()
     surf = visible_surface(renderer, scene, size)
@@ -67,10 +73,10 @@ def measure(renderer, methods=None, size=(640, 170), interior: float = INTERIOR)
     r = np.linalg.norm(local[:, :2], axis=1)
     big_r = assets.VALIDATION_RADIUS
     inside = r < interior * big_r
-    exact = np.column_stack([local[:, :2], np.sqrt(np.clip(big_r ** 2 - r ** 2, 0.0, None))]) / big_r
+    exact = np.column_stack([local[:, :2], np.sqrt(np.clip(big_r**2 - r**2, 0.0, None))]) / big_r
     expected = analytic_shading(scene, surf.position, exact)
     out = []
-    for m in (methods or list(METHODS.values())):
+    for m in methods or list(METHODS.values()):
         frame = renderer.render(scene, m, size, filter="bilinear")
         if not (frame.mask == surf.mask).all():
             raise RuntimeError("the frame and the visibility buffer cover different pixels")
@@ -78,34 +84,45 @@ def measure(renderer, methods=None, size=(640, 170), interior: float = INTERIOR)
         for k, variant in enumerate(layout.variants):
             q = inside & (cell == k) & (kind == 0)
             d = inside & (cell == k) & (kind == 1)
-            out.append(Figures(m.name, variant, float(err[q].max()), float(err[q].mean()),
-                               float(err[d].max()), float(err[d].mean()), int(q.sum())))
+            out.append(
+                Figures(
+                    m.name,
+                    variant,
+                    float(err[q].max()),
+                    float(err[q].mean()),
+                    float(err[d].max()),
+                    float(err[d].mean()),
+                    int(q.sum()),
+                )
+            )
     return out
 
 
 def table(figures: list[Figures]) -> str:
     variants = list(dict.fromkeys(f.variant for f in figures))
-    lines = ["| method | " + " | ".join(variants) + " | passes | dome |",
-             "| --- | " + " | ".join("---" for _ in variants) + " | --- | --- |"]
+    lines = [
+        "| method | " + " | ".join(variants) + " | passes | dome |",
+        "| --- | " + " | ".join("---" for _ in variants) + " | --- | --- |",
+    ]
     for name in dict.fromkeys(f.method for f in figures):
         row = [f for f in figures if f.method == name]
         cells = [f"{f.quad_max:.4f}{'' if f.passed else ' ✗'}" for f in row]
-        lines.append(f"| {name} | " + " | ".join(cells) + f" | {sum(f.passed for f in row)}/{len(row)} "
-                     f"| {max(f.dome_max for f in row):.4f} |")
+        lines.append(
+            f"| {name} | " + " | ".join(cells) + f" | {sum(f.passed for f in row)}/{len(row)} "
+            f"| {max(f.dome_max for f in row):.4f} |"
+        )
     lines.append("")
-    lines.append(f"Max |quad - analytic hemisphere| over the bump interior (r < {INTERIOR} R), linear "
-                 f"intensity; ✗: above the pass mark {TOLERANCE}. dome: the same figure for the real "
-                 "hemisphere geometry drawn with the same method (flat normal map): the method's own "
-                 "error where no tangent frame is involved.")
+    lines.append(
+        f"Max |quad - analytic hemisphere| over the bump interior (r < {INTERIOR} R), linear "
+        f"intensity; ✗: above the pass mark {TOLERANCE}. dome: the same figure for the real "
+        "hemisphere geometry drawn with the same method (flat normal map): the method's own "
+        "error where no tangent frame is involved."
+    )
     return "\n".join(lines)
 
 
-def main(argv=None) -> int:
-    from polarbump_gl.tools.cli import size as parse_size
-    from polarbump_gl.gl.renderer import Renderer
-
-    ap = argparse.ArgumentParser(prog="python -m polarbump_gl.tools.validation", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+def _run(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--size", type=parse_size, default=(640, 170), metavar="WxH")
     ap.add_argument("--method", default="all", help="a method, a comma list, or all (default)")
     ap.add_argument("--images", type=Path, metavar="DIR", help="also write DIR/validation_METHOD.png")
@@ -114,13 +131,15 @@ def main(argv=None) -> int:
     methods = parse_methods(args.method)
     print(table(measure(renderer, methods, args.size)))
     if args.images:
-        from polarbump_gl.formats.image import save_png, to_srgb8
-
         scene, _ = assets.validation_scene()
         for m in methods:
             f = renderer.render(scene, m, args.size)
             print(f"wrote {save_png(args.images / f'validation_{m.name}.png', to_srgb8(f.color, f.mask))}")
     return 0
+
+
+def main(argv=None) -> int:
+    return run_entry(PROG, _run, argv)
 
 
 if __name__ == "__main__":

@@ -8,6 +8,7 @@ or a Mesa without the dump), `dump` returns None for that variant and callers sa
 
     python -m polarbump_gl.tools.bench.nir DEFINES [DEFINES ...]   # the child; DEFINES = A,B,C
 """
+
 from __future__ import annotations
 
 import os
@@ -16,6 +17,7 @@ import subprocess
 import sys
 from collections import Counter
 
+from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.resources import CHECKOUT_DIR
 
 _BEGIN, _END = "@@polarbump-nir-begin {}@@", "@@polarbump-nir-end {}@@"
@@ -29,8 +31,20 @@ _TEXTURE = {"tex", "txb", "txl", "txd", "txf", "txf_ms", "txs", "lod", "tg4", "q
 # exactly once (nir_builtin_builder.c): counting those multiplies counts the expansions.
 _ATAN_COEFF, _ASIN_COEFF = "3f7ffea5", "bcfe31af"  # 0.9999793, -0.0310296
 
-KINDS = ("alu", "fmul", "fadd", "ffma", "fsin_fcos", "frsq_fsqrt", "fdiv_frcp", "atan", "asin", "tex",
-         "fddx_fddy", "other")
+KINDS = (
+    "alu",
+    "fmul",
+    "fadd",
+    "ffma",
+    "fsin_fcos",
+    "frsq_fsqrt",
+    "fdiv_frcp",
+    "atan",
+    "asin",
+    "tex",
+    "fddx_fddy",
+    "other",
+)
 
 
 def count(nir: str) -> dict[str, int]:
@@ -95,15 +109,15 @@ def _shaders(section: str) -> dict[str, str]:
     return found
 
 
-def dump(variants: list[tuple[str, ...]], backend: str = "auto", timeout: float = 120.0
-         ) -> dict[tuple[str, ...], dict | None]:
+def dump(
+    variants: list[tuple[str, ...]], backend: str = "auto", timeout: float = 120.0
+) -> dict[tuple[str, ...], dict | None]:
     """{defines: {'fragment': counts, 'vertex': counts} or None} for scene.vert/scene.frag."""
     keys = list(dict.fromkeys(tuple(v) for v in variants))
     env = dict(os.environ, MESA_SHADER_CACHE_DISABLE="true", MESA_GLSL="dump")
     cmd = [sys.executable, "-m", "polarbump_gl.tools.bench.nir", "--backend", backend] + [",".join(k) for k in keys]
     try:
-        proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=timeout,
-                              cwd=str(CHECKOUT_DIR))
+        proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=timeout, cwd=str(CHECKOUT_DIR))
     except (OSError, subprocess.TimeoutExpired):
         return {k: None for k in keys}
     if proc.returncode != 0:  # a crash is a bug to see, not "this driver prints no NIR"
@@ -119,7 +133,6 @@ def dump(variants: list[tuple[str, ...]], backend: str = "auto", timeout: float 
 
 def _child(argv) -> int:
     """Compile each variant between markers written straight to fd 2, where Mesa writes."""
-    from polarbump_gl.gl.renderer import Renderer
 
     backend = "auto"
     if argv[:1] == ["--backend"]:

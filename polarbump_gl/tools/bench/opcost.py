@@ -6,6 +6,7 @@ of the whole machine per op per pixel. Uniform operands keep Mesa from folding c
 With the NIR op counts (nir.py) this turns "fewer multiplications" into time, and tells
 what dominates a variant's cost (bench.py's profile).
 """
+
 from __future__ import annotations
 
 import statistics
@@ -71,8 +72,9 @@ def measure(ctx: moderngl.Context, size=(1920, 1080), rounds: int = 9, progress=
     w, h = size
     quad = ctx.buffer(np.array([-1, -1, 1, -1, -1, 1, 1, 1], dtype=np.float32).tobytes())
     fbo = ctx.framebuffer(color_attachments=[ctx.texture(size, 4, dtype="f4")])
-    table = ctx.texture((256, 1), 2, np.random.default_rng(0).random((1, 256, 2), dtype=np.float32).tobytes(),
-                        dtype="f4")
+    table = ctx.texture(
+        (256, 1), 2, np.random.default_rng(0).random((1, 256, 2), dtype=np.float32).tobytes(), dtype="f4"
+    )
     released = [quad, fbo, table]
     nearest, linear = (moderngl.NEAREST, moderngl.NEAREST), (moderngl.LINEAR, moderngl.LINEAR)
     probes = {"base": ("y", None), **PROBES}

@@ -18,6 +18,7 @@ What is comparable and what is not:
 
     python -m polarbump_gl.tools.bench.peers SCENE.npz   # the child: reads commands on stdin
 """
+
 from __future__ import annotations
 
 import os
@@ -38,8 +39,13 @@ def unavailable() -> str | None:
     """None when pyrender imports for EGL here, else the reason, in one line."""
     env = dict(os.environ, PYOPENGL_PLATFORM="egl")
     try:
-        proc = subprocess.run([sys.executable, "-c", "import pyrender, OpenGL; print(OpenGL.__version__)"],
-                              env=env, capture_output=True, text=True, timeout=60)
+        proc = subprocess.run(
+            [sys.executable, "-c", "import pyrender, OpenGL; print(OpenGL.__version__)"],
+            env=env,
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
     except (OSError, subprocess.TimeoutExpired) as err:
         return f"could not start Python to import pyrender: {err}"
     if proc.returncode != 0:
@@ -53,12 +59,21 @@ def _scene_arrays(scene, size) -> dict:
     near, far = cam.near_far(mesh.bounds)
     nmap = mat.normal_map if mat.normal_map is not None else np.array([[[0.0, 0.0, 1.0]]])
     encoded = np.clip(np.rint((np.asarray(nmap, dtype=np.float64) + 1.0) * 0.5 * 255.0), 0, 255).astype(np.uint8)
-    return dict(positions=mesh.positions.astype(np.float32), normals=mesh.normals.astype(np.float32),
-                uvs=mesh.uvs.astype(np.float32), indices=mesh.indices.astype(np.uint32), normal_map=encoded,
-                base_color=np.asarray(mat.base_color, dtype=np.float64), view=cam.view_matrix(),
-                fov_y=np.float64(cam.fov_y), near=np.float64(near), far=np.float64(far),
-                light_dir=np.asarray(scene.light.direction, dtype=np.float64),
-                light_intensity=np.float64(scene.light.intensity), size=np.array(size, dtype=np.int64))
+    return dict(
+        positions=mesh.positions.astype(np.float32),
+        normals=mesh.normals.astype(np.float32),
+        uvs=mesh.uvs.astype(np.float32),
+        indices=mesh.indices.astype(np.uint32),
+        normal_map=encoded,
+        base_color=np.asarray(mat.base_color, dtype=np.float64),
+        view=cam.view_matrix(),
+        fov_y=np.float64(cam.fov_y),
+        near=np.float64(near),
+        far=np.float64(far),
+        light_dir=np.asarray(scene.light.direction, dtype=np.float64),
+        light_intensity=np.float64(scene.light.intensity),
+        size=np.array(size, dtype=np.int64),
+    )
 
 
 class PyrenderPeer:
@@ -69,9 +84,15 @@ class PyrenderPeer:
         path = Path(self._dir.name) / "scene.npz"
         np.savez(path, **_scene_arrays(scene, size))
         env = dict(os.environ, PYOPENGL_PLATFORM="egl")
-        self.proc = subprocess.Popen([sys.executable, "-m", "polarbump_gl.tools.bench.peers", str(path)], env=env,
-                                     stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                     text=True, cwd=str(CHECKOUT_DIR))
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "polarbump_gl.tools.bench.peers", str(path)],
+            env=env,
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            cwd=str(CHECKOUT_DIR),
+        )
         self.renderer = self._ask("info")
 
     def _ask(self, command: str) -> str:
@@ -124,14 +145,20 @@ def _child(path: str) -> int:
     w, h = (int(x) for x in d["size"])
     texture = pyrender.Texture(source=d["normal_map"], source_channels="RGB")
     material = pyrender.MetallicRoughnessMaterial(
-        baseColorFactor=np.r_[d["base_color"], 1.0], metallicFactor=0.0, roughnessFactor=0.5,
-        normalTexture=texture)
-    prim = pyrender.Primitive(positions=d["positions"], normals=d["normals"], texcoord_0=d["uvs"],
-                              indices=d["indices"].reshape(-1, 3), material=material)
+        baseColorFactor=np.r_[d["base_color"], 1.0], metallicFactor=0.0, roughnessFactor=0.5, normalTexture=texture
+    )
+    prim = pyrender.Primitive(
+        positions=d["positions"],
+        normals=d["normals"],
+        texcoord_0=d["uvs"],
+        indices=d["indices"].reshape(-1, 3),
+        material=material,
+    )
     scene = pyrender.Scene(bg_color=np.zeros(4), ambient_light=np.full(3, 0.08))
     scene.add(pyrender.Mesh([prim]))
-    cam = pyrender.PerspectiveCamera(yfov=np.radians(float(d["fov_y"])), aspectRatio=w / h,
-                                     znear=float(d["near"]), zfar=float(d["far"]))
+    cam = pyrender.PerspectiveCamera(
+        yfov=np.radians(float(d["fov_y"])), aspectRatio=w / h, znear=float(d["near"]), zfar=float(d["far"])
+    )
     scene.add(cam, pose=np.linalg.inv(d["view"]))
     z = d["light_dir"] / np.linalg.norm(d["light_dir"])  # a pyrender light shines along its -Z
     x = np.cross([0.0, 1.0, 0.0] if abs(z[1]) < 0.9 else [1.0, 0.0, 0.0], z)

@@ -1,0 +1,98 @@
+"""Error figures: one definition of pixel error, one statistics schema, one measured pair.
+
+Two kinds of error, reported separately for each method X:
+  implementation  GL X against reference X: float32, interpolation and sampling;
+  method          GL X against reference tbn: what X's tangent frame costs for a normal map
+                  authored in UV tangent space (the ground truth).
+Errors are linear intensities clipped to the displayable [0, 1]; "levels" are the same
+numbers times 255. Silhouette pixels (covered, with an uncovered neighbour) are reported on
+their own.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from polarbump_gl.gl.renderer import Frame, Renderer
+from polarbump_gl.reference import frame as reference
+
+TOLERANCE = 2 / 255  # the regression tests' bound, in linear units
+
+
+def silhouette(mask: np.ndarray) -> np.ndarray:
+    """Covered pixels with at least one uncovered 8-neighbour (or on the frame border)."""
+    pad = np.pad(mask, 1, constant_values=False)
+    h, w = mask.shape
+    all_covered = np.ones_like(mask)
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            all_covered &= pad[1 + dy : 1 + dy + h, 1 + dx : 1 + dx + w]
+    return mask & ~all_covered
+
+
+def displayable(color: np.ndarray) -> np.ndarray:
+    """Linear colour clipped to [0, 1], float64: the one definition of error every report uses
+    (x 255 for levels). Above 1 every 8-bit output saturates, and a float32 rounding of an
+    overexposed 1673.44 (fetch's unnormalised H'') is no error anyone sees."""
+    return np.clip(np.nan_to_num(np.asarray(color, dtype=np.float64)), 0.0, 1.0)
+
+
+def pixel_error(a: Frame, b: Frame) -> np.ndarray:
+    """(H, W) max-over-channels absolute difference of displayable colour; 0 where uncovered."""
+    both = a.mask & b.mask
+    return np.where(both, np.abs(displayable(a.color) - displayable(b.color)).max(axis=2), 0.0)
+
+
+def angular_error_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Angle between row vectors, degrees: atan2(|a x b|, a.b), accurate near 0 where acos is not."""
+    a, b = np.nan_to_num(np.asarray(a, dtype=np.float64)), np.nan_to_num(np.asarray(b, dtype=np.float64))
+    return np.degrees(np.arctan2(np.linalg.norm(np.cross(a, b), axis=-1), np.sum(a * b, axis=-1)))
+
+
+def error_stats(gl: Frame, ref: Frame, tolerance: float = TOLERANCE) -> dict:
+    """Figures over covered pixels; `interior` leaves the silhouette out."""
+    if not (gl.mask == ref.mask).all():
+        raise AssertionError("GL and reference coverage differ; the visibility buffer is broken")
+    err = pixel_error(gl, ref)
+    edge = silhouette(gl.mask)
+    out = {"covered_pixels": int(gl.mask.sum()), "silhouette_pixels": int(edge.sum())}
+    for label, sel in (("all", gl.mask), ("interior", gl.mask & ~edge), ("silhouette", edge)):
+        e = err[sel]
+        if e.size == 0:
+            continue
+        mse = float(np.mean(e**2))
+        out[label] = {
+            "max": float(e.max()),
+            "mean": float(e.mean()),
+            "p99_9": float(np.quantile(e, 0.999)),
+            "p99": float(np.quantile(e, 0.99)),
+            "max_levels": float(e.max() * 255),
+            "mean_levels": float(e.mean() * 255),
+            "p99_9_levels": float(np.quantile(e, 0.999) * 255),
+            "p99_levels": float(np.quantile(e, 0.99) * 255),
+            "psnr_db": float(10 * np.log10(1.0 / mse)) if mse > 0 else float("inf"),
+            "over_tolerance": int(np.sum(e > tolerance)),
+            "fraction_within_tolerance": float(np.mean(e <= tolerance)),
+        }
+    if gl.light_t is not None and ref.light_t is not None:
+        ang = angular_error_deg(gl.light_t[gl.mask].astype(np.float64), ref.light_t[gl.mask])
+        out["light_t_max_angle_deg"] = float(np.nanmax(ang))
+        out["light_t_mean_angle_deg"] = float(np.nanmean(ang))
+    return out
+
+
+def compare_scene(renderer: Renderer, scene, methods, size) -> tuple[dict, dict]:
+    """({method: {"implementation": stats, "method": stats}}, {key: (gl, ref) frames})."""
+    results, frames = {}, {}
+    ref_tbn = reference.render(renderer, scene, "tbn", size)
+    for m in methods:
+        gl = renderer.render(scene, m, size, "bilinear", write_light_t=True)
+        ref = ref_tbn if m.name == "tbn" else reference.render(renderer, scene, m, size)
+        results[m.name] = {
+            "implementation": error_stats(gl, ref),
+            "method": error_stats(gl, ref_tbn),
+            "reference_seconds": ref.seconds,
+        }
+        frames[(m.name, "implementation")] = (gl, ref)
+        frames[(m.name, "method")] = (gl, ref_tbn)
+    return results, frames
