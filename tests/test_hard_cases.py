@@ -1,5 +1,5 @@
 """Hard cases of the paper's formulas (issue 4), one named test per case, on the figures that
-python -m polarbump_gl.tools.hard_cases.cases prints and docs/hard_cases.md tabulates.
+python -m polarbump_gl.tools.hard_cases prints and docs/hard_cases.md tabulates.
 
 Units: "levels" are linear intensity x 255 (compare.py); vector errors are absolute, float32
 has a unit roundoff of 6e-8 (so a handful of operations on unit vectors stays below 2e-7).
@@ -13,7 +13,10 @@ from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene, bump_map
 from polarbump_gl.geometry.polar_frame import choose_axis, polar_axis, rotation_to_y
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.scene.material import Material
-from polarbump_gl.tools.hard_cases import cases as hc
+from polarbump_gl.tools.hard_cases.cases.methods import axis_report
+from polarbump_gl.tools.hard_cases.measure import ALL_METHODS, measure_scene
+from polarbump_gl.tools.hard_cases.registry import CASES
+from polarbump_gl.tools.hard_cases.scenes import make_scene
 
 pytestmark = pytest.mark.gl
 
@@ -28,7 +31,7 @@ def case(renderer):
 
     def get(name):
         if name not in cache:
-            cache[name] = hc.CASES[name](renderer)
+            cache[name] = CASES[name].measure(renderer)
         return cache[name]
 
     return get
@@ -77,7 +80,7 @@ def test_case1_pole_facing_the_camera_frame_jump_and_lighting_error(case):
 
 
 def test_case1_polar_safe_axis_is_hidden_on_sphere_pole(renderer):
-    rep = hc.axis_report(builtin_scene("sphere-pole"), renderer)
+    rep = axis_report(builtin_scene("sphere-pole"), renderer)
     assert rep["visible_pixels_within_2deg_of_axis"] == 0
     assert rep["closest_visible_normal_deg"] > 5
     assert rep["min_angle_to_vertex_normal_deg"] > 1.9  # the largest gap of a 128 x 64 UV sphere
@@ -228,7 +231,7 @@ def test_case11_adversarial_input_rejected_on_load(case):
 def test_seam_facing_the_camera_no_jump_in_any_per_fragment_method(case):
     r = case("seam")
     assert r["seam_pixels"] > 500
-    for m in hc.ALL_METHODS:
+    for m in ALL_METHODS:
         # polar's 0.72 is llvmpipe's asin (case 4), the others are float32 rounding
         assert r[m]["implementation"]["max"] < 1.0, m
     for m in ("polar", "polar-stable", "polar-twist"):
@@ -245,7 +248,7 @@ def test_twist_is_interpolated_as_a_vector_not_an_angle(case):
 
 @pytest.mark.parametrize("scene_name", ["sphere-pole", "torus", "tangents", "sphere-equator", "default", "plane"])
 def test_polar_twist_method_error_close_to_implementation_error(renderer, scene_name):
-    st = hc.measure_scene(renderer, builtin_scene(scene_name), ("polar-twist",))["polar-twist"]
+    st = measure_scene(renderer, builtin_scene(scene_name), ("polar-twist",))["polar-twist"]
     # twist interpolation differs from tbn's tangent interpolation only at second order in the
     # triangle size (two charts keep the polar frame >= 45 deg from its pole): < 1 level anywhere,
     # the implementation error alone is 0.03 .. 0.17
@@ -254,7 +257,7 @@ def test_polar_twist_method_error_close_to_implementation_error(renderer, scene_
 
 
 def test_polar_twist_on_mirrored_uvs(renderer, case):
-    st = hc.measure_scene(renderer, builtin_scene("mirrored"), ("polar-twist",))["polar-twist"]
+    st = measure_scene(renderer, builtin_scene("mirrored"), ("polar-twist",))["polar-twist"]
     assert st["implementation"]["max"] < 0.25
     # w = -1 on the mirrored island is followed; the residue is the mirror-seam weld of case 8
     # (tbn's own frame there), which a split weld removes (0.06 levels)
@@ -264,14 +267,14 @@ def test_polar_twist_on_mirrored_uvs(renderer, case):
 
 def test_polar_twist_double_sided_back_faces(renderer):
     quad = assets.plane(2.0, 8, uv_repeat=(2.0, 2.0)).transformed(assets.rotation((0, 1, 0), 30))
-    sc = hc._scene(
+    sc = make_scene(
         quad,
         (0.4, 0.3, -3.2),
         (0.3, 0.5, -1.0),
         name="back",
         material=Material(normal_map=bump_map(), double_sided=True),
     )
-    st = hc.measure_scene(renderer, sc, ("polar-twist",))["polar-twist"]
+    st = measure_scene(renderer, sc, ("polar-twist",))["polar-twist"]
     assert st["implementation"]["max"] < 0.25 and st["method"]["max"] < 0.25
 
 

@@ -13,8 +13,8 @@ from pathlib import Path
 
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.tools.entry import run_entry
-from polarbump_gl.tools.hard_cases.cases import CASES, run_cases
 from polarbump_gl.tools.hard_cases.doc import ROWS, methods_markdown, update_doc
+from polarbump_gl.tools.hard_cases.registry import CASES, run_cases
 
 PROG = "python -m polarbump_gl.tools.hard_cases"
 
@@ -32,9 +32,9 @@ def _run(argv: list[str]) -> int:
     names = args.case or list(CASES)
     renderer = Renderer()
     results = run_cases(renderer, names)
-    for key, title, _, _, summary in ROWS:
-        if key in results:
-            print(f"[{key}] {title}\n    {summary(results[key])}")
+    for case in ROWS:
+        if case.key in results:
+            print(f"[{case.key}] {case.title}\n    {case.summary(results[case.key])}")
     if "methods" in results:
         print("[methods] GL bilinear, 160x120, levels = linear x 255\n" + methods_markdown(results["methods"]))
     if args.json:

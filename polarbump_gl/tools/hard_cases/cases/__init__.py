@@ -1,0 +1,1 @@
+"""The hard cases, one module each; registry.py lists them."""
