@@ -25,7 +25,7 @@ from polarbump_gl.formats.textures import decode_normal_map, load_image
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.scene import orbit
 from polarbump_gl.scene.light import Light
-from polarbump_gl.tools import preview
+from polarbump_gl.tools.preview import controls
 
 pytestmark = [pytest.mark.gl, pytest.mark.window]
 
@@ -192,24 +192,24 @@ def home():
 
 def _orbited(scene):
     return scene.with_(
-        camera=orbit.orbit(scene.camera, -DRAG[0] * preview.ORBIT_DEG_PER_PX, DRAG[1] * preview.ORBIT_DEG_PER_PX)
+        camera=orbit.orbit(scene.camera, -DRAG[0] * controls.ORBIT_DEG_PER_PX, DRAG[1] * controls.ORBIT_DEG_PER_PX)
     )
 
 
 def _lit_and_zoomed(scene):
     s = _orbited(scene)
-    k = preview.LIGHT_DEG_PER_PX
+    k = controls.LIGHT_DEG_PER_PX
     d = orbit.turn_light(s.light.direction, s.camera, LIGHT_DRAG[0] * k, -LIGHT_DRAG[1] * k)
-    d = orbit.turn_light(d, s.camera, -preview.LIGHT_DEG_PER_KEY, 0.0)
+    d = orbit.turn_light(d, s.camera, -controls.LIGHT_DEG_PER_KEY, 0.0)
     dist = np.linalg.norm(s.camera.eye - s.camera.target)
-    cam = orbit.zoom(s.camera, preview.ZOOM_PER_STEP**SCROLL, 0.0, 1e9)
+    cam = orbit.zoom(s.camera, controls.ZOOM_PER_STEP**SCROLL, 0.0, 1e9)
     assert np.linalg.norm(cam.eye - cam.target) < dist  # the wheel moved the eye in
     return s.with_(camera=cam, light=Light(d, s.light.intensity, s.light.ambient))
 
 
 def _scaled(scene):
     s = _lit_and_zoomed(scene)
-    mat = replace(s.material, normal_map=decode_normal_map(load_image(BUMPS), BUMPS, preview.SCALE_STEP))
+    mat = replace(s.material, normal_map=decode_normal_map(load_image(BUMPS), BUMPS, controls.SCALE_STEP))
     return s.with_(material=mat)
 
 
@@ -368,9 +368,9 @@ def test_bad_script_is_one_line_and_exit_2(tmp_path, events, problem):
 # -- the maths behind the mouse ------------------------------------------------------------
 def test_rescaled_normals_equal_decoding_at_the_new_scale():
     texels = load_image(BUMPS)
-    for k in (0.25, preview.SCALE_STEP, 3.0):
+    for k in (0.25, controls.SCALE_STEP, 3.0):
         direct = decode_normal_map(texels, BUMPS, 1.5 * k)
-        rescaled = preview.rescale_normals(decode_normal_map(texels, BUMPS, 1.5), k)
+        rescaled = controls.rescale_normals(decode_normal_map(texels, BUMPS, 1.5), k)
         assert np.abs(direct - rescaled).max() < 1e-6  # float32 rounding of a unit vector
 
 

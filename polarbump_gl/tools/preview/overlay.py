@@ -1,0 +1,48 @@
+"""What the preview draws over the frame: the help text and the difference view's colours."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from polarbump_gl.formats.image import heatmap
+
+HELP = [  # rows of (key, action, key, action)
+    ("left-drag", "orbit the camera", "wheel", "zoom"),
+    ("right-drag", "turn the light", "arrows", "turn the light"),
+    ("1..9", "method", "Tab", "next method (Shift: back)"),
+    ("D", "difference vs tbn", "+ / -", "normal scale"),
+    ("S", "save a screenshot", "R", "reset the camera"),
+    ("H", "this help", "Esc", "quit"),
+]
+
+
+def text_picture(rows, pad: int = 8, gap: int = 16) -> np.ndarray:
+    """White text on a translucent dark box, (H, W, 4) uint8. A row is a string, or a tuple
+    of cells set in columns (the font is proportional, so spaces cannot align them)."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    font = ImageFont.load_default()
+    probe = ImageDraw.Draw(Image.new("RGBA", (1, 1)))
+    line = probe.textbbox((0, 0), "Ag|", font=font)[3] + 4
+    tables = [r for r in rows if isinstance(r, tuple)]
+    cols = [
+        max((probe.textlength(r[i], font=font) for r in tables if len(r) > i), default=0)
+        for i in range(max((len(r) for r in tables), default=0))
+    ]
+    x = np.concatenate([[0.0], np.cumsum(np.asarray(cols) + gap)])
+    width = max([x[-1] - gap if cols else 0.0] + [probe.textlength(r, font=font) for r in rows if isinstance(r, str)])
+    img = Image.new("RGBA", (int(width) + 2 * pad, line * len(rows) + 2 * pad - 4), (0, 0, 0, 180))
+    draw = ImageDraw.Draw(img)
+    for j, row in enumerate(rows):
+        for i, cell in enumerate((row,) if isinstance(row, str) else row):
+            draw.text((pad + x[i], pad + j * line), cell, fill=(255, 255, 255, 255), font=font)
+    return np.asarray(img)
+
+
+def diff_colors(vmax: float) -> np.ndarray:
+    """(257, 3) uint8: image.heatmap's colour for a difference of 0..255 levels, then its
+    colour for an uncovered pixel; the display pass looks its colours up here."""
+
+    levels = np.arange(257, dtype=np.float64)[None, :]
+    covered = np.arange(257)[None, :] < 256
+    return heatmap(np.where(covered, levels, 0.0), covered, vmax, "")[0, :257]
