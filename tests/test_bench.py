@@ -15,8 +15,8 @@ import pytest
 
 from polarbump_gl.geometry import trig_table
 from polarbump_gl.methods.registry import METHODS
+from polarbump_gl.tools.bench import analysis, nir, tables
 from polarbump_gl.tools.bench import cli as bench_cli
-from polarbump_gl.tools.bench import nir, tables
 from polarbump_gl.tools.bench import run as bench
 
 pytestmark = pytest.mark.gl
@@ -100,7 +100,7 @@ def test_outputs_written(quick, tmp_path):
 
 def test_pareto():
     pts = {"a": (1.0, 10.0), "b": (2.0, 1.0), "c": (3.0, 5.0), "d": (4.0, 0.5)}
-    assert bench.pareto(pts) == ["a", "b", "d"]  # c is slower and worse than b
+    assert analysis.pareto(pts) == ["a", "b", "d"]  # c is slower and worse than b
 
 
 def test_nir_count_parses_mesa_lines():
@@ -152,7 +152,7 @@ def test_report_is_written_from_the_result(quick, tmp_path):
 
 def test_report_sentences_follow_the_figures():
     """The conclusions are chosen from the measurements, not written in advance."""
-    from polarbump_gl.tools.bench import report as bench_report
+    from polarbump_gl.tools.bench import conclusions, sections
 
     def scene(flat, fetch, tbn):
         return {
@@ -161,9 +161,9 @@ def test_report_sentences_follow_the_figures():
         }
 
     cheap_read = {"a": scene(10.0, 11.0, 20.0), "b": scene(10.0, 12.0, 30.0)}  # read 1-2 ns, transform 9-18
-    assert "less than the whole TBN transform on every scene" in bench_report._map_read_vs_transform(cheap_read)
-    assert "on the 2 scenes" in bench_report._map_read_vs_transform(cheap_read)
+    assert "less than the whole TBN transform on every scene" in conclusions._map_read_vs_transform(cheap_read)
+    assert "on the 2 scenes" in conclusions._map_read_vs_transform(cheap_read)
     dear_read = {"a": scene(10.0, 40.0, 45.0)}
-    assert "more than the whole TBN transform on every scene" in bench_report._map_read_vs_transform(dear_read)
+    assert "more than the whole TBN transform on every scene" in conclusions._map_read_vs_transform(dear_read)
     costs = {"tex-nearest": 0.1, "tex-linear": 2.0, "fsin": 0.3, "fcos": 0.3}
-    assert "A nearest table look-up costs less than native sin/cos" in bench_report._table_vs_trig({"opcost": costs})
+    assert "A nearest table look-up costs less than native sin/cos" in sections._table_vs_trig({"opcost": costs})
