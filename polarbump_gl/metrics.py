@@ -1,4 +1,6 @@
-"""Error figures: one definition of pixel error, one statistics schema, one measured pair.
+"""Error figures: one definition of pixel error, one statistics function (error_stats), one
+measured pair (measure_pair: GL X against reference X and against reference tbn), which
+compare, the hard cases, the bench and the regression tests all use.
 
 Two kinds of error, reported separately for each method X:
   implementation  GL X against reference X: float32, interpolation and sampling;
@@ -11,10 +13,15 @@ their own.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+
 import numpy as np
 
 from polarbump_gl.gl.renderer import Frame, Renderer
+from polarbump_gl.methods.registry import Method, get_method
 from polarbump_gl.reference import frame as reference
+from polarbump_gl.scene.scene import Scene
 
 TOLERANCE = 2 / 255  # the regression tests' bound, in linear units
 
@@ -50,7 +57,8 @@ def angular_error_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def error_stats(gl: Frame, ref: Frame, tolerance: float = TOLERANCE) -> dict:
-    """Figures over covered pixels; `interior` leaves the silhouette out."""
+    """Figures over covered pixels; `interior` leaves the silhouette out. `over_tolerance`
+    counts the pixels whose error exceeds `tolerance` (linear units)."""
     if not (gl.mask == ref.mask).all():
         raise AssertionError("GL and reference coverage differ; the visibility buffer is broken")
     err = pixel_error(gl, ref)
@@ -61,38 +69,90 @@ def error_stats(gl: Frame, ref: Frame, tolerance: float = TOLERANCE) -> dict:
         if e.size == 0:
             continue
         mse = float(np.mean(e**2))
+        p99_9, p99 = float(np.quantile(e, 0.999)), float(np.quantile(e, 0.99))
         out[label] = {
             "max": float(e.max()),
             "mean": float(e.mean()),
-            "p99_9": float(np.quantile(e, 0.999)),
-            "p99": float(np.quantile(e, 0.99)),
+            "p99_9": p99_9,
+            "p99": p99,
             "max_levels": float(e.max() * 255),
             "mean_levels": float(e.mean() * 255),
-            "p99_9_levels": float(np.quantile(e, 0.999) * 255),
-            "p99_levels": float(np.quantile(e, 0.99) * 255),
+            "p99_9_levels": p99_9 * 255,
+            "p99_levels": p99 * 255,
             "psnr_db": float(10 * np.log10(1.0 / mse)) if mse > 0 else float("inf"),
             "over_tolerance": int(np.sum(e > tolerance)),
             "fraction_within_tolerance": float(np.mean(e <= tolerance)),
         }
     if gl.light_t is not None and ref.light_t is not None:
         ang = angular_error_deg(gl.light_t[gl.mask].astype(np.float64), ref.light_t[gl.mask])
-        out["light_t_max_angle_deg"] = float(np.nanmax(ang))
-        out["light_t_mean_angle_deg"] = float(np.nanmean(ang))
+        out["light_t_max_angle_deg"] = float(np.nanmax(ang)) if ang.size else 0.0
+        out["light_t_mean_angle_deg"] = float(np.nanmean(ang)) if ang.size else 0.0
+        out["light_t_p99_angle_deg"] = float(np.nanpercentile(ang, 99)) if ang.size else 0.0
     return out
 
 
-def compare_scene(renderer: Renderer, scene, methods, size) -> tuple[dict, dict]:
-    """({method: {"implementation": stats, "method": stats}}, {key: (gl, ref) frames})."""
-    results, frames = {}, {}
+@dataclass
+class Pair:
+    """The measured pair of one method X on one scene: GL X against reference X
+    (implementation error) and against reference tbn (method error)."""
+
+    method: Method
+    gl: Frame
+    ref: Frame | None  # reference X; None where X has no NumPy mirror (see `note`)
+    ref_tbn: Frame
+    implementation: dict | None  # error_stats(gl, ref)
+    error: dict  # error_stats(gl, ref_tbn): the method error
+    note: str = ""
+
+
+def measure_pair(
+    renderer: Renderer,
+    scene: Scene,
+    method: Method | str,
+    size,
+    ref_tbn: Frame | None = None,
+    tolerance: float = TOLERANCE,
+    mirror_required: bool = True,
+) -> Pair:
+    """GL X (filter "bilinear", which the reference emulates exactly; L'' written too) against
+    reference X and reference tbn (pass `ref_tbn` to share one over several methods). With
+    `mirror_required` False a method the reference cannot shade gets implementation None."""
+    m = get_method(method) if isinstance(method, str) else method
+    if ref_tbn is None:
+        ref_tbn = reference.render(renderer, scene, "tbn", size)
+    gl = renderer.render(scene, m, size, "bilinear", write_light_t=True)
+    ref, note = ref_tbn, ""
+    if m.name != "tbn":
+        try:
+            ref = reference.render(renderer, scene, m, size)
+        except ValueError as err:  # no NumPy mirror for this method
+            if mirror_required:
+                raise
+            ref, note = None, str(err)
+    impl = error_stats(gl, ref, tolerance) if ref is not None else None
+    return Pair(m, gl, ref, ref_tbn, impl, error_stats(gl, ref_tbn, tolerance), note)
+
+
+def measure_methods(
+    renderer: Renderer, scene: Scene, methods: Iterable[Method | str], size, **kwargs
+) -> Iterator[Pair]:
+    """measure_pair for each method in turn, over one reference tbn frame. A generator, so a
+    caller that keeps only the figures holds one method's frames at a time."""
     ref_tbn = reference.render(renderer, scene, "tbn", size)
     for m in methods:
-        gl = renderer.render(scene, m, size, "bilinear", write_light_t=True)
-        ref = ref_tbn if m.name == "tbn" else reference.render(renderer, scene, m, size)
-        results[m.name] = {
-            "implementation": error_stats(gl, ref),
-            "method": error_stats(gl, ref_tbn),
-            "reference_seconds": ref.seconds,
+        yield measure_pair(renderer, scene, m, size, ref_tbn, **kwargs)
+
+
+def compare_scene(renderer: Renderer, scene: Scene, methods, size) -> tuple[dict, dict]:
+    """({method: {"implementation": stats, "method": stats}}, {key: (gl, ref) frames})."""
+    results, frames = {}, {}
+    for p in measure_methods(renderer, scene, methods, size):
+        name = p.method.name
+        results[name] = {
+            "implementation": p.implementation,
+            "method": p.error,
+            "reference_seconds": p.ref.seconds,
         }
-        frames[(m.name, "implementation")] = (gl, ref)
-        frames[(m.name, "method")] = (gl, ref_tbn)
+        frames[(name, "implementation")] = (p.gl, p.ref)
+        frames[(name, "method")] = (p.gl, p.ref_tbn)
     return results, frames

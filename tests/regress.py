@@ -10,8 +10,7 @@ import numpy as np
 
 from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.formats.image import heatmap, save_png, to_srgb8
-from polarbump_gl.metrics import error_stats, pixel_error
-from polarbump_gl.reference import frame as reference
+from polarbump_gl.metrics import measure_pair, pixel_error
 
 GOLDEN_DIR = Path(__file__).resolve().parent / "goldens"
 BOUNDS_FILE = GOLDEN_DIR / "method_bounds.json"
@@ -30,12 +29,9 @@ def scene(name: str):
 
 
 def measure(renderer, scene_name: str, method: str) -> dict:
-    """Implementation and method error of GL `method` on a scene, as compare.error_stats gives."""
-    sc = scene(scene_name)
-    gl = renderer.render(sc, method, SIZE, "bilinear", write_light_t=True)
-    ref = reference.render(renderer, sc, method, SIZE)
-    ref_tbn = ref if method == "tbn" else reference.render(renderer, sc, "tbn", SIZE)
-    return {"implementation": error_stats(gl, ref), "method": error_stats(gl, ref_tbn), "frames": (gl, ref, ref_tbn)}
+    """Implementation and method error of GL `method` on a scene: metrics.measure_pair's figures."""
+    p = measure_pair(renderer, scene(scene_name), method, SIZE)
+    return {"implementation": p.implementation, "method": p.error, "frames": (p.gl, p.ref, p.ref_tbn)}
 
 
 def golden_path(scene_name: str, method: str) -> Path:

@@ -9,10 +9,11 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.builtin.scenes import builtin_scene
-from polarbump_gl.metrics import error_stats, silhouette
+from polarbump_gl.metrics import error_stats, measure_methods, measure_pair, pixel_error, silhouette
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.tools import cli
+from polarbump_gl.tools.bench.run import bench_errors
 
 pytestmark = pytest.mark.gl
 
@@ -56,3 +57,26 @@ def test_supplied_tangents_are_used(renderer):
     ref2 = reference.render(renderer, sc2, "tbn", size)
     assert np.abs(gl.color - gl2.color)[gl.mask].max() > 0.3  # bumps lit from a side 90 degrees away
     assert error_stats(gl2, ref2)["all"]["max_levels"] < 2  # and the reference agrees with GL
+
+
+def test_the_measured_pair_is_one_comparison_for_every_tool(renderer):
+    """compare, the hard cases, the bench and the regression tests read one pair: GL X against
+    reference X and against reference tbn, with one statistics schema."""
+    sc, size = builtin_scene("sphere-pole"), (96, 72)
+    tbn, polar = measure_methods(renderer, sc, ["tbn", "polar"], size)
+    # tbn's reference is reference tbn itself: one comparison, and it is float32 rounding only
+    assert tbn.ref is tbn.ref_tbn and tbn.implementation == tbn.error
+    assert tbn.error["all"]["max_levels"] < 2  # the regression tests' bound, 2/255
+    assert polar.ref_tbn is tbn.ref_tbn  # one reference tbn frame shared over the methods
+    alone = measure_pair(renderer, sc, "polar", size)
+    assert alone.error == polar.error and alone.implementation == polar.implementation
+    # the pole faces the camera: polar's twisted frame costs tens of levels (as compare reports)
+    assert polar.error["all"]["p99_9_levels"] > 50
+    # the bench's figures are the same numbers under its own keys
+    st = measure_pair(renderer, sc, "polar", size, tolerance=1 / 255).error
+    b = bench_errors(st)
+    err = pixel_error(polar.gl, polar.ref_tbn)[polar.gl.mask] * 255
+    assert b["max"] == st["all"]["max_levels"] == float(err.max())
+    # the share of pixels over one level; 1e-9: the rounding of count / pixels x 100 only
+    assert b["over1_pct"] == pytest.approx(100 * np.mean(err > 1.0), abs=1e-9)
+    assert b["angle_max"] == st["light_t_max_angle_deg"] > 90

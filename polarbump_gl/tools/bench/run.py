@@ -21,9 +21,8 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import to_srgb8
 from polarbump_gl.gl.renderer import Renderer, bytes_per_vertex, method_defines
 from polarbump_gl.methods.registry import METHODS, Method
-from polarbump_gl.metrics import angular_error_deg, displayable
+from polarbump_gl.metrics import measure_methods
 from polarbump_gl.progress import Progress
-from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light
 from polarbump_gl.scene.material import Material
@@ -88,44 +87,37 @@ def bench_scene(name: str) -> Scene:
 
 
 # -- errors ------------------------------------------------------------------------------
-def error_stats(color, light_t, ref_color, ref_light_t) -> dict:
-    """Per-pixel rows: levels (linear x 255, as compare.py; worst channel) and L'' angles."""
-    levels = np.abs(displayable(color) - displayable(ref_color)).max(axis=-1) * 255.0
-    angle = angular_error_deg(light_t, ref_light_t)
-    if levels.size == 0:
+def bench_errors(st: dict) -> dict:
+    """The bench's error figures, from metrics.error_stats (measured with tolerance one level):
+    levels (linear x 255, as compare.py; worst channel) and L'' angles."""
+    a = st.get("all")
+    if a is None:  # nothing covered
         return {"max": 0.0, "p99": 0.0, "mean": 0.0, "over1_pct": 0.0, "angle_max": 0.0, "angle_p99": 0.0}
     return {
-        "max": float(levels.max()),
-        "p99": float(np.percentile(levels, 99)),
-        "mean": float(levels.mean()),
-        "over1_pct": float(np.mean(levels > LEVEL) * 100.0),
-        "angle_max": float(angle.max()),
-        "angle_p99": float(np.percentile(angle, 99)),
+        "max": a["max_levels"],
+        "p99": a["p99_levels"],
+        "mean": a["mean_levels"],
+        "over1_pct": a["over_tolerance"] / st["covered_pixels"] * 100.0,
+        "angle_max": st["light_t_max_angle_deg"],
+        "angle_p99": st["light_t_p99_angle_deg"],
     }
 
 
 def measure_errors(renderer: Renderer, scene: Scene, methods: list[Method], size, progress=None) -> tuple[dict, int]:
     """({method: {'impl': stats | None, 'method': stats, 'verified': bool, 'note': str}}, covered pixels)."""
-    shade = getattr(reference, "shade", reference.fragment)
-    names = tuple(dict.fromkeys(a for m in methods + [METHODS["tbn"]] for a in m.attributes))
-    surface = reference.visible_surface(renderer, scene, size, names)
-    ref_tbn = shade(METHODS["tbn"], scene, surface)
-    out = {}
-    for m in methods:
-        frame = renderer.render(scene, m, size, "bilinear", write_light_t=True)
-        if not np.array_equal(frame.mask, surface.mask):
-            raise RuntimeError(f"{m.name}: GL coverage differs from the visibility buffer on {scene.name}")
-        color, light_t = frame.color[surface.mask], frame.light_t[surface.mask]
-        entry = {"method": error_stats(color, light_t, *ref_tbn), "impl": None, "note": ""}
-        try:
-            entry["impl"] = error_stats(color, light_t, *shade(m, scene, surface))
-        except ValueError as err:  # no NumPy mirror for this method
-            entry["note"] = str(err)
+    out, covered = {}, 0
+    for p in measure_methods(renderer, scene, methods, size, tolerance=LEVEL / 255, mirror_required=False):
+        entry = {
+            "method": bench_errors(p.error),
+            "impl": bench_errors(p.implementation) if p.implementation is not None else None,
+            "note": p.note,
+        }
         entry["verified"] = entry["impl"] is not None and entry["impl"]["p99"] < LEVEL
-        out[m.name] = entry
+        out[p.method.name] = entry
+        covered = p.error["covered_pixels"]
         if progress:
-            progress(f"{scene.name}: errors of {m.name}")
-    return out, int(surface.mask.sum())
+            progress(f"{scene.name}: errors of {p.method.name}")
+    return out, covered
 
 
 # -- timing ------------------------------------------------------------------------------

@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from polarbump_gl.gl.renderer import Frame
-from polarbump_gl.metrics import error_stats
+from polarbump_gl.metrics import error_stats, measure_methods
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.reference import shading
 from polarbump_gl.scene.scene import Scene
@@ -43,9 +43,14 @@ def levels(x) -> float:
     return float(x) * 255.0
 
 
-def stats_levels(gl: Frame, ref: Frame) -> dict:
-    a = error_stats(gl, ref)["all"]
+def rounded_levels(st: dict) -> dict:
+    """The hard cases' figures from metrics.error_stats: max, p99.9 and mean levels, rounded."""
+    a = st["all"]
     return {"max": round(a["max_levels"], 3), "p99_9": round(a["p99_9_levels"], 3), "mean": round(a["mean_levels"], 4)}
+
+
+def stats_levels(gl: Frame, ref: Frame) -> dict:
+    return rounded_levels(error_stats(gl, ref))
 
 
 def frame_rows(method: str, scene: Scene, s: reference.Surface) -> np.ndarray:
@@ -81,14 +86,11 @@ def twist_deg(rows: np.ndarray, rows_ref: np.ndarray) -> np.ndarray:
 
 def measure_scene(renderer, scene: Scene, methods=ALL_METHODS, size=SIZE) -> dict:
     """{method: {"implementation": levels, "method": levels vs reference tbn, "finite": bool}}."""
-    ref_tbn = reference.render(renderer, scene, "tbn", size)
     out = {}
-    for m in methods:
-        gl = renderer.render(scene, m, size, "bilinear")
-        ref = ref_tbn if m == "tbn" else reference.render(renderer, scene, m, size)
-        out[m] = {
-            "implementation": stats_levels(gl, ref),
-            "method": stats_levels(gl, ref_tbn),
-            "finite": bool(np.isfinite(gl.color).all()),
+    for p in measure_methods(renderer, scene, methods, size):
+        out[p.method.name] = {
+            "implementation": rounded_levels(p.implementation),
+            "method": rounded_levels(p.error),
+            "finite": bool(np.isfinite(p.gl.color).all()),
         }
     return out
