@@ -13,6 +13,7 @@ their own.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 
@@ -47,7 +48,9 @@ def displayable(color: np.ndarray) -> np.ndarray:
 def pixel_error(a: Frame, b: Frame) -> np.ndarray:
     """(H, W) max-over-channels absolute difference of displayable colour; 0 where uncovered."""
     both = a.mask & b.mask
-    return np.where(both, np.abs(displayable(a.color) - displayable(b.color)).max(axis=2), 0.0)
+    out = np.zeros(both.shape)
+    out[both] = np.abs(displayable(a.color[both]) - displayable(b.color[both])).max(axis=1)  # covered rows only
+    return out
 
 
 def angular_error_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -91,6 +94,15 @@ def error_stats(gl: Frame, ref: Frame, tolerance: float = TOLERANCE) -> dict:
     return out
 
 
+def shade_frame(scene: Scene, method: Method, surface: reference.Surface) -> Frame:
+    """reference.render's frame from a visible surface already at hand (one visibility pass
+    for several methods: the surface must carry `method`'s attributes). `seconds` is the
+    shading time alone."""
+    start = time.perf_counter()
+    color, l_t = reference.shade(method, scene, surface)
+    return Frame(surface.image(color, 0.0), surface.mask, surface.image(l_t, 0.0), time.perf_counter() - start)
+
+
 @dataclass
 class Pair:
     """The measured pair of one method X on one scene: GL X against reference X
@@ -113,10 +125,12 @@ def measure_pair(
     ref_tbn: Frame | None = None,
     tolerance: float = TOLERANCE,
     mirror_required: bool = True,
+    surface: reference.Surface | None = None,
 ) -> Pair:
     """GL X (filter "bilinear", which the reference emulates exactly; L'' written too) against
-    reference X and reference tbn (pass `ref_tbn` to share one over several methods). With
-    `mirror_required` False a method the reference cannot shade gets implementation None."""
+    reference X and reference tbn (pass `ref_tbn` to share one over several methods, and a
+    `surface` with X's attributes to shade reference X on it). With `mirror_required` False a
+    method the reference cannot shade gets implementation None."""
     m = get_method(method) if isinstance(method, str) else method
     if ref_tbn is None:
         ref_tbn = reference.render(renderer, scene, "tbn", size)
@@ -124,7 +138,7 @@ def measure_pair(
     ref, note = ref_tbn, ""
     if m.name != "tbn":
         try:
-            ref = reference.render(renderer, scene, m, size)
+            ref = reference.render(renderer, scene, m, size) if surface is None else shade_frame(scene, m, surface)
         except ValueError as err:  # no NumPy mirror for this method
             if mirror_required:
                 raise
@@ -136,11 +150,16 @@ def measure_pair(
 def measure_methods(
     renderer: Renderer, scene: Scene, methods: Iterable[Method | str], size, **kwargs
 ) -> Iterator[Pair]:
-    """measure_pair for each method in turn, over one reference tbn frame. A generator, so a
-    caller that keeps only the figures holds one method's frames at a time."""
-    ref_tbn = reference.render(renderer, scene, "tbn", size)
+    """measure_pair for each method in turn, over one visibility pass and one reference tbn
+    frame. A generator, so a caller that keeps only the figures holds one method's frames at a
+    time."""
+    methods = [get_method(m) if isinstance(m, str) else m for m in methods]
+    tbn = get_method("tbn")
+    names = tuple(dict.fromkeys(a for m in [*methods, tbn] for a in m.attributes))
+    surface = reference.visible_surface(renderer, scene, size, names)
+    ref_tbn = shade_frame(scene, tbn, surface)
     for m in methods:
-        yield measure_pair(renderer, scene, m, size, ref_tbn, **kwargs)
+        yield measure_pair(renderer, scene, m, size, ref_tbn, surface=surface, **kwargs)
 
 
 def compare_scene(renderer: Renderer, scene: Scene, methods, size) -> tuple[dict, dict]:
