@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 @dataclass
@@ -14,7 +15,7 @@ class Camera:
     up: np.ndarray = (0.0, 1.0, 0.0)
     fov_y: float = 40.0  # vertical field of view, degrees
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         self.eye = np.asarray(self.eye, dtype=np.float64)
         self.target = np.asarray(self.target, dtype=np.float64)
         self.up = np.asarray(self.up, dtype=np.float64)
@@ -28,7 +29,7 @@ class Camera:
 
     @classmethod
     def framing(
-        cls, points: np.ndarray, direction=(1.0, 0.75, 1.35), fov_y: float = 40.0, margin: float = 1.05
+        cls, points: ArrayLike, direction: ArrayLike = (1.0, 0.75, 1.35), fov_y: float = 40.0, margin: float = 1.05
     ) -> Camera:
         """A camera that looks at the centre of the points' bounding box from `direction`, as
         close as it can while every point stays in view, with `margin`. It fits a square frame,
@@ -59,7 +60,7 @@ class Camera:
         m[:3, 3] = -m[:3, :3] @ self.eye
         return m
 
-    def near_far(self, bounds: np.ndarray) -> tuple[float, float]:
+    def near_far(self, bounds: ArrayLike) -> tuple[float, float]:
         lo, hi = np.asarray(bounds, dtype=np.float64)
         centre, radius = (lo + hi) / 2, np.linalg.norm(hi - lo) / 2
         dist = np.linalg.norm(centre - self.eye)

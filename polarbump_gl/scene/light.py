@@ -15,7 +15,7 @@ class Light:
     intensity: float = 1.0
     ambient: float = 0.08
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         d = np.asarray(self.direction, dtype=np.float64)
         n = np.linalg.norm(d)
         if not np.isfinite(d).all() or n == 0:

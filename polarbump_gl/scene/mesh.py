@@ -2,13 +2,17 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TypeVar
 
 import numpy as np
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.geometry.vectors import unit_rows
+
+T = TypeVar("T")
 
 
 @dataclass
@@ -29,7 +33,7 @@ class Mesh:
     name: str = "mesh"
     face_materials: np.ndarray | None = None
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         self.positions = np.asarray(self.positions, dtype=np.float64).reshape(-1, 3)
         self.uvs = np.asarray(self.uvs, dtype=np.float64).reshape(-1, 2)
         self.indices = np.asarray(self.indices, dtype=np.int64).reshape(-1, 3)
@@ -49,7 +53,7 @@ class Mesh:
             self.face_materials = np.asarray(self.face_materials, dtype=np.int64).reshape(-1)
         validate(self)
 
-    def derived(self, name: str, make):
+    def derived(self, name: str, make: Callable[[Mesh], T]) -> T:
         """make(self), computed once per Mesh and kept with it (it dies with the mesh): data
         derived from arrays that do not change after construction (tangents, polar axes)."""
         cache = self.__dict__.setdefault("_derived", {})

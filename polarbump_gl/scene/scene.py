@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light
@@ -20,7 +21,7 @@ class Scene:
     # Materials 1, 2, ... for a mesh with face_materials; `material` is number 0.
     extra_materials: tuple[Material, ...] = ()
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if self.camera is None:
             self.camera = Camera.framing(self.mesh.positions)
 
@@ -29,5 +30,5 @@ class Scene:
         """Every material, numbered as mesh.face_materials numbers them."""
         return [self.material, *self.extra_materials]
 
-    def with_(self, **changes) -> Scene:
+    def with_(self, **changes: Any) -> Scene:
         return replace(self, **changes)
