@@ -8,7 +8,7 @@ from polarbump_gl.tools.hard_cases.cases import (
     degenerate_h,
     degenerate_uvs,
     horizon,
-    methods,
+    method_table,
     near_y,
     pole,
     quadrants,
@@ -36,7 +36,7 @@ CASES: dict[str, Case] = {
         adversarial.CASE,
         seam.CASE,
         twist_wrap.CASE,
-        methods.CASE,
+        method_table.CASE,
     )
 }
 
