@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from polarbump_gl.methods.registry import METHODS
-from polarbump_gl.metrics import pixel_error
+from polarbump_gl.metrics import measure_methods, pixel_error
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.tools.hard_cases.case import Case, fmt
-from polarbump_gl.tools.hard_cases.measure import ALL_METHODS, SIZE, frame_jump_deg, frame_rows, measure_scene
+from polarbump_gl.tools.hard_cases.measure import ALL_METHODS, SIZE, frame_jump_deg, frame_rows, rounded_levels
 from polarbump_gl.tools.hard_cases.scenes import seam_scene
 
 
@@ -16,18 +16,16 @@ def seam(renderer) -> dict:
     """The UV seam (duplicated vertices, u = 0 | 1) and beta = +-pi face the camera."""
     sc = seam_scene()
     methods = ALL_METHODS + (("polar-vertex",) if _has("polar-vertex") else ())
-    st = measure_scene(renderer, sc, methods)
     s = reference.visible_surface(renderer, sc, SIZE, ("tangent", "twist", "handedness"))
     beta = np.arctan2(s.normal[:, 0], s.normal[:, 2])
     near_seam = np.abs(np.abs(beta) - np.pi) < np.radians(6.0)  # within ~2 cells of the seam
     out = {"seam_pixels": int(near_seam.sum())}
-    ref_tbn = reference.render(renderer, sc, "tbn", SIZE)
-    for m in methods:
-        gl = renderer.render(sc, m, SIZE, "bilinear")
-        e = pixel_error(gl, ref_tbn)[s.mask] * 255
+    for p in measure_methods(renderer, sc, methods, SIZE):
+        m = p.method.name
+        e = pixel_error(p.gl, p.ref_tbn)[s.mask] * 255
         entry = {
-            "implementation": st[m]["implementation"],
-            "method": st[m]["method"],
+            "implementation": rounded_levels(p.implementation),
+            "method": rounded_levels(p.error),
             "method_max_at_seam": round(float(e[near_seam].max()), 3),
         }
         if m in ALL_METHODS:
