@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 
-# -- how input maps to motion (tests replay the same numbers offscreen) ---------------
 ORBIT_DEG_PER_PX = 0.4  # left-drag: degrees of orbit per pixel
 LIGHT_DEG_PER_PX = 0.4  # right-drag: degrees the light turns per pixel
 LIGHT_DEG_PER_KEY = 5.0  # one arrow-key press
