@@ -21,19 +21,18 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import to_srgb8
 from polarbump_gl.gl.renderer import Renderer, bytes_per_vertex, method_defines
 from polarbump_gl.methods.registry import METHODS, Method
-from polarbump_gl.metrics import angular_error_deg, displayable
+from polarbump_gl.metrics import measure_methods
 from polarbump_gl.progress import Progress
-from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.scene import Scene
 from polarbump_gl.tools.bench import nir, opcost, peers
+from polarbump_gl.tools.bench.analysis import LEVEL, analyse
 from polarbump_gl.tools.bench.peers import PyrenderPeer
 
 FULL_SCENES = ("default", "sphere-pole", "torus", "dense")
 QUICK_SCENES = ("default", "sphere-pole")
-LEVEL = 1.0  # one 8-bit level, 1/255: the bar for "within the reference"
 # The paper's per-vector claim (METHOD.md): eq. 5 vs eq. 1, for L and H together.
 PAPER = {
     "polar": {"fmul": 12, "fadd": 6, "lookups": 12, "normalize": 0},
@@ -88,44 +87,37 @@ def bench_scene(name: str) -> Scene:
 
 
 # -- errors ------------------------------------------------------------------------------
-def error_stats(color, light_t, ref_color, ref_light_t) -> dict:
-    """Per-pixel rows: levels (linear x 255, as compare.py; worst channel) and L'' angles."""
-    levels = np.abs(displayable(color) - displayable(ref_color)).max(axis=-1) * 255.0
-    angle = angular_error_deg(light_t, ref_light_t)
-    if levels.size == 0:
+def bench_errors(st: dict) -> dict:
+    """The bench's error figures, from metrics.error_stats (measured with tolerance one level):
+    levels (linear x 255, as compare.py; worst channel) and L'' angles."""
+    a = st.get("all")
+    if a is None:  # nothing covered
         return {"max": 0.0, "p99": 0.0, "mean": 0.0, "over1_pct": 0.0, "angle_max": 0.0, "angle_p99": 0.0}
     return {
-        "max": float(levels.max()),
-        "p99": float(np.percentile(levels, 99)),
-        "mean": float(levels.mean()),
-        "over1_pct": float(np.mean(levels > LEVEL) * 100.0),
-        "angle_max": float(angle.max()),
-        "angle_p99": float(np.percentile(angle, 99)),
+        "max": a["max_levels"],
+        "p99": a["p99_levels"],
+        "mean": a["mean_levels"],
+        "over1_pct": a["over_tolerance"] / st["covered_pixels"] * 100.0,
+        "angle_max": st["light_t_max_angle_deg"],
+        "angle_p99": st["light_t_p99_angle_deg"],
     }
 
 
 def measure_errors(renderer: Renderer, scene: Scene, methods: list[Method], size, progress=None) -> tuple[dict, int]:
     """({method: {'impl': stats | None, 'method': stats, 'verified': bool, 'note': str}}, covered pixels)."""
-    shade = getattr(reference, "shade", reference.fragment)
-    names = tuple(dict.fromkeys(a for m in methods + [METHODS["tbn"]] for a in m.attributes))
-    surface = reference.visible_surface(renderer, scene, size, names)
-    ref_tbn = shade(METHODS["tbn"], scene, surface)
-    out = {}
-    for m in methods:
-        frame = renderer.render(scene, m, size, "bilinear", write_light_t=True)
-        if not np.array_equal(frame.mask, surface.mask):
-            raise RuntimeError(f"{m.name}: GL coverage differs from the visibility buffer on {scene.name}")
-        color, light_t = frame.color[surface.mask], frame.light_t[surface.mask]
-        entry = {"method": error_stats(color, light_t, *ref_tbn), "impl": None, "note": ""}
-        try:
-            entry["impl"] = error_stats(color, light_t, *shade(m, scene, surface))
-        except ValueError as err:  # no NumPy mirror for this method
-            entry["note"] = str(err)
+    out, covered = {}, 0
+    for p in measure_methods(renderer, scene, methods, size, tolerance=LEVEL / 255, mirror_required=False):
+        entry = {
+            "method": bench_errors(p.error),
+            "impl": bench_errors(p.implementation) if p.implementation is not None else None,
+            "note": p.note,
+        }
         entry["verified"] = entry["impl"] is not None and entry["impl"]["p99"] < LEVEL
-        out[m.name] = entry
+        out[p.method.name] = entry
+        covered = p.error["covered_pixels"]
         if progress:
-            progress(f"{scene.name}: errors of {m.name}")
-    return out, int(surface.mask.sum())
+            progress(f"{scene.name}: errors of {p.method.name}")
+    return out, covered
 
 
 # -- timing ------------------------------------------------------------------------------
@@ -336,74 +328,6 @@ def _ratios(results: dict) -> None:
         t = r["time"]
         t["ratio_tbn"] = t["median_ms"] / tbn
         t["ratio_fetch"] = t["median_ms"] / fetch if fetch else None
-
-
-# -- analysis ----------------------------------------------------------------------------
-def pareto(points: dict[str, tuple[float, float]]) -> list[str]:
-    """Names not dominated in (time, error): nothing else is both faster and more accurate."""
-    order = sorted(points, key=lambda n: (points[n][0], points[n][1]))
-    front, best = [], float("inf")
-    for n in order:
-        if points[n][1] < best:
-            front.append(n)
-            best = points[n][1]
-    return front
-
-
-def analyse(result: dict) -> dict:
-    """The figures the report's conclusions quote, computed, not typed."""
-    out = {"pareto": {}, "faster_polar_within_level": {}, "peer_ratio": {}, "slowest": None, "model": {}}
-    for sname, s in result["scenes"].items():
-        res = s["results"]
-        out["pareto"][sname] = pareto({n: (r["time"]["median_ms"], r["method"]["p99"]) for n, r in res.items()})
-        tbn_ms = res["tbn"]["time"]["median_ms"]
-        out["faster_polar_within_level"][sname] = [  # faster by the median and by the paired ratio
-            n
-            for n, r in res.items()
-            if n.startswith("polar")
-            and r["time"]["median_ms"] < tbn_ms
-            and r["time"].get("paired_ratio_tbn", 0.0) < 1.0
-            and r["method"]["p99"] < LEVEL
-        ]
-        if s.get("peer"):
-            out["peer_ratio"][sname] = {"tbn": tbn_ms / s["peer"]["median_ms"]}
-            polar = [n for n in res if n.startswith("polar")]
-            if polar:
-                best = min(polar, key=lambda n: res[n]["time"]["median_ms"])
-                out["peer_ratio"][sname]["best_polar"] = best
-                out["peer_ratio"][sname]["best_polar_ratio"] = res[best]["time"]["median_ms"] / s["peer"]["median_ms"]
-    totals = {}
-    for s in result["scenes"].values():
-        for n, r in s["results"].items():
-            totals[n] = totals.get(n, 0.0) + r["time"]["ratio_tbn"]
-    if totals:
-        out["slowest"] = max(totals, key=totals.get)
-    costs = result.get("opcost")
-    fetch_ops = (result["methods"].get("fetch") or {}).get("ops")
-    if costs and fetch_ops:
-        for n, meta in result["methods"].items():
-            if not meta["ops"]:
-                continue
-            table = "nearest" if n.endswith("-nearest") else "linear"
-            parts = opcost.model(meta["ops"]["fragment"], costs, table)
-            base = opcost.model(fetch_ops["fragment"], costs)
-            lat = result.get("opcost_latency")
-            lat_parts = opcost.model(meta["ops"]["fragment"], lat, table) if lat else None
-            lat_base = opcost.model(fetch_ops["fragment"], lat) if lat else None
-            measured = {}
-            for sname, s in result["scenes"].items():
-                r, f = s["results"].get(n), s["results"].get("fetch")
-                if r and f and s["covered_pixels"]:
-                    measured[sname] = (r["time"]["median_ms"] - f["time"]["median_ms"]) * 1e6 / s["covered_pixels"]
-            out["model"][n] = {
-                "parts_ns_px": parts,
-                "total_ns_px": sum(parts.values()),
-                "vs_fetch_ns_px": sum(parts.values()) - sum(base.values()),
-                "latency_parts_ns_px": lat_parts,
-                "latency_vs_fetch_ns_px": (sum(lat_parts.values()) - sum(lat_base.values()) if lat_parts else None),
-                "measured_vs_fetch_ns_px": measured,
-            }
-    return out
 
 
 def check_finite(obj, path="result") -> list[str]:
