@@ -8,6 +8,7 @@ import ctypes.util
 import moderngl
 
 from polarbump_gl.errors import ContextError, InputError
+from polarbump_gl.gl import egl_devices
 
 BACKENDS = ("auto", "egl", "osmesa")
 _HINT = {
@@ -67,8 +68,8 @@ class _OSMesa:
         pass
 
 
-def _egl() -> moderngl.Context:
-    return moderngl.create_context(standalone=True, backend="egl", require=330)
+def _egl(device: int | None = None) -> moderngl.Context:
+    return egl_devices.create_egl_context(device, require=330)
 
 
 def _osmesa() -> moderngl.Context:
@@ -79,16 +80,20 @@ def _osmesa() -> moderngl.Context:
     return ctx
 
 
-def create_context(backend: str = "auto") -> moderngl.Context:
+def create_context(backend: str = "auto", egl_device: int | None = None) -> moderngl.Context:
+    """`egl_device`: an EGL device index (see egl_devices.py; None = POLARBUMP_EGL_DEVICE or the
+    first hardware device)."""
     if backend not in BACKENDS:
         raise InputError("--backend", f"unknown backend {backend!r}; choose from {', '.join(BACKENDS)}")
     order = ("egl", "osmesa") if backend == "auto" else (backend,)
     failures = []
     for name in order:
         try:
-            ctx = _egl() if name == "egl" else _osmesa()
+            ctx = _egl(egl_device) if name == "egl" else _osmesa()
             ctx.backend_name = name
             return ctx
+        except InputError:  # a bad --egl-device / POLARBUMP_EGL_DEVICE is the user's, not the backend's
+            raise
         except Exception as err:  # each backend fails in its own way: OSError, moderngl.Error...
             failures.append(f"{name}: {str(err).splitlines()[0] if str(err) else type(err).__name__}")
     hints = "; ".join(_HINT[n] for n in order)
@@ -96,5 +101,9 @@ def create_context(backend: str = "auto") -> moderngl.Context:
 
 
 def describe(ctx: moderngl.Context) -> str:
+    """'egl: RENDERER | VERSION | VENDOR | GL 4.5 | EGL device 0 of 1, ...': the GPU, the driver, the GL."""
     info = ctx.info
-    return f"{getattr(ctx, 'backend_name', '?')}: {info['GL_RENDERER']} | {info['GL_VERSION']} | {info['GL_VENDOR']}"
+    device = egl_devices.describe_device(ctx)
+    gl = f"GL {ctx.version_code // 100}.{ctx.version_code % 100 // 10}"
+    text = f"{getattr(ctx, 'backend_name', '?')}: {info['GL_RENDERER']} | {info['GL_VERSION']} | {info['GL_VENDOR']} | {gl}"
+    return text + (f" | EGL {device}" if device else "")

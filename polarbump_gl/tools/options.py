@@ -130,6 +130,12 @@ def add_scene_args(p: argparse.ArgumentParser, default_size="800x600") -> None:
     m.add_argument("--shininess", type=positive, help="Blinn-Phong exponent n")
     r = p.add_argument_group("OpenGL")
     r.add_argument("--backend", choices=BACKENDS, default="auto", help="auto tries EGL, then OSMesa")
+    r.add_argument(
+        "--egl-device",
+        type=int,
+        metavar="N",
+        help="EGL device index (default: $POLARBUMP_EGL_DEVICE, else the first hardware device; -v lists it)",
+    )
     r.add_argument("--filter", choices=list(FILTERS), default="trilinear", help="normal-map filtering")
     r.add_argument("-v", "--verbose", action="store_true", help="print the GL renderer and version")
 

@@ -8,7 +8,7 @@ import numpy as np
 from polarbump_gl.builtin.scenes import DEFAULT_MESH, builtin_scene
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.loader import override_normal_map, scene_from_file
-from polarbump_gl.gl.context import describe
+from polarbump_gl.gl.context import create_context, describe
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light
@@ -61,7 +61,7 @@ def scene_from_args(args):
 
 
 def make_renderer(args) -> Renderer:
-    r = Renderer(backend=args.backend)
+    r = Renderer(create_context(args.backend, getattr(args, "egl_device", None)))
     if args.verbose:
         print(f"OpenGL {describe(r.ctx)}")
     return r

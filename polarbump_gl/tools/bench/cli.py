@@ -24,9 +24,10 @@ import sys
 from pathlib import Path
 
 from polarbump_gl.errors import InputError
+from polarbump_gl.gl.context import create_context
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import parse_methods
-from polarbump_gl.tools.bench import report
+from polarbump_gl.tools.bench import gpu_report, report
 from polarbump_gl.tools.bench.run import (
     FULL_SCENES,
     Config,
@@ -72,6 +73,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-ops", action="store_true", help="skip the NIR op counts")
     p.add_argument("--no-opcost", action="store_true", help="skip the per-op cost probes")
     p.add_argument("--backend", choices=("auto", "egl", "osmesa"), default="auto")
+    p.add_argument("--egl-device", type=int, metavar="N", help="EGL device index (default: see render.py --help)")
+    gpu_report.add_arguments(p)
     p.add_argument(
         "--from-json",
         type=Path,
@@ -97,6 +100,8 @@ def config_from_args(args) -> Config:
     if args.method != "all":
         cfg.methods = tuple(m.name for m in parse_methods(args.method))
     cfg.filter = args.filter
+    if getattr(args, "gpu_sizes", None):
+        cfg.gpu_sizes = args.gpu_sizes
     cfg.peer = (cfg.peer or args.peer) and not args.no_peer
     cfg.ops = not args.no_ops
     cfg.opcost = not args.no_opcost
@@ -104,6 +109,8 @@ def config_from_args(args) -> Config:
 
 
 def run(args) -> int:
+    if args.gpu_report:
+        return gpu_report.run(config_from_args(args), args)
     if args.from_json:
         try:
             result = json.loads(args.from_json.read_text())
@@ -112,7 +119,7 @@ def run(args) -> int:
         pictures = args.from_json.parent  # where the run left bench_peer.png
         result["analysis"] = analyse(result)  # derived figures follow the current analysis code
     else:
-        result = run_bench(config_from_args(args), Renderer(backend=args.backend))
+        result = run_bench(config_from_args(args), Renderer(create_context(args.backend, args.egl_device)))
         pictures = args.out
     paths = write_outputs(result, args.out)
     for _kind, p in paths.items():

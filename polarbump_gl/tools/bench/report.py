@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from polarbump_gl.tools.bench import gpu_tables
 from polarbump_gl.tools.bench import tables as bench
 
 LUT = ("polar-lut256", "polar-lut1024", "polar-lut4096")
@@ -28,6 +29,8 @@ def _fmt(x, d=2) -> str:
 
 def machine_line(result: dict) -> str:
     m = result["meta"]["machine"]
+    if m.get("gl_software") is False:  # a GPU driver: no llvmpipe threads to speak of
+        return gpu_tables.machine_line(result)
     threads = (
         f"LP_NUM_THREADS={m['lp_num_threads']}"
         if m["lp_num_threads"] is not None
@@ -567,6 +570,10 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "## Conclusions",
         "",
         conclusions(result),
+        "",
+        "## GPU: timer queries on a hardware GL",
+        "",
+        gpu_tables.section(result, doc.parent / "data" / "bench_gpu.json"),
         "",
         "## What a GPU run would need to confirm",
         "",

@@ -19,6 +19,7 @@ from polarbump_gl.builtin import primitives as assets
 from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene, bump_map
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import to_srgb8
+from polarbump_gl.gl import egl_devices, timing
 from polarbump_gl.gl.renderer import Renderer, bytes_per_vertex, method_defines
 from polarbump_gl.methods.registry import METHODS, Method
 from polarbump_gl.metrics import angular_error_deg, displayable
@@ -54,6 +55,7 @@ class Config:
     opcost: bool = True
     opcost_size: tuple[int, int] = (1920, 1080)
     opcost_rounds: int = 9
+    gpu_sizes: tuple[tuple[int, int], ...] = ((1920, 1080), (3840, 2160))  # timer queries; not on llvmpipe
     quick: bool = False
     extra: dict = field(default_factory=dict)
 
@@ -67,6 +69,7 @@ def quick_config() -> Config:
         peer=False,
         opcost_size=(320, 240),
         opcost_rounds=3,
+        gpu_sizes=((320, 240),),
         quick=True,
     )
 
@@ -206,6 +209,7 @@ def machine_info(renderer: Renderer) -> dict:
         "threads": int(lp) if lp and lp.isdigit() else cores,
         "gl_renderer": info.get("GL_RENDERER", "?"),
         "gl_version": info.get("GL_VERSION", "?"),
+        **egl_devices.identity(renderer.ctx),
         "python": platform.python_version(),
         "numpy": np.__version__,
         "moderngl": moderngl.__version__,
@@ -299,6 +303,10 @@ def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) 
             entry["results"][m.name] = {"time": t, **errs[m.name]}
         _ratios(entry["results"])
         result["scenes"][scene.name] = entry
+    if cfg.gpu_sizes:  # GL timer queries; on llvmpipe only the reason they are not reported
+        result["gpu"] = timing.bench_gpu(
+            renderer, scenes, methods, cfg.gpu_sizes, cfg.frames, cfg.warmup, cfg.filter, cfg.extra.get("deadline")
+        )
     if cfg.opcost:
         bar.update(1, "per-op costs (full-screen probes)")
         result["opcost"] = opcost.measure(renderer.ctx, cfg.opcost_size, cfg.opcost_rounds)
@@ -326,6 +334,7 @@ def _config_json(cfg: Config) -> dict:
         "filter": cfg.filter,
         "quick": cfg.quick,
         "error_filter": "bilinear",
+        "gpu_sizes": [list(s) for s in cfg.gpu_sizes],
     }
 
 
