@@ -26,7 +26,7 @@ from polarbump_gl.gl.renderer import read_attachment
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.tools import cli
 from polarbump_gl.tools.bench import cli as bench_cli
-from polarbump_gl.tools.bench import gpu_tables, report
+from polarbump_gl.tools.bench import gpu_report, gpu_tables, report
 from polarbump_gl.tools.bench import run as bench
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -213,13 +213,7 @@ def test_timer_queries_are_rejected_on_llvmpipe(renderer, small):
     section = gpu_tables.section(small, None)
     assert "GPU ms/frame" not in section and gpu_tables.DEVICE_CALL in section
     assert section.endswith(f"timer queries are not reported: {reason}.")
-    assert "GPU timings: not reported" in gpu_report_summary(small)
-
-
-def gpu_report_summary(result):
-    from polarbump_gl.tools.bench import gpu_report
-
-    return "\n".join(gpu_report.summary(result))
+    assert gpu_report.summary(small)[-1] == f"GPU timings: not reported ({reason})"  # the log's last line
 
 
 # -- the GPU section ---------------------------------------------------------------------
@@ -323,3 +317,22 @@ def test_gpu_report_script_dry_run(tmp_path, renderer):
     assert result["opcost"] is None and result["meta"]["peer"] is None
     assert sorted(result["scenes"]["default"]["results"]) == ["polar", "tbn"]
     assert "## GPU: timer queries on a hardware GL" in (out / "benchmark.md").read_text()
+
+
+@pytest.mark.gl
+def test_a_failed_full_run_still_writes_the_timer_query_part(tmp_path, monkeypatch, capsys):
+    """One call of a lent machine: if the error pass stops (say GL coverage differs from the
+    visibility buffer on a driver), the timer-query part is still run and written; exit 1."""
+
+    def stop(cfg, renderer):
+        raise RuntimeError("tbn: GL coverage differs from the visibility buffer on default")
+
+    monkeypatch.setattr(gpu_report, "run_bench", stop)
+    out = tmp_path / "OUT"
+    argv = ["--gpu-report", "--size", "32x24", "--gpu-sizes", "32x24", "--frames", "1", "--scenes", "default"]
+    assert bench_cli.main([*argv, "--method", "tbn", "--out", str(out)]) == 1
+    assert "the full benchmark stopped: tbn: GL coverage differs" in capsys.readouterr().out
+    result = json.loads((out / "bench.json").read_text())
+    assert result["meta"]["error"] == "tbn: GL coverage differs from the visibility buffer on default"
+    assert result["gpu"]["sizes"] == [[32, 24]] and "software renderer" in result["gpu"]["unavailable"]
+    assert sorted(p.name for p in out.iterdir()) == ["bench.json", "gpu.md"]

@@ -16,13 +16,15 @@ bench.md, benchmark.md (the report page, with the GPU section), bench_scatter.pn
 from __future__ import annotations
 
 import argparse
+import json
 import time
 
 from polarbump_gl.gl import egl_devices, timing
 from polarbump_gl.gl.context import create_context, describe
 from polarbump_gl.gl.renderer import Renderer
+from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.tools.bench import gpu_tables, report
-from polarbump_gl.tools.bench.run import Config, check_finite, run_bench, to_json
+from polarbump_gl.tools.bench.run import Config, bench_scene, check_finite, machine_info, run_bench, to_json
 from polarbump_gl.tools.bench.tables import write_outputs
 from polarbump_gl.tools.options import size
 
@@ -67,8 +69,13 @@ def run(cfg: Config, args) -> int:
         print(f"  EGL device {d.index}: {d.label()}", flush=True)
     reason = timing.software_reason(ctx)
     print(f"timer queries: {'not reported, ' + reason if reason else 'reported'}", flush=True)
-    result = run_bench(cfg, Renderer(ctx))
+    renderer = Renderer(ctx)
     out = args.out
+    try:
+        result = run_bench(cfg, renderer)
+    except RuntimeError as err:  # one call of a lent machine: keep the timer-query figures at least
+        print(f"the full benchmark stopped: {err}; timer queries alone", flush=True)
+        return timings_only(cfg, renderer, out, str(err), started)
     paths = write_outputs(result, out)
     # the report page's plot lands beside it; bench.png is the same picture, and files are counted
     written = [p for p in paths.values() if p is not None]
@@ -87,6 +94,29 @@ def run(cfg: Config, args) -> int:
     print(f"wall {time.monotonic() - started:.0f} s")
     print("\n".join(summary(result)))
     return 0
+
+
+def timings_only(cfg: Config, renderer: Renderer, out, error: str, started: float) -> int:
+    """bench.json and gpu.md with the timer-query figures and no errors, when the full run failed."""
+    scenes = [bench_scene(n) for n in cfg.scenes]
+    methods = [METHODS[n] for n in cfg.methods] if cfg.methods else list(METHODS.values())
+    if "tbn" not in {m.name for m in methods}:
+        methods.insert(0, METHODS["tbn"])
+    result = {
+        "meta": {"machine": machine_info(renderer), "config": {"size": list(cfg.size)}, "error": error},
+        "methods": {},
+        "scenes": {},
+        "gpu": timing.bench_gpu(
+            renderer, scenes, methods, cfg.gpu_sizes, cfg.frames, cfg.warmup, cfg.filter, cfg.extra.get("deadline")
+        ),
+    }
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "bench.json").write_text(json.dumps(result, indent=1) + "\n")
+    (out / "gpu.md").write_text("# GPU: timer queries on a hardware GL\n\n" + gpu_tables.section(result, None) + "\n")
+    print(f"wrote {out / 'bench.json'}\nwrote {out / 'gpu.md'}")
+    print(f"wall {time.monotonic() - started:.0f} s")
+    print("\n".join(summary(result)))
+    return 1
 
 
 def summary(result: dict) -> list[str]:
