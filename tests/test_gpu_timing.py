@@ -321,8 +321,8 @@ def test_gpu_report_script_dry_run(tmp_path, renderer):
 
 @pytest.mark.gl
 def test_a_failed_full_run_still_writes_the_timer_query_part(tmp_path, monkeypatch, capsys):
-    """One call of a lent machine: if the error pass stops (say GL coverage differs from the
-    visibility buffer on a driver), the timer-query part is still run and written; exit 1."""
+    """One call of a lent machine: the timer queries run first and are written at once, so if the
+    error pass stops (say GL coverage differs from the visibility buffer on a driver) they stay; exit 1."""
 
     def stop(cfg, renderer):
         raise RuntimeError("tbn: GL coverage differs from the visibility buffer on default")
@@ -331,8 +331,49 @@ def test_a_failed_full_run_still_writes_the_timer_query_part(tmp_path, monkeypat
     out = tmp_path / "OUT"
     argv = ["--gpu-report", "--size", "32x24", "--gpu-sizes", "32x24", "--frames", "1", "--scenes", "default"]
     assert bench_cli.main([*argv, "--method", "tbn", "--out", str(out)]) == 1
-    assert "the full benchmark stopped: tbn: GL coverage differs" in capsys.readouterr().out
+    assert "the error pass stopped: tbn: GL coverage differs" in capsys.readouterr().out
     result = json.loads((out / "bench.json").read_text())
     assert result["meta"]["error"] == "tbn: GL coverage differs from the visibility buffer on default"
     assert result["gpu"]["sizes"] == [[32, 24]] and "software renderer" in result["gpu"]["unavailable"]
     assert sorted(p.name for p in out.iterdir()) == ["bench.json", "gpu.md"]
+
+
+@pytest.mark.gl
+def test_gpu_report_end_to_end_with_the_rejection_lifted(tmp_path, monkeypatch, capsys):
+    """The report's hardware branch, run on llvmpipe by lifting the rejection inside this test
+    only: real timer-query results flow into bench.json, gpu.md and the log's summary. On the
+    default scene only tbn of {tbn, polar} is within one level of reference tbn (polar's frame is
+    twisted there: p99 over 100 levels), so tbn is the pick whatever the timings."""
+    monkeypatch.setattr(timing, "software_reason", lambda ctx: None)
+    out = tmp_path / "OUT"
+    argv = ["--gpu-report", "--size", "64x48", "--gpu-sizes", "48x32,64x48", "--frames", "2", "--scenes", "default"]
+    assert bench_cli.main([*argv, "--method", "tbn,polar", "--out", str(out)]) == 0
+    log = capsys.readouterr().out.rstrip().splitlines()
+    assert log[-1].startswith("64x48 default: tbn ") and "fastest within 1 level tbn" in log[-1]
+    assert log[-2].startswith("48x32 default: tbn ")
+    result = json.loads((out / "bench.json").read_text())
+    g = result["gpu"]
+    assert g["unavailable"] is None and sorted(g["runs"]) == ["48x32", "64x48"]
+    assert result["meta"]["config"]["gpu_sizes"] == [[48, 32], [64, 48]]
+    for key in ("48x32", "64x48"):
+        res = g["runs"][key]["default"]["results"]
+        assert sorted(res) == ["polar", "tbn"] and res["tbn"]["ratio_tbn"] == 1.0
+        assert all(r["frames"] == 2 for r in res.values())
+    assert result["scenes"]["default"]["results"]["polar"]["method"]["p99"] > 100  # why tbn is the pick
+    text = (out / "gpu.md").read_text()
+    assert "- 48x32: default `tbn` (" in text and "### 64x48, scene `default`: " in text
+    assert "| **tbn** | " in text and "| polar | " in text
+    assert "## GPU: timer queries on a hardware GL" in (out / "benchmark.md").read_text()
+
+
+def test_the_device_call_the_script_and_the_budgets_agree():
+    """The docs' device call is the script's; the benchmark's budget ends inside the script's
+    timeout, which ends inside the call's."""
+    script = (ROOT / ".ci/gpu-report.sh").read_text()
+    assert f"#   {gpu_tables.DEVICE_CALL}\n" in script
+    call_s = int(re.search(r"timeout_s=(\d+)", gpu_tables.DEVICE_CALL).group(1))
+    bench_s = int(re.search(r'timeout "\$\{GPU_REPORT_TIMEOUT:-(\d+)\}"', script).group(1))
+    assert gpu_report.BUDGET_S < bench_s < call_s
+    assert 'carry=[".gl", ".whl"]' in gpu_tables.DEVICE_CALL
+    ignored = (ROOT / ".gitignore").read_text().split()
+    assert "/.gl/" in ignored and "/.whl/" in ignored  # carried, never committed

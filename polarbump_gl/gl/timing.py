@@ -2,8 +2,8 @@
 
 A GPU draws one of our frames in tens of microseconds, less than Python takes to set a draw up,
 so one sample is a loop of `reps` frames (clear + draw of the already bound variant) inside one
-query, sized so that each sample holds at least TARGET_S of GPU time: thousands of times the
-microsecond that bounds a timer query's resolution. The wall clock runs around the same loop and
+query, sized so that each sample holds at least TARGET_S of GPU time: a timer tick of even a few
+microseconds is then under 0.1% of a sample. The wall clock runs around the same loop and
 the finish after it. Variants are interleaved round-robin with a rotating start, as the wall-clock
 bench does.
 

@@ -28,7 +28,7 @@ from polarbump_gl.tools.bench.run import Config, bench_scene, check_finite, mach
 from polarbump_gl.tools.bench.tables import write_outputs
 from polarbump_gl.tools.options import size
 
-BUDGET_S = 300.0  # the errors take ~1.5 min at 1920x1080; the timer-query part a minute more
+BUDGET_S = 240.0  # the errors took ~1.5 min at 1920x1080 on llvmpipe's 2 cores; .ci/gpu-report.sh stops at 330 s
 
 
 def sizes(text: str) -> tuple[tuple[int, int], ...]:
@@ -58,11 +58,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(cfg: Config, args) -> int:
+    """Timer queries first, written at once (the part only a GPU machine can give), then the
+    error pass and wall-clock frames, which rewrite bench.json and gpu.md with the errors."""
     started = time.monotonic()
     cfg.ops = cfg.opcost = cfg.peer = False
     if args.gpu_sizes:
         cfg.gpu_sizes = args.gpu_sizes
-    cfg.extra["deadline"] = started + args.budget_s
     ctx = create_context(args.backend, args.egl_device)
     print(f"OpenGL {describe(ctx)}", flush=True)
     for d in egl_devices.list_devices():
@@ -71,11 +72,39 @@ def run(cfg: Config, args) -> int:
     print(f"timer queries: {'not reported, ' + reason if reason else 'reported'}", flush=True)
     renderer = Renderer(ctx)
     out = args.out
+    methods = [METHODS[n] for n in cfg.methods] if cfg.methods else list(METHODS.values())
+    if "tbn" not in {m.name for m in methods}:
+        methods.insert(0, METHODS["tbn"])  # the ratios' reference, as in run_bench
+    gpu = timing.bench_gpu(
+        renderer,
+        [bench_scene(n) for n in cfg.scenes],
+        methods,
+        cfg.gpu_sizes,
+        cfg.frames,
+        cfg.warmup,
+        cfg.filter,
+        started + args.budget_s,
+        progress=_last_round(cfg.frames),
+    )
+    partial = {
+        "meta": {"machine": machine_info(renderer), "config": {"size": list(cfg.size)}, "error": None},
+        "methods": {},
+        "scenes": {},
+        "gpu": gpu,
+    }
+    _write_partial(partial, out)
+    print(f"timer queries done at {time.monotonic() - started:.0f} s; the error pass follows", flush=True)
+    sizes, cfg.gpu_sizes = cfg.gpu_sizes, ()  # measured above
     try:
         result = run_bench(cfg, renderer)
-    except RuntimeError as err:  # one call of a lent machine: keep the timer-query figures at least
-        print(f"the full benchmark stopped: {err}; timer queries alone", flush=True)
-        return timings_only(cfg, renderer, out, str(err), started)
+    except RuntimeError as err:  # one call of a lent machine: the timer-query figures stay written
+        partial["meta"]["error"] = str(err)
+        _write_partial(partial, out)
+        print(f"the error pass stopped: {err}")
+        print("\n".join(summary(partial)))
+        return 1
+    result["gpu"] = gpu
+    result["meta"]["config"]["gpu_sizes"] = [list(s) for s in sizes]
     paths = write_outputs(result, out)
     # the report page's plot lands beside it; bench.png is the same picture, and files are counted
     written = [p for p in paths.values() if p is not None]
@@ -83,9 +112,7 @@ def run(cfg: Config, args) -> int:
     if (out / "bench_scatter.png").is_file() and paths.get("png"):
         paths["png"].unlink()
         written.remove(paths["png"])
-    gpu_md = out / "gpu.md"
-    gpu_md.write_text("# GPU: timer queries on a hardware GL\n\n" + gpu_tables.section(result, None) + "\n")
-    written.append(gpu_md)
+    written.append(_gpu_md(result, out))
     for p in dict.fromkeys(written):
         print(f"wrote {p}")
     bad = check_finite(to_json(result))
@@ -96,27 +123,27 @@ def run(cfg: Config, args) -> int:
     return 0
 
 
-def timings_only(cfg: Config, renderer: Renderer, out, error: str, started: float) -> int:
-    """bench.json and gpu.md with the timer-query figures and no errors, when the full run failed."""
-    scenes = [bench_scene(n) for n in cfg.scenes]
-    methods = [METHODS[n] for n in cfg.methods] if cfg.methods else list(METHODS.values())
-    if "tbn" not in {m.name for m in methods}:
-        methods.insert(0, METHODS["tbn"])
-    result = {
-        "meta": {"machine": machine_info(renderer), "config": {"size": list(cfg.size)}, "error": error},
-        "methods": {},
-        "scenes": {},
-        "gpu": timing.bench_gpu(
-            renderer, scenes, methods, cfg.gpu_sizes, cfg.frames, cfg.warmup, cfg.filter, cfg.extra.get("deadline")
-        ),
-    }
+def _last_round(frames: int):
+    """A progress callback printing each scene and size's last timing round: a line per scene in the log."""
+
+    def show(label: str) -> None:
+        if label.endswith(f" {frames}/{frames}"):
+            print(label, flush=True)
+
+    return show
+
+
+def _gpu_md(result: dict, out):
+    path = out / "gpu.md"
+    path.write_text("# GPU: timer queries on a hardware GL\n\n" + gpu_tables.section(result, None) + "\n")
+    return path
+
+
+def _write_partial(result: dict, out) -> None:
+    """bench.json and gpu.md from the timer queries alone (no errors yet, so no 'within one level')."""
     out.mkdir(parents=True, exist_ok=True)
     (out / "bench.json").write_text(json.dumps(result, indent=1) + "\n")
-    (out / "gpu.md").write_text("# GPU: timer queries on a hardware GL\n\n" + gpu_tables.section(result, None) + "\n")
-    print(f"wrote {out / 'bench.json'}\nwrote {out / 'gpu.md'}")
-    print(f"wall {time.monotonic() - started:.0f} s")
-    print("\n".join(summary(result)))
-    return 1
+    _gpu_md(result, out)
 
 
 def summary(result: dict) -> list[str]:

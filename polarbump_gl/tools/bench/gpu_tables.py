@@ -17,7 +17,7 @@ from polarbump_gl.tools.bench.tables import _f
 
 GPU_JSON = Path("docs/data/bench_gpu.json")
 PREP = "bash .ci/gpu-prep.sh"
-DEVICE_CALL = 'run(command="bash .ci/gpu-report.sh", carry=[".gl", ".whl"], timeout_s=420)'
+DEVICE_CALL = 'run(command="bash .ci/gpu-report.sh", carry=[".gl", ".whl"], timeout_s=360)'
 FLOORS = ("flat", "fetch")  # cost floors, not methods: their method error is large by construction
 
 
@@ -111,10 +111,12 @@ HOW = (
     "`.ci/gpu-report.sh` unpacks the loaders with `dpkg -x` where libEGL/libGL are missing, points glvnd at "
     "the NVIDIA EGL vendor file, installs the wheels with `pip install --no-index --target /tmp/site` "
     "(numpy, Pillow and matplotlib are in the machine's image), and runs "
-    "`python -m polarbump_gl.tools.bench --gpu-report`: every method and scene, errors and wall-clock "
-    "frames at 1920x1080, timer-query frames at 1920x1080 and 3840x2160; Mesa's NIR op counts, the "
-    "per-op probes and pyrender are skipped. Timer-query scenes not started 300 s after the start are "
-    "skipped and listed, and the benchmark is stopped at 400 s, inside the call's 420 s. It writes "
+    "`python -m polarbump_gl.tools.bench --gpu-report`: every method and scene, timer-query frames at "
+    "1920x1080 and 3840x2160 first (written at once, so a later failure keeps them), then errors and "
+    "wall-clock frames at 1920x1080; Mesa's NIR op counts, the "
+    "per-op probes and pyrender are skipped. Timer-query scenes not started 240 s after the start are "
+    "skipped and listed, and the benchmark is stopped at 330 s, inside the call's 360 s: a rerun still fits "
+    "the device time of one session (15 minutes, a machine's start included). It writes "
     "bench.json, bench.csv, bench.md, benchmark.md, bench_scatter.png, gpu.md and log.txt under `$OUT`."
 )
 
