@@ -4,6 +4,7 @@
     python -m polarbump_gl.tools.bench --quick      # 320x240, two scenes, in well under a minute
     python -m polarbump_gl.tools.bench --docs       # full run, and docs/benchmark.md + docs/img/bench_*
     python render.py bench ...                      # the same
+    python -m polarbump_gl.tools.bench --gpu-report # a GPU machine's run (.ci/gpu-report.sh, gpu_report.py)
 
 Per scene and variant (every method in the registry, so new ones are measured too):
 - errors against the float64 reference, first: implementation (GL X vs reference X) and
@@ -11,6 +12,8 @@ Per scene and variant (every method in the registry, so new ones are measured to
   of L'' in degrees. A variant whose implementation p99 is over 1 level is flagged;
 - frame time: median over --frames frames after warm-up, wall clock around draw + finish,
   the variants interleaved round-robin (and pyrender's frame with them when installed);
+- on a hardware GL, GPU frame time from GL timer queries at --gpu-sizes (gl/timing.py); on
+  llvmpipe these are not reported (its queries do not see the shading);
 - op counts from Mesa's NIR (nir.py), bytes per vertex, and per-op costs (opcost.py), from
   which the slowest variant's cost is broken down.
 Writes bench.json, bench.csv, bench.md and (with matplotlib, the `plot` extra) bench.png.
@@ -73,7 +76,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-ops", action="store_true", help="skip the NIR op counts")
     p.add_argument("--no-opcost", action="store_true", help="skip the per-op cost probes")
     p.add_argument("--backend", choices=("auto", "egl", "osmesa"), default="auto")
-    p.add_argument("--egl-device", type=int, metavar="N", help="EGL device index (default: see render.py --help)")
+    p.add_argument(
+        "--egl-device",
+        type=int,
+        metavar="N",
+        help="EGL device index (default: $POLARBUMP_EGL_DEVICE, else the first hardware device)",
+    )
     gpu_report.add_arguments(p)
     p.add_argument(
         "--from-json",
