@@ -134,10 +134,12 @@ def add_scene_args(p: argparse.ArgumentParser, default_size="800x600") -> None:
         "--egl-device",
         type=int,
         metavar="N",
-        help="EGL device index (default: $POLARBUMP_EGL_DEVICE, else the first hardware device; -v lists it)",
+        help="EGL device index (default: $POLARBUMP_EGL_DEVICE, else the first hardware device; -v names it)",
     )
     r.add_argument("--filter", choices=list(FILTERS), default="trilinear", help="normal-map filtering")
-    r.add_argument("-v", "--verbose", action="store_true", help="print the GL renderer and version")
+    r.add_argument(
+        "-v", "--verbose", action="store_true", help="print the GL renderer, driver, GL version and EGL device"
+    )
 
 
 def build_render_parser(subcommands: dict[str, str] | None = None) -> argparse.ArgumentParser:
