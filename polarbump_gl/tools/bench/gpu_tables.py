@@ -129,7 +129,7 @@ def placeholder(reason: str | None = None) -> str:
         "",
         f"    {DEVICE_CALL}",
         "",
-        "then `cp <files_at>/bench.json "
+        "then `mkdir -p docs/data && cp <files_at>/bench.json "
         + str(GPU_JSON)
         + "` (files_at: where the tool puts what came back) and `python -m polarbump_gl.tools.bench --docs`, "
         "which renders this section from it. The machine line will read:",
