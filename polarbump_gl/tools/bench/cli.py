@@ -4,6 +4,7 @@
     python -m polarbump_gl.tools.bench --quick      # 320x240, two scenes, in well under a minute
     python -m polarbump_gl.tools.bench --docs       # full run, and docs/benchmark.md + docs/img/bench_*
     python render.py bench ...                      # the same
+    python -m polarbump_gl.tools.bench --gpu-report # a GPU machine's run (.ci/gpu-report.sh, gpu_report.py)
 
 Per scene and variant (every method in the registry, so new ones are measured too):
 - errors against the float64 reference, first: implementation (GL X vs reference X) and
@@ -11,6 +12,8 @@ Per scene and variant (every method in the registry, so new ones are measured to
   of L'' in degrees. A variant whose implementation p99 is over 1 level is flagged;
 - frame time: median over --frames frames after warm-up, wall clock around draw + finish,
   the variants interleaved round-robin (and pyrender's frame with them when installed);
+- on a hardware GL, GPU frame time from GL timer queries at --gpu-sizes (gl/timing.py); on
+  llvmpipe these are not reported (its queries do not see the shading);
 - op counts from Mesa's NIR (nir.py), bytes per vertex, and per-op costs (opcost.py), from
   which the slowest variant's cost is broken down.
 Writes bench.json, bench.csv, bench.md and (with matplotlib, the `plot` extra) bench.png.
@@ -24,9 +27,10 @@ import sys
 from pathlib import Path
 
 from polarbump_gl.errors import InputError
+from polarbump_gl.gl.context import create_context
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import parse_methods
-from polarbump_gl.tools.bench import report
+from polarbump_gl.tools.bench import gpu_report, report
 from polarbump_gl.tools.bench.run import (
     FULL_SCENES,
     Config,
@@ -73,6 +77,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-opcost", action="store_true", help="skip the per-op cost probes")
     p.add_argument("--backend", choices=("auto", "egl", "osmesa"), default="auto")
     p.add_argument(
+        "--egl-device",
+        type=int,
+        metavar="N",
+        help="EGL device index (default: $POLARBUMP_EGL_DEVICE, else the first hardware device)",
+    )
+    gpu_report.add_arguments(p)
+    p.add_argument(
         "--from-json",
         type=Path,
         metavar="BENCH.json",
@@ -97,6 +108,8 @@ def config_from_args(args) -> Config:
     if args.method != "all":
         cfg.methods = tuple(m.name for m in parse_methods(args.method))
     cfg.filter = args.filter
+    if getattr(args, "gpu_sizes", None):
+        cfg.gpu_sizes = args.gpu_sizes
     cfg.peer = (cfg.peer or args.peer) and not args.no_peer
     cfg.ops = not args.no_ops
     cfg.opcost = not args.no_opcost
@@ -104,6 +117,8 @@ def config_from_args(args) -> Config:
 
 
 def run(args) -> int:
+    if args.gpu_report:
+        return gpu_report.run(config_from_args(args), args)
     if args.from_json:
         try:
             result = json.loads(args.from_json.read_text())
@@ -112,7 +127,7 @@ def run(args) -> int:
         pictures = args.from_json.parent  # where the run left bench_peer.png
         result["analysis"] = analyse(result)  # derived figures follow the current analysis code
     else:
-        result = run_bench(config_from_args(args), Renderer(backend=args.backend))
+        result = run_bench(config_from_args(args), Renderer(create_context(args.backend, args.egl_device)))
         pictures = args.out
     paths = write_outputs(result, args.out)
     for _kind, p in paths.items():

@@ -11,6 +11,7 @@ import shutil
 import time
 from pathlib import Path
 
+from polarbump_gl.tools.bench import gpu_tables
 from polarbump_gl.tools.bench import tables as bench
 from polarbump_gl.tools.bench.conclusions import conclusions
 from polarbump_gl.tools.bench.sections import GPU_SECTION, machine_line, peer_section, profile_section
@@ -98,6 +99,10 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "## Conclusions",
         "",
         conclusions(result),
+        "",
+        "## GPU: timer queries on a hardware GL",
+        "",
+        gpu_tables.section(result, doc.parent / "data" / "bench_gpu.json"),
         "",
         "## What a GPU run would need to confirm",
         "",

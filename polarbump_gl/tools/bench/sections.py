@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from polarbump_gl.tools.bench import gpu_tables
 from polarbump_gl.tools.bench import tables as bench
 
 LUT = ("polar-lut256", "polar-lut1024", "polar-lut4096")
@@ -20,6 +21,8 @@ def fmt(x, d=2) -> str:
 
 def machine_line(result: dict) -> str:
     m = result["meta"]["machine"]
+    if m.get("gl_software") is False:  # a GPU driver: no llvmpipe threads to speak of
+        return gpu_tables.machine_line(result)
     threads = (
         f"LP_NUM_THREADS={m['lp_num_threads']}"
         if m["lp_num_threads"] is not None
