@@ -35,45 +35,22 @@ from pathlib import Path
 
 from polarbump_gl.errors import InputError, PolarbumpError
 from polarbump_gl.formats.image import save_frame
-from polarbump_gl.geometry.vectors import rotation
 from polarbump_gl.gl.context import BACKENDS
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import parse_methods
 from polarbump_gl.progress import Progress
-from polarbump_gl.scene.camera import Camera
+from polarbump_gl.tools.batch_ray import RayEngine, ray_engine
+from polarbump_gl.tools.batch_resume import frame_complete
 from polarbump_gl.tools.options import build_render_parser
 from polarbump_gl.tools.outputs import guard_inputs, output_path
 from polarbump_gl.tools.scene_args import make_renderer, scene_from_args
+from polarbump_gl.tools.turntable import check_turntable, frame_path, turntable_camera
 
 PATH_KEYS = ("mesh", "normal-map", "height-map")  # relative to the JSON file
 OUT_KEYS = ("output", "save-float")  # relative to --out
 
 
-# -- turntable cameras ------------------------------------------------------
-def turntable_camera(camera, index: int, frames: int):
-    """`camera` with its eye turned index/frames of a full turn about camera.up, round the target."""
-
-    rot = rotation(camera.up, 360.0 * index / frames)
-    return Camera(camera.target + rot @ (camera.eye - camera.target), camera.target, camera.up, camera.fov_y)
-
-
-def frame_digits(frames: int) -> int:
-    return max(3, len(str(frames - 1)))
-
-
-def frame_path(path: Path, index: int | None, frames: int) -> Path:
-    """path, or path with _INDEX (zero-padded) before the suffix for a turntable frame."""
-    if index is None:
-        return path
-    return path.with_name(f"{path.stem}_{index:0{frame_digits(frames)}d}{path.suffix}")
-
-
-def check_turntable(n) -> int:
-    if n is None or not 1 <= int(n) <= 100000:
-        raise InputError("--turntable", f"expected a number of frames from 1 to 100000, got {n}")
-    return int(n)
-
-
+# -- turntables -------------------------------------------------------------------------
 def render_turntable(args, scene, methods) -> int:
     """The render command's --turntable N: N frames per method, in this process."""
 
@@ -228,7 +205,7 @@ def plan(list_path: Path, out: Path, resume: bool) -> tuple[list[Item], list[Tas
             continue
         item.args, item.name = args, name
         for t in mine:
-            if resume and t.png.is_file() and (t.npy is None or t.npy.is_file()):
+            if resume and frame_complete(t.png, t.npy, args.size):
                 skipped += 1
             else:
                 tasks.append(t)
@@ -289,8 +266,10 @@ def run_batch(
     backend: str = "auto",
     threads: int | None = None,
     stream=None,
+    engine: RayEngine | None = None,
 ) -> tuple[list[Item], int, int]:
-    """Render everything; returns (items, frames written, frames skipped)."""
+    """Render everything; returns (items, frames written, frames skipped). With `engine` (a
+    RayEngine) the frames are rendered on Ray instead of in this process or a local pool."""
     items, tasks, skipped = plan(Path(list_path), Path(out), resume)
     arg_map = {it.index: it.args for it in items if it.error is None}
     failed: dict[int, str] = {}
@@ -306,7 +285,9 @@ def run_batch(
             failed.setdefault(task.item, error)
         progress.update()
 
-    if tasks and jobs <= 1:
+    if tasks and engine is not None:
+        engine.run(tasks, arg_map, collect)
+    elif tasks and jobs <= 1:
         _init_worker(backend, arg_map, threads)
         for t in tasks:
             collect(_render_task(t))
@@ -340,18 +321,37 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="llvmpipe threads per worker (LP_NUM_THREADS; default Mesa's, one per core)",
     )
     p.add_argument("--backend", choices=BACKENDS, default="auto", help="GL backend of every worker (default auto)")
+    p.add_argument(
+        "--engine",
+        choices=("local", "ray"),
+        default="local",
+        help="local: this process or a pool of --jobs processes (default); ray: Ray actors (the cluster extra)",
+    )
+    p.add_argument(
+        "--address", metavar="ADDR", help="with --engine ray: an existing Ray cluster (default: start one here)"
+    )
+    p.add_argument(
+        "--workers",
+        type=int,
+        metavar="N",
+        help="with --engine ray: actors, each with one GL context (default one per GPU, else one per CPU)",
+    )
 
 
 def run(args) -> int:
     if args.jobs < 1:
         raise InputError("--jobs", f"expected at least 1, got {args.jobs}")
+    engine, how = None, f"with {args.jobs} job{'s' if args.jobs > 1 else ''}"
+    if args.engine == "ray":
+        engine, how = ray_engine(args), "on Ray"
+    elif args.address is not None or args.workers is not None:
+        raise InputError("--address/--workers", "only for --engine ray (the local engine takes --jobs)")
     start = time.perf_counter()
-    items, written, skipped = run_batch(args.list, args.out, args.jobs, args.resume, args.backend, args.threads)
-    seconds = time.perf_counter() - start
-    print(
-        f"{written} frames written, {skipped} skipped (already complete) in {seconds:.2f} s "
-        f"with {args.jobs} job{'s' if args.jobs > 1 else ''} -> {args.out}"
+    items, written, skipped = run_batch(
+        args.list, args.out, args.jobs, args.resume, args.backend, args.threads, engine=engine
     )
+    seconds = time.perf_counter() - start
+    print(f"{written} frames written, {skipped} skipped (already complete) in {seconds:.2f} s {how} -> {args.out}")
     bad = [it for it in items if it.error is not None]
     for it in bad:
         print(f"render.py batch: failed: {it.label}: {it.error}", file=sys.stderr)
