@@ -151,3 +151,35 @@ def test_colliding_outputs_and_bad_lists(tmp_path, capsys):
     bad.write_text(json.dumps({"items": {"scene": "plane"}}))
     code, _, err = run_cli(capsys, "batch", bad)
     assert code == 2 and "expected a list of items" in err
+
+
+def test_resume_renders_cut_or_wrong_sized_frames_again(tmp_path, capsys):
+    lst = _write_list(tmp_path, [{"scene": "plane", "turntable": 4, "save-float": "p.npy"}])
+    out = tmp_path / "out"
+    assert run_cli(capsys, "batch", lst, "--out", out)[0] == 0
+    good = {p.name: p.read_bytes() for p in sorted(out.iterdir())}
+    assert len(good) == 8  # 4 PNGs, 4 .npy
+    (out / "plane_tbn_000.png").write_bytes(good["plane_tbn_000.png"][:120])  # cut after the header
+    Image.new("RGB", (20, 10)).save(out / "plane_tbn_001.png")  # whole, but another --size
+    (out / "p_002.npy").write_bytes(good["p_002.npy"][:-4])  # its PNG is whole, its float frame is not
+    code, stdout, _ = run_cli(capsys, "batch", lst, "--out", out, "--resume")
+    assert code == 0 and "3 frames written, 1 skipped" in stdout
+    assert {p.name: p.read_bytes() for p in sorted(out.iterdir())} == good
+
+
+def test_frame_complete_reads_headers_and_chunks(tmp_path):
+    from polarbump_gl.tools.batch_resume import frame_complete
+
+    Image.new("RGB", (48, 36), (10, 20, 30)).save(tmp_path / "f.png")
+    np.save(tmp_path / "f.npy", np.zeros((36, 48, 3), np.float32))
+    assert frame_complete(tmp_path / "f.png", tmp_path / "f.npy", (48, 36))
+    assert not frame_complete(tmp_path / "f.png", None, (36, 48))  # w and h swapped
+    assert not frame_complete(tmp_path / "missing.png", None, (48, 36))
+    np.save(tmp_path / "g.npy", np.zeros((36, 48, 3), np.float64))
+    assert not frame_complete(tmp_path / "f.png", tmp_path / "g.npy", (48, 36))  # not the float32 frame
+    data = bytearray((tmp_path / "f.png").read_bytes())
+    data[-20] ^= 0xFF  # one flipped bit in the IDAT data: its CRC no longer matches
+    (tmp_path / "h.png").write_bytes(bytes(data))
+    assert not frame_complete(tmp_path / "h.png", None, (48, 36))
+    Image.new("L", (48, 36)).save(tmp_path / "grey.png")
+    assert not frame_complete(tmp_path / "grey.png", None, (48, 36))  # batch frames are RGB

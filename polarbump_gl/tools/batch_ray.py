@@ -167,7 +167,8 @@ class RayEngine:
 
         stats, pending, inflight = self.stats, deque((t, 0) for t in tasks), {}
         starting = self._start_actors(ray)
-        live, load, deaths, start_errors = set(), Counter(), Counter(), []
+        live, load, start_errors = set(), Counter(), []
+        generation = Counter()  # actor -> deaths seen: frames lost in one death share a generation
         remaining = Counter(t.item for t in tasks)
         scenes: dict = {}  # item -> (ref in the object store, the scene's camera), or the reason it failed
 
@@ -205,7 +206,7 @@ class RayEngine:
                     "npy": task.npy is not None,
                     "camera": None if task.frame is None else turntable_camera(camera, task.frame, task.frames),
                 }
-                inflight[self.actors[i].render.remote(job, [ref])] = (i, task, attempt)
+                inflight[self.actors[i].render.remote(job, [ref])] = (i, generation[i], task, attempt)
                 load[i] += 1
 
         while pending or inflight:
@@ -238,14 +239,15 @@ class RayEngine:
                 if len(live) == 1:
                     stats.startup_s = time.perf_counter() - start
                 continue
-            i, task, attempt = inflight.pop(ref)
+            i, gen, task, attempt = inflight.pop(ref)
             load[i] -= 1
             try:
                 png, npy, error = ray.get(ref)
             except RayError as err:  # the worker died (killed, out of memory, ...) with the frame
-                stats.deaths += 1
-                deaths[i] += 1
-                if deaths[i] > RESTARTS:
+                if gen == generation[i]:  # a new death, not another frame lost in the last one
+                    generation[i] += 1
+                    stats.deaths += 1
+                if generation[i] > RESTARTS:
                     live.discard(i)  # Ray has given up on it
                 if attempt < RETRIES:
                     stats.retried += 1
@@ -264,6 +266,6 @@ class RayEngine:
         if stats.workers:
             print(
                 f"Ray: {stats.workers} worker{'s' if stats.workers > 1 else ''} ({stats.gl}), "
-                f"ready {stats.startup_s:.1f} s after start; {stats.deaths} died, {stats.retried} frames retried",
+                f"ready {stats.startup_s:.1f} s after start; {stats.deaths} worker deaths, {stats.retried} frames retried",
                 file=self.log,
             )

@@ -1,0 +1,133 @@
+"""render.py batch --engine ray on a real local Ray cluster (2 CPUs, started once for the module):
+the same files as the local engine, a failing item reported, a worker killed mid-batch, the
+driver killed with SIGKILL and the batch finished by --resume; and the one-line error without Ray."""
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from polarbump_gl.tools import batch_ray, cli
+
+pytestmark = pytest.mark.gl
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    ray = pytest.importorskip("ray")  # the dev extra installs it; without it only the error test runs
+    ray.init(num_cpus=2, log_to_driver=False, logging_level="WARNING", include_dashboard=False)
+    yield ray.get_runtime_context().gcs_address
+    ray.shutdown()
+
+
+def run_cli(capsys, *argv):
+    code = cli.main([str(a) for a in argv])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def write_list(path, items, size="48x36"):
+    path.write_text(json.dumps({"defaults": {"size": size, "method": "tbn"}, "items": items}))
+    return path
+
+
+def files(folder):
+    """name -> bytes of every file in `folder`, temporaries (dot files) included."""
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def test_without_ray_one_line_naming_the_extra(tmp_path, capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "ray", None)  # `import ray` raises ImportError
+    lst = write_list(tmp_path / "l.json", [{"scene": "plane"}])
+    code, out, err = run_cli(capsys, "batch", lst, "--out", tmp_path / "o", "--engine", "ray")
+    assert code == 2 and out == ""
+    assert err == f"render.py: error: --engine: {batch_ray.MISSING}\n"
+    assert "polarbump_gl[cluster]" in err and not (tmp_path / "o").exists()
+
+
+def test_same_files_as_local_and_a_corrupt_mesh_reported(cluster, tmp_path, capsys):
+    (tmp_path / "corrupt.glb").write_bytes(b"glTF\x02\x00\x00\x00\x40\x00\x00\x00garbage")
+    items = [
+        {"scene": "torus", "turntable": 4},
+        {"mesh": "corrupt.glb"},
+        {"scene": "plane", "method": "tbn,polar", "save-float": "plane.npy"},
+    ]
+    lst = write_list(tmp_path / "l.json", items)
+    local = run_cli(capsys, "batch", lst, "--out", tmp_path / "local")
+    code, out, err = run_cli(capsys, "batch", lst, "--out", tmp_path / "ray", "--engine", "ray", "--workers", 2)
+    assert local[0] == code == 1  # one item failed
+    assert "6 frames written, 0 skipped" in out and "on Ray" in out  # 4 + 2 PNGs, each with its .npy for plane
+    assert "Ray: 2 workers" in err and "0 worker deaths, 0 frames retried" in err
+    failed = [ln for ln in err.splitlines() if "failed:" in ln]
+    assert failed == [ln for ln in local[2].splitlines() if "failed:" in ln]  # the same report, word for word
+    assert len(failed) == 1 and "item 1 (corrupt.glb)" in failed[0] and "truncated GLB" in failed[0]
+    # the same names and the same bytes: PNGs encoded on the worker, .npy frames too
+    want = files(tmp_path / "local")
+    assert sorted(want) == sorted(
+        [f"torus_tbn_00{i}.png" for i in range(4)]
+        + ["plane_tbn.png", "plane_polar.png", "plane_tbn.npy", "plane_polar.npy"]
+    )
+    assert files(tmp_path / "ray") == want
+
+
+def test_a_worker_killed_mid_batch(cluster, tmp_path, capsys, monkeypatch):
+    lst = write_list(tmp_path / "l.json", [{"scene": "torus", "turntable": 12}])
+    assert run_cli(capsys, "batch", lst, "--out", tmp_path / "local")[0] == 0
+    killed = []
+
+    def kill_once(engine):
+        if not killed and sum(1 for _ in (tmp_path / "ray").glob("*.png")) >= 2:
+            killed.append(engine.stats.pids[0])
+            os.kill(engine.stats.pids[0], signal.SIGKILL)  # it has a frame rendering and one queued
+
+    monkeypatch.setattr(batch_ray.RayEngine, "after_result", kill_once)
+    code, out, err = run_cli(capsys, "batch", lst, "--out", tmp_path / "ray", "--engine", "ray", "--workers", 2)
+    assert killed and code == 0
+    assert "12 frames written, 0 skipped" in out  # each frame written once: nothing lost, nothing twice
+    line = next(ln for ln in err.splitlines() if ln.startswith("Ray:"))
+    assert "1 worker deaths" in line
+    retried = int(line.split(", ")[-1].split()[0])
+    assert 1 <= retried <= batch_ray.DEPTH  # the frames the dead worker held, and no others
+    assert files(tmp_path / "ray") == files(tmp_path / "local")  # no partial or temporary file either
+
+
+def test_driver_killed_then_resume(cluster, tmp_path, capsys):
+    frames, size = 40, (160, 120)
+    lst = write_list(tmp_path / "l.json", [{"scene": "torus", "turntable": frames}], size="160x120")
+    out = tmp_path / "ray"
+    cmd = [sys.executable, "-m", "polarbump_gl", "batch", str(lst), "--out", str(out)]
+    driver = subprocess.Popen(
+        [*cmd, "--engine", "ray", "--address", cluster, "--workers", "2"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    deadline = time.monotonic() + 120
+    while len(list(out.glob("torus_*.png"))) < 4 and driver.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.01)
+    driver.send_signal(signal.SIGKILL)
+    driver.wait()
+    before = sorted(out.glob("torus_*.png"))
+    assert 4 <= len(before) < frames, "the driver finished before it could be killed: give it more frames"
+    # what a power cut after the rename can leave (no fsync): a cut PNG under its final name,
+    # and a frame of another size from an earlier run
+    before[0].write_bytes(before[0].read_bytes()[:200])
+    Image.new("RGB", (16, 12)).save(before[1])
+    code, stdout, err = run_cli(capsys, "batch", lst, "--out", out, "--engine", "ray", "--workers", 2, "--resume")
+    assert code == 0
+    written, skipped = (int(n) for n in re.search(r"(\d+) frames written, (\d+) skipped", stdout).groups())
+    assert written + skipped == frames and skipped <= len(before) - 2  # the two broken frames rendered again
+    assert run_cli(capsys, "batch", lst, "--out", tmp_path / "local")[0] == 0
+    done = files(out)
+    assert done == files(tmp_path / "local")  # every frame, whole, with the local engine's bytes
+    for name in done:
+        with Image.open(out / name) as im:
+            im.load()
+            assert im.size == size
+    assert np.asarray(Image.open(before[0])).shape == (120, 160, 3)
