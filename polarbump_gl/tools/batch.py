@@ -16,9 +16,11 @@ the PNG path (relative to OUT), with _METHOD added when there are several method
 paths (mesh, normal-map, height-map) are relative to the JSON file.
 
 Each frame is written to a temporary name and renamed, so a frame under its final name is
-complete: --resume skips those. An item that fails (a corrupt GLB, a bad option, a greyscale
+complete; --resume skips those it finds whole (tools/batch_resume.py), for a file can still be cut
+by a crash before it reached the disk. An item that fails (a corrupt GLB, a bad option, a greyscale
 normal map, ...) is reported at the end with its reason and the batch goes on; the exit code
-is then 1. With --jobs J, J worker processes render, each with its own GL context.
+is then 1. With --jobs J, J worker processes render, each with its own GL context; with
+--engine ray, Ray actors do (tools/batch_ray.py: on this machine or a cluster, the cluster extra).
 """
 
 from __future__ import annotations
@@ -313,7 +315,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="J",
         help="worker processes, each with its own GL context (default 1)",
     )
-    p.add_argument("--resume", action="store_true", help="skip frames already written under their final name")
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="skip frames already written whole (a PNG of the item's size) under their final name",
+    )
     p.add_argument(
         "--threads",
         type=int,
