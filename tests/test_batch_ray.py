@@ -52,6 +52,38 @@ def test_without_ray_one_line_naming_the_extra(tmp_path, capsys, monkeypatch):
     assert "polarbump_gl[cluster]" in err and not (tmp_path / "o").exists()
 
 
+def test_engine_options_checked_in_one_line(tmp_path, capsys):
+    lst = write_list(tmp_path / "l.json", [{"scene": "plane"}])
+    cases = [
+        (["--address", "127.0.0.1:6379"], "render.py: error: --address/--workers: only for --engine ray"),
+        (["--engine", "ray", "--jobs", "2"], "render.py: error: --jobs: is for the local engine"),
+        (["--engine", "ray", "--workers", "0"], "render.py: error: --workers: expected at least 1, got 0"),
+        (["--engine", "ray", "--address", "nonsense"], "render.py: error: --address: expected HOST:PORT"),
+        # a port nobody listens on: refused at once (Ray itself would retry for minutes)
+        (
+            ["--engine", "ray", "--address", "127.0.0.1:1"],
+            "render.py: error: --address: cannot reach Ray at 127.0.0.1:1",
+        ),
+    ]
+    pytest.importorskip("ray")
+    for extra, start in cases:
+        code, out, err = run_cli(capsys, "batch", lst, "--out", tmp_path / "o", *extra)
+        assert code == 2 and out == "" and err.startswith(start) and err.count("\n") == 1, (extra, err)
+    assert not (tmp_path / "o").exists()
+
+
+def test_cluster_bound_from_the_measured_costs():
+    from polarbump_gl.tools.batch_bench import cluster_estimate
+
+    costs = {"encode_s": 0.5, "write_s": 0.001, "ray_s": 0.003, "png_bytes": 250_000}
+    est = cluster_estimate({"costs": {"big": costs}}, gpus=16, render_s=0.0, link_bytes_s=1.25e9)
+    assert est["actors"] == pytest.approx(32.0)  # 16 actors / 0.5 s each
+    assert est["driver"] == pytest.approx(250.0)  # 1 / (1 ms write + 3 ms Ray)
+    assert est["link"] == pytest.approx(5000.0)  # 1.25 GB/s / 250 kB
+    assert est["fps"] == pytest.approx(32.0)
+    assert cluster_estimate({"costs": {"big": costs}}, 200, 0.0, 1.25e9)["fps"] == pytest.approx(250.0)
+
+
 def test_same_files_as_local_and_a_corrupt_mesh_reported(cluster, tmp_path, capsys):
     (tmp_path / "corrupt.glb").write_bytes(b"glTF\x02\x00\x00\x00\x40\x00\x00\x00garbage")
     items = [

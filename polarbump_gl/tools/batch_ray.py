@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import io
 import os
+import socket
 import sys
 import time
 from collections import Counter, deque
@@ -60,6 +61,19 @@ def ray_engine(args) -> RayEngine:
     return RayEngine(args.address, args.workers, args.backend, args.threads)
 
 
+def check_reachable(address: str | None, timeout: float = 5.0) -> None:
+    """One line at once for a HOST:PORT nobody listens on (Ray itself retries for minutes)."""
+    if address in (None, "auto", "local"):
+        return
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=timeout).close()
+    except ValueError:
+        raise InputError("--address", f"expected HOST:PORT (or ray://HOST:PORT, auto), got {address!r}") from None
+    except OSError as err:
+        raise InputError("--address", f"cannot reach Ray at {host}:{port} ({err.strerror or err})") from None
+
+
 def describe_error(err: BaseException) -> str:
     """The one line a failed frame is reported with, as the local engine words it."""
     return str(err) if isinstance(err, PolarbumpError) else f"{type(err).__name__}: {err}"
@@ -81,8 +95,16 @@ class FrameWorker:
     """The body of a Ray actor: one GL context, made when the actor starts."""
 
     def __init__(self, backend: str = "auto", threads: int | None = None):
+        import ray
+
         if threads and "LP_NUM_THREADS" not in os.environ:
             os.environ["LP_NUM_THREADS"] = str(threads)  # read by llvmpipe when the context is made
+        gpus = ray.get_gpu_ids()
+        if gpus and "GLCONTEXT_DEVICE_INDEX" not in os.environ:
+            # EGL lists every GPU of the machine whatever CUDA_VISIBLE_DEVICES says; glcontext's EGL
+            # backend opens the device this names, so each actor renders on the GPU Ray gave it
+            # (assuming EGL lists the GPUs in CUDA's order, as NVIDIA's driver does)
+            os.environ["GLCONTEXT_DEVICE_INDEX"] = str(int(gpus[0]))
         self.renderer = Renderer(backend=backend)
         self.scenes: dict = {}
 
@@ -138,6 +160,7 @@ class RayEngine:
         start = time.perf_counter()
         started_here = not ray.is_initialized()
         if started_here:
+            check_reachable(self.address)
             try:
                 ray.init(address=self.address, log_to_driver=False, logging_level="WARNING")
             except (ConnectionError, ValueError, RuntimeError) as err:
@@ -157,7 +180,7 @@ class RayEngine:
         gpus = int(ray.cluster_resources().get("GPU", 0))
         cpus = int(ray.cluster_resources().get("CPU", 1))
         n = self.workers or gpus or max(1, cpus)
-        resources = {"num_gpus": 1, "num_cpus": 0} if gpus else {"num_cpus": 1}
+        resources = {"num_gpus": 1, "num_cpus": 1} if gpus else {"num_cpus": 1}  # a CPU for the PNG encoding
         actor_class = ray.remote(max_restarts=RESTARTS, max_task_retries=0, **resources)(FrameWorker)
         self.actors = [actor_class.remote(self.backend, self.threads) for _ in range(n)]
         return {a.ready.remote(): i for i, a in enumerate(self.actors)}
