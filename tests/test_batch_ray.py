@@ -97,6 +97,7 @@ def test_same_files_as_local_and_a_corrupt_mesh_reported(cluster, tmp_path, caps
     assert local[0] == code == 1  # one item failed
     assert "6 frames written, 0 skipped" in out and "on Ray" in out  # 4 + 2 PNGs, each with its .npy for plane
     assert "Ray: 2 workers" in err and "0 worker deaths, 0 frames retried" in err
+    assert "7/7 frames" in err  # the driver's progress: 4 + 1 (the corrupt mesh's, failed) + 2
     failed = [ln for ln in err.splitlines() if "failed:" in ln]
     assert failed == [ln for ln in local[2].splitlines() if "failed:" in ln]  # the same report, word for word
     assert len(failed) == 1 and "item 1 (corrupt.glb)" in failed[0] and "truncated GLB" in failed[0]

@@ -11,7 +11,7 @@ Who does what, so that workers need nothing from the driver's disk:
   final name is whole, a frame retried after a worker died is written once, and no worker
   needs to see the output folder.
 
-A worker that dies (killed, out of memory, a crashed driver of the GPU) is restarted by Ray
+A worker that dies (killed, out of memory, a crashed GPU driver) is restarted by Ray
 (RESTARTS times) and the frames it held go back in the queue (RETRIES times each); a frame
 past that is reported as failed with the reason, and the batch goes on."""
 
@@ -151,6 +151,7 @@ class RayEngine:
         self.address, self.workers, self.backend, self.threads = address, workers, backend, threads
         self.log = log or sys.stderr
         self.stats = Stats()
+        self.actors: list = []
 
     def after_result(self) -> None:
         """Called after each collected frame (a seam for the fault tests)."""
@@ -170,7 +171,7 @@ class RayEngine:
         try:
             self._run(ray, start, list(tasks), arg_map, collect)
         finally:
-            for actor in getattr(self, "actors", []):
+            for actor in self.actors:
                 ray.kill(actor)
             if started_here:
                 ray.shutdown()
@@ -246,7 +247,7 @@ class RayEngine:
             done, _ = ray.wait(waiting, num_returns=1, timeout=None if live else READY_TIMEOUT)
             if not done:
                 raise PolarbumpError(
-                    f"render.py batch: no Ray worker started in {READY_TIMEOUT:.0f} s "
+                    f"no Ray worker started in {READY_TIMEOUT:.0f} s "
                     f"(the cluster has {ray.cluster_resources()}; each worker needs a GPU, or a CPU where there is none)"
                 )
             ref = done[0]
