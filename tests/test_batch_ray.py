@@ -27,6 +27,12 @@ def cluster():
     ray.shutdown()
 
 
+def ray_module():
+    import ray
+
+    return ray
+
+
 def run_cli(capsys, *argv):
     code = cli.main([str(a) for a in argv])
     out, err = capsys.readouterr()
@@ -117,8 +123,9 @@ def test_a_worker_killed_mid_batch(cluster, tmp_path, capsys, monkeypatch):
 
     def kill_once(engine):
         if not killed and sum(1 for _ in (tmp_path / "ray").glob("*.png")) >= 2:
-            killed.append(engine.stats.pids[0])
-            os.kill(engine.stats.pids[0], signal.SIGKILL)  # it has a frame rendering and one queued
+            pid = next(iter(engine.stats.pids.values()))  # the first worker ready, whichever it is
+            killed.append(pid)
+            os.kill(pid, signal.SIGKILL)  # it has a frame rendering and one queued
 
     monkeypatch.setattr(batch_ray.RayEngine, "after_result", kill_once)
     code, out, err = run_cli(capsys, "batch", lst, "--out", tmp_path / "ray", "--engine", "ray", "--workers", 2)
@@ -129,6 +136,26 @@ def test_a_worker_killed_mid_batch(cluster, tmp_path, capsys, monkeypatch):
     retried = int(line.split(", ")[-1].split()[0])
     assert 1 <= retried <= batch_ray.DEPTH  # the frames the dead worker held, and no others
     assert files(tmp_path / "ray") == files(tmp_path / "local")  # no partial or temporary file either
+
+
+def test_a_worker_that_keeps_dying_ends_the_batch(cluster, tmp_path, capsys, monkeypatch):
+    """Restarts are bounded: a worker killed after every frame is given up, the frames it
+    finished are whole, the others are reported, and the batch ends instead of waiting."""
+    monkeypatch.setattr(batch_ray, "RESTARTS", 1)
+    monkeypatch.setattr(batch_ray.RayEngine, "after_result", lambda e: ray_module().kill(e.actors[0], no_restart=False))
+    lst = write_list(tmp_path / "l.json", [{"scene": "torus", "turntable": 12}])
+    code, out, err = run_cli(capsys, "batch", lst, "--out", tmp_path / "ray", "--engine", "ray", "--workers", 1)
+    assert code == 1
+    written = int(re.search(r"(\d+) frames written", out).group(1))
+    assert 1 <= written < 12  # ray.kill is asynchronous: a queued frame may finish before the kill lands
+    assert "2 worker deaths" in err
+    assert "failed: item 0 (torus): no Ray worker is running (each died 2 times)" in err
+    names = sorted(p.name for p in (tmp_path / "ray").iterdir())
+    assert len(names) == written and all(n.startswith("torus_tbn_0") for n in names)  # no temporary file
+    for n in names:
+        with Image.open(tmp_path / "ray" / n) as im:
+            im.load()
+            assert im.size == (48, 36)
 
 
 def test_driver_killed_then_resume(cluster, tmp_path, capsys):

@@ -187,12 +187,12 @@ class RayEngine:
         return {a.ready.remote(): i for i, a in enumerate(self.actors)}
 
     def _run(self, ray, start, tasks, arg_map, collect) -> None:
-        from ray.exceptions import RayActorError, RayError
+        from ray.exceptions import RayError
 
         stats, pending, inflight = self.stats, deque((t, 0) for t in tasks), {}
-        starting = self._start_actors(ray)
+        probes = self._start_actors(ray)  # ready() calls: a worker takes frames once it answers
         live, load, start_errors = set(), Counter(), []
-        generation = Counter()  # actor -> deaths seen: frames lost in one death share a generation
+        failed_probes = Counter()  # actor -> ready() calls failed in a row since it last answered
         remaining = Counter(t.item for t in tasks)
         scenes: dict = {}  # item -> (ref in the object store, the scene's camera), or the reason it failed
 
@@ -230,49 +230,57 @@ class RayEngine:
                     "npy": task.npy is not None,
                     "camera": None if task.frame is None else turntable_camera(camera, task.frame, task.frames),
                 }
-                inflight[self.actors[i].render.remote(job, [ref])] = (i, generation[i], task, attempt)
+                inflight[self.actors[i].render.remote(job, [ref])] = (i, task, attempt)
                 load[i] += 1
+
+        def answered(i, pid, gl):
+            live.add(i)
+            failed_probes[i] = 0
+            stats.pids[i], stats.gl, stats.workers = pid, gl, max(stats.workers, len(live))
+            if not stats.startup_s:
+                stats.startup_s = time.perf_counter() - start
+
+        def probe(i):
+            """Take worker i off the rota until it answers again (Ray restarts a dead one)."""
+            live.discard(i)
+            if i in probes.values():
+                return
+            if failed_probes[i] > RESTARTS:  # Ray has given up on it
+                return
+            probes[self.actors[i].ready.remote()] = i
 
         while pending or inflight:
             for i in sorted(live):
                 dispatch(i)
-            if not live and not starting and not inflight:
-                why = start_errors[0] if start_errors else "no worker could start"
+            if not live and not probes and not inflight:
+                why = f"each died {RESTARTS + 1} times" if stats.workers else (start_errors or ["none could start"])[0]
                 while pending:
                     finish(pending.popleft()[0], f"no Ray worker is running ({why})")
                 break
-            waiting = list(inflight) + list(starting)
-            if not waiting:
-                continue
-            done, _ = ray.wait(waiting, num_returns=1, timeout=None if live else READY_TIMEOUT)
+            done, _ = ray.wait(list(inflight) + list(probes), num_returns=1, timeout=None if live else READY_TIMEOUT)
             if not done:
                 raise PolarbumpError(
                     f"no Ray worker started in {READY_TIMEOUT:.0f} s "
                     f"(the cluster has {ray.cluster_resources()}; each worker needs a GPU, or a CPU where there is none)"
                 )
             ref = done[0]
-            if ref in starting:
-                i = starting.pop(ref)
+            if ref in probes:
+                i = probes.pop(ref)
                 try:
-                    pid, gl = ray.get(ref)
-                except RayActorError as err:
-                    start_errors.append(describe_error(err.__cause__ or err).splitlines()[0])
-                    continue
-                live.add(i)
-                stats.pids[i], stats.gl, stats.workers = pid, gl, len(live)
-                if len(live) == 1:
-                    stats.startup_s = time.perf_counter() - start
+                    answered(i, *ray.get(ref))
+                except RayError as err:
+                    failed_probes[i] += 1
+                    if i not in stats.pids:
+                        start_errors.append(describe_error(err.__cause__ or err).splitlines()[0])
+                    probe(i)
                 continue
-            i, gen, task, attempt = inflight.pop(ref)
+            i, task, attempt = inflight.pop(ref)
             load[i] -= 1
             try:
                 png, npy, error = ray.get(ref)
             except RayError as err:  # the worker died (killed, out of memory, ...) with the frame
-                if gen == generation[i]:  # a new death, not another frame lost in the last one
-                    generation[i] += 1
-                    stats.deaths += 1
-                if generation[i] > RESTARTS:
-                    live.discard(i)  # Ray has given up on it
+                stats.deaths += i in live  # its first lost frame; it takes no more until it answers again
+                probe(i)
                 if attempt < RETRIES:
                     stats.retried += 1
                     pending.appendleft((task, attempt + 1))
