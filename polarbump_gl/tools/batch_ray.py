@@ -14,7 +14,8 @@ Who does what, so that workers need nothing from the driver's disk:
 A worker that dies (killed, out of memory, a crashed GPU driver) is restarted by Ray
 (RESTARTS times) and the frames it held go back in the queue (RETRIES times each); a frame
 past that is reported as failed with the reason, and the batch goes on. The scheduling loop is
-ours, not ray.util.ActorPool: ActorPool hands a dead actor the next frame and re-queues nothing."""
+ours, not ray.util.ActorPool (Ray 2.61): ActorPool drops an actor for good at its first death,
+even one Ray restarts, re-raises instead of re-queueing the frame, and queues one call per actor."""
 
 from __future__ import annotations
 
