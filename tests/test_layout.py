@@ -88,3 +88,12 @@ def test_modules_are_short():
         if (n := len(p.read_text().splitlines())) > MAX_LINES and module_name(p) not in LONG_OK
     }
     assert long == {}
+
+
+def test_every_subpackage_is_in_the_wheel():
+    """pyproject.toml lists the packages by hand (the data folders are mapped in beside them)."""
+    import tomllib
+
+    listed = set(tomllib.loads((ROOT.parent / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
+    found = {module_name(p.parent / "__init__.py") for p in ROOT.rglob("__init__.py")}
+    assert found - listed == set()
