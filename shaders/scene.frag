@@ -1,6 +1,7 @@
 #version 330 core
 // fragment(): Blinn-Phong with a tangent-space normal map. The method that takes L and H
-// into tangent space is chosen by a METHOD_* define (chunks/tangent_space_pars.glsl).
+// into tangent space (or, under SHADE_IN_WORLD, the map's normal out to world space) is chosen
+// by a METHOD_* define (chunks/tangent_space_pars.glsl).
 // Flags: HAS_<ATTRIBUTE> (a per-vertex attribute from attributes.py, e.g. HAS_TANGENT),
 // NO_NORMAL_MAP, HAS_BASE_MAP (base-colour texture), WRITE_TANGENT_LIGHT (second output:
 // L'' for the angular-error report), DOUBLE_SIDED (glTF doubleSided: a back face is shaded
@@ -13,12 +14,20 @@
 in vec3 v_position;
 in vec3 v_normal;
 in vec2 v_uv;
-#ifdef HAS_TANGENT
+#if defined(HAS_TANGENT) && !defined(METHOD_TBN_VERTEX)
 in vec4 v_tangent;
 #endif
 #ifdef HAS_TWIST
 in vec4 v_twist;       // polar-twist: (cos, sin) of the twist in two charts
 in float v_handedness; // and w
+#endif
+#ifdef HAS_TWIST_ANGLE
+in vec4 v_polar_twist;  // polar-world: (cos, sin) of the twist per chart
+in float v_polar_w;     // and w
+#endif
+#ifdef METHOD_TBN_VERTEX
+in vec3 v_light_t;      // tbn-vertex: L and H in tangent space, per vertex
+in vec3 v_half_t;
 #endif
 #ifdef METHOD_POLAR_VERTEX
 in vec2 v_angles_n;    // polar-vertex: alpha_N, beta_N
@@ -55,10 +64,14 @@ void main() {
     vec3 l = u_light_dir;
     vec3 h = halfway(l, normalize(u_eye - v_position));
     // each method's tangent_space() takes exactly the inputs it uses
-#if defined(HAS_TANGENT)
+#if defined(METHOD_TBN_VERTEX)
+    TangentSpace ts = tangent_space(face * v_light_t, face * v_half_t);  // T, B, N all negate
+#elif defined(HAS_TANGENT)
     TangentSpace ts = tangent_space(n, face * v_tangent);
 #elif defined(HAS_TWIST)
     TangentSpace ts = tangent_space(n, v_twist, v_handedness);
+#elif defined(HAS_TWIST_ANGLE)
+    TangentSpace ts = tangent_space(n, v_polar_twist, v_polar_w);
 #elif defined(METHOD_TBN_DERIV)
     TangentSpace ts = tangent_space(n, v_position, v_uv);
 #elif defined(METHOD_POLAR_VERTEX)
@@ -66,8 +79,6 @@ void main() {
 #else
     TangentSpace ts = tangent_space(n);
 #endif
-    vec3 l_t, h_t;
-    light_to_tangent(ts, l, h, l_t, h_t);
 #ifdef NO_NORMAL_MAP
     vec3 n_map = vec3(0.0, 0.0, 1.0);
 #else
@@ -79,8 +90,19 @@ void main() {
     vec3 base = u_base_color;
 #endif
     Surface s = Surface(base, u_kd, u_ks, u_shininess);
-    f_color = vec4(blinn_phong(n_map, l_t, h_t, s, u_light_intensity, u_ambient), 1.0);
+#ifdef SHADE_IN_WORLD
+    // tbn's gate L''.z > 0 is exactly N.L > 0 (chunks/tbn_world_pars.glsl)
+    vec3 c = blinn_phong_gated(normal_to_world(ts, n_map), l, h, dot(n, l) > 0.0, s, u_light_intensity, u_ambient);
+#else
+    vec3 l_t, h_t;
+    light_to_tangent(ts, l, h, l_t, h_t);
+    vec3 c = blinn_phong(n_map, l_t, h_t, s, u_light_intensity, u_ambient);
+#endif
+    f_color = vec4(c, 1.0);
 #ifdef WRITE_TANGENT_LIGHT
+#ifdef SHADE_IN_WORLD
+    vec3 l_t = to_tangent(ts, l);  // L'' for the angular-error report only
+#endif
     f_light_t = vec4(l_t, 1.0);
 #endif
 }

@@ -7,7 +7,9 @@ in vec3 in_normal;
 in vec2 in_uv;
 #ifdef HAS_TANGENT
 in vec4 in_tangent;
+#ifndef METHOD_TBN_VERTEX
 out vec4 v_tangent;
+#endif
 #endif
 #ifdef HAS_TWIST
 // polar-twist (polar_frame.py): (cos, sin) of the twist in two charts, and w
@@ -15,6 +17,13 @@ in vec4 in_twist;
 in float in_handedness;
 out vec4 v_twist;
 out float v_handedness;
+#endif
+
+#ifdef HAS_TWIST_ANGLE
+// polar-world (chunks/polar_world_pars.glsl): w (g + TWIST_OFFSET), one float
+in float in_twist_angle;
+out vec4 v_polar_twist;  // (cos, sin) of the twist on chart A, and on chart A2 unless POLAR_ONE_CHART
+out float v_polar_w;
 #endif
 
 uniform mat4 u_view_proj;
@@ -32,6 +41,10 @@ out vec2 v_angles_n;
 out vec4 v_angles_lh;
 #endif
 
+#if defined(METHOD_TBN_VERTEX) || defined(METHOD_POLAR_WORLD)
+#include "chunks/method_vertex_pars.glsl"
+#endif
+
 out vec3 v_position;
 out vec3 v_normal;
 out vec2 v_uv;
@@ -40,7 +53,7 @@ void main() {
     v_position = in_position;
     v_normal = in_normal;
     v_uv = in_uv;
-#ifdef HAS_TANGENT
+#if defined(HAS_TANGENT) && !defined(METHOD_TBN_VERTEX)
     v_tangent = in_tangent;
 #endif
 #ifdef HAS_TWIST
@@ -51,6 +64,9 @@ void main() {
     v_angles_n = polar_angles(normalize(in_normal));
     vec3 h = halfway(u_light_dir, normalize(u_eye - in_position));
     v_angles_lh = vec4(polar_angles(u_light_dir), polar_angles(h));
+#endif
+#if defined(METHOD_TBN_VERTEX) || defined(METHOD_POLAR_WORLD)
+    method_vertex();
 #endif
     gl_Position = u_view_proj * vec4(in_position, 1.0);
 }

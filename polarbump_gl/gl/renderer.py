@@ -53,9 +53,12 @@ def vertex_layout(method: Method, material=None) -> tuple[str, tuple[str, ...]]:
     return attributes.layout(method.attributes, reads_uv(method, material))
 
 
-def method_defines(method: Method, material, write_light_t: bool = False) -> tuple[str, ...]:
-    """The #define flags of the variant that draws `method` with `material`."""
+def method_defines(method: Method, material, write_light_t: bool = False, scene=None) -> tuple[str, ...]:
+    """The #define flags of the variant that draws `method` with `material` (on `scene`'s mesh,
+    for a method with per-mesh flags; without a scene, its default variant)."""
     defines = list(method.defines)
+    if scene is not None and method.scene_flags is not None:
+        defines += method.scene_flags(scene)
     defines += [f"HAS_{name.upper()}" for name in method.attributes]
     if not method.uses_normal_map:
         defines.append("NO_NORMAL_MAP")
@@ -217,7 +220,7 @@ class Renderer:
     ) -> None:
         """Faces first .. first + count - 1, all shaded with scene.material."""
         mat = scene.material
-        prog = self.program(method_defines(method, mat, write_light_t))
+        prog = self.program(method_defines(method, mat, write_light_t, scene))
         values = {
             "u_view_proj": scene.camera.view_projection(size[0] / size[1], scene.mesh.bounds),
             "u_eye": scene.camera.eye,

@@ -1,7 +1,10 @@
-"""The normal-mapping methods: each is a set of #define flags plus what it needs uploaded.
+"""The normal-mapping methods, one record each: everything a method is, in one place.
 
-A Method names its extra per-vertex attributes (see attributes.py) and may add uniforms
-computed from the scene; the renderer uploads exactly that and nothing more.
+A Method names its dispatch define and the GLSL chunk that holds its maths (shaders/chunks/),
+its extra per-vertex attributes (attributes.py), the uniforms and per-mesh flags it computes
+from the scene, and its float64 reference kernels (reference/shading.py). The renderer uploads
+exactly that and nothing more; the reference dispatches on the same record. Adding a method:
+docs/adding_a_method.md. tests/test_method_records.py fails when a record's part is missing.
 """
 
 from __future__ import annotations
@@ -14,6 +17,8 @@ import numpy as np
 from polarbump_gl.errors import InputError
 from polarbump_gl.geometry import trig_table
 from polarbump_gl.geometry.polar_frame import polar_axis
+from polarbump_gl.reference import shading as k
+from polarbump_gl.reference import shading_world as kw
 
 
 @dataclass(frozen=True)
@@ -26,13 +31,39 @@ class TextureInput:
 
 
 @dataclass(frozen=True)
+class Kernels:
+    """A method's float64 mirror. tangent_space(surface, scene) -> ts, then either
+    to_tangent(ts, v) -> v'' applied to L and H, or light_to_tangent(ts) -> (L'', H'') for a
+    method that interpolates them; a SHADE_IN_WORLD method adds normal_to_world(ts, n_map)
+    (its to_tangent then only gives the L'' output)."""
+
+    tangent_space: Callable
+    to_tangent: Callable | None = None
+    light_to_tangent: Callable | None = None
+    normal_to_world: Callable | None = None
+
+
+@dataclass(frozen=True)
 class Method:
     name: str
-    defines: tuple[str, ...]
+    define: str  # the METHOD_* flag the dispatch in chunks/tangent_space_pars.glsl branches on
+    chunk: str  # shaders/chunks/ file with the method's own maths, included by that branch
     attributes: tuple[str, ...]  # extra vertex attributes beyond position, normal, uv
     summary: str
+    kernels: Kernels = field(compare=False)
+    flags: tuple[str, ...] = ()  # further fixed defines (SHADE_IN_WORLD)
     uses_normal_map: bool = True
     uniforms: Callable[[object], dict] | None = field(default=None, compare=False)  # scene -> values
+    scene_flags: Callable[[object], tuple[str, ...]] | None = field(default=None, compare=False)  # scene -> defines
+    variant_flags: tuple[str, ...] = ()  # every define scene_flags can give, so tests compile each
+
+    @property
+    def defines(self) -> tuple[str, ...]:
+        return (self.define, *self.flags)
+
+    @property
+    def shades_in_world(self) -> bool:
+        return "SHADE_IN_WORLD" in self.flags
 
 
 def _trig_table_uniform(size: int, filter: str):
@@ -41,73 +72,143 @@ def _trig_table_uniform(size: int, filter: str):
     return lambda scene: {"u_trig_table": value}
 
 
+def _polar_rotation(scene, both: bool = False) -> dict:
+    ax = polar_axis(scene.mesh)
+    return {"u_polar_rotation": ax.rotation, **({"u_polar_rotation2": ax.rotation2} if both else {})}
+
+
+def _polar_axes(scene) -> dict:
+    ax = polar_axis(scene.mesh)
+    return {"u_polar_axis": ax.axis, "u_polar_axis2": ax.axis2}
+
+
+def _polar_world_flags(scene) -> tuple[str, ...]:
+    return ("POLAR_ONE_CHART",) if kw.polar_world_one_chart(polar_axis(scene.mesh)) else ()
+
+
+def _lut(n: int, f: str) -> Method:
+    space, to_tangent = k.polar_lut_space(n, f)
+    return Method(
+        trig_table.variant_name(n, f),
+        "METHOD_POLAR_LUT",
+        "polar_lut_pars.glsl",
+        (),
+        f"eq. 5 with sin/cos from a {n}-entry table, {f} filtering",
+        Kernels(space, to_tangent),
+        uniforms=_trig_table_uniform(n, f),
+    )
+
+
 _ALL = [
     Method(
-        "tbn", ("METHOD_TBN",), ("tangent",), "classic TBN matrix, the paper's eq. 1 baseline (per-vertex tangents)"
+        "tbn",
+        "METHOD_TBN",
+        "tbn_pars.glsl",
+        ("tangent",),
+        "classic TBN matrix, the paper's eq. 1 baseline (per-vertex tangents)",
+        Kernels(k.tbn_space, k.tbn_to_tangent),
     ),
-    Method("polar", ("METHOD_POLAR",), (), "the paper's eq. 5: polar angles with native trig, no tangent attribute"),
-    # -- hard-case variants (issue 4) go here --
+    Method(
+        "polar",
+        "METHOD_POLAR",
+        "polar_pars.glsl",
+        (),
+        "the paper's eq. 5: polar angles with native trig, no tangent attribute",
+        Kernels(k.polar_space, k.polar_space_to_tangent),
+    ),
     Method(
         "polar-stable",
-        ("METHOD_POLAR_STABLE",),
+        "METHOD_POLAR_STABLE",
+        "polar_stable_pars.glsl",
         (),
         "eq. 5 with sin/cos read off N (no asin/atan2): well-conditioned at |y| ~ 1 (hard case 4)",
+        Kernels(k.polar_stable_space, k.polar_stable_space_to_tangent),
     ),
     Method(
         "polar-safe",
-        ("METHOD_POLAR_SAFE",),
+        "METHOD_POLAR_SAFE",
+        "polar_safe_pars.glsl",
         (),
         "polar-stable about a per-mesh axis away from every vertex normal (uniform u_polar_rotation)",
+        Kernels(k.polar_safe_space, k.polar_safe_space_to_tangent),
         uniforms=lambda scene: _polar_rotation(scene),
     ),
     Method(
         "polar-twist",
-        ("METHOD_POLAR_TWIST",),
+        "METHOD_POLAR_TWIST",
+        "polar_twist_pars.glsl",
         ("twist", "handedness"),
         "polar frames (two charts) turned about N per vertex onto the UV frame, w included",
+        Kernels(k.polar_twist_space, k.polar_twist_space_to_tangent),
         uniforms=lambda scene: _polar_rotation(scene, both=True),
     ),
-    # -- benchmark variants (issue 5) go here --
     Method(
-        "flat", ("METHOD_FLAT",), (), "floor for lighting: no normal map, the geometric normal", uses_normal_map=False
+        "flat",
+        "METHOD_FLAT",
+        "tangent_space_pars.glsl",
+        (),
+        "floor for lighting: no normal map, the geometric normal",
+        Kernels(k.normal_space, k.flat_to_tangent),
+        uses_normal_map=False,
     ),
     Method(
         "fetch",
-        ("METHOD_FETCH",),
+        "METHOD_FETCH",
+        "tangent_space_pars.glsl",
         (),
         "floor for normal mapping: the map's normal used untransformed, "
         "only the horizon test geometric (wrong on purpose)",
+        Kernels(k.normal_space, k.fetch_to_tangent),
     ),
     Method(
         "tbn-deriv",
-        ("METHOD_TBN_DERIV",),
+        "METHOD_TBN_DERIV",
+        "tbn_deriv_pars.glsl",
         (),
         "TBN from screen-space derivatives (Schueler 2013), no tangent attribute",
+        Kernels(k.cotangent_frame, k.tbn_to_tangent),
     ),
-    *(
-        Method(
-            trig_table.variant_name(n, f),
-            ("METHOD_POLAR_LUT",),
-            (),
-            f"eq. 5 with sin/cos from a {n}-entry table, {f} filtering",
-            uniforms=_trig_table_uniform(n, f),
-        )
-        for n in trig_table.SIZES
-        for f in trig_table.FILTERS
-    ),
+    *(_lut(n, f) for n in trig_table.SIZES for f in trig_table.FILTERS),
     Method(
         "polar-vertex",
-        ("METHOD_POLAR_VERTEX",),
+        "METHOD_POLAR_VERTEX",
+        "polar_vertex_pars.glsl",
         (),
         "eq. 5 with the angles of N, L and H computed per vertex and interpolated",
+        Kernels(k.polar_vertex_space, light_to_tangent=k.polar_vertex_light_to_tangent),
+    ),
+    Method(
+        "tbn-world",
+        "METHOD_TBN_WORLD",
+        "tbn_world_pars.glsl",
+        ("tangent",),
+        "the map's normal out to world space, one mat3 product (three.js, Filament, glTF viewer)",
+        Kernels(k.tbn_space, k.tbn_to_tangent, normal_to_world=kw.tbn_to_world),
+        flags=("SHADE_IN_WORLD",),
+    ),
+    Method(
+        "tbn-vertex",
+        "METHOD_TBN_VERTEX",
+        "tbn_vertex_pars.glsl",
+        ("tangent",),
+        "L and H into tangent space per vertex, interpolated, renormalised per fragment",
+        Kernels(kw.tbn_vertex_space, light_to_tangent=kw.tbn_vertex_light_to_tangent),
+    ),
+    Method(
+        "polar-world",
+        "METHOD_POLAR_WORLD",
+        "polar_world_pars.glsl",
+        ("twist_angle",),
+        "the map's normal out of the twisted polar frame (one float per vertex; one chart where "
+        "the mesh allows, else two)",
+        Kernels(kw.polar_world_space, kw.polar_world_space_to_tangent, normal_to_world=kw.polar_world_space_to_world),
+        flags=("SHADE_IN_WORLD",),
+        uniforms=_polar_axes,
+        scene_flags=_polar_world_flags,
+        variant_flags=("POLAR_ONE_CHART",),
     ),
 ]
 METHODS: dict[str, Method] = {m.name: m for m in _ALL}
-
-
-def _polar_rotation(scene, both: bool = False) -> dict:
-    ax = polar_axis(scene.mesh)
-    return {"u_polar_rotation": ax.rotation, **({"u_polar_rotation2": ax.rotation2} if both else {})}
 
 
 def get_method(name: str) -> Method:

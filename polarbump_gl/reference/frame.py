@@ -24,7 +24,7 @@ import numpy as np
 from polarbump_gl.gl.renderer import Frame, Renderer, check_size, read_attachment, set_uniforms
 from polarbump_gl.methods.attributes import ATTRIBUTES
 from polarbump_gl.methods.registry import Method, get_method
-from polarbump_gl.reference import shading
+from polarbump_gl.reference import kernels, shading
 from polarbump_gl.scene.scene import Scene
 
 
@@ -98,8 +98,7 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
     n = s.normal
     l = np.broadcast_to(light.direction, n.shape)
     h = shading.halfway(l, shading.normalize(scene.camera.eye - s.position))
-    ts = shading.tangent_space(method.name, s, scene)
-    l_t, h_t = shading.light_to_tangent(method.name, ts, l, h)
+    ts = kernels.tangent_space(method, s, scene)
     if method.uses_normal_map and mat.normal_map is not None:
         n_map = shading.sample_normal(mat.normal_map, s.uv)
     else:
@@ -108,7 +107,14 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
         base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), s.uv)
     else:
         base = np.broadcast_to(np.asarray(mat.base_color, dtype=np.float64), n.shape)
-    color = shading.blinn_phong(n_map, l_t, h_t, base, mat.kd, mat.ks, mat.shininess, light.intensity, light.ambient)
+    shade_args = (base, mat.kd, mat.ks, mat.shininess, light.intensity, light.ambient)
+    if method.shades_in_world:  # SHADE_IN_WORLD: the map's normal out, tbn's gate as N.L > 0
+        n_world = kernels.normal_to_world(method, ts, n_map)
+        color = shading.blinn_phong_gated(n_world, l, h, shading.dot(n, l) > 0.0, *shade_args)
+        l_t = kernels.to_tangent(method, ts, l)
+    else:
+        l_t, h_t = kernels.light_to_tangent(method, ts, l, h)
+        color = shading.blinn_phong(n_map, l_t, h_t, *shade_args)
     return color, l_t
 
 

@@ -2,17 +2,21 @@
 
 Every function takes arrays of shape (..., 3) (one row per fragment) where the GLSL takes
 one vec3, so the two files read side by side. Read the GLSL for the comments on the maths.
+Each method's record (methods/registry.py) names its kernels here; reference/kernels.py
+dispatches on the record. The per-vertex, world-space methods are in shading_world.py.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.geometry.polar_frame import polar_axis
+from collections.abc import Callable
+from typing import Any
+
+from polarbump_gl.geometry.polar_frame import PolarAxis, polar_axis
 from polarbump_gl.geometry.trig_table import FILTERS as _LUT_FILTERS
 from polarbump_gl.geometry.trig_table import SIZES as _LUT_SIZES
 from polarbump_gl.geometry.trig_table import lookup as _lut_lookup
-from polarbump_gl.geometry.trig_table import variant_name as _lut_name
 from polarbump_gl.geometry.vectors import any_perpendicular, dot, normalize, polar_sincos  # noqa: F401 (mirrors of GLSL functions)
 
 
@@ -43,24 +47,50 @@ def sample_normal(texels: np.ndarray, uv: np.ndarray) -> np.ndarray:
 
 
 # -- blinn_phong_pars.glsl --------------------------------------------------------------
-def halfway(l, v):
+def halfway(l: np.ndarray, v: np.ndarray) -> np.ndarray:
     h = l + v
     len2 = dot(h, h)[..., None]
     return np.where(len2 > 1e-12, h / np.sqrt(np.where(len2 > 1e-12, len2, 1.0)), 0.0)
 
 
-def blinn_phong(n_map, l_t, h_t, base, kd, ks, shininess, intensity, ambient):
-    """base: (..., 3) linear colour C. Returns (..., 3) linear intensity."""
-    lit = (l_t[..., 2] > 0.0)[..., None]
+def blinn_phong_gated(
+    n: np.ndarray,
+    l: np.ndarray,
+    h: np.ndarray,
+    lit: np.ndarray,
+    base: np.ndarray,
+    kd: float,
+    ks: float,
+    shininess: float,
+    intensity: float,
+    ambient: float,
+) -> np.ndarray:
+    """Any space; lit: (...,) bool horizon gate. base: (..., 3) linear colour C."""
+    lit = np.asarray(lit)[..., None]
     with np.errstate(invalid="ignore"):
-        diffuse = np.maximum(dot(n_map, l_t), 0.0)[..., None]
-        specular = np.maximum(dot(n_map, h_t), 0.0)[..., None] ** shininess
+        diffuse = np.maximum(dot(n, l), 0.0)[..., None]
+        specular = np.maximum(dot(n, h), 0.0)[..., None] ** shininess
         direct = intensity * (kd * base * diffuse + ks * specular)
     return ambient * base + np.where(lit, direct, 0.0)
 
 
+def blinn_phong(
+    n_map: np.ndarray,
+    l_t: np.ndarray,
+    h_t: np.ndarray,
+    base: np.ndarray,
+    kd: float,
+    ks: float,
+    shininess: float,
+    intensity: float,
+    ambient: float,
+) -> np.ndarray:
+    """Tangent space, gate L''.z > 0. Returns (..., 3) linear intensity."""
+    return blinn_phong_gated(n_map, l_t, h_t, l_t[..., 2] > 0.0, base, kd, ks, shininess, intensity, ambient)
+
+
 # -- tbn_pars.glsl ----------------------------------------------------------------------
-def tbn_frame(n, tangent):
+def tbn_frame(n: np.ndarray, tangent: np.ndarray) -> np.ndarray:
     """(..., 3, 3) with columns T, B, N, like GLSL's mat3(t, b, n)."""
     t = tangent[..., :3] - n * dot(n, tangent[..., :3])[..., None]
     len2 = dot(t, t)[..., None]
@@ -69,18 +99,18 @@ def tbn_frame(n, tangent):
     return np.stack([t, b, n], axis=-1)
 
 
-def tbn_to_tangent(tbn, v):
+def tbn_to_tangent(tbn: np.ndarray, v: np.ndarray) -> np.ndarray:
     with np.errstate(invalid="ignore"):
         return normalize(np.einsum("...ij,...i->...j", tbn, v))  # v * M == transpose(M) v
 
 
 # -- polar_pars.glsl --------------------------------------------------------------------
-def polar_angles(v):
+def polar_angles(v: np.ndarray) -> np.ndarray:
     """(..., 2): alpha = asin(y), beta = atan2(x, z)."""
     return np.stack([np.arcsin(np.clip(v[..., 1], -1.0, 1.0)), np.arctan2(v[..., 0], v[..., 2])], axis=-1)
 
 
-def polar_to_tangent(v, angles_n):
+def polar_to_tangent(v: np.ndarray, angles_n: np.ndarray) -> np.ndarray:
     angles_v = polar_angles(v)
     d = angles_v[..., 1] - angles_n[..., 1]
     cos_av, sin_av = np.cos(angles_v[..., 0]), np.sin(angles_v[..., 0])
@@ -89,23 +119,25 @@ def polar_to_tangent(v, angles_n):
     return np.stack([cos_av * np.sin(d), sin_av * cos_an - lyz * sin_an, sin_av * sin_an + lyz * cos_an], axis=-1)
 
 
-# -- polar_stable_pars.glsl, polar_safe_pars.glsl, polar_twist_pars.glsl (issue 4) ---------
-def polar_stable_to_tangent(v, sc_n):
+# -- polar_stable_pars.glsl, polar_safe_pars.glsl, polar_twist_pars.glsl (hard cases) -------
+def polar_stable_to_tangent(v: np.ndarray, sc_n: np.ndarray) -> np.ndarray:
     sa, ca, sb, cb = (sc_n[..., k] for k in range(4))
     x = v[..., 0] * cb - v[..., 2] * sb
     lyz = v[..., 0] * sb + v[..., 2] * cb
     return np.stack([x, v[..., 1] * ca - lyz * sa, v[..., 1] * sa + lyz * ca], axis=-1)
 
 
-def polar_safe_sincos(n, rotation):
+def polar_safe_sincos(n: np.ndarray, rotation: np.ndarray) -> np.ndarray:
     return polar_sincos(n @ rotation.T)  # rows: R n
 
 
-def polar_safe_to_tangent(v, sc_n, rotation):
+def polar_safe_to_tangent(v: np.ndarray, sc_n: np.ndarray, rotation: np.ndarray) -> np.ndarray:
     return polar_stable_to_tangent(v @ rotation.T, sc_n)
 
 
-def polar_twist_chart(n, twists, axes):
+def polar_twist_chart(
+    n: np.ndarray, twists: np.ndarray, axes: PolarAxis
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(rotation per pixel (P, 3, 3), sin/cos (P, 4), twist (P, 2)): the chart farther from N."""
     n1, n2 = n @ axes.rotation.T, n @ axes.rotation2.T
     second = np.abs(n1[..., 1]) > np.abs(n2[..., 1])
@@ -113,22 +145,22 @@ def polar_twist_chart(n, twists, axes):
     return rot, polar_sincos(np.where(second[:, None], n2, n1)), np.where(second[:, None], twists[:, 2:], twists[:, :2])
 
 
-def twist_to_uv(p, twist, w):
+def twist_to_uv(p: np.ndarray, twist: np.ndarray, w: np.ndarray) -> np.ndarray:
     len2 = dot(twist, twist)[..., None]
     cs = np.where(len2 > 1e-12, twist / np.sqrt(np.where(len2 > 1e-12, len2, 1.0)), [1.0, 0.0])
     c, s = cs[..., 0], cs[..., 1]
     return np.stack([c * p[..., 0] + s * p[..., 1], w * (c * p[..., 1] - s * p[..., 0]), p[..., 2]], axis=-1)
 
 
-def _polar_axes(scene):
+def _polar_axes(scene: Any) -> PolarAxis:
     return polar_axis(scene.mesh)
 
 
-def _polar_rotation(scene):
+def _polar_rotation(scene: Any) -> np.ndarray:
     return _polar_axes(scene).rotation
 
 
-def front_facing(surface, scene):
+def front_facing(surface: Any, scene: Any) -> np.ndarray:
     """gl_FrontFacing per pixel: the sign of the triangle's window-space winding (CCW = front),
     which for a triangle in front of a perspective camera is that of dot(face normal, eye - p)."""
     p = scene.mesh.positions[scene.mesh.indices[surface.triangle]]
@@ -136,7 +168,7 @@ def front_facing(surface, scene):
     return dot(face_n, scene.camera.eye - surface.position) >= 0.0
 
 
-def _polar_twist_space(surface, scene):
+def polar_twist_space(surface: Any, scene: Any) -> tuple:
     twists, w = surface.attributes["twist"], surface.attributes["handedness"][:, 0]
     if scene.material.double_sided:  # the DOUBLE_SIDED branch: gamma and w negated on back faces
         back = ~front_facing(surface, scene)
@@ -145,25 +177,25 @@ def _polar_twist_space(surface, scene):
     return polar_twist_chart(surface.normal, twists, _polar_axes(scene)) + (w,)
 
 
-def _polar_twist_to_tangent(ts, v):
+def polar_twist_space_to_tangent(ts: tuple, v: np.ndarray) -> np.ndarray:
     rot, sc_n, twist, w = ts
     return twist_to_uv(
         polar_stable_to_tangent(np.einsum("pij,pj->pi", rot, np.broadcast_to(v, sc_n[:, :3].shape)), sc_n), twist, w
     )
 
 
-# -- the benchmark variants (issue 5): flat, fetch, tbn_deriv_pars, polar_*_pars.glsl ------
-def flat_to_tangent(n, v):
+# -- the benchmark variants: flat, fetch, tbn_deriv_pars, polar_lut/vertex_pars.glsl ---------
+def flat_to_tangent(n: np.ndarray, v: np.ndarray) -> np.ndarray:
     """METHOD_FLAT: with N' = +Z only N.v matters."""
     return np.stack([np.zeros(v.shape[:-1]), np.zeros(v.shape[:-1]), dot(n, v)], axis=-1)
 
 
-def fetch_to_tangent(n, v):
+def fetch_to_tangent(n: np.ndarray, v: np.ndarray) -> np.ndarray:
     """METHOD_FETCH: v untransformed in x and y, N.v in z (the geometric horizon test)."""
     return np.concatenate([v[..., :2], dot(n, v)[..., None]], axis=-1)
 
 
-def cotangent_frame(s, scene):
+def cotangent_frame(s: Any, scene: Any) -> np.ndarray:
     """tbn_deriv_pars.glsl, exactly per triangle instead of from 2x2-quad differences.
 
     On a triangle p = p0 + P_u (u - u0) + P_v (v - v0), so the GLSL's cotangent vectors are
@@ -192,7 +224,7 @@ def cotangent_frame(s, scene):
     return tbn_frame(n, np.concatenate([t, w4], axis=-1))
 
 
-def polar_rotate(sc_av, sc_d, sc_an):
+def polar_rotate(sc_av: np.ndarray, sc_d: np.ndarray, sc_an: np.ndarray) -> np.ndarray:
     """polar_sincos_pars.glsl: eq. 5 from (sin, cos) pairs in the last axis."""
     lyz = sc_d[..., 1] * sc_av[..., 1]
     return np.stack(
@@ -205,18 +237,18 @@ def polar_rotate(sc_av, sc_d, sc_an):
     )
 
 
-def _sin_cos(angle):
+def _sin_cos(angle: np.ndarray) -> np.ndarray:
     return np.stack([np.sin(angle), np.cos(angle)], axis=-1)
 
 
-def polar_lut_space(size: int, filter: str):
+def polar_lut_space(size: int, filter: str) -> tuple[Callable, Callable]:
     """polar_lut_pars.glsl, with trig_table.lookup emulating the table read."""
 
-    def space(s, scene):
+    def space(s: Any, scene: Any) -> tuple[np.ndarray, np.ndarray]:
         a = polar_angles(s.normal)
         return a, _lut_lookup(a[..., 0], size, filter)
 
-    def to_tangent(ts, v):
+    def to_tangent(ts: tuple[np.ndarray, np.ndarray], v: np.ndarray) -> np.ndarray:
         angles_n, sc_an = ts
         a = polar_angles(v)
         return polar_rotate(
@@ -226,7 +258,7 @@ def polar_lut_space(size: int, filter: str):
     return space, to_tangent
 
 
-def polar_vertex_space(s, scene):
+def polar_vertex_space(s: Any, scene: Any) -> dict[str, np.ndarray]:
     """scene.vert's METHOD_POLAR_VERTEX: angles per vertex in float64, interpolated with the
     pixel's barycentrics, as GL interpolates the varyings."""
     mesh = scene.mesh
@@ -234,7 +266,7 @@ def polar_vertex_space(s, scene):
     l = np.asarray(scene.light.direction, dtype=np.float64)
     h = halfway(l, normalize(scene.camera.eye - mesh.positions))
 
-    def interp(per_vertex):
+    def interp(per_vertex: np.ndarray) -> np.ndarray:
         return np.einsum("pk,pkc->pc", s.bary, per_vertex[corners])
 
     return {
@@ -244,56 +276,48 @@ def polar_vertex_space(s, scene):
     }
 
 
-def polar_angles_to_tangent(angles_v, angles_n):
+def polar_angles_to_tangent(angles_v: np.ndarray, angles_n: np.ndarray) -> np.ndarray:
     return polar_rotate(
         _sin_cos(angles_v[..., 0]), _sin_cos(angles_v[..., 1] - angles_n[..., 1]), _sin_cos(angles_n[..., 0])
     )
 
 
-def polar_vertex_light_to_tangent(ts):
+def polar_vertex_light_to_tangent(ts: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """light_to_tangent's METHOD_POLAR_VERTEX branch: from the interpolated angles alone."""
     return polar_angles_to_tangent(ts["l"], ts["n"]), polar_angles_to_tangent(ts["h"], ts["n"])
 
 
-# -- tangent_space_pars.glsl: the dispatch ------------------------------------------------
-# method name -> (tangent_space(surface, scene) -> ts, to_tangent(ts, v) -> v'').
-# `surface` is a reference.Surface: per-pixel normal, position, uv and named attributes.
-TANGENT_SPACES = {
-    "tbn": (lambda s, scene: tbn_frame(s.normal, s.attributes["tangent"]), tbn_to_tangent),
-    "polar": (lambda s, scene: polar_angles(s.normal), lambda ts, v: polar_to_tangent(v, ts)),
-    # -- hard-case variants (issue 4) go here --
-    "polar-stable": (lambda s, scene: polar_sincos(s.normal), lambda ts, v: polar_stable_to_tangent(v, ts)),
-    "polar-safe": (
-        lambda s, scene: (_polar_rotation(scene), polar_safe_sincos(s.normal, _polar_rotation(scene))),
-        lambda ts, v: polar_safe_to_tangent(v, ts[1], ts[0]),
-    ),
-    "polar-twist": (_polar_twist_space, _polar_twist_to_tangent),
-    # -- benchmark variants (issue 5) go here --
-    "flat": (lambda s, scene: s.normal, flat_to_tangent),
-    "fetch": (lambda s, scene: s.normal, fetch_to_tangent),
-    "tbn-deriv": (cotangent_frame, tbn_to_tangent),
-    **{_lut_name(n, f): polar_lut_space(n, f) for n in _LUT_SIZES for f in _LUT_FILTERS},
-    "polar-vertex": (polar_vertex_space, None),  # no to_tangent(ts, v): see light_to_tangent
-}
-# methods whose light_to_tangent does not go through to_tangent(ts, v)
-LIGHT_TO_TANGENT = {"polar-vertex": polar_vertex_light_to_tangent}
+# -- the dispatch's per-method adapters: tangent_space(surface, scene) and to_tangent(ts, v) --
+# `surface` is a reference.frame.Surface: per-pixel normal, position, uv and named attributes.
+def tbn_space(s: Any, scene: Any) -> np.ndarray:
+    return tbn_frame(s.normal, s.attributes["tangent"])
 
 
-def tangent_space(method: str, surface, scene):
-    try:
-        return TANGENT_SPACES[method][0](surface, scene)
-    except KeyError:
-        raise ValueError(f"the reference has no tangent space for method {method!r}") from None
+def polar_space(s: Any, scene: Any) -> np.ndarray:
+    return polar_angles(s.normal)
 
 
-def to_tangent(method: str, ts, v):
-    return TANGENT_SPACES[method][1](ts, v)
+def polar_space_to_tangent(ts: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return polar_to_tangent(v, ts)
 
 
-def light_to_tangent(method: str, ts, l, h):
-    """(L'', H''); H'' = 0 where H = 0 (L = -V), as tangent_space_pars.glsl does."""
-    if method in LIGHT_TO_TANGENT:
-        return LIGHT_TO_TANGENT[method](ts)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        h_t = np.where((dot(h, h) > 0.0)[..., None], to_tangent(method, ts, h), 0.0)
-    return to_tangent(method, ts, l), h_t
+def polar_stable_space(s: Any, scene: Any) -> np.ndarray:
+    return polar_sincos(s.normal)
+
+
+def polar_stable_space_to_tangent(ts: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return polar_stable_to_tangent(v, ts)
+
+
+def polar_safe_space(s: Any, scene: Any) -> tuple[np.ndarray, np.ndarray]:
+    rotation = _polar_rotation(scene)
+    return rotation, polar_safe_sincos(s.normal, rotation)
+
+
+def polar_safe_space_to_tangent(ts: tuple[np.ndarray, np.ndarray], v: np.ndarray) -> np.ndarray:
+    return polar_safe_to_tangent(v, ts[1], ts[0])
+
+
+def normal_space(s: Any, scene: Any) -> np.ndarray:
+    """flat and fetch: the frame is N alone."""
+    return s.normal

@@ -1,6 +1,6 @@
 // Blinn-Phong in tangent space, the paper's lighting model:
 //   I = I_a C + I_l (k_d C max(0, N'.L'') + k_s max(0, N'.H'')^n)
-// Light below the geometric horizon (L''.z <= 0) adds neither term.
+// Light below the geometric horizon (L''.z <= 0; in world space N.L <= 0) adds neither term.
 
 struct Surface {
     vec3 base;       // C, linear
@@ -16,12 +16,17 @@ vec3 halfway(vec3 l, vec3 v) {
     return len2 > 1e-12 ? h * inversesqrt(len2) : vec3(0.0);
 }
 
-vec3 blinn_phong(vec3 n_map, vec3 l_t, vec3 h_t, Surface s, float intensity, float ambient) {
+// Any space: n, l, h in the same frame; `lit` is the horizon gate.
+vec3 blinn_phong_gated(vec3 n, vec3 l, vec3 h, bool lit, Surface s, float intensity, float ambient) {
     vec3 c = ambient * s.base;
-    if (l_t.z > 0.0) {  // a comparison, not a multiply, so a NaN from an undefined H never leaks
-        float diffuse = max(dot(n_map, l_t), 0.0);
-        float specular = pow(max(dot(n_map, h_t), 0.0), s.shininess);
+    if (lit) {  // a comparison, not a multiply, so a NaN from an undefined H never leaks
+        float diffuse = max(dot(n, l), 0.0);
+        float specular = pow(max(dot(n, h), 0.0), s.shininess);
         c += intensity * (s.kd * s.base * diffuse + s.ks * specular);
     }
     return c;
+}
+
+vec3 blinn_phong(vec3 n_map, vec3 l_t, vec3 h_t, Surface s, float intensity, float ambient) {
+    return blinn_phong_gated(n_map, l_t, h_t, l_t.z > 0.0, s, intensity, ambient);
 }

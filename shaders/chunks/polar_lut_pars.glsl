@@ -3,7 +3,7 @@
 // u_trig_table is one row of N texels, RG = (sin, cos) of theta_i = -2pi + 4pi (i + 0.5) / N,
 // so u = theta / (4pi) + 0.5 covers [-2pi, 2pi), the range of d = beta_v - beta_n; GL_REPEAT
 // wraps the ends onto the next period (the table holds two whole periods). Nearest or linear
-// filtering is the method's choice (methods.py); level 0 only, so no derivatives are needed.
+// filtering is the method's choice (methods/registry.py); level 0 only, so no derivatives are needed.
 
 uniform sampler2D u_trig_table;
 

@@ -4,7 +4,7 @@
 //   v''.x = cos(alpha_v) sin(d)
 //   v''.y = sin(alpha_v) cos(alpha_n) - cos(d) cos(alpha_v) sin(alpha_n)
 //   v''.z = sin(alpha_v) sin(alpha_n) + cos(d) cos(alpha_v) cos(alpha_n)
-// Its implied frame is latitude/longitude around world +Y (see METHOD.md).
+// Its implied frame is latitude/longitude around world +Y (docs/method.md).
 
 vec2 polar_angles(vec3 v) {
     return vec2(asin(clamp(v.y, -1.0, 1.0)), atan(v.x, v.z));  // clamp: |y| can round past 1

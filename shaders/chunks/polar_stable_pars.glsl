@@ -1,4 +1,4 @@
-// Eq. 5 in a better-conditioned form (hard case 4). The rotation is the paper's,
+// Eq. 5 in a better-conditioned form (hard case 4, docs/hard_cases.md). The rotation is the paper's,
 // v'' = Rx(alpha_n) Ry(beta_n) v, but the angles are carried as their sines and cosines,
 // read off N without asin or atan2:
 //   sin(alpha_n) = n.y   cos(alpha_n) = length(n.xz)   (sin, cos)(beta_n) = n.xz / length(n.xz)

@@ -1,4 +1,9 @@
-// Dispatch: one TangentSpace per method, built once per fragment, then applied to L and H.
+// Dispatch: one TangentSpace per method, built once per fragment, then applied to L and H
+// (to_tangent), or, under SHADE_IN_WORLD, to the map's normal (normal_to_world; to_tangent then
+// only feeds the L'' output). A method whose L'' and H'' come from elsewhere (interpolated per
+// vertex) defines its own light_to_tangent and OWN_LIGHT_TO_TANGENT. Every METHOD_* define here
+// belongs to one record in polarbump_gl/methods/registry.py, and each branch includes that
+// record's chunk (tests/test_method_records.py checks both).
 
 #if defined(METHOD_TBN)
 #include "chunks/tbn_pars.glsl"
@@ -6,13 +11,45 @@ struct TangentSpace { mat3 tbn; };
 TangentSpace tangent_space(vec3 n, vec4 tangent) { return TangentSpace(tbn_frame(n, tangent)); }
 vec3 to_tangent(TangentSpace ts, vec3 v) { return tbn_to_tangent(ts.tbn, v); }
 
+#elif defined(METHOD_TBN_WORLD)
+#include "chunks/tbn_pars.glsl"
+#include "chunks/tbn_world_pars.glsl"
+struct TangentSpace { mat3 tbn; };
+TangentSpace tangent_space(vec3 n, vec4 tangent) { return TangentSpace(tbn_frame(n, tangent)); }
+vec3 normal_to_world(TangentSpace ts, vec3 n_map) { return tbn_to_world(ts.tbn, n_map); }
+vec3 to_tangent(TangentSpace ts, vec3 v) { return tbn_to_tangent(ts.tbn, v); }
+
+#elif defined(METHOD_TBN_VERTEX)
+#include "chunks/tbn_pars.glsl"
+#include "chunks/tbn_vertex_pars.glsl"
+// L and H in tangent space, interpolated from the vertices (scene.vert), face-flipped.
+struct TangentSpace { vec3 l_t; vec3 h_t; };
+TangentSpace tangent_space(vec3 l_t, vec3 h_t) { return TangentSpace(l_t, h_t); }
+#define OWN_LIGHT_TO_TANGENT
+void light_to_tangent(TangentSpace ts, vec3 l, vec3 h, out vec3 l_t, out vec3 h_t) {
+    l_t = normalize(ts.l_t);  // never zero: L is a unit vector at every vertex
+    h_t = renormalize_or_zero(ts.h_t);
+}
+
+#elif defined(METHOD_POLAR_WORLD)
+#include "chunks/polar_world_pars.glsl"
+struct TangentSpace { vec3 n; PolarWorldChart chart; float w; };
+TangentSpace tangent_space(vec3 n, vec4 twists, float w) {
+#ifdef DOUBLE_SIDED
+    // as polar-twist: in the polar frame of -N, T_p flips and B_p stays, so g -> -g, w -> -w
+    if (!gl_FrontFacing) { twists.yw = -twists.yw; w = -w; }
+#endif
+    return TangentSpace(n, polar_world_chart(n, twists), w);
+}
+vec3 normal_to_world(TangentSpace ts, vec3 n_map) { return polar_world_to_world(ts.n, ts.chart, ts.w, n_map); }
+vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_world_to_tangent(ts.n, ts.chart, ts.w, v); }
+
 #elif defined(METHOD_POLAR)
 #include "chunks/polar_pars.glsl"
 struct TangentSpace { vec2 angles_n; };
 TangentSpace tangent_space(vec3 n) { return TangentSpace(polar_angles(n)); }
 vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_to_tangent(v, ts.angles_n); }
 
-// -- hard-case variants (issue 4) go here --
 #elif defined(METHOD_POLAR_STABLE)
 #include "chunks/polar_stable_pars.glsl"
 struct TangentSpace { vec4 sc_n; };  // sin/cos of alpha_N and beta_N
@@ -40,7 +77,6 @@ vec3 to_tangent(TangentSpace ts, vec3 v) {
     return twist_to_uv(polar_stable_to_tangent(ts.chart.rotation * v, ts.chart.sc_n), ts.chart.twist, ts.w);
 }
 
-// -- benchmark variants (issue 5) go here --
 #elif defined(METHOD_FLAT)
 // No normal map (NO_NORMAL_MAP makes N' = +Z), so only N.v matters and no frame is built.
 struct TangentSpace { vec3 n; };
@@ -82,6 +118,11 @@ vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_lut_to_tangent(v, ts.ang
 // per fragment, so this method has no to_tangent(ts, v), only light_to_tangent below.
 struct TangentSpace { vec2 angles_n; vec4 angles_lh; };
 TangentSpace tangent_space(vec2 angles_n, vec4 angles_lh) { return TangentSpace(angles_n, angles_lh); }
+#define OWN_LIGHT_TO_TANGENT
+void light_to_tangent(TangentSpace ts, vec3 l, vec3 h, out vec3 l_t, out vec3 h_t) {
+    l_t = polar_angles_to_tangent(ts.angles_lh.xy, ts.angles_n);
+    h_t = polar_angles_to_tangent(ts.angles_lh.zw, ts.angles_n);  // H per vertex: never zero there
+}
 
 #else
 #error "no METHOD_* define"
@@ -89,12 +130,9 @@ TangentSpace tangent_space(vec2 angles_n, vec4 angles_lh) { return TangentSpace(
 
 // L'' and H'' for main(). H is zero when L = -V: then H'' = 0 (no specular), and no method
 // is asked to rotate a zero vector (eq. 5 would turn it into a unit one).
+#ifndef OWN_LIGHT_TO_TANGENT
 void light_to_tangent(TangentSpace ts, vec3 l, vec3 h, out vec3 l_t, out vec3 h_t) {
-#if defined(METHOD_POLAR_VERTEX)
-    l_t = polar_angles_to_tangent(ts.angles_lh.xy, ts.angles_n);
-    h_t = polar_angles_to_tangent(ts.angles_lh.zw, ts.angles_n);  // H per vertex: never zero there
-#else
     l_t = to_tangent(ts, l);
     h_t = dot(h, h) > 0.0 ? to_tangent(ts, h) : vec3(0.0);
-#endif
 }
+#endif

@@ -32,7 +32,7 @@ from polarbump_gl.gl.renderer import Frame, Renderer, set_uniforms
 from polarbump_gl.methods.registry import METHODS, get_method
 from polarbump_gl.metrics import error_stats, pixel_error
 from polarbump_gl.reference import frame as reference
-from polarbump_gl.reference import shading
+from polarbump_gl.reference import kernels, shading
 from polarbump_gl.resources import CHECKOUT_DIR
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light
@@ -171,8 +171,8 @@ def stats_levels(gl: Frame, ref: Frame) -> dict:
 def frame_rows(method: str, scene: Scene, s: reference.Surface) -> np.ndarray:
     """(P, 3, 3) the method's tangent frame per pixel, rows T, B, N in world space (float64
     reference): to_tangent is linear, so to_tangent(e_j) is column j of [T; B; N]."""
-    ts = shading.tangent_space(method, s, scene)
-    cols = [shading.to_tangent(method, ts, np.broadcast_to(e, s.normal.shape)) for e in np.eye(3)]
+    ts = kernels.tangent_space(method, s, scene)
+    cols = [kernels.to_tangent(method, ts, np.broadcast_to(e, s.normal.shape)) for e in np.eye(3)]
     return np.stack(cols, axis=-1)
 
 
@@ -495,8 +495,8 @@ def case5_horizon(renderer) -> dict:
             "impl_max_levels": round(error_stats(gl, ref)["all"]["max_levels"], 3),
         }
     # what the gate prevents: bumps beyond the terminator that face the light
-    ts = shading.tangent_space("tbn", s, sc)
-    l_t = shading.to_tangent("tbn", ts, np.broadcast_to(sc.light.direction, s.normal.shape))
+    ts = kernels.tangent_space("tbn", s, sc)
+    l_t = kernels.to_tangent("tbn", ts, np.broadcast_to(sc.light.direction, s.normal.shape))
     n_map = shading.sample_normal(sc.material.normal_map, s.uv)
     ungated = np.maximum(shading.dot(n_map, l_t), 0.0) * sc.material.kd * base.max()
     beyond = n_dot_l < 0

@@ -1,0 +1,149 @@
+"""float64 mirror of the methods that shade in world space or light per vertex:
+tbn_world_pars.glsl, tbn_vertex_pars.glsl, polar_world_pars.glsl and their part of
+method_vertex_pars.glsl, function by function with the same names (see shading.py).
+
+Per-vertex stages are evaluated on the mesh's vertices in float64 and interpolated with the
+pixel's barycentrics, as GL interpolates the varyings.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from polarbump_gl.geometry.polar_frame import PolarAxis, polar_axis
+from polarbump_gl.geometry.tangents import tangents_for
+from polarbump_gl.geometry.vectors import dot, normalize
+from polarbump_gl.methods.attributes import TWIST_OFFSET, packed_twist
+from polarbump_gl.reference.shading import front_facing, halfway, tbn_frame
+
+# polar-world draws one chart when every vertex normal is this far from +-A: the same
+# guarantee two charts give every fragment ((N.A)^2 + (N.A2)^2 <= 1 puts one axis 45 degrees away).
+ONE_CHART_MIN_DEG = 45.0
+
+
+def _interp(s: Any, per_vertex: np.ndarray, corners: np.ndarray) -> np.ndarray:
+    return np.einsum("pk,pkc->pc", s.bary, per_vertex[corners])
+
+
+def _face_sign(s: Any, scene: Any) -> np.ndarray:
+    """(P, 1) +1, or -1 on back faces of a DOUBLE_SIDED material (scene.frag's `face`)."""
+    if not scene.material.double_sided:
+        return np.ones((len(s.triangle), 1))
+    return np.where(front_facing(s, scene), 1.0, -1.0)[:, None]
+
+
+# -- tbn_world_pars.glsl ------------------------------------------------------------------
+def tbn_to_world(tbn: np.ndarray, n_map: np.ndarray) -> np.ndarray:
+    with np.errstate(invalid="ignore"):
+        return normalize(np.einsum("...ij,...j->...i", tbn, n_map))
+
+
+# -- tbn_vertex_pars.glsl -----------------------------------------------------------------
+def tbn_light_at_vertex(
+    n: np.ndarray, tangent: np.ndarray, l: np.ndarray, h: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    tbn = tbn_frame(n, tangent)
+    return np.einsum("...ij,...i->...j", tbn, l), np.einsum("...ij,...i->...j", tbn, h)
+
+
+def renormalize_or_zero(v: np.ndarray) -> np.ndarray:
+    len2 = dot(v, v)[..., None]
+    return np.where(len2 > 1e-12, v / np.sqrt(np.where(len2 > 1e-12, len2, 1.0)), 0.0)
+
+
+def tbn_vertex_space(s: Any, scene: Any) -> tuple[np.ndarray, np.ndarray]:
+    """method_vertex() of METHOD_TBN_VERTEX per vertex, interpolated, face-flipped."""
+    mesh = scene.mesh
+    l = np.broadcast_to(np.asarray(scene.light.direction, dtype=np.float64), mesh.positions.shape)
+    h = halfway(l, normalize(scene.camera.eye - mesh.positions))
+    l_t, h_t = tbn_light_at_vertex(normalize(mesh.normals), tangents_for(mesh), l, h)
+    corners, sign = mesh.indices[s.triangle], _face_sign(s, scene)
+    return sign * _interp(s, l_t, corners), sign * _interp(s, h_t, corners)
+
+
+def tbn_vertex_light_to_tangent(ts: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    return normalize(ts[0]), renormalize_or_zero(ts[1])
+
+
+# -- polar_world_pars.glsl ----------------------------------------------------------------
+def polar_world_one_chart(axes: PolarAxis) -> bool:
+    return axes.min_angle_deg >= ONE_CHART_MIN_DEG
+
+
+def polar_world_decode(packed: np.ndarray) -> np.ndarray:
+    """(V,) stored floats -> (V, 3) (cos g, sin g, w)."""
+    g = np.abs(packed) - TWIST_OFFSET
+    return np.column_stack([np.cos(g), np.sin(g), np.where(packed < 0.0, -1.0, 1.0)])
+
+
+def polar_world_rechart(n: np.ndarray, cs: np.ndarray, axis: np.ndarray, axis2: np.ndarray) -> np.ndarray:
+    t_p = normalize(np.cross(axis, n))
+    t = cs[..., 0:1] * t_p + cs[..., 1:2] * np.cross(n, t_p)
+    t_p2 = normalize(np.cross(axis2, n))
+    return np.stack([dot(t, t_p2), dot(t, np.cross(n, t_p2))], axis=-1)
+
+
+def polar_world_chart(
+    n: np.ndarray, twists: np.ndarray, axes: PolarAxis, one_chart: bool
+) -> tuple[np.ndarray, np.ndarray]:
+    """(axis (P, 3), twist (P, 2)): the chart whose axis is farther from N."""
+    if one_chart:
+        return np.broadcast_to(axes.axis, n.shape), twists[:, :2]
+    second = np.abs(n @ axes.axis) > np.abs(n @ axes.axis2)
+    return np.where(second[:, None], axes.axis2, axes.axis), np.where(second[:, None], twists[:, 2:], twists[:, :2])
+
+
+def polar_world_to_world(
+    n: np.ndarray, axis: np.ndarray, twist: np.ndarray, w: np.ndarray, n_map: np.ndarray
+) -> np.ndarray:
+    c = np.cross(axis, n)
+    d = np.cross(n, c)
+    len2 = (dot(c, c) * dot(twist, twist))[..., None]
+    wy = w * n_map[..., 1]
+    a = (n_map[..., 0] * twist[..., 0] - wy * twist[..., 1])[..., None]
+    b = (n_map[..., 0] * twist[..., 1] + wy * twist[..., 0])[..., None]
+    out = (a * c + b * d) / np.sqrt(np.where(len2 > 1e-12, len2, 1.0)) + n_map[..., 2:3] * n
+    return np.where(len2 > 1e-12, out, n)
+
+
+def polar_world_to_tangent(
+    n: np.ndarray, axis: np.ndarray, twist: np.ndarray, w: np.ndarray, v: np.ndarray
+) -> np.ndarray:
+    c = np.cross(axis, n)
+    len2 = (dot(c, c) * dot(twist, twist))[..., None]
+    k = np.where(len2 > 1e-12, 1.0 / np.sqrt(np.where(len2 > 1e-12, len2, 1.0)), 0.0)
+    p = np.stack([dot(c, v), dot(np.cross(n, c), v)], axis=-1) * k
+    t = twist
+    return np.stack(
+        [t[..., 0] * p[..., 0] + t[..., 1] * p[..., 1], w * (t[..., 0] * p[..., 1] - t[..., 1] * p[..., 0]), dot(n, v)],
+        axis=-1,
+    )
+
+
+def polar_world_space(s: Any, scene: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(N, chart axis, chart twist, w) per pixel: method_vertex() of METHOD_POLAR_WORLD on the
+    float32 value GL is given, interpolated, then tangent_space()'s DOUBLE_SIDED flip and chart."""
+    mesh = scene.mesh
+    axes = polar_axis(mesh)
+    one = polar_world_one_chart(axes)
+    cs = polar_world_decode(packed_twist(mesh)[:, 0].astype(np.float32).astype(np.float64))
+    second = np.zeros_like(cs[:, :2]) if one else polar_world_rechart(normalize(mesh.normals), cs, axes.axis, axes.axis2)
+    corners = mesh.indices[s.triangle]
+    twists = _interp(s, np.hstack([cs[:, :2], second]), corners)
+    w = _interp(s, cs[:, 2:3], corners)[:, 0]
+    if scene.material.double_sided:
+        back = ~front_facing(s, scene)
+        twists = np.where(back[:, None], twists * [1.0, -1.0, 1.0, -1.0], twists)
+        w = np.where(back, -w, w)
+    axis, twist = polar_world_chart(s.normal, twists, axes, one)
+    return s.normal, axis, twist, w
+
+
+def polar_world_space_to_world(ts: tuple, n_map: np.ndarray) -> np.ndarray:
+    return polar_world_to_world(*ts, n_map)
+
+
+def polar_world_space_to_tangent(ts: tuple, v: np.ndarray) -> np.ndarray:
+    return polar_world_to_tangent(*ts, np.broadcast_to(v, ts[0].shape))
