@@ -19,10 +19,16 @@ in vec4 v_tangent;
 #endif
 #ifdef HAS_TWIST
 in vec4 v_twist;       // polar-twist: (cos, sin) of the twist in two charts
+#endif
+#ifdef HAS_HANDEDNESS
 in float v_handedness; // and w
 #endif
 #ifdef HAS_TWIST_ANGLE
-in vec4 v_polar_twist;  // polar-world: (cos, sin) of the twist per chart
+#ifdef POLAR_ONE_CHART
+in vec2 v_polar_twist;  // polar-world: (cos, sin) of the twist on its one chart
+#else
+in vec4 v_polar_twist;  // polar-world: (cos, sin) of the twist on two charts
+#endif
 in float v_polar_w;     // and w
 #endif
 #ifdef METHOD_TBN_VERTEX

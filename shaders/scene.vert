@@ -14,15 +14,21 @@ out vec4 v_tangent;
 #ifdef HAS_TWIST
 // polar-twist (polar_frame.py): (cos, sin) of the twist in two charts, and w
 in vec4 in_twist;
-in float in_handedness;
 out vec4 v_twist;
+#endif
+#ifdef HAS_HANDEDNESS
+in float in_handedness;
 out float v_handedness;
 #endif
 
 #ifdef HAS_TWIST_ANGLE
 // polar-world (chunks/polar_world_pars.glsl): w (g + TWIST_OFFSET), one float
 in float in_twist_angle;
-out vec4 v_polar_twist;  // (cos, sin) of the twist on chart A, and on chart A2 unless POLAR_ONE_CHART
+#ifdef POLAR_ONE_CHART
+out vec2 v_polar_twist;  // (cos, sin) of the twist on chart A
+#else
+out vec4 v_polar_twist;  // and on chart A2
+#endif
 out float v_polar_w;
 #endif
 
@@ -58,6 +64,8 @@ void main() {
 #endif
 #ifdef HAS_TWIST
     v_twist = in_twist;
+#endif
+#ifdef HAS_HANDEDNESS
     v_handedness = in_handedness;
 #endif
 #ifdef METHOD_POLAR_VERTEX

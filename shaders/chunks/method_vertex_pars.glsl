@@ -20,7 +20,7 @@ void method_vertex() {
 void method_vertex() {
     vec3 cs = polar_world_decode(in_twist_angle);
 #ifdef POLAR_ONE_CHART
-    v_polar_twist = vec4(cs.xy, 0.0, 0.0);
+    v_polar_twist = cs.xy;
 #else
     v_polar_twist = vec4(cs.xy, polar_world_rechart(normalize(in_normal), cs.xy, u_polar_axis, u_polar_axis2));
 #endif

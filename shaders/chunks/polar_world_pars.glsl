@@ -18,7 +18,10 @@
 const float TWIST_OFFSET = 4.0;  // > pi, so the sign of the stored value is always w's
 
 uniform vec3 u_polar_axis;
-#ifndef POLAR_ONE_CHART
+#ifdef POLAR_ONE_CHART
+#define PolarTwists vec2  // (cos, sin) on chart A: the varying carries nothing else
+#else
+#define PolarTwists vec4  // xy on chart A, zw on chart A2
 uniform vec3 u_polar_axis2;
 #endif
 
@@ -38,7 +41,17 @@ vec2 polar_world_rechart(vec3 n, vec2 cs, vec3 axis, vec3 axis2) {
 
 struct PolarWorldChart { vec3 axis; vec2 twist; };
 
-PolarWorldChart polar_world_chart(vec3 n, vec4 twists) {
+// DOUBLE_SIDED back faces: in the polar frame of -N, T_p flips and B_p stays, so g -> -g
+// (as polar-twist); w -> -w keeps B = w cross(N, T).
+PolarTwists polar_world_back_face(PolarTwists twists) {
+#ifdef POLAR_ONE_CHART
+    return vec2(twists.x, -twists.y);
+#else
+    return vec4(twists.x, -twists.y, twists.z, -twists.w);
+#endif
+}
+
+PolarWorldChart polar_world_chart(vec3 n, PolarTwists twists) {
 #ifdef POLAR_ONE_CHART
     return PolarWorldChart(u_polar_axis, twists.xy);
 #else

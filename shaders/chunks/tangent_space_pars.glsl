@@ -34,10 +34,9 @@ void light_to_tangent(TangentSpace ts, vec3 l, vec3 h, out vec3 l_t, out vec3 h_
 #elif defined(METHOD_POLAR_WORLD)
 #include "chunks/polar_world_pars.glsl"
 struct TangentSpace { vec3 n; PolarWorldChart chart; float w; };
-TangentSpace tangent_space(vec3 n, vec4 twists, float w) {
+TangentSpace tangent_space(vec3 n, PolarTwists twists, float w) {
 #ifdef DOUBLE_SIDED
-    // as polar-twist: in the polar frame of -N, T_p flips and B_p stays, so g -> -g, w -> -w
-    if (!gl_FrontFacing) { twists.yw = -twists.yw; w = -w; }
+    if (!gl_FrontFacing) { twists = polar_world_back_face(twists); w = -w; }
 #endif
     return TangentSpace(n, polar_world_chart(n, twists), w);
 }
