@@ -30,17 +30,19 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(
         prog="python -m tests.make_goldens", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    ap.add_argument("--methods", help="comma list: only re-measure these methods' bounds (others kept)")
+    ap.add_argument(
+        "--methods", help="comma list: only re-measure these methods' bounds and rewrite their goldens (others kept)"
+    )
     args = ap.parse_args(argv)
     renderer = Renderer()
     regress.GOLDEN_DIR.mkdir(parents=True, exist_ok=True)
-    if not args.methods:
-        for scene_name, method in regress.GOLDEN_CASES:
+    chosen = args.methods.split(",") if args.methods else list(METHODS)
+    for scene_name, method in regress.GOLDEN_CASES:
+        if method in chosen:
             path = regress.golden_path(scene_name, method)
             Image.fromarray(regress.golden_render(renderer, scene_name, method)).save(path, optimize=True)
             print(f"wrote {path}")
     bounds = regress.load_bounds()
-    chosen = args.methods.split(",") if args.methods else list(METHODS)
     for scene_name in regress.SCENES:
         for method in chosen:
             m = regress.measure(renderer, scene_name, method)

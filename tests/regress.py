@@ -18,7 +18,9 @@ BOUNDS_FILE = GOLDEN_DIR / "method_bounds.json"
 FAILURE_DIR = Path(__file__).resolve().parent.parent / "test-failures"
 SIZE = (160, 120)
 SCENES = ["default", "sphere-equator", "sphere-pole", "plane", "torus", "mirrored", "tangents"]
-GOLDEN_CASES = [(s, m) for s in ("default", "sphere-pole", "torus", "mirrored") for m in ("tbn", "polar")]
+# the paper's two methods, and the baselines users run and the correct polar method against them
+GOLDEN_METHODS = ("tbn", "polar", "tbn-world", "tbn-vertex", "polar-world")
+GOLDEN_CASES = [(s, m) for s in ("default", "sphere-pole", "torus", "mirrored") for m in GOLDEN_METHODS]
 
 _scene_cache: dict = {}
 
