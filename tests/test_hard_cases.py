@@ -1,4 +1,4 @@
-"""Hard cases of the paper's formulas (issue 4), one named test per case, on the figures that
+"""Hard cases of the paper's formulas, one named test per case, on the figures that
 python -m polarbump_gl.tools.hard_cases.cases prints and docs/hard_cases.md tabulates.
 
 Units: "levels" are linear intensity x 255 (compare.py); vector errors are absolute, float32
@@ -111,7 +111,7 @@ def test_case4_near_y_asin_loses_the_horizontal_part_polar_stable_keeps_it(case)
         assert r[key]["polar-stable"]["max_err"] < F32
         assert r[key]["polar"]["max_err"] > 1e-4  # more than the whole 1e-4 horizontal part
     ex = r["example_L''"]
-    assert abs(ex["polar"][0]) < 1e-6  # METHOD.md: 4e-8 instead of 1e-4
+    assert abs(ex["polar"][0]) < 1e-6  # docs/method.md: 4e-8 instead of 1e-4
     assert abs(ex["polar-stable"][0] - 1e-4) < 1e-10  # exact to float32 rounding of 1e-4
     frame = r["render_light_1e-4_from_Y"]
     assert frame["polar-stable"]["L''_max_angle_deg"] < 1e-3

@@ -35,7 +35,10 @@ def dispatch_branches() -> dict[str, str]:
     text = _text(DISPATCH)
     text = text[: text.index("#else\n#error")]
     marks = list(_BRANCH.finditer(text))
-    return {m.group(1): text[m.end() : (marks[i + 1].start() if i + 1 < len(marks) else len(text))] for i, m in enumerate(marks)}
+    return {
+        m.group(1): text[m.end() : (marks[i + 1].start() if i + 1 < len(marks) else len(text))]
+        for i, m in enumerate(marks)
+    }
 
 
 def record_problems(m: Method) -> list[str]:
@@ -78,8 +81,7 @@ def record_problems(m: Method) -> list[str]:
     missing = [s for s in regress.SCENES if m.name not in bounds.get(s, {})]
     if missing:
         problems.append(
-            f"{m.name}: no committed bounds on {', '.join(missing)} "
-            f"(python -m tests.make_goldens --methods {m.name})"
+            f"{m.name}: no committed bounds on {', '.join(missing)} (python -m tests.make_goldens --methods {m.name})"
         )
     return problems
 
@@ -134,14 +136,20 @@ def test_polar_world_charts_follow_the_mesh():
 def _variants(m: Method):
     """Every define set the renderer can build for `m`, except those tests/test_render.py
     compiles already (single-sided, no per-mesh flag)."""
-    flag_sets = [()] + [c for r in range(1, len(m.variant_flags) + 1) for c in itertools.combinations(m.variant_flags, r)]
+    flag_sets = [()] + [
+        c for r in range(1, len(m.variant_flags) + 1) for c in itertools.combinations(m.variant_flags, r)
+    ]
     for flags, base_map, write_light_t, double_sided in itertools.product(
         flag_sets, (False, True), (False, True), (False, True)
     ):
         if flags or double_sided:
-            yield flags, Material(
-                base_color_map=np.ones((1, 1, 3), np.float32) if base_map else None, double_sided=double_sided
-            ), write_light_t
+            yield (
+                flags,
+                Material(
+                    base_color_map=np.ones((1, 1, 3), np.float32) if base_map else None, double_sided=double_sided
+                ),
+                write_light_t,
+            )
 
 
 @pytest.mark.gl

@@ -11,7 +11,7 @@ def _random_unit(rng, n):
 
 
 def _rotation(alpha_n, beta_n):
-    """R = Rx(alpha_n) Ry(beta_n): the rotation METHOD.md derives eq. 5 from."""
+    """R = Rx(alpha_n) Ry(beta_n): the rotation docs/method.md derives eq. 5 from."""
     ca, sa, cb, sb = np.cos(alpha_n), np.sin(alpha_n), np.cos(beta_n), np.sin(beta_n)
     ry = np.array([[cb, 0, -sb], [0, 1, 0], [sb, 0, cb]])
     rx = np.array([[1, 0, 0], [0, ca, -sa], [0, sa, ca]])

@@ -4,8 +4,10 @@ import numpy as np
 import pytest
 from PIL import Image
 
+from polarbump_gl.gl.renderer import bytes_per_vertex
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.metrics import TOLERANCE
+from polarbump_gl.tools import validation
 
 from . import regress
 
@@ -109,3 +111,38 @@ def test_golden_frames(renderer, scene_name, method, request):
         f"GL frame moved from tests/goldens/{scene_name}_{method}.png (max {diff.max()} levels); "
         "if deliberate, regenerate with python -m tests.make_goldens"
     )
+
+
+@pytest.mark.parametrize("scene_name", regress.SCENES)
+def test_world_space_methods_equal_tbn(measured, scene_name):
+    """tbn-world is tbn with the map's normal taken out instead of L and H in, and polar-world
+    the twisted polar frame used the same way: both shade like tbn."""
+    for method in ("tbn-world", "polar-world"):
+        m = measured(scene_name, method)
+        # float32 against float64 on the same pixels: half a level at p99.9 is float32 shading
+        # rounding with a specular exponent, far below any frame difference (tens of levels)
+        assert m["implementation"]["all"]["p99_9_levels"] <= 0.5
+        # the bar the benchmark sets for "within the reference": one 8-bit level at p99
+        assert m["method"]["all"]["p99_levels"] <= 1.0, (method, m["method"]["all"])
+    # tbn-world's frame is tbn's and orthonormal: only float32 rounding separates them
+    assert measured(scene_name, "tbn-world")["method"]["all"]["p99_9_levels"] <= 0.1
+
+
+def test_tbn_vertex_error_is_the_interpolated_halfway_vector(measured):
+    """tbn-vertex matches its own per-vertex mirror, and differs from tbn where H turns fast
+    across a triangle: near the eye-facing pole of sphere-pole, tens of levels at p99.9."""
+    m = measured("sphere-pole", "tbn-vertex")
+    assert m["implementation"]["all"]["p99_9_levels"] <= 0.5  # float32 rounding, as above
+    assert m["method"]["all"]["p99_9_levels"] > 10.0
+    assert measured("plane", "tbn-vertex")["method"]["all"]["p99_9_levels"] < 1.0  # flat: H barely turns
+
+
+def test_polar_world_buffer_is_smaller_than_tbn_world():
+    assert bytes_per_vertex(METHODS["tbn-world"]) == 48  # position 12 + normal 12 + uv 8 + tangent 16
+    assert bytes_per_vertex(METHODS["polar-world"]) == 36  # + one float: the twist, w in its sign
+
+
+def test_polar_world_passes_the_validation_islands(renderer):
+    """The validation scene's 8 turned and mirrored UV islands shade like the real hemisphere."""
+    figs = validation.measure(renderer, [METHODS["polar-world"], METHODS["tbn-world"]])
+    assert len(figs) == 16 and all(f.passed for f in figs), [(f.method, f.variant, f.quad_max) for f in figs]

@@ -1,7 +1,7 @@
 """The sine/cosine table of the polar-lut variants (shaders/chunks/polar_lut_pars.glsl).
 
 One row of N texels, RG = (sin, cos) of theta_i = -2pi + 4pi (i + 0.5) / N: the range
-[-2pi, 2pi) of d = beta_v - beta_n, as METHOD.md measured the tables. The GLSL maps
+[-2pi, 2pi) of d = beta_v - beta_n, as docs/method.md records the tables. The GLSL maps
 theta to u = theta / (4pi) + 0.5; the NumPy mirror below reads the same float32 texels the
 same way, so the reference shows the table's cost and not a different table.
 """

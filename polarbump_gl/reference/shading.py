@@ -8,14 +8,12 @@ dispatches on the record. The per-vertex, world-space methods are in shading_wor
 
 from __future__ import annotations
 
-import numpy as np
-
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
+
 from polarbump_gl.geometry.polar_frame import PolarAxis, polar_axis
-from polarbump_gl.geometry.trig_table import FILTERS as _LUT_FILTERS
-from polarbump_gl.geometry.trig_table import SIZES as _LUT_SIZES
 from polarbump_gl.geometry.trig_table import lookup as _lut_lookup
 from polarbump_gl.geometry.vectors import any_perpendicular, dot, normalize, polar_sincos  # noqa: F401 (mirrors of GLSL functions)
 
@@ -135,9 +133,7 @@ def polar_safe_to_tangent(v: np.ndarray, sc_n: np.ndarray, rotation: np.ndarray)
     return polar_stable_to_tangent(v @ rotation.T, sc_n)
 
 
-def polar_twist_chart(
-    n: np.ndarray, twists: np.ndarray, axes: PolarAxis
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def polar_twist_chart(n: np.ndarray, twists: np.ndarray, axes: PolarAxis) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(rotation per pixel (P, 3, 3), sin/cos (P, 4), twist (P, 2)): the chart farther from N."""
     n1, n2 = n @ axes.rotation.T, n @ axes.rotation2.T
     second = np.abs(n1[..., 1]) > np.abs(n2[..., 1])

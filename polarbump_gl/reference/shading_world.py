@@ -129,7 +129,9 @@ def polar_world_space(s: Any, scene: Any) -> tuple[np.ndarray, np.ndarray, np.nd
     axes = polar_axis(mesh)
     one = polar_world_one_chart(axes)
     cs = polar_world_decode(packed_twist(mesh)[:, 0].astype(np.float32).astype(np.float64))
-    second = np.zeros_like(cs[:, :2]) if one else polar_world_rechart(normalize(mesh.normals), cs, axes.axis, axes.axis2)
+    second = (
+        np.zeros_like(cs[:, :2]) if one else polar_world_rechart(normalize(mesh.normals), cs, axes.axis, axes.axis2)
+    )
     corners = mesh.indices[s.triangle]
     twists = _interp(s, np.hstack([cs[:, :2], second]), corners)
     w = _interp(s, cs[:, 2:3], corners)[:, 0]

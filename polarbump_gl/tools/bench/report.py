@@ -353,7 +353,7 @@ def conclusions(result: dict) -> str:
             + (f"{', '.join(faster)} beat native `polar`" if faster else "no table variant beats native `polar`")
             + "; none removes the asin/atan2 work, which the paper does not tabulate. Their accuracy: nearest "
             "tables cost up to the angle in the tables' L'' column (≈ 3°, 0.8°, 0.2° for 256, 1024, 4096), "
-            "linear ones are indistinguishable from native trig at 8 bits, as METHOD.md measured."
+            "linear ones are indistinguishable from native trig at 8 bits, as docs/method.md records."
         )
     # 4. accuracy
     dense = res_all.get("dense")
@@ -369,12 +369,12 @@ def conclusions(result: dict) -> str:
             txt += (
                 "On `dense`, a UV sphere around +Y, the frames agree and what is left is float32 trig and "
                 "interpolation; on the rotated sphere and the torus the frame is twisted about N against the "
-                "UV frame and the bumps are lit from the wrong side (METHOD.md). "
+                "UV frame and the bumps are lit from the wrong side (docs/method.md). "
             )
         if "polar-twist" in methods:
             tw = {sn: s["results"]["polar-twist"]["method"]["p99"] for sn, s in res_all.items()}
             txt += (
-                "The third rotation of `polar-twist` (issue 4) removes that: its p99 is "
+                "The third rotation of `polar-twist` removes that: its p99 is "
                 + ", ".join(f"{sn} {v:.2f}" for sn, v in tw.items())
                 + " levels. "
             )
@@ -416,7 +416,7 @@ def conclusions(result: dict) -> str:
             break
         if "polar-stable" in found.get("dense", []):
             txt += (
-                " `polar-stable` (issue 4) is the paper's two rotations with their sines and cosines taken "
+                " `polar-stable` is the paper's two rotations with their sines and cosines taken "
                 "straight from the components (cos alpha = hypot(x, z), sin beta = x / cos alpha, ...): no "
                 "asin, atan2, sin or cos at all, which is what makes it cheaper than the TBN matrix here. Its "
                 "error is within one level only where the UV frame is the latitude/longitude frame (`dense`); "

@@ -34,7 +34,7 @@ from polarbump_gl.tools.bench.peers import PyrenderPeer
 FULL_SCENES = ("default", "sphere-pole", "torus", "dense")
 QUICK_SCENES = ("default", "sphere-pole")
 LEVEL = 1.0  # one 8-bit level, 1/255: the bar for "within the reference"
-# The paper's per-vector claim (METHOD.md): eq. 5 vs eq. 1, for L and H together.
+# The paper's per-vector claim (docs/method.md): eq. 5 vs eq. 1, for L and H together.
 PAPER = {
     "polar": {"fmul": 12, "fadd": 6, "lookups": 12, "normalize": 0},
     "tbn": {"fmul": 18, "fadd": 12, "lookups": 0, "normalize": 2},

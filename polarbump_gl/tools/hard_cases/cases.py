@@ -143,7 +143,7 @@ def unit(v):
 
 
 def rotation_matrix(n):
-    """(P, 3, 3) R = Rx(alpha_N) Ry(beta_N) in float64 from a unit N: R N = +Z (METHOD.md)."""
+    """(P, 3, 3) R = Rx(alpha_N) Ry(beta_N) in float64 from a unit N: R N = +Z (docs/method.md)."""
     a = np.arcsin(np.clip(n[:, 1], -1, 1))
     b = np.arctan2(n[:, 0], n[:, 2])
     ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
@@ -439,7 +439,7 @@ def case4_near_y(renderer) -> dict:
                 # err / eps: the share of L's horizontal part (length eps) that is lost
                 row[m] = {"max_err": float(err.max()), "err_over_eps": round(float(err.max() / eps), 4)}
             out[f"{'+' if sign > 0 else '-'}Y eps {eps:g}"] = row
-    # the example in METHOD.md: L = normalize(1e-4, 1, 0), N = +Z: L''.x should be 1e-4 (R = I)
+    # the example in docs/method.md: L = normalize(1e-4, 1, 0), N = +Z: L''.x should be 1e-4 (R = I)
     n1, l1 = np.float32([[0.0, 0.0, 1.0]]), unit(np.array([[1e-4, 1.0, 0.0]])).astype(np.float32)
     out["example_L''"] = {
         m: [float(x) for x in probe_to_tangent(renderer, m, n1, l1)[0]] for m in ("polar", "polar-stable")

@@ -73,7 +73,7 @@ def _summary_4(r):
     return (
         f"L within 1e-4 of +Y, max abs error of L'': polar {_f(e['polar']['max_err'])} "
         f"({_f(e['polar']['err_over_eps'], 1)} x the 1e-4 horizontal part), polar-stable {_f(e['polar-stable']['max_err'])}; "
-        f"METHOD.md's L = (1e-4, 1, 0), N = +Z: L''.x = {_f(r[EXAMPLE]['polar'][0])} (polar) vs "
+        f"docs/method.md's L = (1e-4, 1, 0), N = +Z: L''.x = {_f(r[EXAMPLE]['polar'][0])} (polar) vs "
         f"{_f(r[EXAMPLE]['polar-stable'][0])} (polar-stable, exact {_f(r['example_exact'][0])}); "
         f"llvmpipe asin error up to {_f(r['gl_asin_max_abs_err_rad'])} rad. Frame with that light: L'' angle "
         f"error {_f(r['render_light_1e-4_from_Y']['polar'][ANGLE], 4)} vs "
