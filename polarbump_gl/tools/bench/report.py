@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from polarbump_gl.tools.bench import frontier
 from polarbump_gl.tools.bench import tables as bench
 
 LUT = ("polar-lut256", "polar-lut1024", "polar-lut4096")
@@ -563,6 +564,10 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "## The peer: pyrender",
         "",
         peer_section(result),
+        "",
+        "## The frontier: the baselines users run, and a polar method against them",
+        "",
+        frontier.section(result),
         "",
         "## Conclusions",
         "",
