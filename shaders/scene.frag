@@ -29,7 +29,6 @@ in vec2 v_polar_twist;  // polar-world: (cos, sin) of the twist on its one chart
 #else
 in vec4 v_polar_twist;  // polar-world: (cos, sin) of the twist on two charts
 #endif
-in float v_polar_w;     // and w
 #endif
 #ifdef METHOD_TBN_VERTEX
 in vec3 v_light_t;      // tbn-vertex: L and H in tangent space, per vertex
@@ -77,7 +76,7 @@ void main() {
 #elif defined(HAS_TWIST)
     TangentSpace ts = tangent_space(n, v_twist, v_handedness);
 #elif defined(HAS_TWIST_ANGLE)
-    TangentSpace ts = tangent_space(n, v_polar_twist, v_polar_w);
+    TangentSpace ts = tangent_space(n, v_polar_twist);
 #elif defined(METHOD_TBN_DERIV)
     TangentSpace ts = tangent_space(n, v_position, v_uv);
 #elif defined(METHOD_POLAR_VERTEX)

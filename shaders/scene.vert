@@ -22,14 +22,14 @@ out float v_handedness;
 #endif
 
 #ifdef HAS_TWIST_ANGLE
-// polar-world (chunks/polar_world_pars.glsl): w (g + TWIST_OFFSET), one float
+// polar-world (chunks/polar_world_pars.glsl): w (g + TWIST_OFFSET), one float; w reaches
+// the fragment in the length of the first twist
 in float in_twist_angle;
 #ifdef POLAR_ONE_CHART
 out vec2 v_polar_twist;  // (cos, sin) of the twist on chart A
 #else
 out vec4 v_polar_twist;  // and on chart A2
 #endif
-out float v_polar_w;
 #endif
 
 uniform mat4 u_view_proj;

@@ -79,7 +79,8 @@ def _polar_rotation(scene, both: bool = False) -> dict:
 
 def _polar_axes(scene) -> dict:
     ax = polar_axis(scene.mesh)
-    return {"u_polar_axis": ax.axis, "u_polar_axis2": ax.axis2}
+    frame = np.column_stack([ax.axis, ax.axis2, np.cross(ax.axis, ax.axis2)])  # A, A2, A3 as columns
+    return {"u_polar_axis": ax.axis, "u_polar_axis2": ax.axis2, "u_polar_frame": frame}
 
 
 def _polar_world_flags(scene) -> tuple[str, ...]:

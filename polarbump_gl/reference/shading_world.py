@@ -72,35 +72,56 @@ def polar_world_one_chart(axes: PolarAxis) -> bool:
     return axes.min_angle_deg >= ONE_CHART_MIN_DEG
 
 
-def polar_world_decode(packed: np.ndarray) -> np.ndarray:
-    """(V,) stored floats -> (V, 3) (cos g, sin g, w)."""
-    g = np.abs(packed) - TWIST_OFFSET
-    return np.column_stack([np.cos(g), np.sin(g), np.where(packed < 0.0, -1.0, 1.0)])
+MIRROR_SCALE = 3.0  # polar_world_pars.glsl: w = -1 is carried as the length of chart A's twist
 
 
-def polar_world_rechart(n: np.ndarray, cs: np.ndarray, axis: np.ndarray, axis2: np.ndarray) -> np.ndarray:
-    t_p = normalize(np.cross(axis, n))
-    t = cs[..., 0:1] * t_p + cs[..., 1:2] * np.cross(n, t_p)
-    t_p2 = normalize(np.cross(axis2, n))
-    return np.stack([dot(t, t_p2), dot(t, np.cross(n, t_p2))], axis=-1)
+def polar_world_vertex(stored: np.ndarray, n: np.ndarray, frame: np.ndarray | None) -> np.ndarray:
+    """(V,) stored floats, (V, 3) unit normals -> (V, 2 or 4) twist varyings; frame: columns
+    A, A2, A3, or None for POLAR_ONE_CHART."""
+    g = np.abs(stored) - TWIST_OFFSET
+    cs = np.column_stack([np.cos(g), np.sin(g)])
+    t = np.where((stored < 0.0)[:, None], MIRROR_SCALE * cs, cs)
+    if frame is None:
+        return t
+    p, q, r = (n @ frame).T
+    k2 = p * p * q * q + r * r
+    ok = k2 > 1e-24
+    k = np.where(ok, 1.0 / np.sqrt(np.where(ok, k2, 1.0)), 0.0)
+    dc, ds = np.where(ok, -p * q * k, 1.0), np.where(ok, -r * k, 0.0)
+    return np.column_stack([t, cs[:, 0] * dc - cs[:, 1] * ds, cs[:, 0] * ds + cs[:, 1] * dc])
+
+
+def polar_world_handedness(twists: np.ndarray) -> np.ndarray:
+    return np.where(dot(twists[:, :2], twists[:, :2]) > 2.25, -1.0, 1.0)
 
 
 def polar_world_chart(
     n: np.ndarray, twists: np.ndarray, axes: PolarAxis, one_chart: bool
-) -> tuple[np.ndarray, np.ndarray]:
-    """(axis (P, 3), twist (P, 2)): the chart whose axis is farther from N."""
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(axis (P, 3), A.N (P,), twist (P, 2)): the chart whose axis is farther from N."""
+    p = n @ axes.axis
     if one_chart:
-        return np.broadcast_to(axes.axis, n.shape), twists[:, :2]
-    second = np.abs(n @ axes.axis) > np.abs(n @ axes.axis2)
-    return np.where(second[:, None], axes.axis2, axes.axis), np.where(second[:, None], twists[:, 2:], twists[:, :2])
+        return np.broadcast_to(axes.axis, n.shape), p, twists[:, :2]
+    q = n @ axes.axis2
+    second = np.abs(p) > np.abs(q)
+    return (
+        np.where(second[:, None], axes.axis2, axes.axis),
+        np.where(second, q, p),
+        np.where(second[:, None], twists[:, 2:], twists[:, :2]),
+    )
+
+
+def _frame_and_norm(n: np.ndarray, axis: np.ndarray, axis_n: np.ndarray, twist: np.ndarray):
+    c = np.cross(axis, n)
+    d = axis - axis_n[:, None] * n
+    len2 = ((1.0 - axis_n * axis_n) * dot(twist, twist))[:, None]
+    return c, d, len2
 
 
 def polar_world_to_world(
-    n: np.ndarray, axis: np.ndarray, twist: np.ndarray, w: np.ndarray, n_map: np.ndarray
+    n: np.ndarray, axis: np.ndarray, axis_n: np.ndarray, twist: np.ndarray, w: np.ndarray, n_map: np.ndarray
 ) -> np.ndarray:
-    c = np.cross(axis, n)
-    d = np.cross(n, c)
-    len2 = (dot(c, c) * dot(twist, twist))[..., None]
+    c, d, len2 = _frame_and_norm(n, axis, axis_n, twist)
     wy = w * n_map[..., 1]
     a = (n_map[..., 0] * twist[..., 0] - wy * twist[..., 1])[..., None]
     b = (n_map[..., 0] * twist[..., 1] + wy * twist[..., 0])[..., None]
@@ -109,12 +130,11 @@ def polar_world_to_world(
 
 
 def polar_world_to_tangent(
-    n: np.ndarray, axis: np.ndarray, twist: np.ndarray, w: np.ndarray, v: np.ndarray
+    n: np.ndarray, axis: np.ndarray, axis_n: np.ndarray, twist: np.ndarray, w: np.ndarray, v: np.ndarray
 ) -> np.ndarray:
-    c = np.cross(axis, n)
-    len2 = (dot(c, c) * dot(twist, twist))[..., None]
+    c, d, len2 = _frame_and_norm(n, axis, axis_n, twist)
     k = np.where(len2 > 1e-12, 1.0 / np.sqrt(np.where(len2 > 1e-12, len2, 1.0)), 0.0)
-    p = np.stack([dot(c, v), dot(np.cross(n, c), v)], axis=-1) * k
+    p = np.stack([dot(c, v), dot(d, v)], axis=-1) * k
     t = twist
     return np.stack(
         [t[..., 0] * p[..., 0] + t[..., 1] * p[..., 1], w * (t[..., 0] * p[..., 1] - t[..., 1] * p[..., 0]), dot(n, v)],
@@ -122,25 +142,23 @@ def polar_world_to_tangent(
     )
 
 
-def polar_world_space(s: Any, scene: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """(N, chart axis, chart twist, w) per pixel: method_vertex() of METHOD_POLAR_WORLD on the
-    float32 value GL is given, interpolated, then tangent_space()'s DOUBLE_SIDED flip and chart."""
+def polar_world_space(s: Any, scene: Any) -> tuple[np.ndarray, ...]:
+    """(N, chart axis, A.N, chart twist, w) per pixel: method_vertex() of METHOD_POLAR_WORLD on
+    the float32 value GL is given, interpolated, then tangent_space()'s decode, flip and chart."""
     mesh = scene.mesh
     axes = polar_axis(mesh)
     one = polar_world_one_chart(axes)
-    cs = polar_world_decode(packed_twist(mesh)[:, 0].astype(np.float32).astype(np.float64))
-    second = (
-        np.zeros_like(cs[:, :2]) if one else polar_world_rechart(normalize(mesh.normals), cs, axes.axis, axes.axis2)
-    )
-    corners = mesh.indices[s.triangle]
-    twists = _interp(s, np.hstack([cs[:, :2], second]), corners)
-    w = _interp(s, cs[:, 2:3], corners)[:, 0]
+    frame = None if one else np.column_stack([axes.axis, axes.axis2, np.cross(axes.axis, axes.axis2)])
+    stored = packed_twist(mesh)[:, 0].astype(np.float32).astype(np.float64)
+    twists = _interp(s, polar_world_vertex(stored, normalize(mesh.normals), frame), mesh.indices[s.triangle])
+    w = polar_world_handedness(twists)
     if scene.material.double_sided:
         back = ~front_facing(s, scene)
-        twists = np.where(back[:, None], twists * [1.0, -1.0, 1.0, -1.0], twists)
+        flip = [1.0, -1.0] if one else [1.0, -1.0, 1.0, -1.0]
+        twists = np.where(back[:, None], twists * flip, twists)
         w = np.where(back, -w, w)
-    axis, twist = polar_world_chart(s.normal, twists, axes, one)
-    return s.normal, axis, twist, w
+    axis, axis_n, twist = polar_world_chart(s.normal, twists, axes, one)
+    return s.normal, axis, axis_n, twist, w
 
 
 def polar_world_space_to_world(ts: tuple, n_map: np.ndarray) -> np.ndarray:

@@ -17,13 +17,5 @@ void method_vertex() {
 
 #elif defined(METHOD_POLAR_WORLD)
 #include "chunks/polar_world_pars.glsl"
-void method_vertex() {
-    vec3 cs = polar_world_decode(in_twist_angle);
-#ifdef POLAR_ONE_CHART
-    v_polar_twist = cs.xy;
-#else
-    v_polar_twist = vec4(cs.xy, polar_world_rechart(normalize(in_normal), cs.xy, u_polar_axis, u_polar_axis2));
-#endif
-    v_polar_w = cs.z;
-}
+void method_vertex() { v_polar_twist = polar_world_vertex(in_twist_angle, normalize(in_normal)); }
 #endif

@@ -6,16 +6,21 @@
 // matrix, no asin/atan2 and no angle difference is needed. The twist g onto the UV frame, with w:
 //   T = cos(g) T_p + sin(g) B_p,   B = w (cos(g) B_p - sin(g) T_p)
 //   n_world = (x c - w y s) T_p + (x s + w y c) B_p + z N        (n_map = (x, y, z))
-// With C = cross(A, N), D = cross(N, C) (|D| = |C| since N is unit and C is perpendicular to it)
-// and the interpolated, unnormalised (c, s) = t, one inversesqrt normalises both at once:
+// With C = cross(A, N), D = cross(N, C) = A - (A.N) N (|D| = |C|, |C|^2 = 1 - (A.N)^2) and the
+// interpolated, unnormalised t = (c, s), one inversesqrt normalises frame and twist at once:
 //   n_world = ((x t.x - w y t.y) C + (x t.y + w y t.x) D) / (|C| |t|) + z N.
-// The vertex stores ONE float, w (g + TWIST_OFFSET): the handedness folded into its sign, g in
-// [-pi, pi] on chart A. scene.vert decodes it and hands the fragment (cos, sin) of the twist in
-// each chart. POLAR_ONE_CHART (a mesh whose vertex normals all stay 45 degrees from +-A): chart A
-// only. Otherwise two charts, A and A2 perpendicular to it, as polar-twist: a fragment uses the
-// chart whose axis is farther from N; chart A2's twist is derived per vertex from chart A's.
+// The vertex stores ONE float, w (g + TWIST_OFFSET): g in [-pi, pi] on chart A, the handedness
+// folded into the sign. scene.vert decodes it (polar_world_vertex). POLAR_ONE_CHART (a mesh
+// whose vertex normals all stay 45 degrees from +-A): chart A only. Otherwise two charts, A and
+// A2 perpendicular to it, as polar-twist: a fragment uses the chart whose axis is farther from N.
 
 const float TWIST_OFFSET = 4.0;  // > pi, so the sign of the stored value is always w's
+// w reaches the fragment in the length of chart A's twist: 1 for w = +1, MIRROR_SCALE for
+// w = -1. Interpolation shortens a 2-vector only by the spread of its corners' angles: at
+// most cos(60 deg) * 3 = 1.5 for corners up to 120 degrees apart, so |t|^2 > 2.25 decodes w
+// exactly except where a UV frame turns by more than that within a triangle (a UV singularity,
+// where no tangent frame is meaningful). It saves a varying against tbn-world's tangent.
+const float MIRROR_SCALE = 3.0;
 
 uniform vec3 u_polar_axis;
 #ifdef POLAR_ONE_CHART
@@ -25,21 +30,28 @@ uniform vec3 u_polar_axis;
 uniform vec3 u_polar_axis2;
 #endif
 
-// scene.vert: the stored float -> (cos g, sin g, w) on chart A.
-vec3 polar_world_decode(float stored) {
+// scene.vert: the stored float -> the twist varying(s). Chart A2's twist is chart A's turned by
+// the angle d between the two polar frames at N. With A3 = cross(A, A2) and
+// (p, q, r) = (A.N, A2.N, A3.N):  T_p . T_p2 = -p q / k,  n . cross(T_p2, T_p) = -r / k,
+// k = |cross(A, N)| |cross(A2, N)| = sqrt(p^2 q^2 + r^2) (docs/method.md). u_polar_frame holds
+// A, A2, A3 as columns, so N * u_polar_frame = (p, q, r).
+#ifndef POLAR_ONE_CHART
+uniform mat3 u_polar_frame;
+#endif
+
+PolarTwists polar_world_vertex(float stored, vec3 n) {
     float g = abs(stored) - TWIST_OFFSET;
-    return vec3(cos(g), sin(g), stored < 0.0 ? -1.0 : 1.0);
+    vec2 cs = vec2(cos(g), sin(g));
+    vec2 t = stored < 0.0 ? MIRROR_SCALE * cs : cs;
+#ifdef POLAR_ONE_CHART
+    return t;
+#else
+    vec3 pqr = n * u_polar_frame;
+    float k2 = pqr.x * pqr.x * pqr.y * pqr.y + pqr.z * pqr.z;
+    vec2 d = k2 > 1e-24 ? vec2(-pqr.x * pqr.y, -pqr.z) * inversesqrt(k2) : vec2(1.0, 0.0);
+    return vec4(t, cs.x * d.x - cs.y * d.y, cs.x * d.y + cs.y * d.x);
+#endif
 }
-
-// scene.vert: the same UV tangent's twist on the chart about `axis2`, from its twist on `axis`.
-vec2 polar_world_rechart(vec3 n, vec2 cs, vec3 axis, vec3 axis2) {
-    vec3 t_p = normalize(cross(axis, n));
-    vec3 t = cs.x * t_p + cs.y * cross(n, t_p);
-    vec3 t_p2 = normalize(cross(axis2, n));
-    return vec2(dot(t, t_p2), dot(t, cross(n, t_p2)));
-}
-
-struct PolarWorldChart { vec3 axis; vec2 twist; };
 
 // DOUBLE_SIDED back faces: in the polar frame of -N, T_p flips and B_p stays, so g -> -g
 // (as polar-twist); w -> -w keeps B = w cross(N, T).
@@ -51,21 +63,29 @@ PolarTwists polar_world_back_face(PolarTwists twists) {
 #endif
 }
 
+struct PolarWorldChart { vec3 axis; float axis_n; vec2 twist; };  // A, A.N, t
+
 PolarWorldChart polar_world_chart(vec3 n, PolarTwists twists) {
+    float p = dot(n, u_polar_axis);
 #ifdef POLAR_ONE_CHART
-    return PolarWorldChart(u_polar_axis, twists.xy);
+    return PolarWorldChart(u_polar_axis, p, twists);
 #else
-    bool second = abs(dot(n, u_polar_axis)) > abs(dot(n, u_polar_axis2));
-    return PolarWorldChart(second ? u_polar_axis2 : u_polar_axis, second ? twists.zw : twists.xy);
+    float q = dot(n, u_polar_axis2);
+    bool second = abs(p) > abs(q);
+    return PolarWorldChart(second ? u_polar_axis2 : u_polar_axis, second ? q : p, second ? twists.zw : twists.xy);
 #endif
+}
+
+float polar_world_handedness(PolarTwists twists) {
+    return dot(twists.xy, twists.xy) > 2.25 ? -1.0 : 1.0;  // MIRROR_SCALE^2 / 4
 }
 
 // The map's normal out to world space. Where the frame is undefined (N = +-A, or corner twists
 // that cancel) the geometric normal is used.
 vec3 polar_world_to_world(vec3 n, PolarWorldChart ch, float w, vec3 n_map) {
     vec3 c = cross(ch.axis, n);
-    vec3 d = cross(n, c);
-    float len2 = dot(c, c) * dot(ch.twist, ch.twist);
+    vec3 d = ch.axis - ch.axis_n * n;
+    float len2 = (1.0 - ch.axis_n * ch.axis_n) * dot(ch.twist, ch.twist);
     float wy = w * n_map.y;
     float a = n_map.x * ch.twist.x - wy * ch.twist.y;
     float b = n_map.x * ch.twist.y + wy * ch.twist.x;
@@ -75,8 +95,9 @@ vec3 polar_world_to_world(vec3 n, PolarWorldChart ch, float w, vec3 n_map) {
 // L'' for the angular-error output only (WRITE_TANGENT_LIGHT): the inverse of the above.
 vec3 polar_world_to_tangent(vec3 n, PolarWorldChart ch, float w, vec3 v) {
     vec3 c = cross(ch.axis, n);
-    float len2 = dot(c, c) * dot(ch.twist, ch.twist);
-    vec2 p = vec2(dot(c, v), dot(cross(n, c), v)) * (len2 > 1e-12 ? inversesqrt(len2) : 0.0);
+    vec3 d = ch.axis - ch.axis_n * n;
+    float len2 = (1.0 - ch.axis_n * ch.axis_n) * dot(ch.twist, ch.twist);
+    vec2 p = vec2(dot(c, v), dot(d, v)) * (len2 > 1e-12 ? inversesqrt(len2) : 0.0);
     vec2 t = ch.twist;
     return vec3(t.x * p.x + t.y * p.y, w * (t.x * p.y - t.y * p.x), dot(n, v));
 }

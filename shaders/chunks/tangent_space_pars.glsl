@@ -34,7 +34,8 @@ void light_to_tangent(TangentSpace ts, vec3 l, vec3 h, out vec3 l_t, out vec3 h_
 #elif defined(METHOD_POLAR_WORLD)
 #include "chunks/polar_world_pars.glsl"
 struct TangentSpace { vec3 n; PolarWorldChart chart; float w; };
-TangentSpace tangent_space(vec3 n, PolarTwists twists, float w) {
+TangentSpace tangent_space(vec3 n, PolarTwists twists) {
+    float w = polar_world_handedness(twists);
 #ifdef DOUBLE_SIDED
     if (!gl_FrontFacing) { twists = polar_world_back_face(twists); w = -w; }
 #endif
