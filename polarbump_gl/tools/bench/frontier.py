@@ -87,13 +87,15 @@ def section(result: dict) -> str:
         vp, vt = _ops(result, pw, "vertex"), _ops(result, "tbn-world", "vertex")
         if fp and ft:
             sentence += (
-                f" Mesa's NIR: its fragment shader has {fp['alu']} ALU ops and {fp['frsq_fsqrt']} rsq/sqrt "
-                f"against `tbn-world`'s {ft['alu']} and {ft['frsq_fsqrt']} (no sin, cos, asin or atan2 per fragment)"
+                f" Mesa's NIR: its fragment shader has {fp['alu']} ALU ops, {fp['frsq_fsqrt']} rsq/sqrt and "
+                f"{fp['fsin_fcos']} sin/cos ({fp['asin']} asin, {fp['atan']} atan2) against `tbn-world`'s "
+                f"{ft['alu']}, {ft['frsq_fsqrt']} and {ft['fsin_fcos']}"
             )
             if vp and vt:
                 sentence += (
-                    f"; its vertex shader {vp['alu']} ALU ops and {vp['fsin_fcos']} sin/cos against {vt['alu']} "
-                    "(decoding the twist and deriving the second chart's)"
+                    f"; its vertex shader {vp['alu']} ALU ops, {vp['frsq_fsqrt']} rsq and {vp['fsin_fcos']} sin/cos "
+                    f"against {vt['alu']}, {vt['frsq_fsqrt']} and {vt['fsin_fcos']} (decoding the stored twist and "
+                    "deriving the second chart's)"
                 )
             sentence += "."
         mp, mt = _model_ns(result, pw), _model_ns(result, "tbn-world")
@@ -103,12 +105,22 @@ def section(result: dict) -> str:
                 for sn, s in res_all.items()
                 if s.get("covered_pixels")
             }
+            spread = {
+                sn: 100.0
+                * (s["results"]["tbn-world"]["time"]["max_ms"] - s["results"]["tbn-world"]["time"]["min_ms"])
+                / _ms(s["results"]["tbn-world"])
+                for sn, s in res_all.items()
+            }
+            frame_ns = {sn: _ms(s["results"]["tbn-world"]) * 1e6 / s["covered_pixels"] for sn, s in res_all.items()}
             sentence += (
-                f" Priced at this machine's per-op costs the fragment difference is {mp - mt:+.2f} ns per pixel, "
-                "against measured differences of "
-                + ", ".join(f"{sn} {x:+.1f}" for sn, x in measured.items())
-                + " ns per covered pixel: the predicted saving is far below the run-to-run spread of a shared "
-                "2-core machine, so on llvmpipe the ranking of the two is decided by noise, not by the shader."
+                f" Priced at this machine's per-op costs (throughput) the fragment difference is {mp - mt:+.2f} ns "
+                "per pixel, "
+                + ", ".join(f"{sn} {100.0 * (mp - mt) / frame_ns[sn]:+.2f}%" for sn in frame_ns)
+                + " of `tbn-world`'s frame time per covered pixel; measured: "
+                + ", ".join(f"{sn} {x:+.1f} ns" for sn, x in measured.items())
+                + " per covered pixel, while `tbn-world`'s own frames spread by "
+                + ", ".join(f"{sn} {x:.0f}%" for sn, x in spread.items())
+                + " (max - min over the median) in this run."
             )
         text.append(sentence)
     if "tbn-vertex" in methods:
