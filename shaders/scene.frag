@@ -23,7 +23,7 @@ in vec4 v_twist;       // polar-twist: (cos, sin) of the twist in two charts
 #ifdef HAS_HANDEDNESS
 in float v_handedness; // and w
 #endif
-#ifdef HAS_TWIST_ANGLE
+#ifdef HAS_PACKED_TWIST
 #ifdef POLAR_ONE_CHART
 in vec2 v_polar_twist;  // polar-world: (cos, sin) of the twist on its one chart
 #else
@@ -75,7 +75,7 @@ void main() {
     TangentSpace ts = tangent_space(n, face * v_tangent);
 #elif defined(HAS_TWIST)
     TangentSpace ts = tangent_space(n, v_twist, v_handedness);
-#elif defined(HAS_TWIST_ANGLE)
+#elif defined(HAS_PACKED_TWIST)
     TangentSpace ts = tangent_space(n, v_polar_twist);
 #elif defined(METHOD_TBN_DERIV)
     TangentSpace ts = tangent_space(n, v_position, v_uv);

@@ -21,10 +21,10 @@ in float in_handedness;
 out float v_handedness;
 #endif
 
-#ifdef HAS_TWIST_ANGLE
-// polar-world (chunks/polar_world_pars.glsl): w (g + TWIST_OFFSET), one float; w reaches
-// the fragment in the length of the first twist
-in float in_twist_angle;
+#ifdef HAS_PACKED_TWIST
+// polar-world (chunks/polar_world_pars.glsl): (cos, sin) of the twist on chart A, its length
+// carrying the handedness w
+in vec2 in_packed_twist;
 #ifdef POLAR_ONE_CHART
 out vec2 v_polar_twist;  // (cos, sin) of the twist on chart A
 #else

@@ -18,7 +18,7 @@ def _result(polar_ms: float) -> dict:
         "polar-world": _r(polar_ms, 0.2, 10.0),
         "fetch": _r(5.0, 30.0, 10.0),
     }
-    bpv = {"tbn": 48, "tbn-world": 48, "tbn-vertex": 48, "polar-world": 36, "fetch": 32}
+    bpv = {"tbn": 48, "tbn-world": 48, "tbn-vertex": 48, "polar-world": 40, "fetch": 32}
     return {
         "scenes": {"a": {"results": res, "covered_pixels": 1000}},
         "methods": {n: {"bytes_per_vertex": b, "ops": None} for n, b in bpv.items()},
@@ -35,4 +35,4 @@ def test_verdict_follows_the_times():
     assert "faster than `tbn-world` on 0 of 1 scenes (median ratio to `tbn-world`: a 1.10)" in slow
     assert "faster than `tbn-world` on all of them (median ratio to `tbn-world`: a 0.90)" in fast
     assert "| a | `polar-world` | 10.00 (1.00) | 9.00 (0.90) | 8.00 (0.80) | 8.10 (0.81) |" in fast
-    assert "`polar-world` 36" in fast
+    assert "`polar-world` 40" in fast

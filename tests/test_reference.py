@@ -139,7 +139,7 @@ def test_tbn_vertex_error_is_the_interpolated_halfway_vector(measured):
 
 def test_polar_world_buffer_is_smaller_than_tbn_world():
     assert bytes_per_vertex(METHODS["tbn-world"]) == 48  # position 12 + normal 12 + uv 8 + tangent 16
-    assert bytes_per_vertex(METHODS["polar-world"]) == 36  # + one float: the twist, w in its sign
+    assert bytes_per_vertex(METHODS["polar-world"]) == 40  # + two floats: the twist, w in its length
 
 
 def test_polar_world_passes_the_validation_islands(renderer):

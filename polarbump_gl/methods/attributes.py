@@ -23,17 +23,16 @@ class Attribute:
     compute: Callable[[Mesh], np.ndarray]
 
 
-TWIST_OFFSET = 4.0  # > pi: polar_world_pars.glsl decodes |value| - 4; the sign is w
+MIRROR_SCALE = 3.0  # polar_world_pars.glsl: the length of the stored twist is w's code
 
 
 def packed_twist(mesh: Mesh) -> np.ndarray:
-    """(V, 1) polar-world's one float per vertex: w (g + TWIST_OFFSET), g in [-pi, pi] the twist
-    of the UV tangent from the polar frame of chart A (polar_frame.twist_in_chart), w its
-    handedness. One float32 holds g to 5e-7 rad; chart A2's twist is derived in scene.vert."""
+    """(V, 2) polar-world's per-vertex data: (cos g, sin g) of the UV tangent's twist from the
+    polar frame of chart A (polar_frame.twist_in_chart), of length 1 where w = +1 and
+    MIRROR_SCALE where w = -1 (mirrored UV islands): the handedness costs no extra float."""
     tan = tangents_for(mesh)
     cs = twist_in_chart(mesh.normals, tan, polar_axis(mesh).rotation)
-    w = np.where(tan[:, 3:4] < 0.0, -1.0, 1.0)
-    return w * (np.arctan2(cs[:, 1:2], cs[:, 0:1]) + TWIST_OFFSET)
+    return np.where(tan[:, 3:4] < 0.0, MIRROR_SCALE, 1.0) * cs
 
 
 ATTRIBUTES: dict[str, Attribute] = {
@@ -41,7 +40,7 @@ ATTRIBUTES: dict[str, Attribute] = {
     # polar-twist (polar_frame.py): the UV tangent's twist in two polar charts, and w
     "twist": Attribute("in_twist", "4f", vertex_twist),
     "handedness": Attribute("in_handedness", "1f", vertex_handedness),
-    "twist_angle": Attribute("in_twist_angle", "1f", packed_twist),
+    "packed_twist": Attribute("in_packed_twist", "2f", packed_twist),
 }
 BASE = (("in_position", "3f"), ("in_normal", "3f"))
 UV = ("in_uv", "2f")  # only when a texture is read: flat without a base-colour map needs none

@@ -199,8 +199,8 @@ _ALL = [
         "polar-world",
         "METHOD_POLAR_WORLD",
         "polar_world_pars.glsl",
-        ("twist_angle",),
-        "the map's normal out of the twisted polar frame (one float per vertex; one chart where "
+        ("packed_twist",),
+        "the map's normal out of the twisted polar frame (two floats per vertex; one chart where "
         "the mesh allows, else two)",
         Kernels(kw.polar_world_space, kw.polar_world_space_to_tangent, normal_to_world=kw.polar_world_space_to_world),
         flags=("SHADE_IN_WORLD",),

@@ -15,7 +15,7 @@ import numpy as np
 from polarbump_gl.geometry.polar_frame import PolarAxis, polar_axis
 from polarbump_gl.geometry.tangents import tangents_for
 from polarbump_gl.geometry.vectors import dot, normalize
-from polarbump_gl.methods.attributes import TWIST_OFFSET, packed_twist
+from polarbump_gl.methods.attributes import packed_twist
 from polarbump_gl.reference.shading import front_facing, halfway, tbn_frame
 
 # polar-world draws one chart when every vertex normal is this far from +-A: the same
@@ -72,23 +72,15 @@ def polar_world_one_chart(axes: PolarAxis) -> bool:
     return axes.min_angle_deg >= ONE_CHART_MIN_DEG
 
 
-MIRROR_SCALE = 3.0  # polar_world_pars.glsl: w = -1 is carried as the length of chart A's twist
-
-
-def polar_world_vertex(stored: np.ndarray, n: np.ndarray, frame: np.ndarray | None) -> np.ndarray:
-    """(V,) stored floats, (V, 3) unit normals -> (V, 2 or 4) twist varyings; frame: columns
-    A, A2, A3, or None for POLAR_ONE_CHART."""
-    g = np.abs(stored) - TWIST_OFFSET
-    cs = np.column_stack([np.cos(g), np.sin(g)])
-    t = np.where((stored < 0.0)[:, None], MIRROR_SCALE * cs, cs)
-    if frame is None:
-        return t
+def polar_world_vertex(t: np.ndarray, n: np.ndarray, frame: np.ndarray) -> np.ndarray:
+    """Two charts: (V, 2) stored twists, (V, 3) unit normals -> (V, 4) twist varyings;
+    frame: columns A, A2, A3."""
     p, q, r = (n @ frame).T
     k2 = p * p * q * q + r * r
     ok = k2 > 1e-24
     k = np.where(ok, 1.0 / np.sqrt(np.where(ok, k2, 1.0)), 0.0)
     dc, ds = np.where(ok, -p * q * k, 1.0), np.where(ok, -r * k, 0.0)
-    return np.column_stack([t, cs[:, 0] * dc - cs[:, 1] * ds, cs[:, 0] * ds + cs[:, 1] * dc])
+    return np.column_stack([t, t[:, 0] * dc - t[:, 1] * ds, t[:, 0] * ds + t[:, 1] * dc])
 
 
 def polar_world_handedness(twists: np.ndarray) -> np.ndarray:
@@ -144,13 +136,14 @@ def polar_world_to_tangent(
 
 def polar_world_space(s: Any, scene: Any) -> tuple[np.ndarray, ...]:
     """(N, chart axis, A.N, chart twist, w) per pixel: method_vertex() of METHOD_POLAR_WORLD on
-    the float32 value GL is given, interpolated, then tangent_space()'s decode, flip and chart."""
+    the float32 values GL is given, interpolated, then tangent_space()'s decode, flip and chart."""
     mesh = scene.mesh
     axes = polar_axis(mesh)
     one = polar_world_one_chart(axes)
     frame = None if one else np.column_stack([axes.axis, axes.axis2, np.cross(axes.axis, axes.axis2)])
-    stored = packed_twist(mesh)[:, 0].astype(np.float32).astype(np.float64)
-    twists = _interp(s, polar_world_vertex(stored, normalize(mesh.normals), frame), mesh.indices[s.triangle])
+    stored = packed_twist(mesh).astype(np.float32).astype(np.float64)  # what the buffer holds
+    per_vertex = stored if one else polar_world_vertex(stored, normalize(mesh.normals), frame)
+    twists = _interp(s, per_vertex, mesh.indices[s.triangle])
     w = polar_world_handedness(twists)
     if scene.material.double_sided:
         back = ~front_facing(s, scene)

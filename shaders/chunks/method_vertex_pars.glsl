@@ -17,5 +17,11 @@ void method_vertex() {
 
 #elif defined(METHOD_POLAR_WORLD)
 #include "chunks/polar_world_pars.glsl"
-void method_vertex() { v_polar_twist = polar_world_vertex(in_twist_angle, normalize(in_normal)); }
+void method_vertex() {
+#ifdef POLAR_ONE_CHART
+    v_polar_twist = in_packed_twist;
+#else
+    v_polar_twist = polar_world_vertex(in_packed_twist, normalize(in_normal));
+#endif
+}
 #endif

@@ -9,17 +9,15 @@
 // With C = cross(A, N), D = cross(N, C) = A - (A.N) N (|D| = |C|, |C|^2 = 1 - (A.N)^2) and the
 // interpolated, unnormalised t = (c, s), one inversesqrt normalises frame and twist at once:
 //   n_world = ((x t.x - w y t.y) C + (x t.y + w y t.x) D) / (|C| |t|) + z N.
-// The vertex stores ONE float, w (g + TWIST_OFFSET): g in [-pi, pi] on chart A, the handedness
-// folded into the sign. scene.vert decodes it (polar_world_vertex). POLAR_ONE_CHART (a mesh
-// whose vertex normals all stay 45 degrees from +-A): chart A only. Otherwise two charts, A and
-// A2 perpendicular to it, as polar-twist: a fragment uses the chart whose axis is farther from N.
-
-const float TWIST_OFFSET = 4.0;  // > pi, so the sign of the stored value is always w's
-// w reaches the fragment in the length of chart A's twist: 1 for w = +1, MIRROR_SCALE for
-// w = -1. Interpolation shortens a 2-vector only by the spread of its corners' angles: at
-// most cos(60 deg) * 3 = 1.5 for corners up to 120 degrees apart, so |t|^2 > 2.25 decodes w
-// exactly except where a UV frame turns by more than that within a triangle (a UV singularity,
-// where no tangent frame is meaningful). It saves a varying against tbn-world's tangent.
+// The vertex stores chart A's twist as (cos g, sin g), two floats, its length carrying the
+// handedness: 1 for w = +1, MIRROR_SCALE for w = -1. POLAR_ONE_CHART (a mesh whose vertex normals
+// all stay 45 degrees from +-A): chart A only, and scene.vert passes the pair through. Otherwise
+// two charts, A and A2 perpendicular to it, as polar-twist: a fragment uses the chart whose axis
+// is farther from N, and scene.vert derives chart A2's twist (polar_world_vertex).
+// Interpolation shortens a 2-vector only by the spread of its corners' angles: at most
+// cos(60 deg) * 3 = 1.5 for corners up to 120 degrees apart, so |t|^2 > 2.25 decodes w exactly
+// except where a UV frame turns by more than that within a triangle (a UV singularity, where no
+// tangent frame is meaningful).
 const float MIRROR_SCALE = 3.0;
 
 uniform vec3 u_polar_axis;
@@ -30,28 +28,21 @@ uniform vec3 u_polar_axis;
 uniform vec3 u_polar_axis2;
 #endif
 
-// scene.vert: the stored float -> the twist varying(s). Chart A2's twist is chart A's turned by
-// the angle d between the two polar frames at N. With A3 = cross(A, A2) and
-// (p, q, r) = (A.N, A2.N, A3.N):  T_p . T_p2 = -p q / k,  n . cross(T_p2, T_p) = -r / k,
-// k = |cross(A, N)| |cross(A2, N)| = sqrt(p^2 q^2 + r^2) (docs/method.md). u_polar_frame holds
-// A, A2, A3 as columns, so N * u_polar_frame = (p, q, r).
+// scene.vert, two charts: chart A2's twist is chart A's turned by the angle d between the two
+// polar frames at N. With A3 = cross(A, A2) and (p, q, r) = (A.N, A2.N, A3.N):
+// T_p . T_p2 = -p q / k,  N . cross(T_p2, T_p) = -r / k,  k = sqrt(p^2 q^2 + r^2)
+// (docs/method.md). u_polar_frame holds A, A2, A3 as columns, so N * u_polar_frame = (p, q, r).
+// The rotation is linear, so chart A2's pair keeps chart A's length: only chart A's is decoded.
 #ifndef POLAR_ONE_CHART
 uniform mat3 u_polar_frame;
-#endif
 
-PolarTwists polar_world_vertex(float stored, vec3 n) {
-    float g = abs(stored) - TWIST_OFFSET;
-    vec2 cs = vec2(cos(g), sin(g));
-    vec2 t = stored < 0.0 ? MIRROR_SCALE * cs : cs;
-#ifdef POLAR_ONE_CHART
-    return t;
-#else
+vec4 polar_world_vertex(vec2 t, vec3 n) {
     vec3 pqr = n * u_polar_frame;
     float k2 = pqr.x * pqr.x * pqr.y * pqr.y + pqr.z * pqr.z;
     vec2 d = k2 > 1e-24 ? vec2(-pqr.x * pqr.y, -pqr.z) * inversesqrt(k2) : vec2(1.0, 0.0);
-    return vec4(t, cs.x * d.x - cs.y * d.y, cs.x * d.y + cs.y * d.x);
-#endif
+    return vec4(t, t.x * d.x - t.y * d.y, t.x * d.y + t.y * d.x);
 }
+#endif
 
 // DOUBLE_SIDED back faces: in the polar frame of -N, T_p flips and B_p stays, so g -> -g
 // (as polar-twist); w -> -w keeps B = w cross(N, T).
