@@ -130,7 +130,10 @@ def section(result: dict) -> str:
             + ", ".join(f"{sn} {r['method']['p99']:.2f}" for sn, r in tv.items())
             + ", max "
             + ", ".join(f"{sn} {r['method']['max']:.1f}" for sn, r in tv.items())
-            + " levels: H is interpolated linearly between the vertices' own halfway vectors, which lags the "
+            + " levels ("
+            + ", ".join(f"{sn} {r['method'].get('over1_pct', float('nan')):.3f}%" for sn, r in tv.items())
+            + " of pixels over one level, so it is on this frontier by its p99, not its worst pixels): "
+            "H is interpolated linearly between the vertices' own halfway vectors, which lags the "
             "pixel's where the view direction turns fast across a triangle (long triangles, the near side)."
         )
     return "\n\n".join(text)
