@@ -122,6 +122,18 @@ def section(result: dict) -> str:
                 + ", ".join(f"{sn} {x:.0f}%" for sn, x in spread.items())
                 + " (max - min over the median) in this run."
             )
+        if fp and ft and vp and vt:
+            sentence += (
+                f" What the counts predict for a GPU, where rsq runs on the special-function units and ALU ops "
+                f"issue at the fma rate: per fragment {ft['alu'] - fp['alu']} ALU ops and "
+                f"{ft['frsq_fsqrt'] - fp['frsq_fsqrt']} rsq fewer for `{pw}` "
+                f"({100.0 * (ft['alu'] - fp['alu']) / ft['alu']:.0f}% of `tbn-world`'s fragment ALU), against "
+                f"{vp['alu'] - vt['alu']} ALU ops and {vp['frsq_fsqrt'] - vt['frsq_fsqrt']} rsq more per vertex, "
+                "which a GPU spreads over far fewer vertices than pixels, and "
+                f"{methods['tbn-world']['bytes_per_vertex'] - methods[pw]['bytes_per_vertex']} bytes less to fetch "
+                "per vertex: a small win where the fragment ALU is the bottleneck, none where the normal-map "
+                "fetch or bandwidth is."
+            )
         text.append(sentence)
     if "tbn-vertex" in methods:
         tv = {sn: s["results"]["tbn-vertex"] for sn, s in res_all.items()}
