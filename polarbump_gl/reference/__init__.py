@@ -1,5 +1,2 @@
-"""The float64 NumPy reference: shading.py mirrors the GLSL chunks, frame.py renders a frame."""
-
-from polarbump_gl.reference.frame import render
-
-__all__ = ["render"]
+"""The float64 NumPy reference: shading.py (and shading_world.py) mirror the GLSL chunks, kernels.py
+dispatches on the method record, frame.py renders a reference frame (reference.frame.render)."""

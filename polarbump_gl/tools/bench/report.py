@@ -11,7 +11,7 @@ import shutil
 import time
 from pathlib import Path
 
-from polarbump_gl.tools.bench import gpu_tables
+from polarbump_gl.tools.bench import frontier, gpu_tables
 from polarbump_gl.tools.bench import tables as bench
 from polarbump_gl.tools.bench.conclusions import conclusions
 from polarbump_gl.tools.bench.sections import GPU_SECTION, machine_line, peer_section, profile_section
@@ -95,6 +95,10 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "## The peer: pyrender",
         "",
         peer_section(result),
+        "",
+        "## The frontier: the baselines users run, and a polar method against them",
+        "",
+        frontier.section(result),
         "",
         "## Conclusions",
         "",

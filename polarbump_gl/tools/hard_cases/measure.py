@@ -9,7 +9,7 @@ import numpy as np
 from polarbump_gl.gl.renderer import Frame
 from polarbump_gl.metrics import error_stats, measure_methods
 from polarbump_gl.reference import frame as reference
-from polarbump_gl.reference import shading
+from polarbump_gl.reference import kernels
 from polarbump_gl.scene.scene import Scene
 
 SIZE = (160, 120)
@@ -23,7 +23,7 @@ def unit(v):
 
 
 def rotation_matrix(n):
-    """(P, 3, 3) R = Rx(alpha_N) Ry(beta_N) in float64 from a unit N: R N = +Z (METHOD.md)."""
+    """(P, 3, 3) R = Rx(alpha_N) Ry(beta_N) in float64 from a unit N: R N = +Z (docs/method.md)."""
     a = np.arcsin(np.clip(n[:, 1], -1, 1))
     b = np.arctan2(n[:, 0], n[:, 2])
     ca, sa, cb, sb = np.cos(a), np.sin(a), np.cos(b), np.sin(b)
@@ -56,8 +56,8 @@ def stats_levels(gl: Frame, ref: Frame) -> dict:
 def frame_rows(method: str, scene: Scene, s: reference.Surface) -> np.ndarray:
     """(P, 3, 3) the method's tangent frame per pixel, rows T, B, N in world space (float64
     reference): to_tangent is linear, so to_tangent(e_j) is column j of [T; B; N]."""
-    ts = shading.tangent_space(method, s, scene)
-    cols = [shading.to_tangent(method, ts, np.broadcast_to(e, s.normal.shape)) for e in np.eye(3)]
+    ts = kernels.tangent_space(method, s, scene)
+    cols = [kernels.to_tangent(method, ts, np.broadcast_to(e, s.normal.shape)) for e in np.eye(3)]
     return np.stack(cols, axis=-1)
 
 

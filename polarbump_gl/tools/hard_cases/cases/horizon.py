@@ -7,7 +7,7 @@ import numpy as np
 from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.metrics import error_stats
 from polarbump_gl.reference import frame as reference
-from polarbump_gl.reference import shading
+from polarbump_gl.reference import kernels, shading
 from polarbump_gl.scene.light import Light
 from polarbump_gl.scene.material import Material
 from polarbump_gl.tools.hard_cases.case import Case, fmt
@@ -42,8 +42,8 @@ def case5_horizon(renderer) -> dict:
             "impl_max_levels": round(error_stats(gl, ref)["all"]["max_levels"], 3),
         }
     # what the gate prevents: bumps beyond the terminator that face the light
-    ts = shading.tangent_space("tbn", s, sc)
-    l_t = shading.to_tangent("tbn", ts, np.broadcast_to(sc.light.direction, s.normal.shape))
+    ts = kernels.tangent_space("tbn", s, sc)
+    l_t = kernels.to_tangent("tbn", ts, np.broadcast_to(sc.light.direction, s.normal.shape))
     n_map = shading.sample_normal(sc.material.normal_map, s.uv)
     ungated = np.maximum(shading.dot(n_map, l_t), 0.0) * sc.material.kd * base.max()
     beyond = n_dot_l < 0

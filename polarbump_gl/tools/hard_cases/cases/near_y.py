@@ -30,7 +30,7 @@ def case4_near_y(renderer) -> dict:
                 # err / eps: the share of L's horizontal part (length eps) that is lost
                 row[m] = {"max_err": float(err.max()), "err_over_eps": round(float(err.max() / eps), 4)}
             out[f"{'+' if sign > 0 else '-'}Y eps {eps:g}"] = row
-    # the example in METHOD.md: L = normalize(1e-4, 1, 0), N = +Z: L''.x should be 1e-4 (R = I)
+    # the example in docs/method.md: L = normalize(1e-4, 1, 0), N = +Z: L''.x should be 1e-4 (R = I)
     n1, l1 = np.float32([[0.0, 0.0, 1.0]]), unit(np.array([[1e-4, 1.0, 0.0]])).astype(np.float32)
     out["example_L''"] = {
         m: [float(x) for x in probe_to_tangent(renderer, m, n1, l1)[0]] for m in ("polar", "polar-stable")
@@ -63,7 +63,7 @@ def _summary_4(r):
     return (
         f"L within 1e-4 of +Y, max abs error of L'': polar {fmt(e['polar']['max_err'])} "
         f"({fmt(e['polar']['err_over_eps'], 1)} x the 1e-4 horizontal part), polar-stable {fmt(e['polar-stable']['max_err'])}; "
-        f"METHOD.md's L = (1e-4, 1, 0), N = +Z: L''.x = {fmt(r[EXAMPLE]['polar'][0])} (polar) vs "
+        f"docs/method.md's L = (1e-4, 1, 0), N = +Z: L''.x = {fmt(r[EXAMPLE]['polar'][0])} (polar) vs "
         f"{fmt(r[EXAMPLE]['polar-stable'][0])} (polar-stable, exact {fmt(r['example_exact'][0])}); "
         f"llvmpipe asin error up to {fmt(r['gl_asin_max_abs_err_rad'])} rad. Frame with that light: L'' angle "
         f"error {fmt(r['render_light_1e-4_from_Y']['polar'][ANGLE], 4)} vs "
