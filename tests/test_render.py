@@ -108,6 +108,23 @@ def test_srgb8_encoding_is_the_srgb_curve_rounded():
     assert tuple(to_srgb8(np.full((1, 1, 3), 0.75), np.ones((1, 1), bool))[0, 0]) == (225, 225, 225)
 
 
+def test_srgb8_float32_table_equals_the_edges_at_every_edge():
+    """float32 frames take the bit-pattern table: at each level edge, the 129 float32 values
+    around it (where a table could be off by one) and the specials get the same levels as the
+    float64 binary search."""
+    from polarbump_gl.formats.image import _SRGB8_EDGES, to_srgb8
+
+    e32 = _SRGB8_EDGES.astype(np.float32).view(np.int32)
+    bits = (e32[:, None] + np.arange(-64, 65)[None, :]).astype(np.int32).ravel()
+    specials = np.float32([0.0, -0.0, -1.0, 1.0, 2.0, 1e-45, np.inf, -np.inf, np.nan]).view(np.int32)
+    c32 = np.concatenate([bits, specials]).view(np.float32)
+    c32 = np.repeat(c32, 3).reshape(-1, 1, 3)
+    mask = np.ones(c32.shape[:2], bool)
+    want = to_srgb8(c32.astype(np.float64), mask)
+    assert (to_srgb8(c32, mask) == want).all()  # exact: the same count of edges <= x
+    assert tuple(want[-3:, 0, 0]) == (255, 0, 0)  # inf is bright, -inf and NaN are black (nan_to_num)
+
+
 def test_trilinear_filtering_averages_a_minified_normal_map(renderer):
     """Seen from far away, a map whose texels tilt alternately left and right must average
     towards flat under trilinear mipmapping, while bilinear level 0 aliases."""
