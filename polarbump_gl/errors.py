@@ -16,3 +16,10 @@ class InputError(PolarbumpError):
 
 class ContextError(PolarbumpError):
     """No OpenGL context could be created with any backend."""
+
+
+def one_line(text: str) -> str:
+    """`text` as one printable line: line breaks become spaces, and bytes of a file name that
+    are not valid in the locale's encoding (surrogate escapes) become \\xNN instead of an error."""
+    flat = " ".join(str(text).split("\n")).replace("\r", " ")
+    return flat.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")

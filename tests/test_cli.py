@@ -243,10 +243,29 @@ def test_binary_ply_renders_and_a_bad_index_is_refused(capsys, tmp_path):
     _assert_one_line_error(code, err, "bad.ply", "out of range")
 
 
+def skip_without(backend):
+    """Skip, with the reason, on a machine without the backend's library (libosmesa6, say)."""
+    reason = context.backend_missing(backend)
+    if reason:
+        pytest.skip(reason)
+
+
+def test_a_missing_osmesa_skips_with_its_reason(monkeypatch):
+    def no_library(name):
+        raise OSError(f"{name}: cannot open shared object file")
+
+    monkeypatch.setattr(context.ctypes, "CDLL", no_library)
+    with pytest.raises(pytest.skip.Exception) as info:
+        skip_without("osmesa")
+    assert str(info.value) == "no osmesa library on this machine: OSMesa needs libosmesa6"
+
+
 @pytest.mark.parametrize("backend", ["egl", "osmesa"])
 def test_each_backend_renders_the_same_frame(renderer, tmp_path, backend):
     """OSMesa is the fallback: it must give the frame EGL gives (CI installs libosmesa6)."""
     from polarbump_gl.builtin.scenes import builtin_scene
+
+    skip_without(backend)
 
     npy = tmp_path / "f.npy"
     out = subprocess.run(

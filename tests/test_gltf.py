@@ -298,7 +298,7 @@ def test_undecodable_image(tmp_path):
         doc["images"] = [{"bufferView": b.view(b"\x89PNG not really"), "mimeType": "image/png"}]
         doc["buffers"][0]["byteLength"] = len(b.bin)
 
-    expect_error(write(tmp_path, *scene(mutate)), "image 0", "cannot be decoded")
+    expect_error(write(tmp_path, *scene(mutate)), "image 0", "cannot decode image")
 
 
 def test_nan_position(tmp_path):
@@ -319,4 +319,4 @@ def test_unsupported_mode_and_sparse(tmp_path):
 
 
 def test_missing_file(tmp_path):
-    expect_error(tmp_path / "nope.glb", "cannot read")
+    expect_error(tmp_path / "nope.glb", "no such file")

@@ -62,6 +62,7 @@ def height_to_normal(height: np.ndarray, strength: float = 1.0, y_up: bool = Tru
     dx = (np.roll(h, -1, axis=1) - np.roll(h, 1, axis=1)) / 2.0
     dy = (np.roll(h, 1, axis=0) - np.roll(h, -1, axis=0)) / 2.0  # towards row 0 (image top)
     n = np.stack([-strength * dx, -strength * dy, np.ones_like(h)], axis=-1)
+    n /= np.abs(n).max(axis=-1, keepdims=True)  # first to 1 at most: a huge strength cannot overflow the norm
     n /= np.linalg.norm(n, axis=-1, keepdims=True)
     if not y_up:
         n[..., 1] *= -1.0

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
+from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import save_npy, write_atomic
 from polarbump_gl.formats.textures import srgb_to_linear
 
@@ -31,10 +32,25 @@ def save_png(path, pixels: np.ndarray) -> Path:
 
 def save_frame(frame, png, npy=None, background=(0.12, 0.12, 0.14)) -> None:
     """A rendered Frame as its 8-bit sRGB PNG and, when `npy` is given, its linear float32
-    frame with NaN background: what render.py, turntables and batches write per frame."""
+    frame with NaN background: what render.py, turntables and batches write per frame.
+
+    A frame whose covered pixels are not all finite is refused, not written: NaN or Inf there
+    means a value (an option, a material's Kd/Ks/baseColorFactor) overflowed float32."""
+    check_finite(frame, png)
     save_png(png, to_srgb8(frame.color, frame.mask, background))
     if npy is not None:
         save_npy(npy, frame.with_background(np.nan))
+
+
+def check_finite(frame, where) -> None:
+    covered = np.asarray(frame.color)[np.asarray(frame.mask)]
+    bad = int((~np.isfinite(covered)).any(axis=-1).sum())
+    if bad:
+        raise InputError(
+            where,
+            f"{bad} of {len(covered)} covered pixels came out NaN or Inf: a light or material value "
+            "(--ks, --kd, --ambient, --light-intensity, Kd/Ks, baseColorFactor) overflows float32; nothing written",
+        )
 
 
 def _inferno_like(t: np.ndarray) -> np.ndarray:

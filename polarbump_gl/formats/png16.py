@@ -55,22 +55,42 @@ def _unfilter(raw: bytes, h: int, stride: int, bpp: int) -> np.ndarray:
     return out[1:, 1:].reshape(h, stride).astype(np.uint8)
 
 
-def read_png16(path) -> np.ndarray | None:
-    """(H, W, C) uint16 for a non-interlaced 16-bit PNG; None for any other file."""
-    data = Path(path).read_bytes()
+def _header(data: bytes):
     if not data.startswith(_SIG):
         return None
-    chunks = list(_chunks(data))
-    if not chunks or chunks[0][0] != b"IHDR":
+    if data[12:16] != b"IHDR" or len(data) < 33:
         raise ValueError("PNG without IHDR")
-    w, h, depth, ctype, _, _, interlace = struct.unpack(">IIBBBBB", chunks[0][1])
+    return struct.unpack(">IIBBBBB", data[16:29])
+
+
+def png16_size(data: bytes) -> tuple[int, int] | None:
+    """(width, height) from the header of a 16-bit PNG that read_png16 decodes; None otherwise."""
+    head = _header(data)
+    if head is None or head[2] != 16 or head[3] not in _CHANNELS:
+        return None
+    return head[0], head[1]
+
+
+def read_png16(source) -> np.ndarray | None:
+    """(H, W, C) uint16 for a non-interlaced 16-bit PNG (a path or its bytes); None for any other
+    file. Check png16_size against a pixel limit first: this allocates what the header says."""
+    data = source if isinstance(source, (bytes, bytearray)) else Path(source).read_bytes()
+    head = _header(data)
+    if head is None:
+        return None
+    w, h, depth, ctype, _, _, interlace = head
     if depth != 16 or ctype not in _CHANNELS:
         return None
     if interlace:
         raise ValueError("interlaced 16-bit PNG is not supported")
+    if w < 1 or h < 1:
+        raise ValueError(f"PNG of {w}x{h} pixels")
     c = _CHANNELS[ctype]
-    raw = zlib.decompress(b"".join(body for kind, body in chunks if kind == b"IDAT"))
     stride = w * c * 2
+    # bounded: a small IDAT that inflates to gigabytes stops at what the header needs
+    raw = zlib.decompressobj().decompress(
+        b"".join(body for kind, body in _chunks(data) if kind == b"IDAT"), h * (stride + 1)
+    )
     if len(raw) < h * (stride + 1):
         raise ValueError("truncated PNG image data")
     px = _unfilter(raw, h, stride, c * 2)

@@ -2,16 +2,21 @@
 
 from __future__ import annotations
 
+import io
 import struct
 import zlib
-from pathlib import Path
 
 import numpy as np
 from PIL import Image, UnidentifiedImageError
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.files import note_read
-from polarbump_gl.formats.png16 import read_png16
+from polarbump_gl.formats.files import read_input
+from polarbump_gl.formats.png16 import png16_size, read_png16
+
+# The largest image accepted, checked from the header before any pixel is decoded: 8192 x 8192
+# (the GL_MAX_TEXTURE_SIZE of most GPUs; as float64 RGBA that is already 2 GiB in memory).
+MAX_IMAGE_PIXELS = 8192 * 8192
+MAX_IMAGE_SIDE = 16384
 
 FLAT_NORMAL = np.array([0.0, 0.0, 1.0])
 NOT_A_NORMAL = 0.5  # decoded length below which a texel holds no direction
@@ -36,23 +41,62 @@ def image_to_array(img: Image.Image, source) -> np.ndarray:
     return a[:, :, None] if a.ndim == 2 else a
 
 
-def load_image(path) -> np.ndarray:
-    """Read an image file as linear data, 8 or 16 bits per channel."""
-    p = Path(path)
-    if not p.is_file():
-        raise InputError(p, "no such file" if not p.exists() else "not a file")
-    note_read(p)
+def check_image_size(w: int, h: int, source) -> None:
+    if w < 1 or h < 1:
+        raise InputError(source, f"image is {w}x{h}: it holds no pixels")
+    if w > MAX_IMAGE_SIDE or h > MAX_IMAGE_SIDE or w * h > MAX_IMAGE_PIXELS:
+        raise InputError(
+            source,
+            f"image is {w}x{h}; the limit is {MAX_IMAGE_PIXELS} pixels (8192x8192), at most {MAX_IMAGE_SIDE} per side",
+        )
+
+
+_DECODE_ERRORS = (UnidentifiedImageError, OSError, ValueError, SyntaxError, zlib.error, struct.error, EOFError)
+
+
+def open_image(raw: bytes, source) -> Image.Image:
+    """Decoded Pillow image of encoded bytes (PNG, JPEG, TIFF, ...), its size checked from the
+    header against MAX_IMAGE_PIXELS before the pixels are decoded."""
     try:
-        px16 = read_png16(p)
-        if px16 is not None:
-            return px16.astype(np.float64) / 65535.0
-        with Image.open(p) as img:
-            img.load()
-            return image_to_array(img, p)
+        img = Image.open(io.BytesIO(raw))
+        check_image_size(*img.size, source)
+        img.load()
+        return img
     except InputError:
         raise
-    except (UnidentifiedImageError, OSError, ValueError, SyntaxError, zlib.error, struct.error) as err:
-        raise InputError(p, f"cannot decode image ({type(err).__name__}: {err})") from None
+    except Image.DecompressionBombError:  # Pillow's own limit, above ours: the header was bigger
+        raise InputError(source, f"image is larger than the limit of {MAX_IMAGE_PIXELS} pixels") from None
+    except UnidentifiedImageError:
+        raise InputError(source, "cannot decode image (not a format Pillow reads: PNG, JPEG, TIFF, ...)") from None
+    except _DECODE_ERRORS as err:
+        raise InputError(source, f"cannot decode image ({type(err).__name__}: {err})") from None
+
+
+def image_bytes_to_array(raw: bytes, source) -> np.ndarray:
+    """Encoded image bytes as linear data, 8 or 16 bits per channel (16-bit PNG decoded here)."""
+    try:
+        size = png16_size(raw)
+        if size is not None:
+            check_image_size(*size, source)
+            return read_png16(raw).astype(np.float64) / 65535.0
+    except InputError:
+        raise
+    except _DECODE_ERRORS as err:
+        raise InputError(source, f"cannot decode image ({type(err).__name__}: {err})") from None
+    return image_to_array(open_image(raw, source), source)
+
+
+def load_image(path) -> np.ndarray:
+    """Read an image file as linear data, 8 or 16 bits per channel."""
+    return image_bytes_to_array(read_input(path, "image file"), path)
+
+
+def as_rgb(texels: np.ndarray) -> np.ndarray:
+    """(H, W, 3) colour of any image: grey is repeated, alpha dropped (grey+alpha gives grey)."""
+    c = texels.shape[2]
+    if c >= 3:
+        return texels[:, :, :3]
+    return np.repeat(texels[:, :, :1], 3, axis=2)
 
 
 def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool = True) -> np.ndarray:

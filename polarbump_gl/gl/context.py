@@ -21,12 +21,29 @@ _OSMESA_DEPTH_BITS, _OSMESA_PROFILE, _OSMESA_CORE_PROFILE = 0x30, 0x33, 0x34
 _OSMESA_MAJOR, _OSMESA_MINOR = 0x36, 0x37
 
 
+_LIBRARIES = {"egl": ("EGL", "libEGL.so.1"), "osmesa": ("OSMesa", "libOSMesa.so.8")}
+
+
+def _library(backend: str):
+    """The backend's shared library, loaded (ctypes.CDLL); OSError when it is not installed."""
+    short, soname = _LIBRARIES[backend]
+    return ctypes.CDLL(ctypes.util.find_library(short) or soname)
+
+
+def backend_missing(backend: str) -> str | None:
+    """None when the backend's library loads; else what to install (for skips and messages)."""
+    try:
+        _library(backend)
+        return None
+    except OSError:
+        return f"no {backend} library on this machine: {_HINT[backend]}"
+
+
 class _OSMesa:
     """An OSMesa context made current on a 1x1 buffer; moderngl renders into its own FBOs."""
 
     def __init__(self):
-        name = ctypes.util.find_library("OSMesa") or "libOSMesa.so.8"
-        lib = ctypes.CDLL(name)
+        lib = _library("osmesa")
         lib.OSMesaCreateContextAttribs.restype = ctypes.c_void_p
         lib.OSMesaCreateContextAttribs.argtypes = [ctypes.POINTER(ctypes.c_int), ctypes.c_void_p]
         lib.OSMesaMakeCurrent.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_uint, ctypes.c_int, ctypes.c_int]

@@ -9,8 +9,8 @@ render-command options without the leading dashes, and "defaults" applies to eve
        {"scene": "torus", "method": "all", "name": "torus-all"},
        {"mesh": "wall.obj", "height-map": "wall_h.png", "bump-strength": 6, "eye": [0, 0, 3]}]}
 
-Values are strings or numbers; a list is joined with commas (eye, target, light-dir, ...);
-true sets a flag. "name" (default: the mesh's stem or the scene's name) names the outputs
+Values are strings or numbers; a list is joined with commas (eye, target, light-dir, ...:
+[-1, 1, 1] or "-1,1,1"); true sets a flag. "name" (default: the mesh's stem or the scene's name) names the outputs
 OUT/NAME_METHOD.png, or OUT/NAME_METHOD_000.png ... with "turntable". "output" instead gives
 the PNG path (relative to OUT), with _METHOD added when there are several methods. Input
 paths (mesh, normal-map, height-map) are relative to the JSON file.
@@ -24,16 +24,17 @@ is then 1. With --jobs J, J worker processes render, each with its own GL contex
 from __future__ import annotations
 
 import argparse
-import json
 import multiprocessing
 import os
 import sys
+import threading
 import time
 import types
 from dataclasses import dataclass
 from pathlib import Path
 
 from polarbump_gl.errors import InputError, PolarbumpError
+from polarbump_gl.formats.files import parse_json, read_input
 from polarbump_gl.formats.image import save_frame
 from polarbump_gl.geometry.vectors import rotation
 from polarbump_gl.gl.context import BACKENDS
@@ -47,6 +48,7 @@ from polarbump_gl.tools.scene_args import make_renderer, scene_from_args
 
 PATH_KEYS = ("mesh", "normal-map", "height-map")  # relative to the JSON file
 OUT_KEYS = ("output", "save-float")  # relative to --out
+NOT_ITEM_KEYS = ("help", "h")  # argparse would print the help and exit
 
 
 # -- turntable cameras ------------------------------------------------------
@@ -139,7 +141,9 @@ def item_argv(options: dict, base: Path, out: Path) -> list[str]:
     for key, value in options.items():
         if key == "name":
             continue
-        flag = key.replace("_", "-")
+        flag = str(key).replace("_", "-")
+        if flag.lstrip("-") in NOT_ITEM_KEYS:
+            raise InputError("options", f'"{key}" is not a render option an item can set')
         if value is False or value is None:
             continue
         if value is True:
@@ -149,20 +153,15 @@ def item_argv(options: dict, base: Path, out: Path) -> list[str]:
             value = ",".join(str(v) for v in value)
         text = str(value)
         if flag in PATH_KEYS:
-            text = str(base / text)
+            text = os.path.join(base, text)
         elif flag in OUT_KEYS:
-            text = str(out / text)
-        argv += [f"--{flag}", text]
+            text = os.path.join(out, text)  # a string join keeps a trailing / (a folder)
+        argv.append(f"--{flag}={text}")  # one token: a value such as -1,1,1 is not taken for an option
     return argv
 
 
 def read_list(path: Path) -> tuple[dict, list]:
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except OSError as err:
-        raise InputError(path, f"cannot read ({err.strerror or err})") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as err:
-        raise InputError(path, f"not valid JSON ({err})") from None
+    doc = parse_json(read_input(path, "batch list"), path)  # a regular file, bounded in size and depth
     if isinstance(doc, list):
         doc = {"items": doc}
     if not isinstance(doc, dict) or not isinstance(doc.get("items"), list):
@@ -239,7 +238,30 @@ def plan(list_path: Path, out: Path, resume: bool) -> tuple[list[Item], list[Tas
 _STATE: dict = {"renderer": None, "backend": "auto", "items": {}, "scenes": {}}
 
 
-def _init_worker(backend: str, items: dict, threads: int | None) -> None:
+def _exit_with_parent(parent: int) -> None:
+    """A worker whose parent died (SIGKILL, say) exits at once and quietly: nothing can take
+    its results, and the pool's plumbing would print a traceback on the closed pipe."""
+    try:
+        import ctypes
+        import signal
+
+        ctypes.CDLL(None).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG (Linux)
+    except (OSError, AttributeError):
+        pass
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(0.2)
+        os._exit(0)
+
+    if os.getppid() != parent:
+        os._exit(0)
+    threading.Thread(target=watch, daemon=True).start()
+
+
+def _init_worker(backend: str, items: dict, threads: int | None, parent: int | None = None) -> None:
+    if parent is not None:
+        _exit_with_parent(parent)
     if threads and "LP_NUM_THREADS" not in os.environ:
         os.environ["LP_NUM_THREADS"] = str(threads)  # read by llvmpipe when the context is made
     keep = _STATE["renderer"] if _STATE["backend"] == backend else None  # one context per process
@@ -312,7 +334,7 @@ def run_batch(
             collect(_render_task(t))
     elif tasks:
         spawn = multiprocessing.get_context("spawn")  # never fork a process that may hold a GL context
-        with spawn.Pool(jobs, _init_worker, (backend, arg_map, threads)) as pool:
+        with spawn.Pool(jobs, _init_worker, (backend, arg_map, threads, os.getpid())) as pool:
             for result in pool.imap_unordered(_render_task, tasks, chunksize=1):
                 collect(result)
     for it in items:

@@ -8,17 +8,30 @@ import logging
 import sys
 from collections.abc import Callable, Sequence
 
-from polarbump_gl.errors import PolarbumpError
+from polarbump_gl.errors import PolarbumpError, one_line
+
+
+class _OneLine(logging.Formatter):
+    def format(self, record):
+        return one_line(super().format(record))
+
+
+def _say(prog: str, text: str) -> None:
+    line = one_line(f"{prog}: {text}")
+    enc = getattr(sys.stderr, "encoding", None) or "utf-8"
+    print(line.encode(enc, "backslashreplace").decode(enc), file=sys.stderr)
 
 
 def run_entry(prog: str, body: Callable[[list[str]], int], argv: Sequence[str] | None = None) -> int:
-    logging.basicConfig(format=f"{prog}: warning: %(message)s", level=logging.WARNING)
+    handler = logging.StreamHandler()
+    handler.setFormatter(_OneLine(f"{prog}: warning: %(message)s"))
+    logging.basicConfig(handlers=[handler], level=logging.WARNING)
     logging.getLogger("trimesh").setLevel(logging.ERROR)  # its fallbacks log tracebacks as warnings
     try:
         return body(list(sys.argv[1:] if argv is None else argv))
     except PolarbumpError as err:
-        print(f"{prog}: error: {err}", file=sys.stderr)
+        _say(prog, f"error: {err}")
         return 2
     except KeyboardInterrupt:
-        print(f"{prog}: interrupted", file=sys.stderr)
+        _say(prog, "interrupted")
         return 130

@@ -6,11 +6,16 @@ A leaf of tools/: every command imports it, it imports no command.
 from __future__ import annotations
 
 import argparse
+import os
+import re
 from pathlib import Path
 
 import numpy as np
 
 from polarbump_gl.builtin.scenes import BUILTIN
+from polarbump_gl.errors import InputError
+from polarbump_gl.formats.files import check_name
+from polarbump_gl.formats.mtl import BUMP_KINDS
 from polarbump_gl.gl.context import BACKENDS
 from polarbump_gl.gl.renderer import FILTERS, MAX_SIZE
 from polarbump_gl.methods.registry import METHODS
@@ -24,8 +29,20 @@ RENDER_DOC = """render.py: render normal-mapped meshes headlessly with the polar
 """
 
 
+# A value that starts with '-' is an option to argparse unless it looks like a negative number;
+# this also counts comma lists (--eye -2,1,3) and exponents (--normal-scale -1e-3).
+_NUMBER = r"-?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+NEGATIVE_VALUE = re.compile(rf"^-(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?(?:,\s*{_NUMBER})*$")
+FLOAT32_MAX = 3.4028234e38  # option values reach the GPU as float32
+
+
 class Parser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line (and still exit code 2)."""
+    """argparse, but a usage error is one line (and still exit code 2), and a negative number
+    or X,Y,Z list (-2,1,3) is a value, not an option."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_VALUE
 
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
@@ -36,7 +53,7 @@ def vec3(text: str) -> np.ndarray:
         v = np.array([float(x) for x in text.split(",")])
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected x,y,z numbers, got {text!r}") from None
-    if v.shape != (3,) or not np.isfinite(v).all():
+    if v.shape != (3,) or not np.isfinite(v).all() or np.abs(v).max() > FLOAT32_MAX:
         raise argparse.ArgumentTypeError(f"expected three finite numbers x,y,z, got {text!r}")
     return v
 
@@ -64,9 +81,24 @@ def finite(text: str) -> float:
         v = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not np.isfinite(v):
-        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    if not np.isfinite(v) or abs(v) > FLOAT32_MAX:
+        raise argparse.ArgumentTypeError(f"expected a finite number (float32: at most {FLOAT32_MAX:.4g}), got {text!r}")
     return v
+
+
+class FolderPath(type(Path())):
+    """An output path written with a trailing slash: a folder, whether it exists yet or not."""
+
+
+def out_path(text: str) -> Path:
+    """An output path: a file name, or a folder (an existing one, `.`, or one ending in /)."""
+    if not text:
+        raise argparse.ArgumentTypeError("expected a file or folder name, got ''")
+    try:
+        check_name(text)
+    except InputError as err:
+        raise argparse.ArgumentTypeError(err.problem) from None
+    return FolderPath(text) if text.endswith(("/", os.sep)) else Path(text)
 
 
 def positive(text: str) -> float:
@@ -105,6 +137,12 @@ def add_scene_args(p: argparse.ArgumentParser, default_size="800x600") -> None:
         "--height-map",
         type=Path,
         help="greyscale height (bump) map, converted to a tangent-space normal map; overrides the material's",
+    )
+    g.add_argument(
+        "--bump-kind",
+        choices=BUMP_KINDS,
+        help="what an MTL map_Bump/bump image holds: a height map, a normal map, or auto "
+        "(the default: grey is height, a clear normal map is one, anything else height, with a warning)",
     )
     g.add_argument(
         "--bump-strength",
@@ -147,11 +185,15 @@ def build_render_parser(subcommands: dict[str, str] | None = None) -> argparse.A
     o.add_argument(
         "-o",
         "--output",
-        type=Path,
-        help="PNG path; with several methods _METHOD is added (default out/SCENE_METHOD.png)",
+        type=out_path,
+        help="PNG path (.png is added when the name lacks it); with several methods _METHOD is added; "
+        "a folder (existing, `.`, or ending in /) gets SCENE_METHOD.png (default out/SCENE_METHOD.png)",
     )
     o.add_argument(
-        "--save-float", type=Path, metavar="FILE.npy", help="also save the linear float32 HxWx3 frame (background NaN)"
+        "--save-float",
+        type=out_path,
+        metavar="FILE.npy",
+        help="also save the linear float32 HxWx3 frame (background NaN); named as -o is, with .npy",
     )
     o.add_argument(
         "--background",

@@ -32,6 +32,7 @@ def scene_from_args(args):
             name=None if args.mesh else "default",
             height_map=height_map,
             bump_strength=bump,
+            bump_kind=getattr(args, "bump_kind", None),
         )
     light, cam = scene.light, scene.camera
     for key in ("kd", "ks", "shininess"):

@@ -1,0 +1,143 @@
+"""Materials from their sources: normal, height (bump) and base-colour maps decoded."""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+
+import numpy as np
+
+from polarbump_gl.errors import InputError
+from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_from_texels, height_to_normal, load_height
+from polarbump_gl.formats.mtl import BUMP_KINDS
+from polarbump_gl.formats.sources import MaterialSource
+from polarbump_gl.formats.textures import as_rgb, decode_normal_map, image_to_array, load_image, srgb_to_linear
+from polarbump_gl.scene.material import Material
+
+log = logging.getLogger("polarbump_gl")
+
+
+def _texels(source, label) -> np.ndarray:
+    """A Path is read from disk; a PIL image (from a glTF) is converted in memory."""
+    if isinstance(source, (str, Path)):
+        return load_image(source)
+    return image_to_array(source, label)
+
+
+def _is_grey(texels: np.ndarray) -> bool:
+    return texels.shape[2] < 3 or bool(
+        np.allclose(texels[..., 0], texels[..., 1], atol=1 / 255)
+        and np.allclose(texels[..., 1], texels[..., 2], atol=1 / 255)
+    )
+
+
+def looks_like_normal_map(texels: np.ndarray) -> bool:
+    """True for an RGB image whose texels decode to unit vectors leaning towards +z, as a
+    tangent-space normal map's do; a height map is grey (R = G = B) or arbitrary colour."""
+    if texels.shape[2] < 3 or np.allclose(texels[..., 0], texels[..., 1], atol=1 / 255):
+        return False
+    n = 2.0 * texels[..., :3] - 1.0
+    length = np.linalg.norm(n, axis=2)
+    # 8-bit quantisation moves |n| by at most sqrt(3)/255; 0.1 also allows sloppy encoders
+    return float(np.median(np.abs(length - 1.0))) < 0.1 and float(np.mean(n[..., 2])) > 0.5
+
+
+def bump_kind(texels: np.ndarray, src: MaterialSource, owner: str, kind: str) -> str:
+    """'normal' or 'height' for an MTL bump map: `kind` when it says, else sniffed; an RGB image
+    that is neither grey nor a clear normal map is taken as height, with a warning."""
+    if kind not in BUMP_KINDS:
+        raise InputError("--bump-kind", f"expected one of {', '.join(BUMP_KINDS)}, got {kind!r}")
+    if kind != "auto":
+        return kind
+    if _is_grey(texels):
+        return "height"
+    if looks_like_normal_map(texels):
+        log.warning(
+            "%s: material %s: bump map %s holds a tangent-space normal map (as Blender's OBJ "
+            "exporter writes); using it as one, -bm as its scale",
+            owner,
+            src.name,
+            src.height_map,
+        )
+        return "normal"
+    log.warning(
+        "%s: material %s: bump map %s is a colour image that is neither grey (a height map) nor a clear "
+        "normal map; assumed a height map (the mean of R, G, B). If it is a normal map (a gamma-encoded "
+        "one, say), pass --bump-kind normal, or write `map_Bump -pb_kind normal ...` or `norm ...` in the MTL",
+        owner,
+        src.name,
+        src.height_map,
+    )
+    return "height"
+
+
+def _decode_bump(src: MaterialSource, owner: str, strength: float, normal_y: str, kind: str | None) -> np.ndarray:
+    """An MTL bump map: a height map (Blinn 1978) unless it is a normal map."""
+    texels = load_image(src.height_map)  # read once: sniffed, then used as whichever it is
+    if bump_kind(texels, src, owner, kind or src.bump_kind) == "normal":
+        return decode_normal_map(texels, src.height_map, src.bump_multiplier, normal_y == "up")
+    return height_to_normal(height_from_texels(texels, src.height_map), strength * src.bump_multiplier).astype(
+        np.float32
+    )
+
+
+def material_from(
+    src: MaterialSource,
+    owner: str,
+    normal_map=None,
+    normal_scale: float = 1.0,
+    normal_y: str = "up",
+    bump_strength: float | None = None,
+    bump_kind: str | None = None,
+) -> Material:
+    """The decoded Material. `normal_map`, when given, is an already decoded (H, W, 3) map that
+    replaces the file's; the file's normal map is scaled by normal_scale times its own scale.
+    `bump_kind` (auto, height, normal) says what every MTL bump map holds; None: the MTL's."""
+    mat = Material(name=src.name, double_sided=src.double_sided)
+    if normal_map is not None:
+        mat.normal_map = normal_map
+    elif src.normal_map is not None:
+        label = (
+            src.normal_map
+            if isinstance(src.normal_map, (str, Path))
+            else f"{owner} (material {src.name!r}, embedded normal map)"
+        )
+        mat.normal_map = decode_normal_map(
+            _texels(src.normal_map, label), label, normal_scale * src.normal_scale, normal_y == "up"
+        )
+    elif src.height_map is not None:
+        strength = DEFAULT_STRENGTH if bump_strength is None else bump_strength
+        mat.normal_map = _decode_bump(src, owner, strength, normal_y, bump_kind)
+    if src.base_color is not None:
+        mat.base_color = src.base_color
+    if src.base_color_map is not None:
+        label = (
+            src.base_color_map
+            if isinstance(src.base_color_map, (str, Path))
+            else f"{owner} (material {src.name!r}, embedded base colour)"
+        )
+        factor = np.asarray(src.base_color if src.base_color is not None else (1.0, 1.0, 1.0))  # glTF's factor
+        base = srgb_to_linear(as_rgb(_texels(src.base_color_map, label))) * factor
+        mat.base_color_map = base.astype(np.float32)
+    for key in ("kd", "ks", "shininess"):
+        if getattr(src, key) is not None:
+            setattr(mat, key, getattr(src, key))
+    return mat
+
+
+def override_normal_map(
+    normal_map=None,
+    normal_scale: float = 1.0,
+    normal_y: str = "up",
+    height_map=None,
+    bump_strength: float | None = None,
+) -> np.ndarray | None:
+    """--normal-map or --height-map decoded once, for every material of the scene."""
+    if normal_map is not None and height_map is not None:
+        raise InputError("--height-map", "give either --normal-map or --height-map, not both")
+    if normal_map is not None:
+        return decode_normal_map(load_image(normal_map), normal_map, normal_scale, normal_y == "up")
+    if height_map is not None:
+        strength = DEFAULT_STRENGTH if bump_strength is None else bump_strength
+        return height_to_normal(load_height(height_map), strength).astype(np.float32)
+    return None

@@ -1,0 +1,63 @@
+"""What a mesh file brings before its images are decoded, and the one check every loaded mesh
+passes whatever parsed it (trimesh, our glTF reader, or a faster parser swapped in)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from polarbump_gl.errors import InputError
+from polarbump_gl.scene.mesh import Mesh
+
+# Coordinates beyond this overflow float32 once projected (the GPU computes in float32).
+MAX_COORDINATE = 1e18
+
+
+@dataclass
+class MaterialSource:
+    """One material as the file describes it, before its images are decoded."""
+
+    name: str = "material"
+    normal_map: object = None  # a Path, a PIL image (embedded in a glTF), or None
+    normal_scale: float = 1.0  # glTF normalTexture.scale (scales the map's xy)
+    height_map: Path | None = None  # MTL map_Bump / bump
+    bump_multiplier: float = 1.0  # MTL -bm
+    base_color_map: object = None  # sRGB-encoded; a Path or a PIL image
+    base_color: tuple | None = None  # linear RGB (glTF baseColorFactor)
+    kd: float | None = None
+    ks: float | None = None
+    shininess: float | None = None
+    double_sided: bool = False
+    bump_kind: str = "auto"  # what height_map holds: auto (sniffed), height or normal
+
+
+@dataclass
+class MeshFile:
+    """What a mesh file brought: the mesh (face_materials numbers `materials`), and them."""
+
+    mesh: Mesh
+    materials: list[MaterialSource] = field(default_factory=lambda: [MaterialSource()])
+
+
+def checked(mf: MeshFile, path) -> MeshFile:
+    """The mesh arrays, already consistent (Mesh validates counts, indices and NaN on
+    construction), checked for what would leave nothing to frame: every vertex at one point,
+    or coordinates the GPU's float32 cannot project."""
+    pos = mf.mesh.positions
+    big = float(np.abs(pos).max())
+    if big > MAX_COORDINATE:
+        raise InputError(
+            path, f"a vertex coordinate is {big:.3g}; the limit is {MAX_COORDINATE:g} (float32 on the GPU)"
+        )
+    lo, hi = mf.mesh.bounds
+    span = float((hi - lo).max())
+    if span <= 1e-12 * max(big, 1e-300):  # no camera distance can be told apart from the point
+        raise InputError(
+            path, f"all {len(pos)} vertices are at one point ({', '.join(f'{x:g}' for x in lo)}): nothing to draw"
+        )
+    for i, m in enumerate(mf.materials):
+        if m.base_color is not None and not np.isfinite(m.base_color).all():
+            raise InputError(path, f"material {i} ({m.name}): base colour {m.base_color} is not finite")
+    return mf

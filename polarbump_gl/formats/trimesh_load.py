@@ -1,0 +1,142 @@
+"""OBJ, PLY, OFF and STL through trimesh: the file is read here (bounded, a regular file only)
+and handed over as bytes, with a resolver that gives trimesh the MTL libraries and nothing
+else (our own MTL reader, mtl.py, decodes the textures)."""
+
+from __future__ import annotations
+
+import io
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+from polarbump_gl.errors import InputError
+from polarbump_gl.formats.files import MAX_INPUT_BYTES, is_regular, read_input
+from polarbump_gl.formats.mtl import obj_materials
+from polarbump_gl.formats.sources import MaterialSource, MeshFile
+from polarbump_gl.scene.mesh import Mesh, merge
+
+
+def _resolver(folder: Path):
+    import trimesh.resolvers
+
+    class MtlOnly(trimesh.resolvers.FilePathResolver):
+        def get(self, name):
+            path = Path(self.parent) / name
+            if path.suffix.lower() != ".mtl" or not is_regular(path) or path.stat().st_size > MAX_INPUT_BYTES:
+                raise FileNotFoundError(name)  # trimesh logs it at debug level and goes on
+            return super().get(name)
+
+    return MtlOnly(str(folder / "x"))
+
+
+def _geometries(loaded):
+    """(trimesh.Trimesh, 4x4 world transform) pairs, node transforms applied for a Scene."""
+    import trimesh
+
+    if isinstance(loaded, trimesh.Trimesh):
+        return [(loaded, np.eye(4))]
+    if isinstance(loaded, trimesh.Scene):
+        out = []
+        for node in loaded.graph.nodes_geometry:
+            transform, geom_name = loaded.graph[node]
+            geom = loaded.geometry[geom_name]
+            if isinstance(geom, trimesh.Trimesh):
+                out.append((geom, np.asarray(transform, dtype=np.float64)))
+        return out
+    return []
+
+
+def _to_mesh(tm, transform, name: str) -> Mesh:
+    uv = getattr(tm.visual, "uv", None)
+    if uv is None or len(uv) != len(tm.vertices):
+        raise InputError(name, "mesh has no UV coordinates (normal mapping needs them)")
+    if len(tm.faces) == 0:
+        raise InputError(name, "mesh has no faces")
+    pos = np.asarray(tm.vertices, dtype=np.float64)
+    if not np.isfinite(pos).all():
+        raise InputError(name, "NaN or Inf in vertex positions")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        normals = np.asarray(tm.vertex_normals, dtype=np.float64)  # from the file, else smooth
+    mesh = Mesh(pos, normals, np.asarray(uv, dtype=np.float64), np.asarray(tm.faces), None, name)
+    return mesh if np.allclose(transform, np.eye(4)) else mesh.transformed(transform)
+
+
+def _check_ply_indices(loaded, p: Path) -> None:
+    """PLY has no relative indices, but trimesh wraps a negative one Python-style (-1 = the
+    last vertex) and loads the file; reject it, as an index past the end is (hard case 11)."""
+    raw = (getattr(loaded, "metadata", None) or {}).get("_ply_raw") or {}
+    faces, nv = raw.get("face", {}).get("data", {}), raw.get("vertex", {}).get("length")
+    # ASCII PLY gives a dict of arrays, binary PLY one structured array (count f0, indices f1)
+    names = faces.dtype.names or () if isinstance(faces, np.ndarray) else tuple(faces)
+    for key in ("vertex_indices", "vertex_index"):
+        if key in names and nv is not None:
+            arr = faces[key]
+            if arr.dtype.names:
+                arr = arr[arr.dtype.names[-1]]
+            if arr.dtype == object:
+                parts = [np.ravel(f) for f in arr]
+                idx = np.concatenate(parts) if parts else np.zeros(0, np.int64)
+            else:
+                idx = np.ravel(arr)
+            bad = idx[(idx < 0) | (idx >= nv)]
+            if bad.size:
+                raise InputError(p, f"face index {int(bad[0])} out of range for {nv} vertices")
+
+
+def _obj_text(p: Path, data: bytes) -> str:
+    if b"\0" in data:
+        raise InputError(p, "holds binary data; an OBJ file is text")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        return data.decode("latin-1")  # every byte is a character; OBJ keywords are ASCII
+
+
+def load_trimesh(p: Path) -> MeshFile:
+    import trimesh
+
+    data = read_input(p, "mesh file")
+    kind = p.suffix.lower().lstrip(".")
+    text = _obj_text(p, data) if kind == "obj" else None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            stream = io.BytesIO(text.encode("utf-8") if text is not None else data)
+            # maintain_order=True drops UVs in trimesh 4
+            loaded = trimesh.load(stream, file_type=kind, resolver=_resolver(p.parent), process=False)
+    except IndexError as err:  # trimesh indexes the vertex arrays with the file's face indices
+        raise InputError(p, f"a face index is out of range ({err})") from None
+    except (MemoryError, RecursionError) as err:
+        raise InputError(
+            p, f"cannot read mesh: the file describes more than fits in memory ({type(err).__name__})"
+        ) from None
+    except Exception as err:  # trimesh raises many kinds for a corrupt file
+        raise InputError(p, f"cannot read mesh ({type(err).__name__}: {err})") from None
+    _check_ply_indices(loaded, p)
+    geoms = _geometries(loaded)
+    if not geoms:
+        raise InputError(p, "file holds no triangle mesh")
+    sources, used = obj_materials(p, text) if text is not None else ({}, [])
+    order = used + [n for n in sources if n not in used]
+    keyed = []
+    for tm, transform in geoms:
+        try:
+            mesh = _to_mesh(tm, transform, str(p))
+        except InputError as err:
+            raise InputError(p, err.problem) from None
+        mat_name = getattr(getattr(tm.visual, "material", None), "name", None)
+        keyed.append((order.index(mat_name) if mat_name in order else len(order), mat_name, mesh))
+    keyed.sort(key=lambda k: k[0])
+    names = list(dict.fromkeys(name for _, name, _ in keyed))
+    if len(names) == 1 and names[0] not in sources and sources:
+        mats = [next(iter(sources.values()))]  # no usemtl (or an unknown one): the MTL's first
+    else:
+        mats = [sources.get(n) or MaterialSource(n or "material") for n in names]
+    parts = []
+    for _, name, mesh in keyed:
+        if len(names) > 1:
+            mesh.face_materials = np.full(len(mesh.indices), names.index(name), np.int64)
+        parts.append(mesh)
+    return MeshFile(merge(parts, str(p)), mats)
