@@ -145,8 +145,10 @@ def write_atomic(path, write: Callable[[Path], None]) -> Path:
     p = check_name(path)
     if is_input(p):
         raise InputError(p, "refusing to overwrite an input file")
-    if p.is_dir():
+    if os.path.isdir(p):
         raise InputError(p, "is a folder; give a file name")
+    if os.path.lexists(p) and not is_regular(p):
+        raise InputError(p, "refusing to replace something that is not a regular file (a pipe, device or link)")
     tmp = None
     try:
         p.parent.mkdir(parents=True, exist_ok=True)

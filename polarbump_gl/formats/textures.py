@@ -64,12 +64,23 @@ def open_image(raw: bytes, source) -> Image.Image:
         return img
     except InputError:
         raise
-    except Image.DecompressionBombError:  # Pillow's own limit, above ours: the header was bigger
-        raise InputError(source, f"image is larger than the limit of {MAX_IMAGE_PIXELS} pixels") from None
+    except Image.DecompressionBombError:  # Pillow's own limit, above ours: read the size to say it
+        check_image_size(*_header_size(raw), source)
+        raise
     except UnidentifiedImageError:
         raise InputError(source, "cannot decode image (not a format Pillow reads: PNG, JPEG, TIFF, ...)") from None
     except _DECODE_ERRORS as err:
         raise InputError(source, f"cannot decode image ({type(err).__name__}: {err})") from None
+
+
+def _header_size(raw: bytes) -> tuple[int, int]:
+    """The size an image header states, without Pillow's bomb check (nothing is decoded)."""
+    limit, Image.MAX_IMAGE_PIXELS = Image.MAX_IMAGE_PIXELS, None
+    try:
+        with Image.open(io.BytesIO(raw)) as img:
+            return img.size
+    finally:
+        Image.MAX_IMAGE_PIXELS = limit
 
 
 def image_bytes_to_array(raw: bytes, source) -> np.ndarray:

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import logging
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 
 from polarbump_gl.errors import PolarbumpError, one_line
@@ -22,13 +23,23 @@ def _say(prog: str, text: str) -> None:
     print(line.encode(enc, "backslashreplace").decode(enc), file=sys.stderr)
 
 
+def _warn(message, category, filename, lineno, file=None, line=None):
+    """A library's Python warning (Pillow on a truncated file, say) as one warning line."""
+    logging.getLogger("polarbump_gl").warning("%s", message)
+
+
 def run_entry(prog: str, body: Callable[[list[str]], int], argv: Sequence[str] | None = None) -> int:
     handler = logging.StreamHandler()
     handler.setFormatter(_OneLine(f"{prog}: warning: %(message)s"))
     logging.basicConfig(handlers=[handler], level=logging.WARNING)
     logging.getLogger("trimesh").setLevel(logging.ERROR)  # its fallbacks log tracebacks as warnings
     try:
-        return body(list(sys.argv[1:] if argv is None else argv))
+        with warnings.catch_warnings():
+            warnings.showwarning = _warn
+            # NumPy's overflow/invalid notes say nothing a user can act on: what they lead to is
+            # checked (a non-finite frame is refused, image.check_finite)
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return body(list(sys.argv[1:] if argv is None else argv))
     except PolarbumpError as err:
         _say(prog, f"error: {err}")
         return 2

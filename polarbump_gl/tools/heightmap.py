@@ -7,17 +7,18 @@ from pathlib import Path
 
 from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_to_normal, load_height, save_normal_map
 from polarbump_gl.tools.entry import run_entry
+from polarbump_gl.tools.options import Parser, finite
 
 PROG = "python -m polarbump_gl.tools.heightmap"
 
 
 def _run(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog=PROG, description=__doc__)
+    ap = Parser(prog=PROG, description=__doc__)  # a usage error is one line
     ap.add_argument("height", type=Path, help="greyscale height map (8 or 16 bits; colour is averaged)")
     ap.add_argument("normal", type=Path, help="output PNG: t = (n + 1) / 2")
     ap.add_argument(
         "--strength",
-        type=float,
+        type=finite,
         default=DEFAULT_STRENGTH,
         help=f"a 0 -> 1 step between neighbouring texels is S texels tall (default {DEFAULT_STRENGTH:g})",
     )

@@ -108,6 +108,13 @@ def positive(text: str) -> float:
     return v
 
 
+def fov(text: str) -> float:
+    v = finite(text)
+    if not 0.01 <= v <= 179.0:
+        raise argparse.ArgumentTypeError(f"expected a field of view from 0.01 to 179 degrees, got {text!r}")
+    return v
+
+
 def non_negative(text: str) -> float:
     v = finite(text)
     if not (np.isfinite(v) and v >= 0):
@@ -158,7 +165,7 @@ def add_scene_args(p: argparse.ArgumentParser, default_size="800x600") -> None:
     c.add_argument("--eye", type=vec3, metavar="X,Y,Z", help="camera position (default: three-quarter view)")
     c.add_argument("--target", type=vec3, metavar="X,Y,Z", help="look-at point (default: bounds centre)")
     c.add_argument("--up", type=vec3, default=np.array([0.0, 1.0, 0.0]), metavar="X,Y,Z", help="(default 0,1,0)")
-    c.add_argument("--fov", type=positive, help="vertical field of view in degrees (default 40)")
+    c.add_argument("--fov", type=fov, help="vertical field of view in degrees (default 40)")
     c.add_argument("--light-dir", type=vec3, metavar="X,Y,Z", help="direction towards the light")
     c.add_argument("--light-intensity", type=non_negative, help="I_l (default 1)")
     c.add_argument("--ambient", type=non_negative, help="I_a (default 0.08)")

@@ -1,0 +1,40 @@
+"""Property-based fuzz of every input a user can bring (see test_fuzz_contract.py for the
+contract and test_fuzz_strategies.py for the inputs).
+
+The default run tries a few dozen cases per kind (bounded so the whole test command stays
+within its minute or two); `-m slow` runs POLARBUMP_FUZZ_EXAMPLES per kind (default 500), and
+`python -m tests.test_fuzz_contract 10000` is the long counting run.
+"""
+
+import os
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+
+from tests import test_fuzz_strategies as strategies
+from tests.test_fuzz_contract import violations
+
+pytestmark = pytest.mark.gl
+
+QUICK = {"obj": 25, "ply": 15, "gltf": 40, "image": 25, "options": 30, "batch": 15}
+LONG = int(os.environ.get("POLARBUMP_FUZZ_EXAMPLES", "500"))
+
+
+def _property(kind: str, examples: int):
+    @settings(max_examples=examples, deadline=None, database=None, suppress_health_check=list(HealthCheck))
+    @given(strategies.ALL[kind])
+    def check(case):
+        assert violations(case) == [], case["argv"]
+
+    return check
+
+
+@pytest.mark.parametrize("kind", sorted(QUICK))
+def test_fuzz_keeps_the_contract(kind):
+    _property(kind, QUICK[kind])()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kind", sorted(QUICK))
+def test_fuzz_long_run_keeps_the_contract(kind):
+    _property(kind, LONG)()
