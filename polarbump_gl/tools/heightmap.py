@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_to_normal, load_height, save_normal_map
