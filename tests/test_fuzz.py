@@ -20,8 +20,14 @@ QUICK = {"obj": 25, "ply": 15, "gltf": 40, "image": 25, "options": 30, "batch": 
 LONG = int(os.environ.get("POLARBUMP_FUZZ_EXAMPLES", "500"))
 
 
-def _property(kind: str, examples: int):
-    @settings(max_examples=examples, deadline=None, database=None, suppress_health_check=list(HealthCheck))
+def _property(kind: str, examples: int, derandomize: bool):
+    @settings(
+        max_examples=examples,
+        deadline=None,
+        database=None,
+        derandomize=derandomize,  # the default run tries the same cases every time: no flaky CI
+        suppress_health_check=list(HealthCheck),
+    )
     @given(strategies.ALL[kind])
     def check(case):
         assert violations(case) == [], case["argv"]
@@ -31,10 +37,10 @@ def _property(kind: str, examples: int):
 
 @pytest.mark.parametrize("kind", sorted(QUICK))
 def test_fuzz_keeps_the_contract(kind):
-    _property(kind, QUICK[kind])()
+    _property(kind, QUICK[kind], True)()
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("kind", sorted(QUICK))
 def test_fuzz_long_run_keeps_the_contract(kind):
-    _property(kind, LONG)()
+    _property(kind, LONG, False)()
