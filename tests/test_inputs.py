@@ -255,3 +255,11 @@ def test_missing_gltf_image_is_a_warning_as_a_missing_mtl_texture_is(tmp_path, c
     scene = scene_from_file(gltf_with(tmp_path, change))
     assert scene.material.base_color_map is None
     assert "image 0: " in caplog.text and "gone.png not found; rendering without it" in caplog.text
+
+
+def test_preview_script_that_is_a_pipe(tmp_path):
+    from polarbump_gl.tools.preview import load_script
+
+    os.mkfifo(tmp_path / "s.json")
+    with pytest.raises(InputError, match="s.json: not a regular file"):
+        load_script(tmp_path / "s.json")

@@ -37,6 +37,7 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.errors import ContextError, InputError, PolarbumpError
+from polarbump_gl.formats.files import parse_json, read_input
 from polarbump_gl.formats.image import heatmap, save_png
 from polarbump_gl.gl.context import describe
 from polarbump_gl.gl.renderer import Renderer
@@ -136,7 +137,7 @@ def _numbers(value, n, what, source):
 
 def load_script(path: Path, frames: int | None = None) -> list[Event]:
     try:
-        items = json.loads(Path(path).read_text())
+        items = parse_json(read_input(path, "script"), path)  # a regular file (a pipe would block), bounded
     except FileNotFoundError:
         raise InputError(path, "no such file") from None
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as err:
