@@ -221,13 +221,16 @@ def main(argv=None) -> int:
     total = int((argv or sys.argv[1:] or ["10000"])[0])
     only = (argv or sys.argv[1:] or [None, None])[1:2]
     kinds = {k: v for k, v in strategies.ALL.items() if not only or only[0] in (None, k)}
-    per = max(1, total // len(kinds))
+    per = max(1, total // max(1, len(kinds)))
     found: Counter = Counter()
     first: dict = {}
     counts: Counter = Counter()
     start = time.perf_counter()
     for name, strategy in kinds.items():
         _run_kind(name, strategy, per, counts, found, first)
+    if not only or only[0] == "large":
+        for name, strategy in strategies.LARGE.items():
+            _run_kind(name, strategy, 12, counts, found, first)
     seconds = time.perf_counter() - start
     print(
         f"{sum(counts.values())} cases in {seconds:.0f} s; {sum(found.values())} failing cases, {len(found)} signatures"

@@ -370,6 +370,31 @@ def batch_cases(draw) -> dict:
     return {"files": files, "argv": ["batch", path, "--out", "outdir"], "program": "batch"}
 
 
+@cache
+def grid_obj(n: int, normals: bool) -> bytes:
+    """A valid wavy grid of about n vertices, with or without vn lines."""
+    k = int(np.sqrt(n))
+    u, v = (a.ravel() for a in np.meshgrid(np.linspace(0, 1, k), np.linspace(0, 1, k)))
+    z = 0.1 * np.sin(6 * u)
+    lines = [f"v {a:.5f} {b:.5f} {c:.5f}" for a, b, c in zip(u, v, z)]
+    lines += [f"vt {a:.5f} {b:.5f}" for a, b in zip(u, v)]
+    if normals:
+        lines += ["vn 0 0 1"] * len(u)
+    idx = np.arange(k * k).reshape(k, k)[:-1, :-1].ravel() + 1
+    n_ = "/{0}" if normals else ""
+    for a in idx:
+        for tri in ((a, a + 1, a + k + 1), (a, a + k + 1, a + k)):
+            lines.append("f " + " ".join(f"{i}/{i}" + n_.format(i) for i in tri))
+    return ("\n".join(lines) + "\n").encode()
+
+
+@st.composite
+def large_cases(draw) -> dict:
+    """Valid meshes of growing size: each must finish within the hang bound."""
+    n = draw(st.sampled_from([2_500, 10_000, 40_000]))
+    return {"files": {"g.obj": grid_obj(n, draw(st.booleans()))}, "argv": ["--mesh", "g.obj", *SIZE]}
+
+
 ALL = {
     "obj": obj_cases(),
     "ply": ply_cases(),
@@ -378,3 +403,5 @@ ALL = {
     "options": option_cases(),
     "batch": batch_cases(),
 }
+# In the long run only, a few cases each (a 40,000-vertex mesh takes seconds to load)
+LARGE = {"large": large_cases()}

@@ -10,9 +10,10 @@ render-command options without the leading dashes, and "defaults" applies to eve
        {"mesh": "wall.obj", "height-map": "wall_h.png", "bump-strength": 6, "eye": [0, 0, 3]}]}
 
 Values are strings or numbers; a list is joined with commas (eye, target, light-dir, ...:
-[-1, 1, 1] or "-1,1,1"); true sets a flag. "name" (default: the mesh's stem or the scene's name) names the outputs
-OUT/NAME_METHOD.png, or OUT/NAME_METHOD_000.png ... with "turntable". "output" instead gives
-the PNG path (relative to OUT), with _METHOD added when there are several methods. Input
+[-1, 1, 1] or "-1,1,1"); true sets a flag. "name" (default: the mesh's stem or the scene's
+name) names the outputs OUT/NAME_METHOD.png, or OUT/NAME_METHOD_000.png ... with
+"turntable". "output" instead gives the PNG path (relative to OUT; a folder when it ends in
+/), with _METHOD added when there are several methods. Input
 paths (mesh, normal-map, height-map) are relative to the JSON file.
 
 Each frame is written to a temporary name and renamed, so a frame under its final name is
@@ -24,8 +25,10 @@ is then 1. With --jobs J, J worker processes render, each with its own GL contex
 from __future__ import annotations
 
 import argparse
+import ctypes
 import multiprocessing
 import os
+import signal
 import sys
 import threading
 import time
@@ -242,9 +245,6 @@ def _exit_with_parent(parent: int) -> None:
     """A worker whose parent died (SIGKILL, say) exits at once and quietly: nothing can take
     its results, and the pool's plumbing would print a traceback on the closed pipe."""
     try:
-        import ctypes
-        import signal
-
         ctypes.CDLL(None).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG (Linux)
     except (OSError, AttributeError):
         pass
