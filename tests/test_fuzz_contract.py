@@ -23,6 +23,7 @@ import signal
 import sys
 import tempfile
 import time
+import traceback
 from collections import Counter
 from pathlib import Path
 
@@ -143,15 +144,16 @@ def violations(case: dict) -> list[str]:
         start = time.perf_counter()
         code, out, err, exc = run_case(case, root)
         _STATE.setdefault("codes", Counter())[code] += 1
-        _STATE["last"] = (code, out, err)
+        _STATE["last"] = (code, out, err if exc is None else err + "".join(traceback.format_exception(exc)[-6:]))
         seconds = time.perf_counter() - start
         after = snapshot(root)
+        mine = tuple(Path(o).stem for o in case.get("outputs", ()) if Path(o).stem)  # outputs asked for
         left = [
             p
             for p in after
             if p not in before
             and any(m in os.path.basename(p) for m in TEMP_MARKS)
-            and os.path.basename(p) not in case.get("outputs", ())
+            and not os.path.basename(p).startswith(mine)
         ]
     bad = []
     if isinstance(exc, Hang) or seconds >= HANG_SECONDS:

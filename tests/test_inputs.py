@@ -263,3 +263,11 @@ def test_preview_script_that_is_a_pipe(tmp_path):
     os.mkfifo(tmp_path / "s.json")
     with pytest.raises(InputError, match="s.json: not a regular file"):
         load_script(tmp_path / "s.json")
+
+
+def test_obj_texture_coordinates_with_a_w(renderer, tmp_path):
+    p = tmp_path / "m.obj"
+    p.write_text("v -1 -1 0\nv 1 -1 0\nv 0 1 0\nvt 0 0 0\nvt 1 0 0\nvt 0.5 1 0\nf 1/1 2/2 3/3\n")
+    scene = scene_from_file(p)
+    np.testing.assert_array_equal(scene.mesh.uvs, [[0, 0], [1, 0], [0.5, 1]])  # w dropped
+    assert renderer.render(scene, "tbn", (64, 48)).mask.sum() > 100  # the triangle is in view

@@ -41,9 +41,12 @@ def read_gltf(path) -> list[GltfPrimitive]:
     """Read every triangle primitive of the default scene, in world space."""
     try:
         return _SceneReader(Path(path)).primitives()
-    except (KeyError, TypeError, ValueError, AttributeError, IndexError, OverflowError) as err:
-        # Safety net for structurally wrong JSON (a string where a list belongs, ...).
-        raise InputError(path, f"malformed glTF ({type(err).__name__}: {err})") from None
+    except KeyError as err:  # safety nets for structurally wrong JSON the checks above missed
+        raise InputError(path, f"malformed glTF: missing {err}") from None
+    except (TypeError, AttributeError, IndexError):
+        raise InputError(path, "malformed glTF: a field holds the wrong kind of JSON value") from None
+    except (ValueError, OverflowError) as err:
+        raise InputError(path, f"malformed glTF: {err}") from None
 
 
 class _SceneReader(Reader):

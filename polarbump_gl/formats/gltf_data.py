@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import base64
 import logging
+import os
 import struct
 import urllib.parse
 from dataclasses import dataclass
@@ -14,7 +15,7 @@ import numpy as np
 from PIL import Image
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.files import check_input, check_name, is_regular, parse_json, read_input
+from polarbump_gl.formats.files import check_input, check_name, parse_json, read_input
 from polarbump_gl.formats.textures import open_image
 
 log = logging.getLogger("polarbump_gl")
@@ -62,7 +63,7 @@ class Reader:
         self._images: dict[int, Image.Image] = {}
         self._materials: dict[int, GltfMaterial] = {}
         self._accessors: dict[int, np.ndarray] = {}
-        version = str(self.doc.get("asset", {}).get("version", ""))
+        version = str(self.dict_(self.doc.get("asset", {}), "asset").get("version", ""))
         if not version.startswith("2"):
             self.fail(f"glTF asset version {version or '(missing)'!r} is not 2.x")
         for ext in self.doc.get("extensionsRequired", []):
@@ -258,7 +259,7 @@ class Reader:
                     if not isinstance(uri, str) or uri.startswith("data:")
                     else self.path.parent / urllib.parse.unquote(uri)
                 )
-                if file is not None and not is_regular(file) and not file.exists():
+                if file is not None and not os.path.lexists(file):
                     log.warning("%s: image %d: %s not found; rendering without it", self.path, index, file)
                     self._images[index] = None
                     return None

@@ -51,6 +51,10 @@ def _to_mesh(tm, transform, name: str) -> Mesh:
     uv = getattr(tm.visual, "uv", None)
     if uv is None or len(uv) != len(tm.vertices):
         raise InputError(name, "mesh has no UV coordinates (normal mapping needs them)")
+    uv = np.asarray(uv, dtype=np.float64)
+    if uv.ndim != 2 or uv.shape[1] < 2:
+        raise InputError(name, f"texture coordinates have shape {uv.shape}; expected (vertices, 2)")
+    uv = uv[:, :2]  # an OBJ vt may carry a third (w) coordinate
     if len(tm.faces) == 0:
         raise InputError(name, "mesh has no faces")
     pos = np.asarray(tm.vertices, dtype=np.float64)
@@ -59,7 +63,9 @@ def _to_mesh(tm, transform, name: str) -> Mesh:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         normals = np.asarray(tm.vertex_normals, dtype=np.float64)  # from the file, else smooth
-    mesh = Mesh(pos, normals, np.asarray(uv, dtype=np.float64), np.asarray(tm.faces), None, name)
+    if normals.shape != pos.shape:
+        normals = None  # the file's normals do not match its vertices: Mesh computes smooth ones
+    mesh = Mesh(pos, normals, uv, np.asarray(tm.faces), None, name)
     return mesh if np.allclose(transform, np.eye(4)) else mesh.transformed(transform)
 
 
