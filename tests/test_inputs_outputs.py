@@ -234,3 +234,10 @@ def test_egl_renderer_after_an_osmesa_renderer(renderer):
         assert f.mask.sum() == before.mask.sum() > 200  # the torus covers ~230 of 768 pixels
         # the same llvmpipe behind both: the same float32 results; 1e-6 allows a rounding
         assert np.abs(f.color - before.color)[before.mask].max() < 1e-6
+
+
+def test_outputs_get_the_usual_file_mode(capsys, tmp_path):
+    assert run(capsys, *TORUS, "-o", tmp_path / "f.png")[0] == 0
+    umask = os.umask(0)
+    os.umask(umask)
+    assert (tmp_path / "f.png").stat().st_mode & 0o777 == 0o666 & ~umask  # not mkstemp's 0600

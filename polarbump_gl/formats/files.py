@@ -28,6 +28,8 @@ import numpy as np
 from polarbump_gl.errors import InputError
 
 _READ: set[Path] = set()
+_UMASK = os.umask(0o022)
+os.umask(_UMASK)
 
 NAME_MAX = 255  # bytes per path component (ext4, XFS, btrfs, APFS, NTFS in UTF-16 units)
 PATH_MAX = 4096  # bytes in a whole path (Linux PATH_MAX)
@@ -156,6 +158,7 @@ def write_atomic(path, write: Callable[[Path], None]) -> Path:
         os.close(fd)
         tmp = Path(name)
         write(tmp)
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; an output gets the usual mode
         tmp.replace(p)
     except FileExistsError:
         raise InputError(p, "cannot write: a file stands where a folder of this path should be") from None
