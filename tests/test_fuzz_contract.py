@@ -7,7 +7,8 @@ every way it broke the contract of the bad-input rule:
   non-warning part of stderr is exactly one line starting with the program's name;
 - no exception escapes, nothing says Traceback, no run takes 30 s or more (64x48 frames);
 - every frame rendered by a run that succeeded has finite covered pixels;
-- no temporary file is left and no input file is changed.
+- no temporary file is left and no input file is changed (case["inputs"], default every file;
+  a file the case does not read may be replaced by an output named after it).
 
     python -m tests.test_fuzz_contract 10000     # the long run: counts, signatures, time
 """
@@ -185,7 +186,8 @@ def violations(case: dict) -> list[str]:
                 break
     if left:
         bad.append("temporary file left")
-    changed = [p for p in before if after.get(p) != before[p]]
+    inputs = case.get("inputs")  # the files the run reads; None: every file of the case
+    changed = [p for p in before if after.get(p) != before[p] and (inputs is None or p in inputs)]
     if changed:
         bad.append("input changed or removed")
     return bad

@@ -326,7 +326,8 @@ def option_cases(draw) -> dict:
     if draw(st.integers(0, 5)) == 0:
         argv += draw(st.sampled_from([["--background", "2,0,0"], ["--filter", "x"], ["--help"], ["--size", "0x1"]]))
     outputs = [a for a in argv if a in OUT_NAMES] + [a + ".png" for a in argv if a in OUT_NAMES]
-    return {"files": files, "argv": argv, "outputs": outputs}
+    inputs = ["m.obj", "m.mtl", "n.png", "c.png"] if "m.obj" in argv else []
+    return {"files": files, "argv": argv, "outputs": outputs, "inputs": inputs}
 
 
 ITEM_KEYS = {

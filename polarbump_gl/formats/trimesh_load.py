@@ -58,6 +58,11 @@ def _to_mesh(tm, transform, name: str) -> Mesh:
     if len(tm.faces) == 0:
         raise InputError(name, "mesh has no faces")
     pos = np.asarray(tm.vertices, dtype=np.float64)
+    faces = np.asarray(tm.faces)
+    if pos.ndim != 2 or pos.shape[1] != 3 or faces.ndim != 2 or faces.shape[1] != 3:
+        raise InputError(
+            name, f"expected 3-D vertices and triangles, got arrays of shape {pos.shape} and {faces.shape}"
+        )
     if not np.isfinite(pos).all():
         raise InputError(name, "NaN or Inf in vertex positions")
     with warnings.catch_warnings():
@@ -65,7 +70,7 @@ def _to_mesh(tm, transform, name: str) -> Mesh:
         normals = np.asarray(tm.vertex_normals, dtype=np.float64)  # from the file, else smooth
     if normals.shape != pos.shape:
         normals = None  # the file's normals do not match its vertices: Mesh computes smooth ones
-    mesh = Mesh(pos, normals, uv, np.asarray(tm.faces), None, name)
+    mesh = Mesh(pos, normals, uv, faces, None, name)
     return mesh if np.allclose(transform, np.eye(4)) else mesh.transformed(transform)
 
 
