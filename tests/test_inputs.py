@@ -276,5 +276,7 @@ def test_obj_texture_coordinates_with_a_w(renderer, tmp_path):
 def test_obj_vertices_with_two_coordinates(tmp_path):
     p = tmp_path / "m.obj"
     p.write_text("v 0 0\nv 1 0\nv 0 1\nv 1 1\nv 2 2\nvt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\nvt 1 1\nf 1/1 2/2 3/3\n")
-    with pytest.raises(InputError, match=r"expected 3-D vertices and triangles, got arrays of shape \(3, 2\) and \(1, 3\)"):
+    with pytest.raises(
+        InputError, match=r"expected 3-D vertices and triangles, got arrays of shape \(3, 2\) and \(1, 3\)"
+    ):
         load_mesh_file(p)
