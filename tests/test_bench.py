@@ -167,3 +167,29 @@ def test_report_sentences_follow_the_figures():
     assert "more than the whole TBN transform on every scene" in conclusions._map_read_vs_transform(dear_read)
     costs = {"tex-nearest": 0.1, "tex-linear": 2.0, "fsin": 0.3, "fcos": 0.3}
     assert "A nearest table look-up costs less than native sin/cos" in sections._table_vs_trig({"opcost": costs})
+
+
+def test_no_scene_named_is_one_line_exit_2(capsys):
+    assert bench_cli.main(["--quick", "--scenes", ",,", "--out", "/tmp/never"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "bench: error: --scenes: no scene named in ',,'; choose from default, sphere-pole, torus, dense"
+
+
+def test_from_json_refuses_a_result_missing_a_key(quick, tmp_path, capsys):
+    broken = json.loads(json.dumps(tables.to_json(quick)))  # a deep copy: the fixture is shared
+    del broken["meta"]["config"]
+    src = tmp_path / "bench.json"
+    src.write_text(json.dumps(broken))
+    assert bench_cli.main(["--from-json", str(src), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"bench: error: {src}: not a bench result of this version (KeyError") and "\n" not in err
+    assert not (tmp_path / "o").exists()  # refused before anything is written
+
+
+def test_from_json_never_rewrites_its_own_input(quick, tmp_path, capsys):
+    src = tmp_path / "bench.json"
+    src.write_text(json.dumps(tables.to_json(quick), indent=1) + "\n")
+    before = src.read_bytes()
+    assert bench_cli.main(["--from-json", str(src), "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.strip() == f"bench: error: {src}: refusing to overwrite an input file"
+    assert src.read_bytes() == before

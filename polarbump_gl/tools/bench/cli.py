@@ -22,11 +22,11 @@ Writes bench.json, bench.csv, bench.md and (with matplotlib, the `plot` extra) b
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 from polarbump_gl.errors import InputError
+from polarbump_gl.formats.files import parse_json, read_input
 from polarbump_gl.gl.context import create_context
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import parse_methods
@@ -41,7 +41,7 @@ from polarbump_gl.tools.bench.run import (
     run_bench,
     to_json,
 )
-from polarbump_gl.tools.bench.tables import write_outputs
+from polarbump_gl.tools.bench.tables import markdown_tables, write_outputs
 from polarbump_gl.tools.entry import run_entry
 from polarbump_gl.tools.options import Parser, size
 
@@ -102,6 +102,8 @@ def config_from_args(args) -> Config:
         cfg.frames = args.frames
     if args.scenes:
         cfg.scenes = tuple(s.strip() for s in args.scenes.split(",") if s.strip())
+        if not cfg.scenes:
+            raise InputError("--scenes", f"no scene named in {args.scenes!r}; choose from {', '.join(FULL_SCENES)}")
         for s in cfg.scenes:
             if s != "dense":
                 bench_scene(s)  # raises InputError on a bad name
@@ -120,12 +122,16 @@ def run(args) -> int:
     if args.gpu_report:
         return gpu_report.run(config_from_args(args), args)
     if args.from_json:
-        try:
-            result = json.loads(args.from_json.read_text())
-        except (OSError, ValueError) as err:
-            raise InputError(args.from_json, f"cannot read a bench result: {err}") from None
+        # read as an input, so no output of this run may replace it (--out its own folder)
+        result = parse_json(read_input(args.from_json, "bench result"), args.from_json, "bench result")
+        try:  # derived figures follow the current analysis code; the tables are made once to check the file
+            result["analysis"] = analyse(result)
+            markdown_tables(result), summary(result)
+        except (KeyError, TypeError, IndexError, ValueError, AttributeError) as err:
+            raise InputError(
+                args.from_json, f"not a bench result of this version ({type(err).__name__}: {err})"
+            ) from None
         pictures = args.from_json.parent  # where the run left bench_peer.png
-        result["analysis"] = analyse(result)  # derived figures follow the current analysis code
     else:
         result = run_bench(config_from_args(args), Renderer(create_context(args.backend, args.egl_device)))
         pictures = args.out
