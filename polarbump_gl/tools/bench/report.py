@@ -11,6 +11,7 @@ import shutil
 import time
 from pathlib import Path
 
+from polarbump_gl.formats.files import write_atomic
 from polarbump_gl.tools.bench import frontier, gpu_tables
 from polarbump_gl.tools.bench import tables as bench
 from polarbump_gl.tools.bench.conclusions import conclusions
@@ -114,6 +115,6 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "",
     ]
     doc.parent.mkdir(parents=True, exist_ok=True)
-    doc.write_text("\n".join(parts))
+    write_atomic(doc, lambda tmp: tmp.write_text("\n".join(parts)))
     written.insert(0, doc)
     return written

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from polarbump_gl.formats.files import write_atomic
 from polarbump_gl.formats.image import save_png
 from polarbump_gl.tools.bench import nir
 from polarbump_gl.tools.bench.run import LEVEL, to_json
@@ -242,11 +243,14 @@ def opcost_table(costs: dict | None, latency: dict | None = None) -> str:
 
 
 def write_csv(result: dict, path: Path) -> None:
-    with open(path, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=CSV_FIELDS, extrasaction="ignore")
-        w.writeheader()
-        for row in csv_rows(result):
-            w.writerow(row)
+    def write(tmp: Path) -> None:
+        with open(tmp, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=CSV_FIELDS, extrasaction="ignore")
+            w.writeheader()
+            for row in csv_rows(result):
+                w.writerow(row)
+
+    write_atomic(path, write)
 
 
 def plot(result: dict, path: Path) -> bool:
@@ -300,8 +304,7 @@ def plot(result: dict, path: Path) -> bool:
     w, h = result["meta"]["config"]["size"]
     fig.suptitle(f"polarbump_gl bench, {w}x{h}, {m['gl_renderer']}, {m['threads']} threads", fontsize=11)
     fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
     plt.close(fig)
     return True
 
@@ -309,9 +312,10 @@ def plot(result: dict, path: Path) -> bool:
 def write_outputs(result: dict, out: Path) -> dict[str, Path | None]:
     out.mkdir(parents=True, exist_ok=True)
     paths = {"json": out / "bench.json", "csv": out / "bench.csv", "md": out / "bench.md", "png": out / "bench.png"}
-    paths["json"].write_text(json.dumps(to_json(result), indent=1) + "\n")
+    # atomic, and never over a file this run read (a --from-json result in the same folder)
+    write_atomic(paths["json"], lambda tmp: tmp.write_text(json.dumps(to_json(result), indent=1) + "\n"))
     write_csv(result, paths["csv"])
-    paths["md"].write_text(markdown_tables(result) + "\n")
+    write_atomic(paths["md"], lambda tmp: tmp.write_text(markdown_tables(result) + "\n"))
     for s in result["scenes"].values():
         if s.get("peer_image") is not None:
             paths["peer_png"] = save_png(out / "bench_peer.png", s["peer_image"][::2, ::2])

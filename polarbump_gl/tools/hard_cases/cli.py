@@ -11,6 +11,7 @@ import argparse
 import json
 from pathlib import Path
 
+from polarbump_gl.formats.files import write_atomic
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.tools.entry import run_entry
 from polarbump_gl.tools.hard_cases.doc import ROWS, methods_markdown, update_doc
@@ -38,7 +39,7 @@ def _run(argv: list[str]) -> int:
     if "methods" in results:
         print("[methods] GL bilinear, 160x120, levels = linear x 255\n" + methods_markdown(results["methods"]))
     if args.json:
-        args.json.write_text(json.dumps(results, indent=1, default=float))
+        write_atomic(args.json, lambda tmp: tmp.write_text(json.dumps(results, indent=1, default=float)))
     if args.doc:
         update_doc(args.doc, results)
         print(f"updated {args.doc}")

@@ -7,6 +7,7 @@ import re
 from pathlib import Path
 
 from polarbump_gl.errors import InputError
+from polarbump_gl.formats.files import write_atomic
 from polarbump_gl.tools.hard_cases.registry import CASES
 
 # the cases with a row in the table (the others have their own table)
@@ -72,4 +73,4 @@ def update_doc(path: Path, results: dict) -> None:
             raise InputError(path, f"markers {begin} ... {end} not found")
         block = f"{begin}\n{body}\n{end}"
         text = pattern.sub(lambda _m, block=block: block, text)
-    path.write_text(text)
+    write_atomic(path, lambda tmp: tmp.write_text(text))
