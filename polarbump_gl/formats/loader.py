@@ -20,6 +20,7 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import note_read
 from polarbump_gl.formats.gltf import read_gltf
 from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_from_texels, height_to_normal, load_height
+from polarbump_gl.formats.obj_fast import read_obj
 from polarbump_gl.formats.textures import decode_normal_map, image_to_array, load_image, srgb_to_linear
 from polarbump_gl.geometry.tangents import compute_tangents
 from polarbump_gl.scene.material import Material
@@ -153,20 +154,20 @@ def parse_mtl(mtl: Path) -> dict[str, MaterialSource]:
     return out
 
 
-def _obj_materials(obj_path: Path) -> tuple[dict[str, MaterialSource], list[str]]:
-    """Every material of the OBJ's MTL files, and the order of its `usemtl` statements."""
+def _obj_materials(obj_path: Path, fast=None) -> tuple[dict[str, MaterialSource], list[str]]:
+    """Every material of the OBJ's MTL files, and the order of its `usemtl` statements
+    (from the fast reader's ObjFile when given: it has read the statements already)."""
     found: dict[str, MaterialSource] = {}
-    lines = obj_path.read_text(errors="replace").splitlines()
-    used: list[str] = []
+    lines = [] if fast is not None else obj_path.read_text(errors="replace").splitlines()
+    used: list[str] = [] if fast is None else list(fast.used)
     for ln in lines:
         if ln.startswith("usemtl "):
             name = ln.split(None, 1)[1].strip()
             if name not in used:
                 used.append(name)
-    for ln in lines:
-        if not ln.startswith("mtllib ") or len(ln.split()) < 2:
-            continue
-        mtl = obj_path.parent / ln.split(None, 1)[1].strip()
+    libs = [ln.split(None, 1)[1].strip() for ln in lines if ln.startswith("mtllib ") and len(ln.split()) >= 2]
+    for lib in libs if fast is None else fast.mtllibs:
+        mtl = obj_path.parent / lib
         if not mtl.is_file():
             log.warning("%s: material library %s not found; rendering without it", obj_path, mtl)
             continue
@@ -228,6 +229,11 @@ def _check_ply_indices(loaded, p: Path) -> None:
 
 
 def _load_trimesh(p: Path) -> MeshFile:
+    fast = read_obj(p) if p.suffix.lower() == ".obj" else None  # None: a file left to trimesh
+    if fast is not None:
+        sources, used = _obj_materials(p, fast)
+        parts = [(Mesh(o.positions, o.normals, o.uvs, o.indices, None, str(p)), o.material) for o in fast.parts]
+        return _mesh_file(p, [(m, n if n in sources else None) for m, n in parts], sources, used)
     import trimesh
 
     try:
@@ -243,15 +249,20 @@ def _load_trimesh(p: Path) -> MeshFile:
     if not geoms:
         raise InputError(p, "file holds no triangle mesh")
     sources, used = _obj_materials(p) if p.suffix.lower() == ".obj" else ({}, [])
-    order = used + [n for n in sources if n not in used]
-    keyed = []
+    parts = []
     for tm, transform in geoms:
         try:
             mesh = _to_mesh(tm, transform, str(p))
         except InputError as err:
             raise InputError(p, err.problem) from None
-        mat_name = getattr(getattr(tm.visual, "material", None), "name", None)
-        keyed.append((order.index(mat_name) if mat_name in order else len(order), mat_name, mesh))
+        parts.append((mesh, getattr(getattr(tm.visual, "material", None), "name", None)))
+    return _mesh_file(p, parts, sources, used)
+
+
+def _mesh_file(p: Path, parts: list, sources: dict, used: list[str]) -> MeshFile:
+    """(Mesh, material name) parts in `usemtl` order, merged, with their materials."""
+    order = used + [n for n in sources if n not in used]
+    keyed = [(order.index(name) if name in order else len(order), name, mesh) for mesh, name in parts]
     keyed.sort(key=lambda k: k[0])
     names = list(dict.fromkeys(name for _, name, _ in keyed))
     if len(names) == 1 and names[0] not in sources and sources:

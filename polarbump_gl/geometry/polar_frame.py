@@ -34,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from polarbump_gl.geometry.rows import row_groups
 from polarbump_gl.geometry.tangents import tangents_for
 from polarbump_gl.geometry.vectors import polar_sincos
 from polarbump_gl.scene.mesh import Mesh
@@ -60,22 +61,50 @@ def fibonacci_sphere(n: int) -> np.ndarray:
     return np.column_stack([r * np.cos(phi), z, r * np.sin(phi)])
 
 
-def max_abs_dot(axes: np.ndarray, normals: np.ndarray, chunk: int = 256) -> np.ndarray:
-    """(K,) max_i |axes[k] . normals[i]|: the cosine of the angle to the nearest +-normal."""
+def max_abs_dot(axes: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """(K,) max_i |axes[k] . normals[i]|: the cosine of the angle to the nearest +-normal.
+    Chunked so that no temporary holds more than about 4 million products."""
     out = np.empty(len(axes))
+    chunk = max(1, (1 << 22) // max(len(normals), 1))
     for s in range(0, len(axes), chunk):
         out[s : s + chunk] = np.abs(axes[s : s + chunk] @ normals.T).max(axis=1)
     return out
 
 
-def _distinct(normals: np.ndarray) -> np.ndarray:
-    """Unique directions up to sign, coarsened on very large meshes (score moves < 0.06 deg)."""
+@dataclass(frozen=True)
+class _Directions:
+    """The normals as the search reads them: `search` is every distinct direction up to sign
+    (exact) or, on a mesh with more than EXACT_LIMIT of them, one per cell of a 1/GRID
+    lattice; `full` (then) holds them all, for the exact polish of the coarse answer."""
+
+    search: np.ndarray
+    full: np.ndarray | None = None
+
+
+EXACT_LIMIT = 32768  # distinct directions searched exactly (every mesh in the tests, the default scene)
+GRID = 64  # the coarse lattice: a direction moves to its cell's by at most sqrt(3)/2/GRID rad (0.78 deg)
+_POLISH = 3.0 * np.sqrt(3.0) / 2.0 / GRID  # how far the exact polish may move the coarse answer, rad
+
+
+def _canonical(normals: np.ndarray) -> np.ndarray:
     n = normals / np.linalg.norm(normals, axis=1, keepdims=True)
     n = np.where((n[:, 1:2] < 0) | ((n[:, 1:2] == 0) & (n[:, 0:1] < 0)), -n, n)  # |a.n| ignores sign
-    n = np.unique(n, axis=0)  # seam and pole duplicates are exact copies
-    if len(n) > 200_000:
-        n = np.unique(np.round(n, 3), axis=0)
-    return n
+    return n + 0.0  # -0.0 -> 0.0, so equal directions have equal bits
+
+
+def _directions(normals: np.ndarray) -> _Directions:
+    n = _canonical(normals)
+    if len(n) <= 8 * EXACT_LIMIT:
+        exact = n[np.sort(row_groups(n.view(np.int64))[1])]
+        if len(exact) <= EXACT_LIMIT:
+            return _Directions(exact)
+    side = 2 * GRID + 1  # each coordinate of the lattice point is one of -GRID .. GRID
+    cell = np.rint(n * GRID).astype(np.int64) + GRID
+    used = np.zeros(side**3, bool)
+    used[(cell[:, 0] * side + cell[:, 1]) * side + cell[:, 2]] = True  # O(n): no sort
+    k = np.flatnonzero(used)
+    pts = np.column_stack([k // (side * side), (k // side) % side, k % side]).astype(np.float64) - GRID
+    return _Directions(pts / np.linalg.norm(pts, axis=1, keepdims=True), n)
 
 
 def _perpendiculars(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -85,9 +114,38 @@ def _perpendiculars(a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return u, np.cross(a, u)
 
 
-def choose_axis(normals: np.ndarray, candidates: int = CANDIDATES) -> tuple[np.ndarray, float]:
-    """(unit axis, cos of its angle to the nearest +-normal); see the module docstring."""
-    n = _distinct(normals)
+def _band(full: np.ndarray, a: np.ndarray, radius: float) -> np.ndarray:
+    """The normals that can be the nearest to some axis within `radius` of a: |a'.n| and |a.n|
+    differ by at most |a' - a| <= radius, so one with |a.n| below max - 2 radius never is."""
+    d = np.abs(full @ a)
+    return full[d >= d.max() - 2.0 * radius]
+
+
+def _ring_refine(best, best_score, n, step, ring, origin=None, radius=np.inf):
+    """Shrinking ring search about `best`; trials farther than `radius` from `origin` are skipped."""
+    for _ in range(40):
+        if step < 1e-7:
+            break
+        u, v = _perpendiculars(best)
+        trial = best * np.cos(step) + np.sin(step) * (np.outer(np.cos(ring), u) + np.outer(np.sin(ring), v))
+        if origin is not None:
+            trial = trial[trial @ origin >= np.cos(radius)]
+        s = max_abs_dot(trial, n) if len(trial) else np.zeros(0)
+        j = int(np.argmin(s)) if len(s) else -1
+        if j >= 0 and s[j] < best_score - 1e-15:
+            best, best_score = trial[j] / np.linalg.norm(trial[j]), s[j]
+        else:
+            step *= 0.5
+    return best, best_score
+
+
+def choose_axis(normals: np.ndarray, candidates: int = CANDIDATES, dirs: _Directions | None = None):
+    """(unit axis, cos of its angle to the nearest +-normal); see the module docstring. On a
+    mesh with more than EXACT_LIMIT distinct normals the search runs on the coarse lattice, then
+    an exact polish within _POLISH of its answer (on the band of normals that can matter there),
+    and the returned cosine is exact over every normal."""
+    dirs = _directions(normals) if dirs is None else dirs
+    n = dirs.search
     first = [_PAPER_AXIS]
     mean = normals.mean(axis=0)
     if np.linalg.norm(mean) > 0.9:  # normals clustered about m: the axis nearest +Y that is
@@ -98,41 +156,47 @@ def choose_axis(normals: np.ndarray, candidates: int = CANDIDATES) -> tuple[np.n
     cands = np.vstack(first + [fibonacci_sphere(candidates)])
     score = max_abs_dot(cands, n)
     k = int(np.argmin(score))  # first minimum: +Y wins a tie
-    best, best_score = cands[k], score[k]
-    step = np.sqrt(4.0 * np.pi / candidates)  # the Fibonacci spacing, radians
     ring = np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
-    for _ in range(40):
-        if step < 1e-7:
-            break
-        u, v = _perpendiculars(best)
-        trial = best * np.cos(step) + np.sin(step) * (np.outer(np.cos(ring), u) + np.outer(np.sin(ring), v))
-        s = max_abs_dot(trial, n)
-        j = int(np.argmin(s))
-        if s[j] < best_score - 1e-15:
-            best, best_score = trial[j] / np.linalg.norm(trial[j]), s[j]
-        else:
-            step *= 0.5
+    step = np.sqrt(4.0 * np.pi / candidates)  # the Fibonacci spacing, radians
+    best, best_score = _ring_refine(cands[k], score[k], n, step, ring)
+    if dirs.full is not None:
+        band = _band(dirs.full, best, _POLISH)
+        origin = best
+        best, best_score = _ring_refine(
+            best, max_abs_dot(best[None], band)[0], band, _POLISH / 2, ring, origin, _POLISH
+        )
     if best[1] < 0:  # +-A give the same singular set; keep the one nearer +Y so R is a small turn
         best = -best
     return best, float(best_score)
 
 
-def second_axis(normals: np.ndarray, a: np.ndarray, samples: int = 720) -> np.ndarray:
-    """The direction perpendicular to `a` least aligned with any +-normal (ring search)."""
-    n = _distinct(normals)
+def _theta_refine(best, best_score, n, u, v, step, lo=-np.inf, hi=np.inf):
+    while step > 1e-8:
+        trial = np.array([t for t in (best - step, best + step) if lo <= t <= hi])
+        s = max_abs_dot(np.outer(np.cos(trial), u) + np.outer(np.sin(trial), v), n) if len(trial) else trial
+        j = int(np.argmin(s)) if len(s) else -1
+        if j >= 0 and s[j] < best_score - 1e-15:
+            best, best_score = trial[j], s[j]
+        else:
+            step *= 0.5
+    return best
+
+
+def second_axis(normals: np.ndarray, a: np.ndarray, samples: int = 720, dirs: _Directions | None = None):
+    """The direction perpendicular to `a` least aligned with any +-normal (ring search; coarse,
+    then polished exactly, on a mesh with many distinct normals, as in choose_axis)."""
+    dirs = _directions(normals) if dirs is None else dirs
+    n = dirs.search
     u, v = _perpendiculars(a)
     theta = np.linspace(0.0, np.pi, samples, endpoint=False)  # +-A2 are the same chart pole
     score = max_abs_dot(np.outer(np.cos(theta), u) + np.outer(np.sin(theta), v), n)
     k = int(np.argmin(score))
-    best, best_score, step = theta[k], score[k], np.pi / samples
-    while step > 1e-8:
-        trial = np.array([best - step, best + step])
-        s = max_abs_dot(np.outer(np.cos(trial), u) + np.outer(np.sin(trial), v), n)
-        j = int(np.argmin(s))
-        if s[j] < best_score - 1e-15:
-            best, best_score = trial[j], s[j]
-        else:
-            step *= 0.5
+    best = _theta_refine(theta[k], score[k], n, u, v, np.pi / samples)
+    if dirs.full is not None:
+        a2 = np.cos(best) * u + np.sin(best) * v
+        band = _band(dirs.full, a2, _POLISH)  # a turn by dt moves a2 by |dt|
+        s0 = max_abs_dot(a2[None], band)[0]
+        best = _theta_refine(best, s0, band, u, v, _POLISH / 2, best - _POLISH, best + _POLISH)
     a2 = np.cos(best) * u + np.sin(best) * v
     return -a2 if a2[1] < 0 else a2
 
@@ -154,8 +218,9 @@ def polar_axis(mesh: Mesh) -> PolarAxis:
 
 
 def _polar_axis(mesh: Mesh) -> PolarAxis:
-    axis, cos_min = choose_axis(mesh.normals)
-    axis2 = second_axis(mesh.normals, axis)
+    dirs = _directions(mesh.normals)  # once for both searches
+    axis, cos_min = choose_axis(mesh.normals, dirs=dirs)
+    axis2 = second_axis(mesh.normals, axis, dirs=dirs)
     return PolarAxis(
         axis, rotation_to_y(axis), float(np.degrees(np.arccos(min(cos_min, 1.0)))), axis2, rotation_to_y(axis2)
     )

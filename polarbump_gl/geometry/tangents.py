@@ -20,8 +20,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from polarbump_gl.geometry.rows import row_groups
 from polarbump_gl.geometry.vectors import any_perpendicular, unit_rows
-from polarbump_gl.scene.mesh import Mesh
+from polarbump_gl.scene.mesh import Mesh, scatter_add
 
 
 def _corner_angles(p: np.ndarray) -> np.ndarray:
@@ -56,11 +57,9 @@ def compute_tangents(mesh: Mesh) -> np.ndarray:
     sdir, tdir, ok = face_tangent_dirs(pos, mesh.uvs, idx)
     weight = _corner_angles(pos[idx]) * ok[:, None]
     group = weld_groups(mesh, uv_orientation(mesh))
-    acc_t = np.zeros((group.max() + 1, 3))
-    acc_b = np.zeros_like(acc_t)
-    for k in range(3):
-        np.add.at(acc_t, group[idx[:, k]], sdir * weight[:, k : k + 1])
-        np.add.at(acc_b, group[idx[:, k]], tdir * weight[:, k : k + 1])
+    gidx, count = group[idx], int(group.max()) + 1
+    acc_t = scatter_add(gidx, sdir, count, weight)
+    acc_b = scatter_add(gidx, tdir, count, weight)
     return orthonormal_tangents(nrm, acc_t[group], acc_b[group])
 
 
@@ -70,10 +69,7 @@ def uv_orientation(mesh: Mesh) -> np.ndarray:
     t = mesh.uvs[mesh.indices]
     d1, d2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
     det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
-    side = np.zeros(len(mesh.positions))
-    for k in range(3):
-        np.add.at(side, mesh.indices[:, k], det)
-    return np.sign(side)
+    return np.sign(scatter_add(mesh.indices, det, len(mesh.positions))[:, 0])
 
 
 def weld_groups(mesh: Mesh, orientation: np.ndarray) -> np.ndarray:
@@ -85,8 +81,7 @@ def weld_groups(mesh: Mesh, orientation: np.ndarray) -> np.ndarray:
     key = np.column_stack(
         [np.rint(mesh.positions / scale * 1e7), np.rint(mesh.normals * 1e6), np.rint(frac * 1e6), orientation]
     )
-    _, group = np.unique(key, axis=0, return_inverse=True)
-    return group.reshape(-1)
+    return row_groups(key.astype(np.int64))[0]
 
 
 def orthonormal_tangents(nrm: np.ndarray, acc_t: np.ndarray, acc_b: np.ndarray) -> np.ndarray:

@@ -84,16 +84,55 @@ class Mesh:
         )
 
 
+def scatter_add(indices: np.ndarray, values: np.ndarray, count: int, corner_weights=None) -> np.ndarray:
+    """(count, C): per-face values (F, C), times corner_weights (F, 3) when given, summed at
+    the three vertices `indices` (F, 3) names. np.bincount per column: linear in the face
+    count, several times faster than np.add.at, and no (F, 3, C) temporary."""
+    values = values.reshape(len(values), -1)
+    out = np.zeros((count, values.shape[1]))
+    for k in range(3):
+        for c in range(values.shape[1]):
+            w = values[:, c] if corner_weights is None else values[:, c] * corner_weights[:, k]
+            out[:, c] += np.bincount(indices[:, k], weights=w, minlength=count)
+    return out
+
+
 def smooth_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
     """Area-weighted vertex normals; a vertex touching only zero-area faces gets +Z."""
     p = positions[indices]
     face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # length = 2 * area
-    acc = np.zeros_like(positions)
-    for k in range(3):
-        np.add.at(acc, indices[:, k], face_n)
+    acc = scatter_add(indices, face_n, len(positions))
     length = np.linalg.norm(acc, axis=1)
     acc[length == 0] = (0.0, 0.0, 1.0)
     return unit_rows(acc)[0]
+
+
+def angle_weighted_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
+    """Unit face normals summed at each corner weighted by the corner's angle: what trimesh's
+    Trimesh.vertex_normals gives (geometry.weighted_vertex_normals), vectorised, so an OBJ
+    without `vn` lines gets the normals it always had, in linear time and without scipy.
+    Faces of zero area add nothing; a face whose angles are all zero (a sliver) weighs 1 at a
+    vertex that has no other weight. A vertex left with no weight gets (0, 0, 0), which
+    Mesh replaces with its smooth normal."""
+    p = positions[indices]
+    cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    face_n, ok = unit_rows(cross, 1e-12)  # trimesh's TOL_ZERO for a valid face normal
+    u, _ = unit_rows(p[:, 1] - p[:, 0], 0.0)
+    v, _ = unit_rows(p[:, 2] - p[:, 0], 0.0)
+    w, _ = unit_rows(p[:, 2] - p[:, 1], 0.0)
+    ang = np.empty((len(p), 3))
+    ang[:, 0] = np.arccos(np.clip(np.sum(u * v, axis=1), -1.0, 1.0))
+    ang[:, 1] = np.arccos(np.clip(np.sum(-u * w, axis=1), -1.0, 1.0))
+    ang[:, 2] = np.pi - ang[:, 0] - ang[:, 1]
+    ang[(ang < 1e-8).any(axis=1)] = 0.0  # trimesh: a face with a zero angle is degenerate
+    idx = indices[ok]
+    face_n, ang = face_n[ok], ang[ok]
+    if not ang.all():
+        weight = np.bincount(idx.reshape(-1), weights=ang.reshape(-1), minlength=len(positions))
+        ang = np.where(weight[idx] > 0.0, ang, 1.0)
+    acc = scatter_add(idx, face_n, len(positions), ang)
+    n, good = unit_rows(acc, 1e-12)
+    return np.where(good[:, None], n, 0.0)
 
 
 def _validate_faces(mesh: Mesh) -> None:

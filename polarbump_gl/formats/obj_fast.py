@@ -1,0 +1,241 @@
+"""Wavefront OBJ read at NumPy speed, for the files that are plain triangle or quad meshes.
+
+Every line is classified from its first bytes in one vectorised pass; the `v`, `vt`, `vn` and
+`f` lines of each kind are joined and handed to NumPy's C number parser (np.fromstring) in one
+call per kind, so the cost is a few passes over the bytes whatever the size, where trimesh's
+reader splits and joins Python strings per face (docs/scaling.md has the figures).
+
+The result is what trimesh gives for the same file (tests/test_fast_paths.py checks it): a
+vertex per distinct (v, vt, vn) triple in order of v, quads split as trimesh splits them
+(all first halves, then all second halves), faces grouped by `usemtl` material, and, where
+the file has no `vn`, trimesh's corner-angle-weighted vertex normals (computed vectorised).
+
+A file with anything else (polygons of more than four corners, mixed face layouts, negative
+or zero indices, an index past the end, free-form geometry, lines with leading blanks, line
+continuations, NaN spelled out) returns None and goes to trimesh, so odd files keep exactly
+the behaviour they had.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from polarbump_gl.scene.mesh import angle_weighted_normals
+
+# Statements that carry no geometry, and those whose lines are read one by one here.
+_SKIPPED = {b"o", b"g", b"s", b"mtllib", b"usemtl"}
+_NUMBERS = bytes.maketrans(b"vtnf/\t", b"      ")  # keywords and slashes become separators
+_CHUNK = 1 << 24  # bytes per pass when finding line ends: bounds the temporary masks
+
+
+@dataclass
+class ObjPart:
+    material: str | None  # the `usemtl` name its faces follow (None before any usemtl)
+    positions: np.ndarray  # (V, 3) float64
+    uvs: np.ndarray  # (V, 2) float64
+    normals: np.ndarray  # (V, 3) float64: the file's vn, else angle-weighted smooth normals
+    indices: np.ndarray  # (F, 3) int64
+    file_normals: bool  # True when the normals came from vn lines
+
+
+@dataclass
+class ObjFile:
+    parts: list[ObjPart]
+    mtllibs: list[str] = field(default_factory=list)  # in file order
+    used: list[str] = field(default_factory=list)  # usemtl names in order of first appearance
+
+
+def read_obj(path) -> ObjFile | None:
+    """The OBJ at `path`, or None when it is not a file the fast reader handles."""
+    return parse_obj(Path(path).read_bytes())
+
+
+def _line_ends(data: bytes) -> np.ndarray:
+    arr = np.frombuffer(data, np.uint8)
+    parts = [np.flatnonzero(arr[s : s + _CHUNK] == 10) + s for s in range(0, len(arr), _CHUNK)]
+    return np.concatenate(parts) if parts else np.zeros(0, np.int64)
+
+
+def _runs_text(data: bytes, starts: np.ndarray, ends: np.ndarray, lines: np.ndarray) -> bytes:
+    """The bytes of `lines` (indices into starts/ends), joined; one slice per run of adjacent lines."""
+    if len(lines) == 0:
+        return b""
+    brk = np.flatnonzero(np.diff(lines) != 1)
+    first = np.r_[lines[0], lines[brk + 1]]
+    last = np.r_[lines[brk], lines[-1]]
+    if len(first) == 1:
+        return data[starts[first[0]] : ends[last[0]] + 1]
+    return b"".join(data[starts[a] : ends[b] + 1] for a, b in zip(first.tolist(), last.tolist()))
+
+
+def _numbers(text: bytes, dtype) -> np.ndarray:
+    """Every number in `text`; an empty array if something else stands there (NumPy stops at
+    it, with a warning or a ValueError by version): the callers' counts then reject the text."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            return np.fromstring(text.translate(_NUMBERS), dtype=dtype, sep=" ")
+        except ValueError:
+            return np.zeros(0, dtype)
+
+
+def _floats(text: bytes, count: int, widths: tuple[int, ...]) -> np.ndarray | None:
+    """(count, widths[0]) rows from `count` lines of one kind, or None if the lines are ragged
+    or hold something that is not a number (the parser stops there: a short count)."""
+    vals = _numbers(text, np.float64)
+    for w in widths:
+        if vals.size == count * w:
+            return vals.reshape(count, w)
+    return None
+
+
+def _face_layout(line: bytes) -> tuple[int, int, tuple[bool, bool]] | None:
+    """(corners, numbers per corner, (has vt, has vn)) of one `f` line, or None if unusable."""
+    refs = line.split()[1:]
+    shapes = {tuple(bool(x) for x in r.split(b"/")) for r in refs}
+    if len(shapes) != 1:
+        return None
+    shape = shapes.pop()
+    layouts = {(True,): (False, False), (True, True): (True, False), (True, False, True): (False, True)}
+    layouts[(True, True, True)] = (True, True)
+    if shape not in layouts or not 3 <= len(refs) <= 4:
+        return None
+    return len(refs), sum(shape), layouts[shape]
+
+
+def _faces(text: bytes, count: int, first: bytes):
+    """(corners, v, vt, vn) index arrays (F, corners), zero-based, or None (see the module doc)."""
+    layout = _face_layout(first)
+    if layout is None:
+        return None
+    corners, per, (has_t, has_n) = layout
+    width = corners * per
+    # Every line must have the same layout. A 0 after each line marks its end (OBJ indices are
+    # never 0), so each line's count of numbers is checked; the slash counts pin the layout.
+    if text.count(b"/") != count * first.count(b"/") or text.count(b"//") != count * first.count(b"//"):
+        return None
+    vals = _numbers(text.replace(b"\n", b" 0\n"), np.int64)
+    if vals.size != count * (width + 1):
+        return None
+    vals = vals.reshape(count, width + 1)
+    if vals[:, width].any():
+        return None
+    vals = vals[:, :width]
+    if vals.min(initial=1) < 1:  # negative (relative) or zero indices: left to trimesh
+        return None
+    vals -= 1
+    cols = vals.reshape(count, corners, per)
+    fv = cols[:, :, 0]
+    ft = cols[:, :, 1] if has_t else None
+    fn = cols[:, :, per - 1] if has_n else None
+    return corners, fv, ft, fn
+
+
+def _triangles(a: np.ndarray, corners: int) -> np.ndarray:
+    """Quads split as trimesh.geometry.triangulate_quads splits them."""
+    return a if corners == 3 else np.vstack([a[:, [0, 1, 2]], a[:, [2, 3, 0]]])
+
+
+def _unmerge(fv, ft, fn, sizes):
+    """One vertex per distinct (v, vt, vn) corner triple, ordered by v as trimesh orders them.
+    Returns (faces, v index, vt index, vn index or None) per new vertex."""
+    nv, nt, nn = sizes
+    same = (ft is None or np.array_equal(fv, ft)) and (fn is None or np.array_equal(fv, fn))
+    if same:  # "k/k/k": the vertex is v itself; mark, then renumber (linear, no sort)
+        used = np.zeros(nv, bool)
+        used[fv.reshape(-1)] = True
+        remap = np.cumsum(used) - 1
+        keep = np.flatnonzero(used)
+        return remap[fv], keep, keep if ft is not None else None, keep if fn is not None else None
+    key = fv.reshape(-1).copy()
+    if ft is not None:
+        key = key * nt + ft.reshape(-1)  # < nv * nt: fits int64 for any file that fits in memory
+    uniq, inv = np.unique(key, return_inverse=True)
+    v_of, t_of = (uniq // nt, uniq % nt) if ft is not None else (uniq, None)
+    n_of = None
+    if fn is not None:
+        uniq2, inv = np.unique(inv * nn + fn.reshape(-1), return_inverse=True)
+        first = uniq2 // nn
+        v_of, n_of = v_of[first], uniq2 % nn
+        t_of = None if t_of is None else t_of[first]
+    return inv.reshape(fv.shape), v_of, t_of, n_of
+
+
+def parse_obj(data: bytes) -> ObjFile | None:
+    if b"\\\n" in data or b"\\\r\n" in data:
+        return None  # line continuations
+    if b"\r" in data:
+        data = data.replace(b"\r\n", b"\n")
+        if b"\r" in data:
+            return None
+    if not data.endswith(b"\n"):
+        data += b"\n"
+    ends = _line_ends(data)
+    starts = np.r_[0, ends[:-1] + 1]
+    arr = np.frombuffer(data, np.uint8)
+    c0, c1, c2 = (arr[np.minimum(starts + k, len(arr) - 1)] for k in range(3))
+    blank = (c1 == 32) | (c1 == 9)
+    kinds = {
+        b"v": (c0 == ord("v")) & blank,
+        b"vt": (c0 == ord("v")) & (c1 == ord("t")) & ((c2 == 32) | (c2 == 9)),
+        b"vn": (c0 == ord("v")) & (c1 == ord("n")) & ((c2 == 32) | (c2 == 9)),
+        b"f": (c0 == ord("f")) & blank,
+    }
+    other = ~(kinds[b"v"] | kinds[b"vt"] | kinds[b"vn"] | kinds[b"f"] | (c0 == 10) | (c0 == ord("#")))
+    mtllibs, used, mat_lines, mat_names = [], [], [], []
+    for i in np.flatnonzero(other).tolist():
+        line = data[starts[i] : ends[i]]
+        words = line.split(None, 1)
+        if not words:
+            continue  # blanks only
+        if words[0] not in _SKIPPED or line[:1].isspace():
+            return None
+        rest = words[1].strip().decode("utf-8", "replace") if len(words) > 1 else ""
+        if words[0] == b"mtllib" and rest:
+            mtllibs.append(rest)
+        elif words[0] == b"usemtl" and rest:
+            mat_lines.append(i)
+            mat_names.append(rest)
+            if rest not in used:
+                used.append(rest)
+    lines = {k: np.flatnonzero(m) for k, m in kinds.items()}
+    if len(lines[b"f"]) == 0 or len(lines[b"v"]) == 0 or len(lines[b"vt"]) == 0:
+        return None  # no faces, or no UVs: trimesh's path words those cases
+    v = _floats(_runs_text(data, starts, ends, lines[b"v"]), len(lines[b"v"]), (3,))
+    vt = _floats(_runs_text(data, starts, ends, lines[b"vt"]), len(lines[b"vt"]), (2, 3))
+    vn = None
+    if len(lines[b"vn"]):
+        vn = _floats(_runs_text(data, starts, ends, lines[b"vn"]), len(lines[b"vn"]), (3,))
+        if vn is None:
+            return None
+    fl = lines[b"f"]
+    faces = _faces(_runs_text(data, starts, ends, fl), len(fl), data[starts[fl[0]] : ends[fl[0]]])
+    if v is None or vt is None or faces is None:
+        return None
+    corners, fv, ft, fn = faces
+    if (
+        ft is None
+        or fv.max() >= len(v)
+        or ft.max() >= len(vt)
+        or (fn is not None and (vn is None or fn.max() >= len(vn)))
+    ):
+        return None  # out-of-range indices: trimesh's path words the error
+    # the material of each face: the last usemtl line above it
+    mat_of = np.searchsorted(np.asarray(mat_lines, np.int64), fl, side="right") - 1
+    names = [None] + mat_names
+    groups = {}
+    for m in np.unique(mat_of).tolist():
+        groups.setdefault(names[m + 1], []).append(m)
+    parts = []
+    for name, ms in groups.items():
+        sel = np.isin(mat_of, ms) if len(groups) > 1 else slice(None)
+        tri = [None if a is None else _triangles(a[sel], corners) for a in (fv, ft, fn)]
+        new_faces, iv, it, inn = _unmerge(*tri, (len(v), len(vt), 0 if vn is None else len(vn)))
+        pos, uv = v[iv], vt[it, :2]
+        nrm = vn[inn] if inn is not None else angle_weighted_normals(pos, new_faces)
+        parts.append(ObjPart(name, pos, uv, nrm, new_faces.astype(np.int64), inn is not None))
+    return ObjFile(parts, mtllibs, used)
