@@ -11,15 +11,24 @@ from polarbump_gl.formats.files import save_npy, write_atomic
 from polarbump_gl.formats.textures import srgb_to_linear
 
 # The linear value at which each 8-bit sRGB level k = 1..255 starts: rint(srgb(c) * 255) is
-# the number of edges <= c, so a binary search replaces a float64 pow per channel (2x faster
-# on a 1080p frame, and the same levels: 0 of 2e6 evenly spaced values differ).
+# the number of edges <= c. A table over 2**16 equal cells of [0, 1] gives the level at each
+# cell's start; the narrowest gap between edges (1 / (255 * 12.92) = 3e-4, near black) is wider
+# than a cell (1.5e-5), so at most one edge lies inside a cell and one comparison finishes the
+# count: the same levels as a binary search over the edges, in two table look-ups.
 _SRGB8_EDGES = srgb_to_linear((np.arange(1, 256) - 0.5) / 255.0)
+_CELLS = 1 << 16
+_CELL_LEVEL = np.searchsorted(_SRGB8_EDGES, np.arange(_CELLS) / _CELLS, side="right").astype(np.uint8)
+_NEXT_EDGE = np.append(_SRGB8_EDGES, np.inf)  # _NEXT_EDGE[k]: where level k + 1 starts
 
 
 def to_srgb8(color: np.ndarray, mask: np.ndarray, background=(0.12, 0.12, 0.14)) -> np.ndarray:
-    """(H, W, 3) linear float -> uint8 sRGB; uncovered pixels get `background` (sRGB, 0..1)."""
-    linear = np.nan_to_num(np.asarray(color, dtype=np.float64))
-    out = np.searchsorted(_SRGB8_EDGES, linear, side="right").astype(np.uint8)
+    """(H, W, 3) linear float -> uint8 sRGB; uncovered pixels get `background` (sRGB, 0..1).
+    NaN counts as 0 and +-Inf as 1 or 0, as np.nan_to_num then the clip would give."""
+    linear = np.asarray(color, dtype=np.float64)
+    linear = np.where(linear >= 1.0, 1.0, np.where(linear > 0.0, linear, 0.0))  # NaN fails both: 0
+    level = _CELL_LEVEL[np.minimum((linear * _CELLS).astype(np.int64), _CELLS - 1)]
+    out = level + (linear >= _NEXT_EDGE[level])
+    out = out.astype(np.uint8)
     out[~mask] = np.clip(np.rint(np.asarray(background, dtype=np.float64) * 255.0), 0, 255)
     return out
 
