@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import sys
+import threading
 import time
 
 
@@ -36,3 +37,41 @@ class Progress:
         if self.tty and self.done < self.total:
             self.stream.write("\n")
             self.stream.flush()
+
+
+class Stage:
+    """`with Stage("reading m.obj"):` around work of unknown length. On a terminal, once the work
+    has run for `after` seconds, a line shows what is running and for how long (refreshed every
+    half second) and ends with the total; quick work and non-terminal streams print nothing."""
+
+    def __init__(self, label: str, stream=None, after: float = 1.0):
+        self.label, self.after = label, after
+        self.stream = stream or sys.stderr
+        self.tty = getattr(self.stream, "isatty", lambda: False)()
+        self._shown = False
+
+    def __enter__(self):
+        self.start = time.perf_counter()
+        if self.tty:
+            self._stop = threading.Event()
+            self._thread = threading.Thread(target=self._tick, daemon=True)
+            self._thread.start()
+        return self
+
+    def _tick(self) -> None:
+        if self._stop.wait(self.after):
+            return
+        while True:
+            self._shown = True
+            self.stream.write(f"\r{self.label} ... {time.perf_counter() - self.start:5.1f}s")
+            self.stream.flush()
+            if self._stop.wait(0.5):
+                return
+
+    def __exit__(self, *exc) -> None:
+        if self.tty:
+            self._stop.set()
+            self._thread.join()
+            if self._shown:
+                self.stream.write(f"\r{self.label} ... {time.perf_counter() - self.start:5.1f}s, done\n")
+                self.stream.flush()

@@ -23,6 +23,7 @@ from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_from_texels,
 from polarbump_gl.formats.obj_fast import read_obj
 from polarbump_gl.formats.textures import decode_normal_map, image_to_array, load_image, srgb_to_linear
 from polarbump_gl.geometry.tangents import compute_tangents
+from polarbump_gl.progress import Stage
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.mesh import Mesh, merge
 from polarbump_gl.scene.scene import Scene
@@ -359,7 +360,8 @@ def load_mesh_file(path) -> MeshFile:
             p, f"unsupported mesh format {p.suffix or '(no suffix)'}; use one of {', '.join(sorted(MESH_SUFFIXES))}"
         )
     note_read(p)
-    return _load_gltf(p) if p.suffix.lower() in (".glb", ".gltf") else _load_trimesh(p)
+    with Stage(f"reading {p.name}"):  # a line on a terminal if it takes over a second
+        return _load_gltf(p) if p.suffix.lower() in (".glb", ".gltf") else _load_trimesh(p)
 
 
 # -- materials ------------------------------------------------------------------------------

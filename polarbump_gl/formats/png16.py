@@ -1,4 +1,6 @@
-"""16-bit PNG read/write: Pillow truncates 16-bit RGB PNGs to 8 bits, so we decode them ourselves."""
+"""16-bit PNG read/write: Pillow truncates 16-bit RGB PNGs to 8 bits, so we decode them ourselves,
+with libspng (pyspng, the `fastpng` extra) where it is installed and handles the file: it decodes a
+4096^2 16-bit RGB map about 10x faster than the NumPy decoder below (docs/scaling.md)."""
 
 from __future__ import annotations
 
@@ -42,6 +44,8 @@ def _unfilter(raw: bytes, h: int, stride: int, bpp: int) -> np.ndarray:
     kinds = rows[:, 0].astype(np.int32)
     if kinds.max(initial=0) > 4:
         raise ValueError(f"bad PNG filter type {int(kinds.max())}")
+    if kinds.max(initial=0) <= 2:
+        return _unfilter_rows(rows[:, 1:], kinds, bpp)
     w = stride // bpp
     line = rows[:, 1:].astype(np.int32).reshape(h, w, bpp)
     out = np.zeros((h + 1, w + 1, bpp), dtype=np.int32)  # a zero row above, a zero column left
@@ -53,6 +57,49 @@ def _unfilter(raw: bytes, h: int, stride: int, bpp: int) -> np.ndarray:
         pred = np.select([t == 1, t == 2, t == 3, t == 4], [a, b, (a + b) >> 1, _paeth(a, b, c)], 0)
         out[r + 1, i + 1] = (line[r, i] + pred) & 255
     return out[1:, 1:].reshape(h, stride).astype(np.uint8)
+
+
+# (bit depth, colour type) that pyspng decodes to exactly what Pillow or read_png16 give; it
+# fails on 16-bit grey and grey+alpha, and adds an alpha channel to 16-bit RGB (dropped here)
+_SPNG = {(8, 0): 1, (8, 2): 3, (8, 6): 4, (16, 2): 3, (16, 6): 4}
+
+
+def read_png_fast(path) -> np.ndarray | None:
+    """(H, W, C) uint8 or uint16 via pyspng for the PNG kinds it handles; None otherwise (not a
+    PNG, pyspng not installed, a palette, a tRNS chunk, an odd kind), for the caller's fallback."""
+    try:
+        import pyspng
+    except ImportError:
+        return None
+    data = Path(path).read_bytes()
+    if not data.startswith(_SIG) or len(data) < 33 or data[12:16] != b"IHDR":
+        return None
+    depth, ctype = data[24], data[25]
+    idat = data.find(b"IDAT")
+    if (depth, ctype) not in _SPNG or data.find(b"tRNS", 0, idat) >= 0:
+        return None
+    try:
+        px = pyspng.load(data)
+    except (RuntimeError, ValueError):
+        return None  # a corrupt file: the fallback words the error
+    px = px.reshape(px.shape[0], px.shape[1], -1)[:, :, : _SPNG[(depth, ctype)]]
+    return np.ascontiguousarray(px)
+
+
+def _unfilter_rows(line: np.ndarray, kinds: np.ndarray, bpp: int) -> np.ndarray:
+    """None, Sub and Up only (what write_png16 and many encoders write): Sub is a running sum
+    along the row (uint8 wraps modulo 256, as the filter does), Up adds the row above, so each
+    row is one vector step."""
+    out = np.empty_like(line)
+    h, stride = line.shape
+    for r in range(h):
+        cur = line[r]
+        if kinds[r] == 1:
+            cur = np.cumsum(cur.reshape(-1, bpp), axis=0, dtype=np.uint8).reshape(stride)
+        elif kinds[r] == 2:
+            cur = cur + (out[r - 1] if r else 0)
+        out[r] = cur
+    return out
 
 
 def read_png16(path) -> np.ndarray | None:

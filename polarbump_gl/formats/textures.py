@@ -11,7 +11,7 @@ from PIL import Image, UnidentifiedImageError
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import note_read
-from polarbump_gl.formats.png16 import read_png16
+from polarbump_gl.formats.png16 import read_png16, read_png_fast
 
 FLAT_NORMAL = np.array([0.0, 0.0, 1.0])
 NOT_A_NORMAL = 0.5  # decoded length below which a texel holds no direction
@@ -43,6 +43,9 @@ def load_image(path) -> np.ndarray:
         raise InputError(p, "no such file" if not p.exists() else "not a file")
     note_read(p)
     try:
+        px = read_png_fast(p)
+        if px is not None:
+            return px / (65535.0 if px.dtype == np.uint16 else 255.0)
         px16 = read_png16(p)
         if px16 is not None:
             return px16.astype(np.float64) / 65535.0
@@ -70,15 +73,25 @@ def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool
         raise InputError(
             source, f"a normal map needs RGB channels, this image has {c} (greyscale: pass it as a height map instead)"
         )
-    n = 2.0 * texels[:, :, :3] - 1.0
+    out = np.empty(texels.shape[:2] + (3,), np.float32)
+    rows = max(1, _DECODE_TEXELS // max(texels.shape[1], 1))
+    for r in range(0, texels.shape[0], rows):  # in bands: the float64 temporaries stay small
+        out[r : r + rows] = _decode_band(texels[r : r + rows, :, :3], scale, y_up)
+    return out
+
+
+_DECODE_TEXELS = 1 << 20  # texels per band of decode_normal_map
+
+
+def _decode_band(t: np.ndarray, scale: float, y_up: bool) -> np.ndarray:
+    n = 2.0 * np.asarray(t, dtype=np.float64) - 1.0
     ok = np.linalg.norm(n, axis=2, keepdims=True) >= NOT_A_NORMAL
     n[:, :, :2] *= scale
     if not y_up:
         n[:, :, 1] *= -1.0
     length = np.linalg.norm(n, axis=2, keepdims=True)
     ok &= length > 1e-6  # a scale of 0 on a texel with z = 0
-    n = np.where(ok, n / np.where(ok, length, 1.0), FLAT_NORMAL)
-    return n.astype(np.float32)
+    return np.where(ok, n / np.where(ok, length, 1.0), FLAT_NORMAL)
 
 
 def srgb_to_linear(c: np.ndarray) -> np.ndarray:

@@ -18,10 +18,13 @@ Fallbacks, so that T is always finite, unit length and orthogonal to N:
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from polarbump_gl.geometry.rows import row_groups
 from polarbump_gl.geometry.vectors import any_perpendicular, unit_rows
+from polarbump_gl.progress import Stage
 from polarbump_gl.scene.mesh import Mesh, scatter_add
 
 
@@ -100,4 +103,11 @@ def orthonormal_tangents(nrm: np.ndarray, acc_t: np.ndarray, acc_b: np.ndarray) 
 def tangents_for(mesh: Mesh) -> np.ndarray:
     """Supplied tangents when the mesh has them, generated ones otherwise (computed once per
     mesh: the reference, tbn's buffer and polar-twist's twist all ask for them)."""
-    return mesh.tangents if mesh.tangents is not None else mesh.derived("tangents", compute_tangents)
+    if mesh.tangents is not None:
+        return mesh.tangents
+    return mesh.derived("tangents", lambda m: _timed(f"tangents for {Path(m.name).name}", compute_tangents, m))
+
+
+def _timed(label: str, fn, *args):
+    with Stage(label):
+        return fn(*args)

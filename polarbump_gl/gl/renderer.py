@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 import weakref
 from dataclasses import dataclass
+from pathlib import Path
 
 import moderngl
 import numpy as np
@@ -17,6 +18,7 @@ from polarbump_gl.gl import shaders
 from polarbump_gl.gl.context import create_context
 from polarbump_gl.methods import attributes
 from polarbump_gl.methods.registry import Method, TextureInput, get_method
+from polarbump_gl.progress import Stage
 from polarbump_gl.scene.scene import Scene
 
 FILTERS = {
@@ -25,6 +27,7 @@ FILTERS = {
     "nearest": (moderngl.NEAREST, moderngl.NEAREST),
 }
 MAX_SIZE = 16384
+_UPLOAD_TEXELS = 1 << 21  # texels per band of a texture upload
 _FLAT_MAP = np.array([[[0.0, 0.0, 1.0]]], dtype=np.float32)
 
 
@@ -79,6 +82,19 @@ def material_runs(scene: Scene) -> list[tuple[object, int, int]]:
     starts = np.flatnonzero(np.r_[True, fm[1:] != fm[:-1]])
     ends = np.r_[starts[1:], n]
     return [(mats[fm[a]], int(a), int(b - a)) for a, b in zip(starts, ends)]
+
+
+def interleaved(mesh, names: tuple[str, ...], with_uv: bool = True) -> np.ndarray:
+    """(V, k) float32: attributes.vertex_data's buffer, filled column block by column block into
+    one float32 array (no float64 hstack of every column first: half the peak memory)."""
+    cols = [mesh.positions, mesh.normals] + ([mesh.uvs] if with_uv else [])
+    cols += [attributes.ATTRIBUTES[n].compute(mesh) for n in names]
+    out = np.empty((len(mesh.positions), sum(c.shape[1] for c in cols)), np.float32)
+    at = 0
+    for c in cols:
+        out[:, at : at + c.shape[1]] = c
+        at += c.shape[1]
+    return out
 
 
 def bytes_per_vertex(method: Method, material=None) -> int:
@@ -141,10 +157,15 @@ class Renderer:
         """(H, W, C) float32, row 0 = top of the image; GL's row 0 is v = 0, the bottom."""
 
         def make():
-            data = np.ascontiguousarray(np.flipud(array), dtype=np.float32)
-            tex = self.ctx.texture((data.shape[1], data.shape[0]), data.shape[2], data.tobytes(), dtype="f4")
+            h, w, c = array.shape
+            tex = self.ctx.texture((w, h), c, None, dtype="f4")
+            band = max(1, _UPLOAD_TEXELS // w)
+            for top in range(0, h, band):  # bottom-up bands: no flipped copy of the whole map
+                rows = array[top : top + band]
+                data = np.ascontiguousarray(rows[::-1], dtype=np.float32)
+                tex.write(data, viewport=(0, h - top - len(rows), w, len(rows)))
             tex.repeat_x = tex.repeat_y = repeat
-            tex.build_mipmaps()
+            tex.build_mipmaps()  # on the GL side: faster than NumPy once its blit is compiled
             return tex
 
         return self.cached(array, "texture", make)
@@ -155,8 +176,9 @@ class Renderer:
         with_uv = reads_uv(method, scene.material)
 
         def make_buffers():
-            data = attributes.vertex_data(mesh, method.attributes, with_uv)
-            return self.ctx.buffer(data.tobytes()), self.ctx.buffer(mesh.indices.astype(np.uint32).tobytes())
+            with Stage(f"vertex buffers for {Path(mesh.name).name}"):
+                data = interleaved(mesh, method.attributes, with_uv)
+                return self.ctx.buffer(data), self.ctx.buffer(mesh.indices.astype(np.uint32))
 
         def make():
             vbo, ibo = self.cached(mesh, ("buffers", fmt), make_buffers)
