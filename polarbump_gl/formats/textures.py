@@ -83,15 +83,28 @@ def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool
 _DECODE_TEXELS = 1 << 20  # texels per band of decode_normal_map
 
 
+def _length(n: np.ndarray) -> np.ndarray:
+    """|n| over the last axis of 3, as np.linalg.norm sums it ((x^2 + y^2) + z^2, the same
+    bits) without its generic reduction, which is several times slower on images."""
+    x, y, z = n[..., 0], n[..., 1], n[..., 2]
+    return np.sqrt(x * x + y * y + z * z)[..., None]
+
+
 def _decode_band(t: np.ndarray, scale: float, y_up: bool) -> np.ndarray:
-    n = 2.0 * np.asarray(t, dtype=np.float64) - 1.0
-    ok = np.linalg.norm(n, axis=2, keepdims=True) >= NOT_A_NORMAL
-    n[:, :, :2] *= scale
+    """In place where it can be: the same operations, in the same order, as the whole-image
+    form (the same bits), with half the passes over memory."""
+    n = np.asarray(t, dtype=np.float64) * 2.0 - 1.0
+    length = _length(n)
+    ok = length >= NOT_A_NORMAL
+    if scale != 1.0:
+        n[:, :, :2] *= scale
+        length = _length(n)
     if not y_up:
-        n[:, :, 1] *= -1.0
-    length = np.linalg.norm(n, axis=2, keepdims=True)
+        n[:, :, 1] *= -1.0  # (-y)^2 = y^2 exactly: the length stands
     ok &= length > 1e-6  # a scale of 0 on a texel with z = 0
-    return np.where(ok, n / np.where(ok, length, 1.0), FLAT_NORMAL)
+    np.divide(n, np.where(ok, length, 1.0), out=n)
+    n[~ok[:, :, 0]] = FLAT_NORMAL
+    return n
 
 
 def srgb_to_linear(c: np.ndarray) -> np.ndarray:

@@ -84,6 +84,19 @@ def material_runs(scene: Scene) -> list[tuple[object, int, int]]:
     return [(mats[fm[a]], int(a), int(b - a)) for a, b in zip(starts, ends)]
 
 
+def upload_texture(ctx: moderngl.Context, array: np.ndarray, repeat: bool = True) -> moderngl.Texture:
+    """(H, W, C) float32, row 0 = top, as a float texture without mipmaps (GL's row 0 is the
+    bottom): written in bands, so no flipped copy of the whole map is made."""
+    h, w, c = array.shape
+    tex = ctx.texture((w, h), c, None, dtype="f4")
+    band = max(1, _UPLOAD_TEXELS // w)
+    for top in range(0, h, band):
+        rows = array[top : top + band]
+        tex.write(np.ascontiguousarray(rows[::-1], dtype=np.float32), viewport=(0, h - top - len(rows), w, len(rows)))
+    tex.repeat_x = tex.repeat_y = repeat
+    return tex
+
+
 def interleaved(mesh, names: tuple[str, ...], with_uv: bool = True) -> np.ndarray:
     """(V, k) float32: attributes.vertex_data's buffer, filled column block by column block into
     one float32 array (no float64 hstack of every column first: half the peak memory)."""
@@ -157,14 +170,7 @@ class Renderer:
         """(H, W, C) float32, row 0 = top of the image; GL's row 0 is v = 0, the bottom."""
 
         def make():
-            h, w, c = array.shape
-            tex = self.ctx.texture((w, h), c, None, dtype="f4")
-            band = max(1, _UPLOAD_TEXELS // w)
-            for top in range(0, h, band):  # bottom-up bands: no flipped copy of the whole map
-                rows = array[top : top + band]
-                data = np.ascontiguousarray(rows[::-1], dtype=np.float32)
-                tex.write(data, viewport=(0, h - top - len(rows), w, len(rows)))
-            tex.repeat_x = tex.repeat_y = repeat
+            tex = upload_texture(self.ctx, array, repeat)
             tex.build_mipmaps()  # on the GL side: faster than NumPy once its blit is compiled
             return tex
 
