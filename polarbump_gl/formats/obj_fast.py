@@ -18,9 +18,10 @@ the behaviour they had.
 
 from __future__ import annotations
 
+import mmap
+import os
 import warnings
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
@@ -30,6 +31,7 @@ from polarbump_gl.scene.mesh import angle_weighted_normals
 _SKIPPED = {b"o", b"g", b"s", b"mtllib", b"usemtl"}
 _NUMBERS = bytes.maketrans(b"vtnf/\t", b"      ")  # keywords and slashes become separators
 _CHUNK = 1 << 24  # bytes per pass when finding line ends: bounds the temporary masks
+_LINES = 1 << 16  # lines per parse step: the text copies and parser temporaries stay small
 
 
 @dataclass
@@ -50,8 +52,19 @@ class ObjFile:
 
 
 def read_obj(path) -> ObjFile | None:
-    """The OBJ at `path`, or None when it is not a file the fast reader handles."""
-    return parse_obj(Path(path).read_bytes())
+    """The OBJ at `path`, or None when it is not a file the fast reader handles. The file is
+    memory-mapped: its bytes stay in the page cache, not on the heap."""
+    with open(path, "rb") as f:
+        if os.fstat(f.fileno()).st_size == 0:
+            return None
+        mm = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+    try:
+        return parse_obj(mm)
+    finally:
+        try:
+            mm.close()
+        except BufferError:  # an array still views it (an exception's frames): the GC closes it
+            pass
 
 
 def _line_ends(data: bytes) -> np.ndarray:
@@ -83,14 +96,21 @@ def _numbers(text: bytes, dtype) -> np.ndarray:
             return np.zeros(0, dtype)
 
 
-def _floats(text: bytes, count: int, widths: tuple[int, ...]) -> np.ndarray | None:
-    """(count, widths[0]) rows from `count` lines of one kind, or None if the lines are ragged
-    or hold something that is not a number (the parser stops there: a short count)."""
-    vals = _numbers(text, np.float64)
-    for w in widths:
-        if vals.size == count * w:
-            return vals.reshape(count, w)
-    return None
+def _floats(data, starts, ends, lines, widths: tuple[int, ...]) -> np.ndarray | None:
+    """(len(lines), w) rows, w one of `widths` and the same on every line, parsed _LINES lines
+    at a time; None if the lines are ragged or hold something that is not a number (NumPy's
+    parser stops there, which shows as a short count)."""
+    out = None
+    for a in range(0, len(lines), _LINES):
+        part = lines[a : a + _LINES]
+        vals = _numbers(_runs_text(data, starts, ends, part), np.float64)
+        w = next((w for w in widths if vals.size == len(part) * w), None)
+        if w is None or (out is not None and w != out.shape[1]):
+            return None
+        if out is None:
+            out = np.empty((len(lines), w))
+        out[a : a + len(part)] = vals.reshape(len(part), w)
+    return out
 
 
 def _face_layout(line: bytes) -> tuple[int, int, tuple[bool, bool]] | None:
@@ -107,28 +127,33 @@ def _face_layout(line: bytes) -> tuple[int, int, tuple[bool, bool]] | None:
     return len(refs), sum(shape), layouts[shape]
 
 
-def _faces(text: bytes, count: int, first: bytes):
+def _faces(data, starts, ends, lines, first: bytes):
     """(corners, v, vt, vn) index arrays (F, corners), zero-based, or None (see the module doc)."""
     layout = _face_layout(first)
     if layout is None:
         return None
     corners, per, (has_t, has_n) = layout
     width = corners * per
-    # Every line must have the same layout. A 0 after each line marks its end (OBJ indices are
-    # never 0), so each line's count of numbers is checked; the slash counts pin the layout.
-    if text.count(b"/") != count * first.count(b"/") or text.count(b"//") != count * first.count(b"//"):
-        return None
-    vals = _numbers(text.replace(b"\n", b" 0\n"), np.int64)
-    if vals.size != count * (width + 1):
-        return None
-    vals = vals.reshape(count, width + 1)
-    if vals[:, width].any():
-        return None
-    vals = vals[:, :width]
-    if vals.min(initial=1) < 1:  # negative (relative) or zero indices: left to trimesh
-        return None
+    vals = np.empty((len(lines), width), np.int32 if len(lines) * width < 2**31 else np.int64)
+    for a in range(0, len(lines), _LINES):
+        part = lines[a : a + _LINES]
+        text = _runs_text(data, starts, ends, part)
+        # Every line must have the same layout. A 0 after each line marks its end (OBJ indices
+        # are never 0), so each line's count of numbers is checked; the slash counts pin the layout.
+        n = len(part)
+        if text.count(b"/") != n * first.count(b"/") or text.count(b"//") != n * first.count(b"//"):
+            return None
+        got = _numbers(text.replace(b"\n", b" 0\n"), np.int64)
+        if got.size != n * (width + 1):
+            return None
+        got = got.reshape(n, width + 1)
+        if got[:, width].any() or got[:, :width].min(initial=1) < 1:  # ragged; relative or 0 indices
+            return None
+        if got[:, :width].max(initial=0) >= np.iinfo(vals.dtype).max:
+            return None
+        vals[a : a + n] = got[:, :width]
     vals -= 1
-    cols = vals.reshape(count, corners, per)
+    cols = vals.reshape(len(lines), corners, per)
     fv = cols[:, :, 0]
     ft = cols[:, :, 1] if has_t else None
     fn = cols[:, :, per - 1] if has_n else None
@@ -151,7 +176,7 @@ def _unmerge(fv, ft, fn, sizes):
         remap = np.cumsum(used) - 1
         keep = np.flatnonzero(used)
         return remap[fv], keep, keep if ft is not None else None, keep if fn is not None else None
-    key = fv.reshape(-1).copy()
+    key = fv.reshape(-1).astype(np.int64)
     if ft is not None:
         key = key * nt + ft.reshape(-1)  # < nv * nt: fits int64 for any file that fits in memory
     uniq, inv = np.unique(key, return_inverse=True)
@@ -165,19 +190,32 @@ def _unmerge(fv, ft, fn, sizes):
     return inv.reshape(fv.shape), v_of, t_of, n_of
 
 
-def parse_obj(data: bytes) -> ObjFile | None:
-    if b"\\\n" in data or b"\\\r\n" in data:
+def _take(a: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """a[rows], without the copy when rows is every row in order (the common "k/k/k" file)."""
+    return a if len(rows) == len(a) and (len(a) == 0 or rows[-1] == len(a) - 1) and _is_range(rows) else a[rows]
+
+
+def _is_range(rows: np.ndarray) -> bool:
+    return bool(rows[0] == 0 and np.all(np.diff(rows) == 1))
+
+
+def parse_obj(data) -> ObjFile | None:
+    """data: bytes, or a read-only mmap of the file."""
+    if data.find(b"\\\n") >= 0 or data.find(b"\\\r\n") >= 0:
         return None  # line continuations
-    if b"\r" in data:
-        data = data.replace(b"\r\n", b"\n")
+    if data.find(b"\r") >= 0:
+        data = bytes(data).replace(b"\r\n", b"\n")
         if b"\r" in data:
             return None
-    if not data.endswith(b"\n"):
-        data += b"\n"
+    if data[-1:] != b"\n":
+        data = bytes(data) + b"\n"
     ends = _line_ends(data)
-    starts = np.r_[0, ends[:-1] + 1]
+    if len(data) < 2**31:
+        ends = ends.astype(np.int32)  # half the memory of the per-line arrays
+    starts = np.r_[np.zeros(1, ends.dtype), ends[:-1] + 1]
     arr = np.frombuffer(data, np.uint8)
     c0, c1, c2 = (arr[np.minimum(starts + k, len(arr) - 1)] for k in range(3))
+    del arr  # no view of an mmap may outlive the call
     blank = (c1 == 32) | (c1 == 9)
     kinds = {
         b"v": (c0 == ord("v")) & blank,
@@ -202,18 +240,19 @@ def parse_obj(data: bytes) -> ObjFile | None:
             mat_names.append(rest)
             if rest not in used:
                 used.append(rest)
-    lines = {k: np.flatnonzero(m) for k, m in kinds.items()}
+    lines = {k: np.flatnonzero(m).astype(ends.dtype) for k, m in kinds.items()}
+    del c0, c1, c2, kinds, other
     if len(lines[b"f"]) == 0 or len(lines[b"v"]) == 0 or len(lines[b"vt"]) == 0:
         return None  # no faces, or no UVs: trimesh's path words those cases
-    v = _floats(_runs_text(data, starts, ends, lines[b"v"]), len(lines[b"v"]), (3,))
-    vt = _floats(_runs_text(data, starts, ends, lines[b"vt"]), len(lines[b"vt"]), (2, 3))
+    v = _floats(data, starts, ends, lines[b"v"], (3,))
+    vt = _floats(data, starts, ends, lines[b"vt"], (2, 3))
     vn = None
     if len(lines[b"vn"]):
-        vn = _floats(_runs_text(data, starts, ends, lines[b"vn"]), len(lines[b"vn"]), (3,))
+        vn = _floats(data, starts, ends, lines[b"vn"], (3,))
         if vn is None:
             return None
     fl = lines[b"f"]
-    faces = _faces(_runs_text(data, starts, ends, fl), len(fl), data[starts[fl[0]] : ends[fl[0]]])
+    faces = _faces(data, starts, ends, fl, bytes(data[starts[fl[0]] : ends[fl[0]]]))
     if v is None or vt is None or faces is None:
         return None
     corners, fv, ft, fn = faces
@@ -235,7 +274,7 @@ def parse_obj(data: bytes) -> ObjFile | None:
         sel = np.isin(mat_of, ms) if len(groups) > 1 else slice(None)
         tri = [None if a is None else _triangles(a[sel], corners) for a in (fv, ft, fn)]
         new_faces, iv, it, inn = _unmerge(*tri, (len(v), len(vt), 0 if vn is None else len(vn)))
-        pos, uv = v[iv], vt[it, :2]
-        nrm = vn[inn] if inn is not None else angle_weighted_normals(pos, new_faces)
-        parts.append(ObjPart(name, pos, uv, nrm, new_faces.astype(np.int64), inn is not None))
+        pos, uv = _take(v, iv), _take(vt, it)[:, :2]
+        nrm = _take(vn, inn) if inn is not None else angle_weighted_normals(pos, new_faces)
+        parts.append(ObjPart(name, pos, uv, nrm, new_faces.astype(np.int64, copy=False), inn is not None))
     return ObjFile(parts, mtllibs, used)

@@ -54,25 +54,40 @@ def face_tangent_dirs(positions, uvs, indices):
     return sdir, tdir, ok & ok_s & ok_t
 
 
+FACES_PER_STEP = 1 << 18  # faces per accumulation step: the (F, 3, 3) temporaries stay small
+
+
 def compute_tangents(mesh: Mesh) -> np.ndarray:
-    """(V, 4) float64 tangents: xyz unit and orthogonal to the vertex normal, w = +-1."""
-    pos, nrm, idx = mesh.positions, mesh.normals, mesh.indices
-    sdir, tdir, ok = face_tangent_dirs(pos, mesh.uvs, idx)
-    weight = _corner_angles(pos[idx]) * ok[:, None]
+    """(V, 4) float64 tangents: xyz unit and orthogonal to the vertex normal, w = +-1.
+    Faces are accumulated FACES_PER_STEP at a time (linear time, bounded temporaries)."""
+    pos, nrm = mesh.positions, mesh.normals
     group = weld_groups(mesh, uv_orientation(mesh))
-    gidx, count = group[idx], int(group.max()) + 1
-    acc_t = scatter_add(gidx, sdir, count, weight)
-    acc_b = scatter_add(gidx, tdir, count, weight)
-    return orthonormal_tangents(nrm, acc_t[group], acc_b[group])
+    count = int(group.max()) + 1
+    acc_t, acc_b = np.zeros((count, 3)), np.zeros((count, 3))
+    for s in range(0, len(mesh.indices), FACES_PER_STEP):
+        idx = mesh.indices[s : s + FACES_PER_STEP]
+        sdir, tdir, ok = face_tangent_dirs(pos, mesh.uvs, idx)
+        weight = _corner_angles(pos[idx]) * ok[:, None]
+        gidx = group[idx]
+        acc_t += scatter_add(gidx, sdir, count, weight)
+        acc_b += scatter_add(gidx, tdir, count, weight)
+    out = np.empty((len(pos), 4))
+    for s in range(0, len(pos), FACES_PER_STEP):  # per vertex: the same values, bounded temporaries
+        g = group[s : s + FACES_PER_STEP]
+        out[s : s + len(g)] = orthonormal_tangents(nrm[s : s + len(g)], acc_t[g], acc_b[g])
+    return out
 
 
 def uv_orientation(mesh: Mesh) -> np.ndarray:
     """(V,) +-1 (0 if undefined): the sign of the UV-area sum of the vertex's faces. With a
     consistent 3D winding it tells a mirrored UV island (-1) from a plain one (+1)."""
-    t = mesh.uvs[mesh.indices]
-    d1, d2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
-    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
-    return np.sign(scatter_add(mesh.indices, det, len(mesh.positions))[:, 0])
+    side = np.zeros(len(mesh.positions))
+    for s in range(0, len(mesh.indices), FACES_PER_STEP):
+        idx = mesh.indices[s : s + FACES_PER_STEP]
+        t = mesh.uvs[idx]
+        d1, d2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+        side += scatter_add(idx, d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1], len(mesh.positions))[:, 0]
+    return np.sign(side)
 
 
 def weld_groups(mesh: Mesh, orientation: np.ndarray) -> np.ndarray:
@@ -81,10 +96,12 @@ def weld_groups(mesh: Mesh, orientation: np.ndarray) -> np.ndarray:
     scale = max(float(np.abs(mesh.positions).max()), 1e-30)
     frac = np.mod(mesh.uvs, 1.0)
     frac = np.where(frac > 1.0 - 1e-7, 0.0, frac)  # 0.9999999 and 0.0 are the same tile edge
-    key = np.column_stack(
-        [np.rint(mesh.positions / scale * 1e7), np.rint(mesh.normals * 1e6), np.rint(frac * 1e6), orientation]
-    )
-    return row_groups(key.astype(np.int64))[0]
+    key = np.empty((len(mesh.positions), 9), np.int64)  # filled column block by block: no float64 copy
+    key[:, 0:3] = np.rint(mesh.positions / scale * 1e7)
+    key[:, 3:6] = np.rint(mesh.normals * 1e6)
+    key[:, 6:8] = np.rint(frac * 1e6)
+    key[:, 8] = orientation
+    return row_groups(key)[0]
 
 
 def orthonormal_tangents(nrm: np.ndarray, acc_t: np.ndarray, acc_b: np.ndarray) -> np.ndarray:

@@ -16,10 +16,17 @@ def normalize(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
+def length3(v: np.ndarray) -> np.ndarray:
+    """(..., 1) |v| of 3-vectors: np.linalg.norm's sum ((x^2 + y^2) + z^2, the same bits)
+    without its generic reduction, several times slower on long arrays of short rows."""
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    return np.sqrt(x * x + y * y + z * z)[..., None]
+
+
 def unit_rows(v: np.ndarray, eps: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """(v / |v|, |v| > eps): rows no longer than eps are returned unchanged and flagged False."""
     v = np.asarray(v)  # keeps float32 rows float32
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    n = length3(v) if v.shape[-1] == 3 else np.linalg.norm(v, axis=-1, keepdims=True)
     return v / np.where(n > eps, n, 1.0), n[..., 0] > eps
 
 

@@ -86,14 +86,18 @@ class Mesh:
 
 def scatter_add(indices: np.ndarray, values: np.ndarray, count: int, corner_weights=None) -> np.ndarray:
     """(count, C): per-face values (F, C), times corner_weights (F, 3) when given, summed at
-    the three vertices `indices` (F, 3) names. np.bincount per column: linear in the face
-    count, several times faster than np.add.at, and no (F, 3, C) temporary."""
+    the three vertices `indices` (F, 3) names. One np.bincount per column over all corners:
+    linear in the face count and several times faster than np.add.at."""
     values = values.reshape(len(values), -1)
-    out = np.zeros((count, values.shape[1]))
-    for k in range(3):
-        for c in range(values.shape[1]):
-            w = values[:, c] if corner_weights is None else values[:, c] * corner_weights[:, k]
-            out[:, c] += np.bincount(indices[:, k], weights=w, minlength=count)
+    flat = indices.reshape(-1)
+    out = np.empty((count, values.shape[1]))
+    for c in range(values.shape[1]):
+        w = (
+            np.repeat(values[:, c], 3)
+            if corner_weights is None
+            else (values[:, c : c + 1] * corner_weights).reshape(-1)
+        )
+        out[:, c] = np.bincount(flat, weights=w, minlength=count)
     return out
 
 

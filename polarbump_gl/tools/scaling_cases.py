@@ -166,7 +166,7 @@ def measure_mesh(path: Path, size=(1920, 1080), frames: int = 5, method: str = "
     mesh = load_mesh_file(path).mesh
     res["load_s"] = el()
     res["vertices"], res["triangles"] = len(mesh.positions), len(mesh.indices)
-    if path.suffix == ".obj" and b"\nvn " not in path.read_bytes()[: 1 << 20]:
+    if path.suffix == ".obj" and b"\nvn " not in path.read_bytes():
         el = _clock()
         angle_weighted_normals(mesh.positions, mesh.indices)  # once more, on its own, for its time
         res["normals_s"] = el()
