@@ -234,7 +234,8 @@ def _load_trimesh(p: Path) -> MeshFile:
     if fast is not None:
         sources, used = _obj_materials(p, fast)
         parts = [(Mesh(o.positions, o.normals, o.uvs, o.indices, None, str(p)), o.material) for o in fast.parts]
-        return _mesh_file(p, [(m, n if n in sources else None) for m, n in parts], sources, used)
+        # a name the MTL does not define gets trimesh's default material name, as before
+        return _mesh_file(p, [(m, n if n in sources else "material_0") for m, n in parts], sources, used)
     import trimesh
 
     try:

@@ -61,20 +61,23 @@ def _unfilter(raw: bytes, h: int, stride: int, bpp: int) -> np.ndarray:
 
 # (bit depth, colour type) that pyspng decodes to exactly what Pillow or read_png16 give; it
 # fails on 16-bit grey and grey+alpha, and adds an alpha channel to 16-bit RGB (dropped here)
+_SPNG_MIN_8BIT = 1 << 20  # bytes: below this an 8-bit PNG goes to Pillow (pyspng's import costs ~20 ms)
 _SPNG = {(8, 0): 1, (8, 2): 3, (8, 6): 4, (16, 2): 3, (16, 6): 4}
 
 
 def read_png_fast(path) -> np.ndarray | None:
     """(H, W, C) uint8 or uint16 via pyspng for the PNG kinds it handles; None otherwise (not a
     PNG, pyspng not installed, a palette, a tRNS chunk, an odd kind), for the caller's fallback."""
-    try:
-        import pyspng
-    except ImportError:
-        return None
     data = Path(path).read_bytes()
     if not data.startswith(_SIG) or len(data) < 33 or data[12:16] != b"IHDR":
         return None
     depth, ctype = data[24], data[25]
+    if depth == 8 and len(data) < _SPNG_MIN_8BIT:
+        return None  # Pillow, imported anyway, is as quick on a small file; pyspng's import is not free
+    try:
+        import pyspng
+    except ImportError:
+        return None
     idat = data.find(b"IDAT")
     if (depth, ctype) not in _SPNG or data.find(b"tRNS", 0, idat) >= 0:
         return None
