@@ -100,7 +100,18 @@ def test_smooth_normals_match_the_add_at_version(mesh):
     assert np.abs(new - old).max() <= F32  # bincount sums in another order: a few float64 ulps
 
 
-@pytest.mark.parametrize("mesh", _meshes(), ids=lambda m: m.name)
+def _needle() -> Mesh:
+    """A face with a corner angle under trimesh's 1e-8 (its angles count as zero) beside a good
+    face: the needle's lone vertex has no weight, so its corner weighs 1 (trimesh's sliver rule)."""
+    return Mesh(
+        [[0, 0, 0], [1, 0, 0], [1, 1e-9, 0], [0, 1, 0]],
+        None,
+        [[0, 0], [1, 0], [1, 0.5], [0, 1]],
+        [[0, 1, 2], [0, 1, 3]],
+    )
+
+
+@pytest.mark.parametrize("mesh", _meshes() + [_needle()], ids=lambda m: m.name)
 def test_angle_weighted_normals_match_trimesh(mesh):
     trimesh = pytest.importorskip("trimesh")
     tm = trimesh.Trimesh(mesh.positions, mesh.indices, process=False)
@@ -348,3 +359,14 @@ def test_stage_shows_a_line_on_a_terminal_only_when_work_is_long():
     with Stage("reading big.obj", stream=log, after=0.0):
         time.sleep(0.1)
     assert quick.getvalue() == "" and log.getvalue() == ""  # quick work, or not a terminal: nothing
+
+
+def test_corner_angles_from_three_unit_edges_are_the_per_corner_form_bit_for_bit():
+    p = np.random.default_rng(7).standard_normal((4000, 3, 3))
+    p[:5, 1] = p[:5, 0]  # degenerate corners too
+    old = np.zeros(p.shape[:2])
+    for k in range(3):
+        a, _ = unit_rows(p[:, (k + 1) % 3] - p[:, k], 0.0)
+        b, _ = unit_rows(p[:, (k + 2) % 3] - p[:, k], 0.0)
+        old[:, k] = np.arccos(np.clip(np.sum(a * b, axis=1), -1.0, 1.0))
+    assert np.array_equal(tangents._corner_angles(p), old)

@@ -23,24 +23,29 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.geometry.rows import row_groups
-from polarbump_gl.geometry.vectors import any_perpendicular, unit_rows
+from polarbump_gl.geometry.vectors import any_perpendicular, dot3, unit_rows
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.mesh import Mesh, scatter_add
 
 
 def _corner_angles(p: np.ndarray) -> np.ndarray:
     """(F, 3) interior angle at each corner of each triangle; 0 for degenerate corners."""
-    ang = np.zeros(p.shape[:2])
-    for k in range(3):
-        a, _ = unit_rows(p[:, (k + 1) % 3] - p[:, k], 0.0)
-        b, _ = unit_rows(p[:, (k + 2) % 3] - p[:, k], 0.0)
-        ang[:, k] = np.arccos(np.clip(np.sum(a * b, axis=1), -1.0, 1.0))
+    # The three unit edges serve all three corners: unit(-e) = -unit(e) and (-a).(-b) = a.b
+    # exactly, so this is bit for bit the per-corner form with half the normalisations.
+    u01 = unit_rows(p[:, 1] - p[:, 0], 0.0)[0]
+    u02 = unit_rows(p[:, 2] - p[:, 0], 0.0)[0]
+    u12 = unit_rows(p[:, 2] - p[:, 1], 0.0)[0]
+    ang = np.empty(p.shape[:2])
+    ang[:, 0] = np.arccos(np.clip(dot3(u01, u02), -1.0, 1.0))
+    ang[:, 1] = np.arccos(np.clip(dot3(u12, -u01), -1.0, 1.0))
+    ang[:, 2] = np.arccos(np.clip(dot3(-u02, -u12), -1.0, 1.0))
     return ang
 
 
-def face_tangent_dirs(positions, uvs, indices):
-    """Unit +u and +v directions per face, and a mask of faces with a usable UV triangle."""
-    p, t = positions[indices], uvs[indices]
+def face_tangent_dirs(positions, uvs, indices, p=None):
+    """Unit +u and +v directions per face, and a mask of faces with a usable UV triangle
+    (p: positions[indices], when the caller has it already)."""
+    p, t = positions[indices] if p is None else p, uvs[indices]
     e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
     d1, d2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
     det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
@@ -66,8 +71,9 @@ def compute_tangents(mesh: Mesh) -> np.ndarray:
     acc_t, acc_b = np.zeros((count, 3)), np.zeros((count, 3))
     for s in range(0, len(mesh.indices), FACES_PER_STEP):
         idx = mesh.indices[s : s + FACES_PER_STEP]
-        sdir, tdir, ok = face_tangent_dirs(pos, mesh.uvs, idx)
-        weight = _corner_angles(pos[idx]) * ok[:, None]
+        p = pos[idx]
+        sdir, tdir, ok = face_tangent_dirs(pos, mesh.uvs, idx, p)
+        weight = _corner_angles(p) * ok[:, None]
         gidx = group[idx]
         acc_t += scatter_add(gidx, sdir, count, weight)
         acc_b += scatter_add(gidx, tdir, count, weight)
@@ -107,12 +113,14 @@ def weld_groups(mesh: Mesh, orientation: np.ndarray) -> np.ndarray:
 def orthonormal_tangents(nrm: np.ndarray, acc_t: np.ndarray, acc_b: np.ndarray) -> np.ndarray:
     """Gram-Schmidt T against N, handedness from the accumulated bitangent, with fallbacks."""
     eps = 1e-9
-    t, ok_t = unit_rows(acc_t - nrm * np.sum(nrm * acc_t, axis=1, keepdims=True), eps)
-    b, ok_b = unit_rows(acc_b - nrm * np.sum(nrm * acc_b, axis=1, keepdims=True), eps)
-    from_b, _ = unit_rows(np.cross(b, nrm), 0.0)
-    from_axis = any_perpendicular(nrm)  # the same fallback tbn_pars.glsl takes per fragment
-    t = np.where(ok_t[:, None], t, np.where(ok_b[:, None], from_b, from_axis))
-    w = np.sign(np.sum(np.cross(nrm, t) * b, axis=1))
+    t, ok_t = unit_rows(acc_t - nrm * dot3(nrm, acc_t)[:, None], eps)
+    b, ok_b = unit_rows(acc_b - nrm * dot3(nrm, acc_b)[:, None], eps)
+    # fallbacks only where they are taken (row by row the same values as computing them all)
+    use_b = ~ok_t & ok_b
+    t[use_b] = unit_rows(np.cross(b[use_b], nrm[use_b]), 0.0)[0]
+    use_axis = ~ok_t & ~ok_b
+    t[use_axis] = any_perpendicular(nrm[use_axis])  # the same fallback tbn_pars.glsl takes per fragment
+    w = np.sign(dot3(np.cross(nrm, t), b))
     w = np.where(ok_b & (w != 0), w, 1.0)
     return np.column_stack([t, w])
 

@@ -16,6 +16,11 @@ def normalize(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
+def dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(...,) a . b of 3-vectors, summed as np.sum(a * b, axis=-1) sums them (the same bits)."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
+
+
 def length3(v: np.ndarray) -> np.ndarray:
     """(..., 1) |v| of 3-vectors: np.linalg.norm's sum ((x^2 + y^2) + z^2, the same bits)
     without its generic reduction, several times slower on long arrays of short rows."""

@@ -111,16 +111,13 @@ def smooth_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
     return unit_rows(acc)[0]
 
 
-def angle_weighted_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
-    """Unit face normals summed at each corner weighted by the corner's angle: what trimesh's
-    Trimesh.vertex_normals gives (geometry.weighted_vertex_normals), vectorised, so an OBJ
-    without `vn` lines gets the normals it always had, in linear time and without scipy.
-    Faces of zero area add nothing; a face whose angles are all zero (a sliver) weighs 1 at a
-    vertex that has no other weight. A vertex left with no weight gets (0, 0, 0), which
-    Mesh replaces with its smooth normal."""
+_FACES_PER_STEP = 1 << 18  # faces per step of angle_weighted_normals: bounded temporaries
+
+
+def _face_frames(positions: np.ndarray, indices: np.ndarray):
+    """(unit face normals, valid mask, (F, 3) corner angles) as trimesh computes them."""
     p = positions[indices]
-    cross = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-    face_n, ok = unit_rows(cross, 1e-12)  # trimesh's TOL_ZERO for a valid face normal
+    face_n, ok = unit_rows(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), 1e-12)  # trimesh's TOL_ZERO
     u, _ = unit_rows(p[:, 1] - p[:, 0], 0.0)
     v, _ = unit_rows(p[:, 2] - p[:, 0], 0.0)
     w, _ = unit_rows(p[:, 2] - p[:, 1], 0.0)
@@ -129,12 +126,29 @@ def angle_weighted_normals(positions: np.ndarray, indices: np.ndarray) -> np.nda
     ang[:, 1] = np.arccos(np.clip(np.sum(-u * w, axis=1), -1.0, 1.0))
     ang[:, 2] = np.pi - ang[:, 0] - ang[:, 1]
     ang[(ang < 1e-8).any(axis=1)] = 0.0  # trimesh: a face with a zero angle is degenerate
-    idx = indices[ok]
-    face_n, ang = face_n[ok], ang[ok]
-    if not ang.all():
-        weight = np.bincount(idx.reshape(-1), weights=ang.reshape(-1), minlength=len(positions))
-        ang = np.where(weight[idx] > 0.0, ang, 1.0)
-    acc = scatter_add(idx, face_n, len(positions), ang)
+    return face_n, ok, ang
+
+
+def angle_weighted_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
+    """Unit face normals summed at each corner weighted by the corner's angle: what trimesh's
+    Trimesh.vertex_normals gives (geometry.weighted_vertex_normals), vectorised and in batches
+    of faces, so an OBJ without `vn` lines gets the normals it always had, in linear time,
+    bounded memory and without scipy. Faces of zero area add nothing; a face whose angles are
+    all zero (a sliver) weighs 1 at a vertex that has no other weight. A vertex left with no
+    weight gets (0, 0, 0), which Mesh replaces with its smooth normal."""
+    nv = len(positions)
+    acc, weight, slivers = np.zeros((nv, 3)), np.zeros(nv), []
+    for s in range(0, len(indices), _FACES_PER_STEP):
+        idx = indices[s : s + _FACES_PER_STEP]
+        face_n, ok, ang = _face_frames(positions, idx)
+        idx, face_n, ang = idx[ok], face_n[ok], ang[ok]
+        acc += scatter_add(idx, face_n, nv, ang)
+        weight += np.bincount(idx.reshape(-1), weights=ang.reshape(-1), minlength=nv)
+        zero = ~ang.all(axis=1)
+        if zero.any():
+            slivers.append((idx[zero], face_n[zero], ang[zero]))
+    for idx, face_n, ang in slivers:  # a zero angle weighs 1 where the vertex has no weight at all
+        acc += scatter_add(idx, face_n, nv, np.where((weight[idx] > 0.0) | (ang != 0.0), 0.0, 1.0))
     n, good = unit_rows(acc, 1e-12)
     return np.where(good[:, None], n, 0.0)
 

@@ -163,8 +163,40 @@ def _pngs(work: Path) -> list[tuple[str, Path]]:
             out.append((f"{side}^2 16-bit RGB, adaptive filters (libpng)", lib))
         except ImportError:
             pass
+        paeth = work / f"normal{side}_16_paeth.png"
+        if not paeth.is_file():
+            _write_paeth16(paeth, p16)
+        out.append((f"{side}^2 16-bit RGB, Paeth on every row", paeth))
     out.append(("4096^2 8-bit RGB (Pillow-written)", make_map(work, 4096, 8)))
     return out
+
+
+def _write_paeth16(path: Path, source: Path) -> None:
+    """The map of `source` re-encoded with filter 4 (Paeth) on every row: the worst case of
+    png16.py's general path (the anti-diagonal sweep)."""
+    import struct
+    import zlib
+
+    from polarbump_gl.formats.png16 import _SIG, read_png16
+
+    px = read_png16(source)
+    h, w, c = px.shape
+    raw = px.astype(">u2").view(np.uint8).reshape(h, w * c * 2).astype(np.int32)
+    bpp, prev, body = 2 * c, np.zeros(raw.shape[1], np.int32), bytearray()
+    for x in raw:
+        a = np.concatenate([np.zeros(bpp, np.int32), x[:-bpp]])
+        ul = np.concatenate([np.zeros(bpp, np.int32), prev[:-bpp]])
+        est = a + prev - ul
+        pa, pb, pc = np.abs(est - a), np.abs(est - prev), np.abs(est - ul)
+        pred = np.where((pa <= pb) & (pa <= pc), a, np.where(pb <= pc, prev, ul))
+        body += b"\x04" + ((x - pred) % 256).astype(np.uint8).tobytes()
+        prev = x
+
+    def chunk(kind: bytes, data: bytes) -> bytes:
+        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+    ihdr = struct.pack(">IIBBBBB", w, h, 16, 2 if c == 3 else 6, 0, 0, 0)
+    path.write_bytes(_SIG + chunk(b"IHDR", ihdr) + chunk(b"IDAT", zlib.compress(bytes(body), 6)) + chunk(b"IEND", b""))
 
 
 def _time(fn, arg, repeats: int) -> float:

@@ -223,11 +223,23 @@ def measure_map(path: Path) -> dict:
     return res
 
 
+def peak_rss() -> int:
+    """This process's peak resident set, bytes: VmHWM, which exec resets (ru_maxrss keeps the
+    parent's peak across fork and exec, so a child started by a big parent would report it)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+
+
 def main(argv: list[str]) -> int:
     case = json.loads(Path(argv[0]).read_text())
     path = Path(case["path"])
     res = measure_map(path) if case["kind"] == "map" else measure_mesh(path)
-    res["maxrss_bytes"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    res["maxrss_bytes"] = peak_rss()
     print(json.dumps(res))
     return 0
 

@@ -154,7 +154,7 @@ def write_report(data: dict, path: Path) -> None:
         "once its fixed cost (imports, shader compiles) stops dominating, so the fit over all sizes",
         "understates it; compare the 1M and 4M rows. 'peak MB' is tracemalloc's traced peak from the",
         "start of the load to the end of the upload (NumPy's allocations included); 'mesh MB' is the",
-        "Mesh's own arrays (float64 positions, normals, uvs, tangents; int64 indices); max RSS is the",
+        "Mesh's own arrays (float64 positions, normals, uvs, tangents; int64 indices); max RSS (VmHWM) is the",
         "whole child process (Python, NumPy, Mesa and the 1080p frames included).",
         "",
     ]
