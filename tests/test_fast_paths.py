@@ -370,3 +370,14 @@ def test_corner_angles_from_three_unit_edges_are_the_per_corner_form_bit_for_bit
         b, _ = unit_rows(p[:, (k + 2) % 3] - p[:, k], 0.0)
         old[:, k] = np.arccos(np.clip(np.sum(a * b, axis=1), -1.0, 1.0))
     assert np.array_equal(tangents._corner_angles(p), old)
+
+
+def test_files_left_to_trimesh_get_its_normals_without_its_python_loop(tmp_path):
+    trimesh = pytest.importorskip("trimesh")
+    text = _grid_obj(6, faces="vt") + "f 1/1 2/2 8/8 7/7\n"  # a quad among triangles: trimesh's path
+    p = _write(tmp_path, "mixed.obj", text)
+    assert obj_fast.read_obj(p) is None
+    mesh = load_mesh_file(p).mesh
+    tm = trimesh.load(p, process=False)
+    expected = np.asarray(tm.vertex_normals)[np.asarray(tm.faces).reshape(-1)]
+    assert np.abs(mesh.normals[mesh.indices.reshape(-1)] - expected).max() <= F32

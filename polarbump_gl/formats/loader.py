@@ -25,7 +25,7 @@ from polarbump_gl.formats.textures import decode_normal_map, image_to_array, loa
 from polarbump_gl.geometry.tangents import compute_tangents
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.material import Material
-from polarbump_gl.scene.mesh import Mesh, merge
+from polarbump_gl.scene.mesh import Mesh, angle_weighted_normals, merge
 from polarbump_gl.scene.scene import Scene
 
 log = logging.getLogger("polarbump_gl")
@@ -204,9 +204,10 @@ def _to_mesh(tm, transform, name: str) -> Mesh:
     pos = np.asarray(tm.vertices, dtype=np.float64)
     if not np.isfinite(pos).all():
         raise InputError(name, "NaN or Inf in vertex positions")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        normals = np.asarray(tm.vertex_normals, dtype=np.float64)  # from the file, else smooth
+    if "vertex_normals" in tm._cache:  # from the file
+        normals = np.asarray(tm.vertex_normals, dtype=np.float64)
+    else:  # trimesh's formula, vectorised: its own falls back to a Python loop without scipy
+        normals = angle_weighted_normals(pos, np.asarray(tm.faces))
     mesh = Mesh(pos, normals, np.asarray(uv, dtype=np.float64), np.asarray(tm.faces), None, name)
     return mesh if np.allclose(transform, np.eye(4)) else mesh.transformed(transform)
 

@@ -30,7 +30,7 @@ from polarbump_gl.scene.mesh import angle_weighted_normals
 # Statements that carry no geometry, and those whose lines are read one by one here.
 _SKIPPED = {b"o", b"g", b"s", b"mtllib", b"usemtl"}
 _NUMBERS = bytes.maketrans(b"vtnf/\t", b"      ")  # keywords and slashes become separators
-_CHUNK = 1 << 24  # bytes per pass when finding line ends: bounds the temporary masks
+_CHUNK = 1 << 22  # bytes per pass when finding line ends: bounds the temporary masks
 _LINES = 1 << 16  # lines per parse step: the text copies and parser temporaries stay small
 
 

@@ -1,6 +1,8 @@
 """16-bit PNG read/write: Pillow truncates 16-bit RGB PNGs to 8 bits, so we decode them ourselves,
-with libspng (pyspng, the `fastpng` extra) where it is installed and handles the file: it decodes a
-4096^2 16-bit RGB map about 10x faster than the NumPy decoder below (docs/scaling.md)."""
+with libspng (pyspng, the `fastpng` extra) where it is installed and handles the file. On a 4096^2
+16-bit RGB map it is 3.7x faster than the NumPy decoder below on rows filtered None/Sub/Up and
+17x faster where rows use Paeth or Average (the NumPy decoder's anti-diagonal sweep); figures
+in docs/scaling.md. OpenCV's imread is as fast but a far larger dependency."""
 
 from __future__ import annotations
 

@@ -59,7 +59,7 @@ def face_tangent_dirs(positions, uvs, indices, p=None):
     return sdir, tdir, ok & ok_s & ok_t
 
 
-FACES_PER_STEP = 1 << 18  # faces per accumulation step: the (F, 3, 3) temporaries stay small
+FACES_PER_STEP = 1 << 16  # faces per accumulation step: the (F, 3, 3) temporaries stay small
 
 
 def compute_tangents(mesh: Mesh) -> np.ndarray:

@@ -123,6 +123,18 @@ def compare_section(data: dict) -> list[str]:
                     f"| {size} triangles ({r['mb']:.0f} MB) | {r['reader']} | {_s(r['s'])} | {r['mb'] / r['s']:.0f} | {r['s'] / ref:.2f}x |"
                 )
         out.append("")
+    if data.get("obj"):
+        big = [r for r in data["obj"] if r["size"] == list(dict.fromkeys(x["size"] for x in data["obj"]))[-1]]
+        best = min(big, key=lambda r: r["s"])
+        ours = next(r for r in big if "obj_fast" in r["reader"])
+        rank = "the fastest measured" if best is ours else f"{ours['s'] / best['s']:.2f}x the time of {best['reader']}"
+        out += [
+            f"Chosen: the NumPy reader (formats/obj_fast.py), no new dependency: at {ours['size']} triangles it reads "
+            f"{ours['mb'] / ours['s']:.0f} MB/s, {rank}; the compiled readers would add a large dependency "
+            "(open3d, pymeshlab) for no gain. trimesh keeps PLY, OFF, STL and every OBJ the fast reader declines "
+            "(see its docstring).",
+            "",
+        ]
     if data.get("png"):
         out += ["### PNG decoders (interleaved, median)", "", "| map | decoder | time |", "|---|---|---|"]
         for r in data["png"]:
@@ -135,6 +147,69 @@ def goals_section(data: dict) -> list[str]:
     out = ["| job | baseline (01b9536) | now | speed-up |", "|---|---|---|---|"]
     for g in data["goals"]:
         out.append(f"| {g['job']} | {_s(g['baseline'])} | {_s(g['new'])} | {g['baseline'] / g['new']:.1f}x |")
+    return out + [""]
+
+
+def _row(data: dict, size: str, kind: str) -> dict | None:
+    return next(
+        (r for r in data.get("meshes", []) if r["size"] == size and r["kind"] == kind and "error" not in r), None
+    )
+
+
+def _stages(r: dict) -> str:
+    """The stages of one load-and-show, largest first."""
+    parts = {
+        "parse/read": (r.get("load_s") or 0.0) - (r.get("normals_s") or 0.0),
+        "normals": r.get("normals_s") or 0.0,
+        "tangents": r.get("tangents_s") or 0.0,
+        "upload": r.get("upload_s") or 0.0,
+        "first frame": r.get("first_frame_s") or 0.0,
+    }
+    return ", ".join(f"{k} {_s(v)}" for k, v in sorted(parts.items(), key=lambda kv: -kv[1]) if v > 0)
+
+
+def goals_verdicts(data: dict) -> list[str]:
+    """Each goal: met or not, from the figures, and what stops it (the child-process stages)."""
+    out = []
+    goals = {g["job"].split(" (")[0].split(",")[0]: g for g in data.get("goals", [])}
+    limits = [("default run", 0.6, None), ("1M-triangle OBJ", 3.0, "obj+vn"), ("1M-triangle GLB", 1.5, "glb+n")]
+    for key, limit, kind in limits:
+        g = next((v for k, v in goals.items() if k.startswith(key)), None)
+        if g is None:
+            continue
+        verdict = "met" if g["new"] <= limit else "not met"
+        line = f"- {g['job']}: {_s(g['new'])} median (goal <= {limit} s): **{verdict}**; baseline {_s(g['baseline'])}."
+        r = _row(data, "1M", kind) if kind else None
+        if r and verdict == "not met":
+            line += (
+                f" Stages at 1M (table below, one process): {_stages(r)}; the CLI then renders a second (timed) frame."
+            )
+        out.append(line)
+    worst = max(
+        (r for r in data.get("meshes", []) if "error" not in r and r["size"] in ("1M", "4M")),
+        default=None,
+        key=lambda r: r["traced_peak_bytes"] / r["mesh_bytes"],
+    )
+    if worst:
+        ratio = worst["traced_peak_bytes"] / worst["mesh_bytes"]
+        out.append(
+            f"- Peak memory <= 4x the mesh's own arrays at 1M and 4M: worst {ratio:.1f}x ({MESH_KINDS[worst['kind']]}, "
+            f"{worst['size']}): **{'met' if ratio <= 4 else 'not met'}**."
+        )
+    for kind in MESH_KINDS:
+        a, b = _row(data, "100k", kind), _row(data, "1M", kind)
+        if a and b:
+            ratio = b["frame_s"] / a["frame_s"]
+            out.append(
+                f"- Steady 1080p frame at 1M within 1.5x of 100k ({MESH_KINDS[kind]}): {_s(b['frame_s'])} / "
+                f"{_s(a['frame_s'])} = {ratio:.1f}x: **{'met' if ratio <= 1.5 else 'not met'}**"
+                + (
+                    ""
+                    if ratio <= 1.5
+                    else " (llvmpipe's per-triangle cost: vertex shading, setup and binning on the CPU)"
+                )
+                + "."
+            )
     return out + [""]
 
 
@@ -160,6 +235,8 @@ def write_report(data: dict, path: Path) -> None:
     ]
     if "goals" in data:
         lines += ["## Whole-process timings beside the baseline", "", *goals_section(data)]
+        lines += ["Medians of interleaved runs (baseline, then this checkout, in turn).", ""]
+        lines += ["## Goals", "", *goals_verdicts(data)]
     if "meshes" in data:
         m = data.get("machine", {})
         lines += [f"## Meshes (Python {m.get('python')}, NumPy {m.get('numpy')}, {m.get('cpus')} CPUs)", ""]
