@@ -19,16 +19,27 @@ _SRGB8_EDGES = srgb_to_linear((np.arange(1, 256) - 0.5) / 255.0)
 _CELLS = 1 << 16
 _CELL_LEVEL = np.searchsorted(_SRGB8_EDGES, np.arange(_CELLS) / _CELLS, side="right").astype(np.uint8)
 _NEXT_EDGE = np.append(_SRGB8_EDGES, np.inf)  # _NEXT_EDGE[k]: where level k + 1 starts
+# the same edges for float32 input: the smallest float32 >= each edge, so c >= it iff c >= the edge
+_NEXT_EDGE32 = _NEXT_EDGE.astype(np.float32)
+_NEXT_EDGE32 = np.where(_NEXT_EDGE32 < _NEXT_EDGE, np.nextafter(_NEXT_EDGE32, np.float32(np.inf)), _NEXT_EDGE32)
 
 
 def to_srgb8(color: np.ndarray, mask: np.ndarray, background=(0.12, 0.12, 0.14)) -> np.ndarray:
     """(H, W, 3) linear float -> uint8 sRGB; uncovered pixels get `background` (sRGB, 0..1).
-    NaN counts as 0 and +-Inf as 1 or 0, as np.nan_to_num then the clip would give."""
-    linear = np.asarray(color, dtype=np.float64)
-    linear = np.where(linear >= 1.0, 1.0, np.where(linear > 0.0, linear, 0.0))  # NaN fails both: 0
-    level = _CELL_LEVEL[np.minimum((linear * _CELLS).astype(np.int64), _CELLS - 1)]
-    out = level + (linear >= _NEXT_EDGE[level])
-    out = out.astype(np.uint8)
+    NaN counts as 0 and +-Inf as 1 or 0, as np.nan_to_num then the clip would give. float32
+    frames are worked in float32 (every step is exact there: the clip, the power-of-two scale
+    to a cell and the comparison with float32 edges), float64 in float64."""
+    linear = np.asarray(color)
+    if linear.dtype != np.float32:
+        linear = linear.astype(np.float64, copy=False)
+    c = np.fmax(linear, 0.0, dtype=linear.dtype)  # fmax ignores NaN: NaN -> 0
+    np.fmin(c, 1.0, out=c)
+    cell = (c * _CELLS).astype(np.int32)
+    np.minimum(cell, _CELLS - 1, out=cell)
+    level = _CELL_LEVEL[cell]
+    edges = _NEXT_EDGE32 if c.dtype == np.float32 else _NEXT_EDGE
+    out = level + (c >= edges[level])
+    out = out.astype(np.uint8, copy=False)
     out[~mask] = np.clip(np.rint(np.asarray(background, dtype=np.float64) * 255.0), 0, 255)
     return out
 

@@ -8,7 +8,10 @@ aligned with any vertex normal: over candidate axes a, maximise min_i angle(a, +
 minimise max_i |a . n_i|. The search tries world +Y first (so a mesh that leaves +Y clear
 keeps the paper's frame exactly), then 2048 directions on a Fibonacci sphere, then refines
 the best by a shrinking ring search. Ties keep the earliest candidate, so the choice is
-deterministic. It depends on the mesh only, never on the camera, so the frame does not
+deterministic. The normals searched are the distinct directions (an O(n log n) hash sort); a
+mesh with more than EXACT_LIMIT of them (a scan) is searched on one direction per cell of a
+1/GRID lattice (O(n), no sort), and the answer is then polished exactly on the normals that
+can be nearest within _POLISH of it, so the search costs the same for 50k or 5M vertices. It depends on the mesh only, never on the camera, so the frame does not
 move when the view does and the per-vertex twist can be precomputed.
 
 What it buys: no vertex sits at (or within `min_angle` of) the singularity, so per-vertex
