@@ -75,8 +75,8 @@ def compute_tangents(mesh: Mesh) -> np.ndarray:
         sdir, tdir, ok = face_tangent_dirs(pos, mesh.uvs, idx, p)
         weight = _corner_angles(p) * ok[:, None]
         gidx = group[idx]
-        acc_t += scatter_add(gidx, sdir, count, weight)
-        acc_b += scatter_add(gidx, tdir, count, weight)
+        scatter_add(gidx, sdir, count, weight, out=acc_t)
+        scatter_add(gidx, tdir, count, weight, out=acc_b)
     out = np.empty((len(pos), 4))
     for s in range(0, len(pos), FACES_PER_STEP):  # per vertex: the same values, bounded temporaries
         g = group[s : s + FACES_PER_STEP]
@@ -92,7 +92,7 @@ def uv_orientation(mesh: Mesh) -> np.ndarray:
         idx = mesh.indices[s : s + FACES_PER_STEP]
         t = mesh.uvs[idx]
         d1, d2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
-        side += scatter_add(idx, d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1], len(mesh.positions))[:, 0]
+        scatter_add(idx, d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1], len(mesh.positions), out=side[:, None])
     return np.sign(side)
 
 

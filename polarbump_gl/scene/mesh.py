@@ -84,21 +84,25 @@ class Mesh:
         )
 
 
-def scatter_add(indices: np.ndarray, values: np.ndarray, count: int, corner_weights=None) -> np.ndarray:
+def scatter_add(indices: np.ndarray, values: np.ndarray, count: int, corner_weights=None, out=None) -> np.ndarray:
     """(count, C): per-face values (F, C), times corner_weights (F, 3) when given, summed at
-    the three vertices `indices` (F, 3) names. One np.bincount per column over all corners:
-    linear in the face count and several times faster than np.add.at."""
+    the three vertices `indices` (F, 3) names, added into `out` when given. One np.bincount
+    per column over all corners, over the index range the faces use only: a batch of faces
+    costs its own size, not the vertex count (batches of a long mesh stay linear overall)."""
     values = values.reshape(len(values), -1)
-    flat = indices.reshape(-1)
-    out = np.empty((count, values.shape[1]))
+    res = np.zeros((count, values.shape[1])) if out is None else out
+    if len(indices) == 0:
+        return res
+    lo, hi = int(indices.min()), int(indices.max()) + 1
+    flat = indices.reshape(-1) - lo
     for c in range(values.shape[1]):
         w = (
             np.repeat(values[:, c], 3)
             if corner_weights is None
             else (values[:, c : c + 1] * corner_weights).reshape(-1)
         )
-        out[:, c] = np.bincount(flat, weights=w, minlength=count)
-    return out
+        res[lo:hi, c] += np.bincount(flat, weights=w, minlength=hi - lo)
+    return res
 
 
 def smooth_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
@@ -142,13 +146,13 @@ def angle_weighted_normals(positions: np.ndarray, indices: np.ndarray) -> np.nda
         idx = indices[s : s + _FACES_PER_STEP]
         face_n, ok, ang = _face_frames(positions, idx)
         idx, face_n, ang = idx[ok], face_n[ok], ang[ok]
-        acc += scatter_add(idx, face_n, nv, ang)
-        weight += np.bincount(idx.reshape(-1), weights=ang.reshape(-1), minlength=nv)
+        scatter_add(idx, face_n, nv, ang, out=acc)
+        scatter_add(idx, np.ones(len(idx)), nv, ang, out=weight[:, None])
         zero = ~ang.all(axis=1)
         if zero.any():
             slivers.append((idx[zero], face_n[zero], ang[zero]))
     for idx, face_n, ang in slivers:  # a zero angle weighs 1 where the vertex has no weight at all
-        acc += scatter_add(idx, face_n, nv, np.where((weight[idx] > 0.0) | (ang != 0.0), 0.0, 1.0))
+        scatter_add(idx, face_n, nv, np.where((weight[idx] > 0.0) | (ang != 0.0), 0.0, 1.0), out=acc)
     n, good = unit_rows(acc, 1e-12)
     return np.where(good[:, None], n, 0.0)
 
