@@ -131,9 +131,11 @@ def _ring_refine(best, best_score, n, step, ring, origin=None, radius=np.inf):
             break
         u, v = _perpendiculars(best)
         trial = best * np.cos(step) + np.sin(step) * (np.outer(np.cos(ring), u) + np.outer(np.sin(ring), v))
+        m = n
         if origin is not None:
             trial = trial[trial @ origin >= np.cos(radius)]
-        s = max_abs_dot(trial, n) if len(trial) else np.zeros(0)
+            m = _band(n, best, step)  # trials lie within `step` of best: only these can be nearest
+        s = max_abs_dot(trial, m) if len(trial) else np.zeros(0)
         j = int(np.argmin(s)) if len(s) else -1
         if j >= 0 and s[j] < best_score - 1e-15:
             best, best_score = trial[j] / np.linalg.norm(trial[j]), s[j]
@@ -176,7 +178,8 @@ def choose_axis(normals: np.ndarray, candidates: int = CANDIDATES, dirs: _Direct
 def _theta_refine(best, best_score, n, u, v, step, lo=-np.inf, hi=np.inf):
     while step > 1e-8:
         trial = np.array([t for t in (best - step, best + step) if lo <= t <= hi])
-        s = max_abs_dot(np.outer(np.cos(trial), u) + np.outer(np.sin(trial), v), n) if len(trial) else trial
+        m = n if np.isinf(lo) else _band(n, np.cos(best) * u + np.sin(best) * v, step)  # as in _ring_refine
+        s = max_abs_dot(np.outer(np.cos(trial), u) + np.outer(np.sin(trial), v), m) if len(trial) else trial
         j = int(np.argmin(s)) if len(s) else -1
         if j >= 0 and s[j] < best_score - 1e-15:
             best, best_score = trial[j], s[j]
