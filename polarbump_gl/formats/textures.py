@@ -12,6 +12,7 @@ from PIL import Image, UnidentifiedImageError
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import note_read
 from polarbump_gl.formats.png16 import read_png16, read_png_fast
+from polarbump_gl.progress import Stage
 
 FLAT_NORMAL = np.array([0.0, 0.0, 1.0])
 NOT_A_NORMAL = 0.5  # decoded length below which a texel holds no direction
@@ -42,6 +43,11 @@ def load_image(path) -> np.ndarray:
     if not p.is_file():
         raise InputError(p, "no such file" if not p.exists() else "not a file")
     note_read(p)
+    with Stage(f"reading {p.name}"):
+        return _load_image(p)
+
+
+def _load_image(p: Path) -> np.ndarray:
     try:
         px = read_png_fast(p)
         if px is not None:
@@ -75,8 +81,9 @@ def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool
         )
     out = np.empty(texels.shape[:2] + (3,), np.float32)
     rows = max(1, _DECODE_TEXELS // max(texels.shape[1], 1))
-    for r in range(0, texels.shape[0], rows):  # in bands: the float64 temporaries stay small
-        out[r : r + rows] = _decode_band(texels[r : r + rows, :, :3], scale, y_up)
+    with Stage(f"decoding normal map {Path(str(source)).name}"):  # a terminal line if over a second
+        for r in range(0, texels.shape[0], rows):  # in bands: the float64 temporaries stay small
+            out[r : r + rows] = _decode_band(texels[r : r + rows, :, :3], scale, y_up)
     return out
 
 

@@ -170,9 +170,10 @@ class Renderer:
         """(H, W, C) float32, row 0 = top of the image; GL's row 0 is v = 0, the bottom."""
 
         def make():
-            tex = upload_texture(self.ctx, array, repeat)
-            tex.build_mipmaps()  # on the GL side: faster than NumPy once its blit is compiled
-            return tex
+            with Stage(f"uploading a {array.shape[1]}x{array.shape[0]} map"):
+                tex = upload_texture(self.ctx, array, repeat)
+                tex.build_mipmaps()  # on the GL side: faster than NumPy once its blit is compiled
+                return tex
 
         return self.cached(array, "texture", make)
 
