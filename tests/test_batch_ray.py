@@ -148,7 +148,10 @@ def test_a_worker_that_keeps_dying_ends_the_batch(cluster, tmp_path, capsys, mon
     assert code == 1
     written = int(re.search(r"(\d+) frames written", out).group(1))
     assert 1 <= written < 12  # ray.kill is asynchronous: a queued frame may finish before the kill lands
-    assert "2 worker deaths" in err
+    deaths = int(re.search(r"(\d+) worker deaths", err).group(1))
+    # each of the 2 lives ends in a kill; a kill that lands while the worker is off the rota (being
+    # probed after a restart) loses no frame and so is not counted as a death with a frame
+    assert 1 <= deaths <= 2, err
     assert "failed: item 0 (torus): no Ray worker is running (each died 2 times)" in err
     names = sorted(p.name for p in (tmp_path / "ray").iterdir())
     assert len(names) == written and all(n.startswith("torus_tbn_0") for n in names)  # no temporary file

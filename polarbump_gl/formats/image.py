@@ -12,47 +12,35 @@ from polarbump_gl.formats.files import save_npy, write_atomic
 from polarbump_gl.formats.textures import srgb_to_linear
 
 # The linear value at which each 8-bit sRGB level k = 1..255 starts: rint(srgb(c) * 255) is
-# the number of edges <= c (0 of 2e6 evenly spaced values differ from the float64 pow).
+# the number of edges <= c. A table over 2**16 equal cells of [0, 1] gives the level at each
+# cell's start; the narrowest gap between edges (1 / (255 * 12.92) = 3e-4, near black) is wider
+# than a cell (1.5e-5), so at most one edge lies inside a cell and one comparison finishes the
+# count: the same levels as a binary search over the edges, in two table look-ups.
 _SRGB8_EDGES = srgb_to_linear((np.arange(1, 256) - 0.5) / 255.0)
-
-
-def _float32_level_table(shift: int = 16) -> tuple[np.ndarray, np.ndarray]:
-    """The level count as a table over float32 bit patterns: bucket b = bits >> shift holds the
-    level of its lowest value and the bits of the one edge inside it (none is 0xFFFFFFFF). The
-    edges are at least 0.89 % apart in value and a 7-mantissa-bit bucket spans 0.78 %, so no
-    bucket holds two; the level of x is base[b] + (bits(x) >= edge[b]), exactly the count."""
-    n = 1 << (32 - shift)
-    low = (np.arange(n, dtype=np.uint64) << shift).astype(np.uint32)
-    with np.errstate(invalid="ignore"):  # NaN patterns: never looked up, nan_to_num comes first
-        base = np.searchsorted(_SRGB8_EDGES, low.view(np.float32).astype(np.float64), side="right")
-    up = _SRGB8_EDGES.astype(np.float32)  # each edge rounded up to float32: e <= x iff bits(up) <= bits(x)
-    up = np.where(up.astype(np.float64) < _SRGB8_EDGES, np.nextafter(up, np.float32(np.inf)), up).view(np.uint32)
-    bucket = up >> shift
-    if np.bincount(bucket, minlength=n).max() > 1:
-        raise AssertionError("two sRGB level edges share a bucket: use a smaller shift")
-    edge = np.full(n, 0xFFFFFFFF, np.uint32)
-    edge[bucket] = up
-    base[bucket[up == low[bucket]]] -= 1  # an edge at a bucket's first value is counted by the compare
-    negative = low >= 0x80000000
-    base[negative], edge[negative] = 0, 0xFFFFFFFF
-    return base.astype(np.uint8), edge
-
-
-_LEVEL_BASE, _LEVEL_EDGE = _float32_level_table()
+_CELLS = 1 << 16
+_CELL_LEVEL = np.searchsorted(_SRGB8_EDGES, np.arange(_CELLS) / _CELLS, side="right").astype(np.uint8)
+_NEXT_EDGE = np.append(_SRGB8_EDGES, np.inf)  # _NEXT_EDGE[k]: where level k + 1 starts
+# the same edges for float32 input: the smallest float32 >= each edge, so c >= it iff c >= the edge
+_NEXT_EDGE32 = _NEXT_EDGE.astype(np.float32)
+_NEXT_EDGE32 = np.where(_NEXT_EDGE32 < _NEXT_EDGE, np.nextafter(_NEXT_EDGE32, np.float32(np.inf)), _NEXT_EDGE32)
 
 
 def to_srgb8(color: np.ndarray, mask: np.ndarray, background=(0.12, 0.12, 0.14)) -> np.ndarray:
     """(H, W, 3) linear float -> uint8 sRGB; uncovered pixels get `background` (sRGB, 0..1).
-    float32 frames go through the bit-pattern table (3-5x faster than a binary search at 1080p,
-    the same levels); float64 ones through the edges themselves."""
-    color = np.asarray(color)
-    if color.dtype == np.float32:
-        bits = np.nan_to_num(color).view(np.uint32)
-        bucket = bits >> 16
-        out = _LEVEL_BASE[bucket] + (bits >= _LEVEL_EDGE[bucket]).astype(np.uint8)
-    else:
-        linear = np.nan_to_num(color.astype(np.float64, copy=False))
-        out = np.searchsorted(_SRGB8_EDGES, linear, side="right").astype(np.uint8)
+    NaN counts as 0 and +-Inf as 1 or 0, as np.nan_to_num then the clip would give. float32
+    frames are worked in float32 (every step is exact there: the clip, the power-of-two scale
+    to a cell and the comparison with float32 edges), float64 in float64."""
+    linear = np.asarray(color)
+    if linear.dtype != np.float32:
+        linear = linear.astype(np.float64, copy=False)
+    c = np.fmax(linear, 0.0, dtype=linear.dtype)  # fmax ignores NaN: NaN -> 0
+    np.fmin(c, 1.0, out=c)
+    cell = (c * _CELLS).astype(np.int32)
+    np.minimum(cell, _CELLS - 1, out=cell)
+    level = _CELL_LEVEL[cell]
+    edges = _NEXT_EDGE32 if c.dtype == np.float32 else _NEXT_EDGE
+    out = level + (c >= edges[level])
+    out = out.astype(np.uint8, copy=False)
     out[~mask] = np.clip(np.rint(np.asarray(background, dtype=np.float64) * 255.0), 0, 255)
     return out
 

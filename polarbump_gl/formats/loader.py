@@ -22,6 +22,7 @@ from polarbump_gl.formats.materials import looks_like_normal_map, material_from,
 from polarbump_gl.formats.mtl import parse_mtl, parse_texture_statement
 from polarbump_gl.formats.sources import MaterialSource, MeshFile, checked
 from polarbump_gl.formats.trimesh_load import load_trimesh
+from polarbump_gl.progress import Stage
 from polarbump_gl.scene.scene import Scene
 
 __all__ = [
@@ -49,7 +50,8 @@ def load_mesh_file(path) -> MeshFile:
             p, f"unsupported mesh format {p.suffix or '(no suffix)'}; use one of {', '.join(sorted(MESH_SUFFIXES))}"
         )
     check_input(p, "mesh file")
-    return checked(load_gltf(p) if p.suffix.lower() in (".glb", ".gltf") else load_trimesh(p), p)
+    with Stage(f"reading {p.name}"):  # a line on a terminal if it takes over a second
+        return checked(load_gltf(p) if p.suffix.lower() in (".glb", ".gltf") else load_trimesh(p), p)
 
 
 def scene_from_file(

@@ -133,20 +133,25 @@ def parse_mtl(mtl: Path) -> dict[str, MaterialSource]:
     return out
 
 
-def obj_materials(obj_path: Path, text: str) -> tuple[dict[str, MaterialSource], list[str]]:
-    """Every material of the OBJ's MTL files, and the order of its `usemtl` statements."""
-    found: dict[str, MaterialSource] = {}
-    lines = text.splitlines()
+def obj_statements(text: str) -> tuple[list[str], list[str]]:
+    """(`usemtl` names in order of first appearance, `mtllib` names in file order) of OBJ text."""
     used: list[str] = []
-    for ln in lines:
+    libs: list[str] = []
+    for ln in text.splitlines():
         if ln.startswith("usemtl "):
             name = ln.split(None, 1)[1].strip() if len(ln.split()) > 1 else ""
             if name not in used:
                 used.append(name)
-    for ln in lines:
-        if not ln.startswith("mtllib ") or len(ln.split()) < 2:
-            continue
-        mtl = obj_path.parent / ln.split(None, 1)[1].strip()
+        elif ln.startswith("mtllib ") and len(ln.split()) >= 2:
+            libs.append(ln.split(None, 1)[1].strip())
+    return used, libs
+
+
+def obj_materials(obj_path: Path, used: list[str], libs: list[str]) -> tuple[dict[str, MaterialSource], list[str]]:
+    """Every material of the OBJ's MTL files `libs`, and the order of its `usemtl` statements."""
+    found: dict[str, MaterialSource] = {}
+    for lib in libs:
+        mtl = obj_path.parent / lib
         try:
             check_name(mtl)
         except InputError as err:

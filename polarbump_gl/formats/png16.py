@@ -1,4 +1,8 @@
-"""16-bit PNG read/write: Pillow truncates 16-bit RGB PNGs to 8 bits, so we decode them ourselves."""
+"""16-bit PNG read/write: Pillow truncates 16-bit RGB PNGs to 8 bits, so we decode them ourselves,
+with libspng (pyspng, the `fastpng` extra) where it is installed and handles the file. On a 4096^2
+16-bit RGB map it is 3.7x faster than the NumPy decoder below on rows filtered None/Sub/Up and
+17x faster where rows use Paeth or Average (the NumPy decoder's anti-diagonal sweep); figures
+in docs/scaling.md. OpenCV's imread is as fast but a far larger dependency."""
 
 from __future__ import annotations
 
@@ -42,6 +46,8 @@ def _unfilter(raw: bytes, h: int, stride: int, bpp: int) -> np.ndarray:
     kinds = rows[:, 0].astype(np.int32)
     if kinds.max(initial=0) > 4:
         raise ValueError(f"bad PNG filter type {int(kinds.max())}")
+    if kinds.max(initial=0) <= 2:
+        return _unfilter_rows(rows[:, 1:], kinds, bpp)
     w = stride // bpp
     line = rows[:, 1:].astype(np.int32).reshape(h, w, bpp)
     out = np.zeros((h + 1, w + 1, bpp), dtype=np.int32)  # a zero row above, a zero column left
@@ -55,7 +61,56 @@ def _unfilter(raw: bytes, h: int, stride: int, bpp: int) -> np.ndarray:
     return out[1:, 1:].reshape(h, stride).astype(np.uint8)
 
 
-def _header(data: bytes):
+# (bit depth, colour type) that pyspng decodes to exactly what Pillow or read_png16 give; it
+# fails on 16-bit grey and grey+alpha, and adds an alpha channel to 16-bit RGB (dropped here)
+_SPNG_MIN_8BIT = 1 << 20  # bytes: below this an 8-bit PNG goes to Pillow (pyspng's import costs ~20 ms)
+_SPNG = {(8, 0): 1, (8, 2): 3, (8, 6): 4, (16, 2): 3, (16, 6): 4}
+
+
+def read_png_fast(source) -> np.ndarray | None:
+    """(H, W, C) uint8 or uint16 via pyspng for the PNG kinds it handles (a path or its bytes);
+    None otherwise (not a PNG, pyspng not installed, a palette, a tRNS chunk, an odd kind), for
+    the caller's fallback. Check the header against a pixel limit first, as for read_png16."""
+    data = source if isinstance(source, (bytes, bytearray)) else Path(source).read_bytes()
+    if not data.startswith(_SIG) or len(data) < 33 or data[12:16] != b"IHDR":
+        return None
+    depth, ctype = data[24], data[25]
+    if depth == 8 and len(data) < _SPNG_MIN_8BIT:
+        return None  # Pillow, imported anyway, is as quick on a small file; pyspng's import is not free
+    try:
+        import pyspng
+    except ImportError:
+        return None
+    idat = data.find(b"IDAT")
+    if (depth, ctype) not in _SPNG or data.find(b"tRNS", 0, idat) >= 0:
+        return None
+    try:
+        px = pyspng.load(data)
+    except (RuntimeError, ValueError):
+        return None  # a corrupt file: the fallback words the error
+    px = px.reshape(px.shape[0], px.shape[1], -1)[:, :, : _SPNG[(depth, ctype)]]
+    return np.ascontiguousarray(px)
+
+
+def _unfilter_rows(line: np.ndarray, kinds: np.ndarray, bpp: int) -> np.ndarray:
+    """None, Sub and Up only (what write_png16 and many encoders write): Sub is a running sum
+    along the row (uint8 wraps modulo 256, as the filter does), Up adds the row above, so each
+    row is one vector step."""
+    out = np.empty_like(line)
+    h, stride = line.shape
+    for r in range(h):
+        cur = line[r]
+        if kinds[r] == 1:
+            cur = np.cumsum(cur.reshape(-1, bpp), axis=0, dtype=np.uint8).reshape(stride)
+        elif kinds[r] == 2:
+            cur = cur + (out[r - 1] if r else 0)
+        out[r] = cur
+    return out
+
+
+def png_header(data: bytes):
+    """(width, height, depth, colour type, compression, filter, interlace) of a PNG; None for
+    another format."""
     if not data.startswith(_SIG):
         return None
     if data[12:16] != b"IHDR" or len(data) < 33:
@@ -65,7 +120,7 @@ def _header(data: bytes):
 
 def png16_size(data: bytes) -> tuple[int, int] | None:
     """(width, height) from the header of a 16-bit PNG that read_png16 decodes; None otherwise."""
-    head = _header(data)
+    head = png_header(data)
     if head is None or head[2] != 16 or head[3] not in _CHANNELS:
         return None
     return head[0], head[1]
@@ -75,7 +130,7 @@ def read_png16(source) -> np.ndarray | None:
     """(H, W, C) uint16 for a non-interlaced 16-bit PNG (a path or its bytes); None for any other
     file. Check png16_size against a pixel limit first: this allocates what the header says."""
     data = source if isinstance(source, (bytes, bytearray)) else Path(source).read_bytes()
-    head = _header(data)
+    head = png_header(data)
     if head is None:
         return None
     w, h, depth, ctype, _, _, interlace = head

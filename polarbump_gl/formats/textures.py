@@ -5,13 +5,15 @@ from __future__ import annotations
 import io
 import struct
 import zlib
+from pathlib import Path
 
 import numpy as np
 from PIL import Image, UnidentifiedImageError
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import read_input
-from polarbump_gl.formats.png16 import png16_size, read_png16
+from polarbump_gl.formats.png16 import png16_size, png_header, read_png16, read_png_fast
+from polarbump_gl.progress import Stage
 
 # The largest image accepted, checked from the header before any pixel is decoded: 8192 x 8192
 # (the GL_MAX_TEXTURE_SIZE of most GPUs; as float64 RGBA that is already 2 GiB in memory).
@@ -86,6 +88,12 @@ def _header_size(raw: bytes) -> tuple[int, int]:
 def image_bytes_to_array(raw: bytes, source) -> np.ndarray:
     """Encoded image bytes as linear data, 8 or 16 bits per channel (16-bit PNG decoded here)."""
     try:
+        head = png_header(raw)  # any PNG: its size is checked before a decoder allocates
+        if head is not None:
+            check_image_size(head[0], head[1], source)
+            px = read_png_fast(raw)
+            if px is not None:
+                return px / (65535.0 if px.dtype == np.uint16 else 255.0)
         size = png16_size(raw)
         if size is not None:
             check_image_size(*size, source)
@@ -99,7 +107,8 @@ def image_bytes_to_array(raw: bytes, source) -> np.ndarray:
 
 def load_image(path) -> np.ndarray:
     """Read an image file as linear data, 8 or 16 bits per channel."""
-    return image_bytes_to_array(read_input(path, "image file"), path)
+    with Stage(f"reading {Path(path).name}"):
+        return image_bytes_to_array(read_input(path, "image file"), path)
 
 
 def as_rgb(texels: np.ndarray) -> np.ndarray:
@@ -125,15 +134,39 @@ def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool
         raise InputError(
             source, f"a normal map needs RGB channels, this image has {c} (greyscale: pass it as a height map instead)"
         )
-    n = 2.0 * texels[:, :, :3] - 1.0
-    ok = np.linalg.norm(n, axis=2, keepdims=True) >= NOT_A_NORMAL
-    n[:, :, :2] *= scale
+    out = np.empty(texels.shape[:2] + (3,), np.float32)
+    rows = max(1, _DECODE_TEXELS // max(texels.shape[1], 1))
+    with Stage(f"decoding normal map {Path(str(source)).name}"):  # a terminal line if over a second
+        for r in range(0, texels.shape[0], rows):  # in bands: the float64 temporaries stay small
+            out[r : r + rows] = _decode_band(texels[r : r + rows, :, :3], scale, y_up)
+    return out
+
+
+_DECODE_TEXELS = 1 << 20  # texels per band of decode_normal_map
+
+
+def _length(n: np.ndarray) -> np.ndarray:
+    """|n| over the last axis of 3, as np.linalg.norm sums it ((x^2 + y^2) + z^2, the same
+    bits) without its generic reduction, which is several times slower on images."""
+    x, y, z = n[..., 0], n[..., 1], n[..., 2]
+    return np.sqrt(x * x + y * y + z * z)[..., None]
+
+
+def _decode_band(t: np.ndarray, scale: float, y_up: bool) -> np.ndarray:
+    """In place where it can be: the same operations, in the same order, as the whole-image
+    form (the same bits), with half the passes over memory."""
+    n = np.asarray(t, dtype=np.float64) * 2.0 - 1.0
+    length = _length(n)
+    ok = length >= NOT_A_NORMAL
+    if scale != 1.0:
+        n[:, :, :2] *= scale
+        length = _length(n)
     if not y_up:
-        n[:, :, 1] *= -1.0
-    length = np.linalg.norm(n, axis=2, keepdims=True)
+        n[:, :, 1] *= -1.0  # (-y)^2 = y^2 exactly: the length stands
     ok &= length > 1e-6  # a scale of 0 on a texel with z = 0
-    n = np.where(ok, n / np.where(ok, length, 1.0), FLAT_NORMAL)
-    return n.astype(np.float32)
+    np.divide(n, np.where(ok, length, 1.0), out=n)
+    n[~ok[:, :, 0]] = FLAT_NORMAL
+    return n
 
 
 def srgb_to_linear(c: np.ndarray) -> np.ndarray:

@@ -12,9 +12,10 @@ import numpy as np
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import MAX_INPUT_BYTES, is_regular, read_input
-from polarbump_gl.formats.mtl import obj_materials
+from polarbump_gl.formats.mtl import obj_materials, obj_statements
+from polarbump_gl.formats.obj_fast import read_obj
 from polarbump_gl.formats.sources import MaterialSource, MeshFile
-from polarbump_gl.scene.mesh import Mesh, merge
+from polarbump_gl.scene.mesh import Mesh, angle_weighted_normals, merge
 
 
 def _resolver(folder: Path):
@@ -65,9 +66,10 @@ def _to_mesh(tm, transform, name: str) -> Mesh:
         )
     if not np.isfinite(pos).all():
         raise InputError(name, "NaN or Inf in vertex positions")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        normals = np.asarray(tm.vertex_normals, dtype=np.float64)  # from the file, else smooth
+    if "vertex_normals" in tm._cache:  # from the file
+        normals = np.asarray(tm.vertex_normals, dtype=np.float64)
+    else:  # trimesh's formula, vectorised: its own falls back to a Python loop without scipy
+        normals = angle_weighted_normals(pos, faces)
     if normals.shape != pos.shape:
         normals = None  # the file's normals do not match its vertices: Mesh computes smooth ones
     mesh = Mesh(pos, normals, uv, faces, None, name)
@@ -106,6 +108,13 @@ def _obj_text(p: Path, data: bytes) -> str:
 
 
 def load_trimesh(p: Path) -> MeshFile:
+    """`p` has passed files.check_input (a regular file within the size limit)."""
+    fast = read_obj(p) if p.suffix.lower() == ".obj" else None  # None: a file left to trimesh
+    if fast is not None:
+        sources, used = obj_materials(p, fast.used, fast.mtllibs)
+        parts = [(Mesh(o.positions, o.normals, o.uvs, o.indices, None, str(p)), o.material) for o in fast.parts]
+        # a name the MTL does not define gets trimesh's default material name, as before
+        return _mesh_file(p, [(m, n if n in sources else "material_0") for m, n in parts], sources, used)
     import trimesh
 
     data = read_input(p, "mesh file")
@@ -129,16 +138,21 @@ def load_trimesh(p: Path) -> MeshFile:
     geoms = _geometries(loaded)
     if not geoms:
         raise InputError(p, "file holds no triangle mesh")
-    sources, used = obj_materials(p, text) if text is not None else ({}, [])
-    order = used + [n for n in sources if n not in used]
-    keyed = []
+    sources, used = obj_materials(p, *obj_statements(text)) if text is not None else ({}, [])
+    parts = []
     for tm, transform in geoms:
         try:
             mesh = _to_mesh(tm, transform, str(p))
         except InputError as err:
             raise InputError(p, err.problem) from None
-        mat_name = getattr(getattr(tm.visual, "material", None), "name", None)
-        keyed.append((order.index(mat_name) if mat_name in order else len(order), mat_name, mesh))
+        parts.append((mesh, getattr(getattr(tm.visual, "material", None), "name", None)))
+    return _mesh_file(p, parts, sources, used)
+
+
+def _mesh_file(p: Path, parts: list, sources: dict, used: list[str]) -> MeshFile:
+    """(Mesh, material name) parts in `usemtl` order, merged, with their materials."""
+    order = used + [n for n in sources if n not in used]
+    keyed = [(order.index(name) if name in order else len(order), name, mesh) for mesh, name in parts]
     keyed.sort(key=lambda k: k[0])
     names = list(dict.fromkeys(name for _, name, _ in keyed))
     if len(names) == 1 and names[0] not in sources and sources:

@@ -88,16 +88,77 @@ class Mesh:
         )
 
 
+def scatter_add(indices: np.ndarray, values: np.ndarray, count: int, corner_weights=None, out=None) -> np.ndarray:
+    """(count, C): per-face values (F, C), times corner_weights (F, 3) when given, summed at
+    the three vertices `indices` (F, 3) names, added into `out` when given. One np.bincount
+    per column over all corners, over the index range the faces use only: a batch of faces
+    costs its own size, not the vertex count (batches of a long mesh stay linear overall)."""
+    if len(indices) == 0:  # (also: reshape cannot infer a width from no values)
+        return np.zeros((count, max(1, int(np.prod(values.shape[1:]))))) if out is None else out
+    values = values.reshape(len(values), -1)
+    res = np.zeros((count, values.shape[1])) if out is None else out
+    lo, hi = int(indices.min()), int(indices.max()) + 1
+    flat = indices.reshape(-1) - lo
+    for c in range(values.shape[1]):
+        w = (
+            np.repeat(values[:, c], 3)
+            if corner_weights is None
+            else (values[:, c : c + 1] * corner_weights).reshape(-1)
+        )
+        res[lo:hi, c] += np.bincount(flat, weights=w, minlength=hi - lo)
+    return res
+
+
 def smooth_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
     """Area-weighted vertex normals; a vertex touching only zero-area faces gets +Z."""
     p = positions[indices]
     face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])  # length = 2 * area
-    acc = np.zeros_like(positions)
-    for k in range(3):
-        np.add.at(acc, indices[:, k], face_n)
+    acc = scatter_add(indices, face_n, len(positions))
     length = np.linalg.norm(acc, axis=1)
     acc[length == 0] = (0.0, 0.0, 1.0)
     return unit_rows(acc)[0]
+
+
+_FACES_PER_STEP = 1 << 18  # faces per step of angle_weighted_normals: bounded temporaries
+
+
+def _face_frames(positions: np.ndarray, indices: np.ndarray):
+    """(unit face normals, valid mask, (F, 3) corner angles) as trimesh computes them."""
+    p = positions[indices]
+    face_n, ok = unit_rows(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), 1e-12)  # trimesh's TOL_ZERO
+    u, _ = unit_rows(p[:, 1] - p[:, 0], 0.0)
+    v, _ = unit_rows(p[:, 2] - p[:, 0], 0.0)
+    w, _ = unit_rows(p[:, 2] - p[:, 1], 0.0)
+    ang = np.empty((len(p), 3))
+    ang[:, 0] = np.arccos(np.clip(np.sum(u * v, axis=1), -1.0, 1.0))
+    ang[:, 1] = np.arccos(np.clip(np.sum(-u * w, axis=1), -1.0, 1.0))
+    ang[:, 2] = np.pi - ang[:, 0] - ang[:, 1]
+    ang[(ang < 1e-8).any(axis=1)] = 0.0  # trimesh: a face with a zero angle is degenerate
+    return face_n, ok, ang
+
+
+def angle_weighted_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
+    """Unit face normals summed at each corner weighted by the corner's angle: what trimesh's
+    Trimesh.vertex_normals gives (geometry.weighted_vertex_normals), vectorised and in batches
+    of faces, so an OBJ without `vn` lines gets the normals it always had, in linear time,
+    bounded memory and without scipy. Faces of zero area add nothing; a face whose angles are
+    all zero (a sliver) weighs 1 at a vertex that has no other weight. A vertex left with no
+    weight gets (0, 0, 0), which Mesh replaces with its smooth normal."""
+    nv = len(positions)
+    acc, weight, slivers = np.zeros((nv, 3)), np.zeros(nv), []
+    for s in range(0, len(indices), _FACES_PER_STEP):
+        idx = indices[s : s + _FACES_PER_STEP]
+        face_n, ok, ang = _face_frames(positions, idx)
+        idx, face_n, ang = idx[ok], face_n[ok], ang[ok]
+        scatter_add(idx, face_n, nv, ang, out=acc)
+        scatter_add(idx, np.ones(len(idx)), nv, ang, out=weight[:, None])
+        zero = ~ang.all(axis=1)
+        if zero.any():
+            slivers.append((idx[zero], face_n[zero], ang[zero]))
+    for idx, face_n, ang in slivers:  # a zero angle weighs 1 where the vertex has no weight at all
+        scatter_add(idx, face_n, nv, np.where((weight[idx] > 0.0) | (ang != 0.0), 0.0, 1.0), out=acc)
+    n, good = unit_rows(acc, 1e-12)
+    return np.where(good[:, None], n, 0.0)
 
 
 def _validate_faces(mesh: Mesh) -> None:
