@@ -21,9 +21,9 @@ from polarbump_gl.builtin import primitives as assets
 from polarbump_gl.formats.image import _SRGB8_EDGES, to_srgb8
 from polarbump_gl.formats.loader import load_mesh_file
 from polarbump_gl.geometry import polar_frame, rows
-from polarbump_gl.geometry.vectors import length3, unit_rows
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.mesh import Mesh, angle_weighted_normals, smooth_normals
+from polarbump_gl.vectors import length3, unit_rows
 from tests.test_heightmap import _filtered_png16
 
 F32 = 2.0**-24  # float32 rounding of a unit-length component (half an ulp of 1.0)

@@ -97,3 +97,19 @@ def test_every_subpackage_is_in_the_wheel():
     listed = set(tomllib.loads((ROOT.parent / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
     found = {module_name(p.parent / "__init__.py") for p in ROOT.rglob("__init__.py")}
     assert found - listed == set()
+
+
+def test_subpackages_are_layered():
+    """The same graph between subpackages (top-level modules count as their own layer) is a DAG
+    too: geometry may use scene's Mesh only because scene uses nothing of geometry."""
+    layer = {}
+    for m, deps in graph().items():
+        top = m.split(".")[1] if m.count(".") else m
+        for d in deps:
+            other = d.split(".")[1]
+            if other != top:
+                layer.setdefault(top, set()).add(other)
+    try:
+        list(TopologicalSorter(layer).static_order())
+    except CycleError as err:
+        raise AssertionError(f"subpackage cycle: {' -> '.join(err.args[1])}") from None

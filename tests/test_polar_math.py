@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from polarbump_gl.reference import shading
+from polarbump_gl.mirror import shading
 
 
 def _random_unit(rng, n):

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 from PIL import Image
 
-from polarbump_gl.geometry import vectors
+from polarbump_gl import vectors
 from polarbump_gl.resources import data_dir
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light

@@ -28,7 +28,7 @@ import numpy as np
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.gltf_data import GltfMaterial, GltfPrimitive, Reader
 from polarbump_gl.formats.gltf_write import write_glb
-from polarbump_gl.geometry.vectors import unit_rows
+from polarbump_gl.vectors import unit_rows
 
 __all__ = ["GltfMaterial", "GltfPrimitive", "read_gltf", "write_glb"]
 

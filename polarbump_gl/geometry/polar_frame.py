@@ -39,8 +39,8 @@ import numpy as np
 
 from polarbump_gl.geometry.rows import row_groups
 from polarbump_gl.geometry.tangents import tangents_for
-from polarbump_gl.geometry.vectors import polar_sincos
 from polarbump_gl.scene.mesh import Mesh
+from polarbump_gl.vectors import polar_sincos
 
 CANDIDATES = 2048
 _PAPER_AXIS = np.array([0.0, 1.0, 0.0])
@@ -268,3 +268,15 @@ def vertex_twist(mesh: Mesh) -> np.ndarray:
 def vertex_handedness(mesh: Mesh) -> np.ndarray:
     """(V, 1) w = +-1 of the UV tangent frame, B = w cross(N, T); -1 on mirrored islands."""
     return tangents_for(mesh)[:, 3:4]
+
+
+MIRROR_SCALE = 3.0  # polar_world_pars.glsl: the length of the stored twist is w's code
+
+
+def packed_twist(mesh: Mesh) -> np.ndarray:
+    """(V, 2) polar-world's per-vertex data: (cos g, sin g) of the UV tangent's twist from the
+    polar frame of chart A (polar_frame.twist_in_chart), of length 1 where w = +1 and
+    MIRROR_SCALE where w = -1 (mirrored UV islands): the handedness costs no extra float."""
+    tan = tangents_for(mesh)
+    cs = twist_in_chart(mesh.normals, tan, polar_axis(mesh).rotation)
+    return np.where(tan[:, 3:4] < 0.0, MIRROR_SCALE, 1.0) * cs

@@ -23,9 +23,9 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.geometry.rows import row_groups
-from polarbump_gl.geometry.vectors import any_perpendicular, dot3, unit_rows
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.mesh import Mesh, scatter_add
+from polarbump_gl.vectors import any_perpendicular, dot3, unit_rows
 
 
 def _corner_angles(p: np.ndarray) -> np.ndarray:

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from polarbump_gl.geometry.polar_frame import polar_axis, twist_in_chart, vertex_handedness, vertex_twist
+from polarbump_gl.geometry.polar_frame import MIRROR_SCALE, packed_twist, vertex_handedness, vertex_twist  # noqa: F401 (MIRROR_SCALE: the GLSL constant)
 from polarbump_gl.geometry.tangents import tangents_for
 from polarbump_gl.scene.mesh import Mesh
 
@@ -21,18 +21,6 @@ class Attribute:
     glsl_name: str
     fmt: str  # e.g. "4f"
     compute: Callable[[Mesh], np.ndarray]
-
-
-MIRROR_SCALE = 3.0  # polar_world_pars.glsl: the length of the stored twist is w's code
-
-
-def packed_twist(mesh: Mesh) -> np.ndarray:
-    """(V, 2) polar-world's per-vertex data: (cos g, sin g) of the UV tangent's twist from the
-    polar frame of chart A (polar_frame.twist_in_chart), of length 1 where w = +1 and
-    MIRROR_SCALE where w = -1 (mirrored UV islands): the handedness costs no extra float."""
-    tan = tangents_for(mesh)
-    cs = twist_in_chart(mesh.normals, tan, polar_axis(mesh).rotation)
-    return np.where(tan[:, 3:4] < 0.0, MIRROR_SCALE, 1.0) * cs
 
 
 ATTRIBUTES: dict[str, Attribute] = {

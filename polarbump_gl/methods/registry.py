@@ -2,7 +2,7 @@
 
 A Method names its dispatch define and the GLSL chunk that holds its maths (shaders/chunks/),
 its extra per-vertex attributes (attributes.py), the uniforms and per-mesh flags it computes
-from the scene, and its float64 reference kernels (reference/shading.py). The renderer uploads
+from the scene, and its float64 reference kernels (mirror/shading.py). The renderer uploads
 exactly that and nothing more; the reference dispatches on the same record. Adding a method:
 docs/adding_a_method.md. tests/test_method_records.py fails when a record's part is missing.
 """
@@ -17,8 +17,8 @@ import numpy as np
 from polarbump_gl.errors import InputError
 from polarbump_gl.geometry import trig_table
 from polarbump_gl.geometry.polar_frame import polar_axis
-from polarbump_gl.reference import shading as k
-from polarbump_gl.reference import shading_world as kw
+from polarbump_gl.mirror import shading as k
+from polarbump_gl.mirror import shading_world as kw
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,7 @@
 
 Design (b), a visibility buffer. GL draws each triangle's id and its perspective-correct
 barycentrics (float32) into a float target; everything after that is float64 NumPy:
-attribute interpolation, tangent frames, normal-map sampling and shading (shading.py,
+attribute interpolation, tangent frames, normal-map sampling and shading (mirror/shading.py,
 which mirrors the GLSL function by function). Chosen over an own rasteriser because it
 covers exactly the pixels the GL pass covers (same rasteriser, same fill rule, same
 gl_Position), so frame comparisons measure shading and never coverage, and because a
@@ -24,7 +24,8 @@ import numpy as np
 from polarbump_gl.gl.renderer import Frame, Renderer, check_size, read_attachment, set_uniforms
 from polarbump_gl.methods.attributes import ATTRIBUTES
 from polarbump_gl.methods.registry import Method, get_method
-from polarbump_gl.reference import kernels, shading
+from polarbump_gl.mirror import shading
+from polarbump_gl.reference import kernels
 from polarbump_gl.scene.scene import Scene
 
 

@@ -9,8 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from polarbump_gl.geometry.vectors import dot
 from polarbump_gl.methods.registry import Kernels, Method, get_method
+from polarbump_gl.vectors import dot
 
 
 def kernels_of(method: Method | str) -> Kernels:

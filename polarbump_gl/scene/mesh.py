@@ -10,7 +10,7 @@ from typing import TypeVar
 import numpy as np
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.geometry.vectors import unit_rows
+from polarbump_gl.vectors import unit_rows
 
 T = TypeVar("T")
 

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.geometry.vectors import rotation
 from polarbump_gl.scene.camera import Camera
+from polarbump_gl.vectors import rotation
 
 MAX_ELEVATION = 89.0  # degrees from the horizon; stops short of the up axis (Camera rejects up || view)
 

@@ -6,8 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.geometry.vectors import rotation
 from polarbump_gl.scene.camera import Camera
+from polarbump_gl.vectors import rotation
 
 
 def turntable_camera(camera, index: int, frames: int):

@@ -23,7 +23,7 @@ from polarbump_gl.builtin import primitives as assets
 from polarbump_gl.formats.image import save_png, to_srgb8
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import METHODS, parse_methods
-from polarbump_gl.reference import shading
+from polarbump_gl.mirror import shading
 from polarbump_gl.reference.frame import visible_surface
 from polarbump_gl.tools.entry import run_entry
 from polarbump_gl.tools.options import size as parse_size

@@ -6,8 +6,9 @@ import numpy as np
 
 from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.metrics import error_stats
+from polarbump_gl.mirror import shading
 from polarbump_gl.reference import frame as reference
-from polarbump_gl.reference import kernels, shading
+from polarbump_gl.reference import kernels
 from polarbump_gl.scene.light import Light
 from polarbump_gl.scene.material import Material
 from polarbump_gl.tools.hard_cases.case import Case, fmt

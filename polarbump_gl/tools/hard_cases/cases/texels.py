@@ -12,7 +12,7 @@ from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.formats.png16 import write_png16 as png16_write
 from polarbump_gl.formats.textures import decode_normal_map, load_image
 from polarbump_gl.metrics import pixel_error
-from polarbump_gl.reference import shading
+from polarbump_gl.mirror import shading
 from polarbump_gl.scene.light import Light
 from polarbump_gl.scene.material import Material
 from polarbump_gl.tools.hard_cases.case import Case, fmt

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.reference import shading
+from polarbump_gl.mirror import shading
 from polarbump_gl.tools.hard_cases.case import Case, fmt
 from polarbump_gl.tools.hard_cases.measure import exact_polar
 from polarbump_gl.tools.hard_cases.probe import probe_to_tangent

@@ -12,11 +12,10 @@ from typing import Any
 
 import numpy as np
 
-from polarbump_gl.geometry.polar_frame import PolarAxis, polar_axis
+from polarbump_gl.geometry.polar_frame import PolarAxis, packed_twist, polar_axis
 from polarbump_gl.geometry.tangents import tangents_for
-from polarbump_gl.geometry.vectors import dot, normalize
-from polarbump_gl.methods.attributes import packed_twist
-from polarbump_gl.reference.shading import front_facing, halfway, tbn_frame
+from polarbump_gl.mirror.shading import front_facing, halfway, tbn_frame
+from polarbump_gl.vectors import dot, normalize
 
 # polar-world draws one chart when every vertex normal is this far from +-A: the same
 # guarantee two charts give every fragment ((N.A)^2 + (N.A2)^2 <= 1 puts one axis 45 degrees away).

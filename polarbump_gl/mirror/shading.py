@@ -15,7 +15,7 @@ import numpy as np
 
 from polarbump_gl.geometry.polar_frame import PolarAxis, polar_axis
 from polarbump_gl.geometry.trig_table import lookup as _lut_lookup
-from polarbump_gl.geometry.vectors import any_perpendicular, dot, normalize, polar_sincos  # noqa: F401 (mirrors of GLSL functions)
+from polarbump_gl.vectors import any_perpendicular, dot, normalize, polar_sincos  # noqa: F401 (mirrors of GLSL functions)
 
 
 # -- normal_map_pars.glsl ---------------------------------------------------------------
