@@ -35,17 +35,7 @@ CSV_FIELDS = [
     "method_angle_max",
     "verified",
     "bytes_per_vertex",
-    "alu",
-    "fmul",
-    "fadd",
-    "ffma",
-    "fsin_fcos",
-    "frsq_fsqrt",
-    "fdiv_frcp",
-    "atan",
-    "asin",
-    "tex",
-    "fddx_fddy",
+    *(k for k in nir.KINDS if k != "other"),  # the fragment shader's op counts, as csv_rows writes them
     "vertex_alu",
 ]
 
