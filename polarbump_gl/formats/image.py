@@ -50,16 +50,19 @@ def save_png(path, pixels: np.ndarray) -> Path:
     return write_atomic(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG"))
 
 
-def save_frame(frame, png, npy=None, background=(0.12, 0.12, 0.14)) -> None:
+def save_frame(frame, png, npy=None, background=(0.12, 0.12, 0.14)) -> np.ndarray:
     """A rendered Frame as its 8-bit sRGB PNG and, when `npy` is given, its linear float32
     frame with NaN background: what render.py, turntables and batches write per frame.
+    Returns the PNG's pixels, for a caller that compares frames in 8-bit sRGB.
 
     A frame whose covered pixels are not all finite is refused, not written: NaN or Inf there
     means a value (an option, a material's Kd/Ks/baseColorFactor) overflowed float32."""
     check_finite(frame, png)
-    save_png(png, to_srgb8(frame.color, frame.mask, background))
+    pixels = to_srgb8(frame.color, frame.mask, background)
+    save_png(png, pixels)
     if npy is not None:
         save_npy(npy, frame.with_background(np.nan))
+    return pixels
 
 
 def check_finite(frame, where) -> None:
@@ -86,8 +89,8 @@ def heatmap(diff: np.ndarray, mask: np.ndarray, vmax: float, title: str, unit: s
     """(H, W) non-negative error -> RGB picture with a colour bar labelled 0 .. vmax."""
     h, w = diff.shape
     vmax = float(vmax) if vmax > 0 else 1.0
-    body = _inferno_like(np.nan_to_num(diff) / vmax)
-    body[~mask] = (40, 40, 40)
+    body = np.full((h, w, 3), 40.0)  # uncovered: dark grey; the colour map only where covered
+    body[mask] = _inferno_like(np.nan_to_num(diff[mask]) / vmax)
     bar_w, pad = 70, 8
     canvas = np.full((max(h, 120), w + bar_w + pad, 3), 255.0)
     canvas[:h, :w] = body

@@ -6,7 +6,7 @@ import logging
 
 import numpy as np
 
-from polarbump_gl.formats.image import heatmap, save_frame, save_png, to_srgb8
+from polarbump_gl.formats.image import heatmap, save_frame, save_png
 from polarbump_gl.methods.registry import parse_methods
 from polarbump_gl.tools.batch import render_turntable
 from polarbump_gl.tools.outputs import guard_inputs, output_path
@@ -27,12 +27,12 @@ def run_render(args) -> int:
     ]
     guard_inputs(pngs + [f for f in floats if f], [args.mesh, args.normal_map, args.height_map])
     renderer = make_renderer(args)
-    frames = {}
+    frames, srgb = {}, {}  # the 8-bit pixels written, reused for the difference
     for m, png, npy in zip(methods, pngs, floats):
         renderer.render(scene, m, args.size, args.filter)  # warm-up: compiles and uploads
         frame = renderer.render(scene, m, args.size, args.filter)
         frames[m.name] = frame
-        save_frame(frame, png, npy, args.background)
+        srgb[m.name] = save_frame(frame, png, npy, args.background)
         print(f"{m.name:<12} {frame.seconds * 1e3:8.2f} ms  {args.size[0]}x{args.size[1]}  -> {png}")
     if not any(f.mask.any() for f in frames.values()):
         log.warning(
@@ -44,7 +44,9 @@ def run_render(args) -> int:
         for m in methods[1:]:
             f = frames[m.name]
             both = ref.mask & f.mask
-            diff = np.abs(to_srgb8(f.color, f.mask).astype(int) - to_srgb8(ref.color, ref.mask).astype(int)).max(axis=2)
+            diff = np.abs(srgb[m.name].astype(int) - srgb[ref_name].astype(int)).max(
+                axis=2
+            )  # differ only where covered
             d = diff[both]
             print(
                 f"{m.name} vs {ref_name}: max {d.max()} levels, mean {d.mean():.3f} levels over {both.sum()} "
