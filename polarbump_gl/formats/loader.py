@@ -13,6 +13,7 @@ arrays whatever read them; materials.py decodes the images.
 from __future__ import annotations
 
 import logging
+import os
 from pathlib import Path
 
 from polarbump_gl.errors import InputError
@@ -55,12 +56,12 @@ def load_mesh_file(path) -> MeshFile:
 
 
 def scene_from_file(
-    path,
-    normal_map=None,
+    path: str | os.PathLike,
+    normal_map: str | os.PathLike | None = None,
     normal_scale: float = 1.0,
     normal_y: str = "up",
     name: str | None = None,
-    height_map=None,
+    height_map: str | os.PathLike | None = None,
     bump_strength: float | None = None,
     bump_kind: str | None = None,
 ) -> Scene:

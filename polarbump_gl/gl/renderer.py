@@ -41,7 +41,7 @@ class Frame:
     light_t: np.ndarray | None
     seconds: float
 
-    def with_background(self, value=np.nan) -> np.ndarray:
+    def with_background(self, value: float = np.nan) -> np.ndarray:
         out = self.color.copy()
         out[~self.mask] = value
         return out
@@ -225,7 +225,7 @@ class Renderer:
         self,
         scene: Scene,
         method: Method | str = "tbn",
-        size=(800, 600),
+        size: tuple[int, int] = (800, 600),
         filter: str = "trilinear",
         write_light_t: bool = False,
     ) -> moderngl.Framebuffer:
@@ -282,7 +282,7 @@ class Renderer:
         self,
         scene: Scene,
         method: Method | str = "tbn",
-        size=(800, 600),
+        size: tuple[int, int] = (800, 600),
         filter: str = "trilinear",
         write_light_t: bool = False,
     ) -> Frame:
