@@ -118,17 +118,9 @@ def png_header(data: bytes):
     return struct.unpack(">IIBBBBB", data[16:29])
 
 
-def png16_size(data: bytes) -> tuple[int, int] | None:
-    """(width, height) from the header of a 16-bit PNG that read_png16 decodes; None otherwise."""
-    head = png_header(data)
-    if head is None or head[2] != 16 or head[3] not in _CHANNELS:
-        return None
-    return head[0], head[1]
-
-
 def read_png16(source) -> np.ndarray | None:
     """(H, W, C) uint16 for a non-interlaced 16-bit PNG (a path or its bytes); None for any other
-    file. Check png16_size against a pixel limit first: this allocates what the header says."""
+    file. Check png_header's size against a pixel limit first: this allocates what the header says."""
     data = source if isinstance(source, (bytes, bytearray)) else Path(source).read_bytes()
     head = png_header(data)
     if head is None:

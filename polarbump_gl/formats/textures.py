@@ -12,7 +12,7 @@ from PIL import Image, UnidentifiedImageError
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import read_input
-from polarbump_gl.formats.png16 import png16_size, png_header, read_png16, read_png_fast
+from polarbump_gl.formats.png16 import png_header, read_png16, read_png_fast
 from polarbump_gl.progress import Stage
 
 # The largest image accepted, checked from the header before any pixel is decoded: 8192 x 8192
@@ -92,12 +92,10 @@ def image_bytes_to_array(raw: bytes, source) -> np.ndarray:
         if head is not None:
             check_image_size(head[0], head[1], source)
             px = read_png_fast(raw)
+            if px is None:
+                px = read_png16(raw)  # None unless a 16-bit PNG, which Pillow would truncate
             if px is not None:
                 return px / (65535.0 if px.dtype == np.uint16 else 255.0)
-        size = png16_size(raw)
-        if size is not None:
-            check_image_size(*size, source)
-            return read_png16(raw).astype(np.float64) / 65535.0
     except InputError:
         raise
     except _DECODE_ERRORS as err:
