@@ -3,7 +3,7 @@
 
 import sys
 
-from polarbump_gl.tools.cli import main
+from polarbump_gl.cli.main import main
 
 if __name__ == "__main__":
     sys.exit(main())

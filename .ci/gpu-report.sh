@@ -3,7 +3,7 @@
 #   run(command="bash .ci/gpu-report.sh", carry=[".gl", ".whl"], timeout_s=360)
 # On the device machine (nvidia-smi present) it unpacks the GL loader packages from .gl/,
 # installs the wheels from .whl/ into /tmp/site when python3 lacks them, and runs
-# `python -m polarbump_gl.tools.bench --gpu-report` into $OUT (bench.json, bench.csv, bench.md,
+# `python render.py bench --gpu-report` into $OUT (bench.json, bench.csv, bench.md,
 # benchmark.md, bench_scatter.png, gpu.md, log.txt: seven files, the tool brings back eight).
 # Arguments go to the benchmark: `--size 96x64 --gpu-sizes 96x64 --frames 2 --scenes default`
 # is the dry run. Without nvidia-smi nothing is unpacked into /; PYTHON picks the interpreter.
@@ -42,7 +42,7 @@ main() {
   export PYTHONPATH=$PWD${PYTHONPATH:+:$PYTHONPATH}  # the checkout's package, shaders and assets
   export PYTHONUNBUFFERED=1
   "$PY" -c "import moderngl, glcontext, numpy, PIL, trimesh; print('moderngl', moderngl.__version__, 'numpy', numpy.__version__)" || return 2
-  timeout "${GPU_REPORT_TIMEOUT:-330}" "$PY" -m polarbump_gl.tools.bench --gpu-report --out "$OUT" "$@"
+  timeout "${GPU_REPORT_TIMEOUT:-330}" "$PY" -m polarbump_gl bench --gpu-report --out "$OUT" "$@"
   rc=$?
   if [ $rc -ne 0 ]; then  # what the next try needs to know
     echo "gpu-report: exit $rc"

@@ -1,5 +1,5 @@
 """python -m polarbump_gl: the render.py command line."""
 
-from polarbump_gl.tools.cli import main
+from polarbump_gl.cli.main import main
 
 raise SystemExit(main())

@@ -1,4 +1,4 @@
-"""Vector helpers shared by geometry, the reference and the tools: one safe normalise, one
+"""Vector helpers shared by geometry, the reference and the commands: one safe normalise, one
 Rodrigues rotation, one perpendicular fallback, one polar sin/cos. Rows are vectors: every
 function takes arrays of shape (..., 3)."""
 

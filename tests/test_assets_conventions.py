@@ -9,14 +9,16 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.heightmap import height_to_normal
 from polarbump_gl.formats.loader import parse_texture_statement, scene_from_file
 from polarbump_gl.formats.textures import srgb_to_linear
+from polarbump_gl.lab import validation
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light
-from polarbump_gl.tools import cli, make_assets, validation
+from scripts import make_assets
 
 from .test_gltf import Builder, glb_bytes, png_bytes
 
@@ -307,7 +309,7 @@ def test_height_map_option_gives_the_analytic_normal(tmp_path, capsys):
     ramp = (np.abs(np.arange(64) - 32) * 4).astype(np.uint8)
     Image.fromarray(np.tile(ramp, (64, 1)), "L").save(tmp_path / "h.png")
     npy = tmp_path / "f.npy"
-    code = cli.main(
+    code = cli_main(
         [
             "--scene",
             "plane",
@@ -354,7 +356,7 @@ def test_height_map_option_gives_the_analytic_normal(tmp_path, capsys):
 def test_height_and_normal_map_together_is_refused(tmp_path, capsys):
     Image.new("L", (4, 4), 0).save(tmp_path / "h.png")
     Image.new("RGB", (4, 4), (128, 128, 255)).save(tmp_path / "n.png")
-    code = cli.main(
+    code = cli_main(
         [
             "--scene",
             "plane",

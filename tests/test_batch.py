@@ -9,9 +9,10 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.builtin import scenes
+from polarbump_gl.cli import batch
+from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.formats.image import to_srgb8
 from polarbump_gl.scene.camera import Camera
-from polarbump_gl.tools import batch, cli
 
 from .test_gltf import glb_bytes
 from .test_gltf import scene as gltf_scene
@@ -22,7 +23,7 @@ SMALL = ["--size", "48x36"]
 
 
 def run_cli(capsys, *argv):
-    code = cli.main([str(a) for a in argv])
+    code = cli_main([str(a) for a in argv])
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -168,7 +169,7 @@ def test_resume_renders_cut_or_wrong_sized_frames_again(tmp_path, capsys):
 
 
 def test_frame_complete_reads_headers_and_chunks(tmp_path):
-    from polarbump_gl.tools.batch_resume import frame_complete
+    from polarbump_gl.cli.batch_resume import frame_complete
 
     Image.new("RGB", (48, 36), (10, 20, 30)).save(tmp_path / "f.png")
     np.save(tmp_path / "f.npy", np.zeros((36, 48, 3), np.float32))

@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from polarbump_gl.tools import batch_ray, cli
+from polarbump_gl.cli import batch_ray
+from polarbump_gl.cli.main import main as cli_main
 
 pytestmark = pytest.mark.gl
 
@@ -34,7 +35,7 @@ def ray_module():
 
 
 def run_cli(capsys, *argv):
-    code = cli.main([str(a) for a in argv])
+    code = cli_main([str(a) for a in argv])
     out, err = capsys.readouterr()
     return code, out, err
 
@@ -54,21 +55,21 @@ def test_without_ray_one_line_naming_the_extra(tmp_path, capsys, monkeypatch):
     lst = write_list(tmp_path / "l.json", [{"scene": "plane"}])
     code, out, err = run_cli(capsys, "batch", lst, "--out", tmp_path / "o", "--engine", "ray")
     assert code == 2 and out == ""
-    assert err == f"render.py: error: --engine: {batch_ray.MISSING}\n"
+    assert err == f"render.py batch: error: --engine: {batch_ray.MISSING}\n"
     assert "polarbump_gl[cluster]" in err and not (tmp_path / "o").exists()
 
 
 def test_engine_options_checked_in_one_line(tmp_path, capsys):
     lst = write_list(tmp_path / "l.json", [{"scene": "plane"}])
     cases = [
-        (["--address", "127.0.0.1:6379"], "render.py: error: --address/--workers: only for --engine ray"),
-        (["--engine", "ray", "--jobs", "2"], "render.py: error: --jobs: is for the local engine"),
-        (["--engine", "ray", "--workers", "0"], "render.py: error: --workers: expected at least 1, got 0"),
-        (["--engine", "ray", "--address", "nonsense"], "render.py: error: --address: expected HOST:PORT"),
+        (["--address", "127.0.0.1:6379"], "render.py batch: error: --address/--workers: only for --engine ray"),
+        (["--engine", "ray", "--jobs", "2"], "render.py batch: error: --jobs: is for the local engine"),
+        (["--engine", "ray", "--workers", "0"], "render.py batch: error: --workers: expected at least 1, got 0"),
+        (["--engine", "ray", "--address", "nonsense"], "render.py batch: error: --address: expected HOST:PORT"),
         # a port nobody listens on: refused at once (Ray itself would retry for minutes)
         (
             ["--engine", "ray", "--address", "127.0.0.1:1"],
-            "render.py: error: --address: cannot reach Ray at 127.0.0.1:1",
+            "render.py batch: error: --address: cannot reach Ray at 127.0.0.1:1",
         ),
     ]
     pytest.importorskip("ray")
@@ -79,7 +80,7 @@ def test_engine_options_checked_in_one_line(tmp_path, capsys):
 
 
 def test_cluster_bound_from_the_measured_costs():
-    from polarbump_gl.tools.batch_bench import cluster_estimate
+    from polarbump_gl.cli.batch_bench import cluster_estimate
 
     costs = {"encode_s": 0.5, "write_s": 0.001, "ray_s": 0.003, "png_bytes": 250_000}
     est = cluster_estimate({"costs": {"big": costs}}, gpus=16, render_s=0.0, link_bytes_s=1.25e9)

@@ -13,11 +13,11 @@ import json
 import numpy as np
 import pytest
 
+from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.geometry import trig_table
+from polarbump_gl.lab.bench import analysis, nir, tables
+from polarbump_gl.lab.bench import run as bench
 from polarbump_gl.methods.registry import METHODS
-from polarbump_gl.tools.bench import analysis, nir, tables
-from polarbump_gl.tools.bench import cli as bench_cli
-from polarbump_gl.tools.bench import run as bench
 
 pytestmark = pytest.mark.gl
 
@@ -134,13 +134,13 @@ def test_trig_table_matches_sin_cos():
 
 
 def test_bad_scene_is_one_line_exit_2(capsys):
-    assert bench_cli.main(["--quick", "--scenes", "nope", "--out", "/tmp/never"]) == 2
+    assert cli_main(["bench", "--quick", "--scenes", "nope", "--out", "/tmp/never"]) == 2
     err = capsys.readouterr().err
     assert "unknown scene 'nope'" in err and "Traceback" not in err
 
 
 def test_report_is_written_from_the_result(quick, tmp_path):
-    from polarbump_gl.tools.bench import report as bench_report
+    from polarbump_gl.lab.bench import report as bench_report
 
     doc = tmp_path / "benchmark.md"
     bench_report.write(quick, doc, tmp_path / "img")
@@ -152,7 +152,7 @@ def test_report_is_written_from_the_result(quick, tmp_path):
 
 def test_report_sentences_follow_the_figures():
     """The conclusions are chosen from the measurements, not written in advance."""
-    from polarbump_gl.tools.bench import conclusions, sections
+    from polarbump_gl.lab.bench import conclusions, sections
 
     def scene(flat, fetch, tbn):
         return {
@@ -170,9 +170,12 @@ def test_report_sentences_follow_the_figures():
 
 
 def test_no_scene_named_is_one_line_exit_2(capsys):
-    assert bench_cli.main(["--quick", "--scenes", ",,", "--out", "/tmp/never"]) == 2
+    assert cli_main(["bench", "--quick", "--scenes", ",,", "--out", "/tmp/never"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err == "bench: error: --scenes: no scene named in ',,'; choose from default, sphere-pole, torus, dense"
+    assert (
+        err
+        == "render.py bench: error: --scenes: no scene named in ',,'; choose from default, sphere-pole, torus, dense"
+    )
 
 
 def test_from_json_refuses_a_result_missing_a_key(quick, tmp_path, capsys):
@@ -180,9 +183,12 @@ def test_from_json_refuses_a_result_missing_a_key(quick, tmp_path, capsys):
     del broken["meta"]["config"]
     src = tmp_path / "bench.json"
     src.write_text(json.dumps(broken))
-    assert bench_cli.main(["--from-json", str(src), "--out", str(tmp_path / "o")]) == 2
+    assert cli_main(["bench", "--from-json", str(src), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip()
-    assert err.startswith(f"bench: error: {src}: not a bench result of this version (KeyError") and "\n" not in err
+    assert (
+        err.startswith(f"render.py bench: error: {src}: not a bench result of this version (KeyError")
+        and "\n" not in err
+    )
     assert not (tmp_path / "o").exists()  # refused before anything is written
 
 
@@ -190,6 +196,6 @@ def test_from_json_never_rewrites_its_own_input(quick, tmp_path, capsys):
     src = tmp_path / "bench.json"
     src.write_text(json.dumps(tables.to_json(quick), indent=1) + "\n")
     before = src.read_bytes()
-    assert bench_cli.main(["--from-json", str(src), "--out", str(tmp_path)]) == 2
-    assert capsys.readouterr().err.strip() == f"bench: error: {src}: refusing to overwrite an input file"
+    assert cli_main(["bench", "--from-json", str(src), "--out", str(tmp_path)]) == 2
+    assert capsys.readouterr().err.strip() == f"render.py bench: error: {src}: refusing to overwrite an input file"
     assert src.read_bytes() == before

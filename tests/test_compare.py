@@ -9,17 +9,17 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.builtin.scenes import builtin_scene
+from polarbump_gl.cli.main import main as cli_main
+from polarbump_gl.lab.bench.run import bench_errors
 from polarbump_gl.metrics import error_stats, measure_methods, measure_pair, pixel_error, silhouette
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.mesh import Mesh
-from polarbump_gl.tools import cli
-from polarbump_gl.tools.bench.run import bench_errors
 
 pytestmark = pytest.mark.gl
 
 
 def test_compare_writes_figures_and_heatmaps(tmp_path, capsys):
-    code = cli.main(["compare", "--scene", "sphere-pole", "--size", "96x96", "-o", str(tmp_path)])
+    code = cli_main(["compare", "--scene", "sphere-pole", "--size", "96x96", "-o", str(tmp_path)])
     out = capsys.readouterr().out
     assert code == 0
     data = json.loads((tmp_path / "compare.json").read_text())

@@ -172,7 +172,7 @@ def test_polar_axis_on_many_normals_is_coarse_then_exact():
 
 # -- OBJ -----------------------------------------------------------------------------------------
 def _wavy_grid(n):
-    from polarbump_gl.tools.scaling_cases import grid
+    from polarbump_gl.lab.scaling_cases import grid
 
     return grid(n)
 

@@ -99,7 +99,7 @@ _STATE: dict = {}
 
 def _install():
     if "frames" not in _STATE:
-        from polarbump_gl.tools import batch, scene_args
+        from polarbump_gl.cli import batch, scene_args
 
         fr = _Frames()
         scene_args.Renderer = fr.make
@@ -109,10 +109,9 @@ def _install():
 
 
 def run_case(case: dict, root: Path) -> tuple[int | None, str, str, BaseException | None]:
-    from polarbump_gl.tools import cli
-    from polarbump_gl.tools import heightmap as heightmap_cli
+    from polarbump_gl.cli.main import main as cli_main
 
-    main = heightmap_cli.main if case.get("program") == "heightmap" else cli.main
+    prefix = ["heightmap"] if case.get("program") == "heightmap" else []
     out, err = io.StringIO(), io.StringIO()
     old_cwd = os.getcwd()
     old = signal.signal(signal.SIGALRM, _on_alarm)
@@ -122,7 +121,7 @@ def run_case(case: dict, root: Path) -> tuple[int | None, str, str, BaseExceptio
         os.chdir(root)
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             try:
-                code = main(list(case["argv"]))
+                code = cli_main(prefix + list(case["argv"]))
             except SystemExit as e:  # argparse's --help and usage errors
                 code = e.code if isinstance(e.code, int) else 2
     except BaseException as e:  # noqa: B036 - an escaping exception is what the fuzz looks for

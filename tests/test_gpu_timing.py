@@ -18,16 +18,16 @@ import numpy as np
 import pytest
 
 from polarbump_gl.builtin.scenes import builtin_scene
+from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.errors import InputError
-from polarbump_gl.gl import egl_devices, timing
+from polarbump_gl.gl import egl_devices
 from polarbump_gl.gl.context import create_context, describe
 from polarbump_gl.gl.egl_devices import EglDevice, choose, is_software_renderer, requested
 from polarbump_gl.gl.renderer import read_attachment
+from polarbump_gl.lab import timing
+from polarbump_gl.lab.bench import gpu_report, gpu_tables, report
+from polarbump_gl.lab.bench import run as bench
 from polarbump_gl.methods.registry import METHODS
-from polarbump_gl.tools import cli
-from polarbump_gl.tools.bench import cli as bench_cli
-from polarbump_gl.tools.bench import gpu_report, gpu_tables, report
-from polarbump_gl.tools.bench import run as bench
 
 ROOT = Path(__file__).resolve().parent.parent
 SOFT = EglDevice(0, ("EGL_MESA_device_software", "EGL_EXT_device_drm_render_node"))
@@ -126,12 +126,12 @@ def test_this_machines_devices_are_enumerated_and_named(renderer):
 @pytest.mark.gl
 def test_a_missing_device_is_one_line_exit_2(capsys, monkeypatch, tmp_path):
     n = len(egl_devices.list_devices())
-    code = cli.main(["--egl-device", "99", "-o", str(tmp_path / "x.png")])
+    code = cli_main(["--egl-device", "99", "-o", str(tmp_path / "x.png")])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1
     assert err[0].startswith(f"render.py: error: --egl-device: EGL device 99 does not exist; this machine has {n} (")
     monkeypatch.setenv(egl_devices.ENV, "first")
-    assert bench_cli.main(["--quick", "--out", str(tmp_path / "b")]) == 2
+    assert cli_main(["bench", "--quick", "--out", str(tmp_path / "b")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].endswith("POLARBUMP_EGL_DEVICE: EGL device must be a whole number, got 'first'")
     assert not (tmp_path / "x.png").exists() and not (tmp_path / "b").exists()
@@ -330,7 +330,7 @@ def test_a_failed_full_run_still_writes_the_timer_query_part(tmp_path, monkeypat
     monkeypatch.setattr(gpu_report, "run_bench", stop)
     out = tmp_path / "OUT"
     argv = ["--gpu-report", "--size", "32x24", "--gpu-sizes", "32x24", "--frames", "1", "--scenes", "default"]
-    assert bench_cli.main([*argv, "--method", "tbn", "--out", str(out)]) == 1
+    assert cli_main(["bench", *argv, "--method", "tbn", "--out", str(out)]) == 1
     assert "the error pass stopped: tbn: GL coverage differs" in capsys.readouterr().out
     result = json.loads((out / "bench.json").read_text())
     assert result["meta"]["error"] == "tbn: GL coverage differs from the visibility buffer on default"
@@ -347,7 +347,7 @@ def test_gpu_report_end_to_end_with_the_rejection_lifted(tmp_path, monkeypatch, 
     monkeypatch.setattr(timing, "software_reason", lambda ctx: None)
     out = tmp_path / "OUT"
     argv = ["--gpu-report", "--size", "64x48", "--gpu-sizes", "48x32,64x48", "--frames", "2", "--scenes", "default"]
-    assert bench_cli.main([*argv, "--method", "tbn,polar", "--out", str(out)]) == 0
+    assert cli_main(["bench", *argv, "--method", "tbn,polar", "--out", str(out)]) == 0
     log = capsys.readouterr().out.rstrip().splitlines()
     assert log[-1].startswith("64x48 default: tbn ") and "fastest within 1 level tbn" in log[-1]
     assert log[-2].startswith("48x32 default: tbn ")

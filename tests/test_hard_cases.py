@@ -1,5 +1,5 @@
 """Hard cases of the paper's formulas, one named test per case, on the figures that
-python -m polarbump_gl.tools.hard_cases prints and docs/hard_cases.md tabulates.
+python render.py hard-cases prints and docs/hard_cases.md tabulates.
 
 Units: "levels" are linear intensity x 255 (compare.py); vector errors are absolute, float32
 has a unit roundoff of 6e-8 (so a handful of operations on unit vectors stays below 2e-7).
@@ -11,12 +11,12 @@ import pytest
 from polarbump_gl.builtin import primitives as assets
 from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene, bump_map
 from polarbump_gl.geometry.polar_frame import choose_axis, polar_axis, rotation_to_y
+from polarbump_gl.lab.hard_cases.cases.method_table import axis_report
+from polarbump_gl.lab.hard_cases.measure import ALL_METHODS, measure_scene
+from polarbump_gl.lab.hard_cases.registry import CASES
+from polarbump_gl.lab.hard_cases.scenes import make_scene
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.scene.material import Material
-from polarbump_gl.tools.hard_cases.cases.method_table import axis_report
-from polarbump_gl.tools.hard_cases.measure import ALL_METHODS, measure_scene
-from polarbump_gl.tools.hard_cases.registry import CASES
-from polarbump_gl.tools.hard_cases.scenes import make_scene
 
 pytestmark = pytest.mark.gl
 

@@ -12,20 +12,20 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.builtin.primitives import plane
+from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import NAME_MAX, json_depth
 from polarbump_gl.formats.gltf import read_gltf, write_glb
 from polarbump_gl.formats.loader import load_mesh_file, parse_texture_statement, scene_from_file
 from polarbump_gl.formats.obj import write_obj
 from polarbump_gl.formats.textures import MAX_IMAGE_PIXELS, load_image
-from polarbump_gl.tools import cli
 
 pytestmark = pytest.mark.gl
 
 
 def run(capsys, *argv):
     try:
-        code = cli.main([str(a) for a in argv])
+        code = cli_main([str(a) for a in argv])
     except SystemExit as e:
         code = e.code
     out, err = capsys.readouterr()
@@ -258,7 +258,7 @@ def test_missing_gltf_image_is_a_warning_as_a_missing_mtl_texture_is(tmp_path, c
 
 
 def test_preview_script_that_is_a_pipe(tmp_path):
-    from polarbump_gl.tools.preview.script import load_script
+    from polarbump_gl.cli.preview.script import load_script
 
     os.mkfifo(tmp_path / "s.json")
     with pytest.raises(InputError, match="s.json: not a regular file"):

@@ -138,7 +138,7 @@ def test_a_huge_height_map_strength_still_gives_unit_normals():
     np.testing.assert_allclose(np.linalg.norm(n, axis=-1), 1.0, atol=1e-12)  # float64 rounding
     assert abs(n[0, 1, 0]) == pytest.approx(1.0)  # the step is a wall: the normal lies along x
     out = subprocess.run(
-        [sys.executable, "-m", "polarbump_gl.tools.heightmap", "h.png", "n.png", "--strength", "1e200"],
+        [sys.executable, "-m", "polarbump_gl", "heightmap", "h.png", "n.png", "--strength", "1e200"],
         capture_output=True,
         text=True,
         cwd=ROOT,

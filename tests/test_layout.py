@@ -1,10 +1,15 @@
 """The package's layering: the import graph over polarbump_gl (imports inside functions and
-modules named by string included) is a DAG, and only tools/ imports tools/."""
+modules named by string included) is a DAG; the core (everything but cli/ and lab/) imports
+neither cli/ nor lab/, lab/ never imports cli/, and the default render loads no batch engine,
+Ray or lab module."""
 
 from __future__ import annotations
 
 import ast
+import json
 import re
+import subprocess
+import sys
 from graphlib import CycleError, TopologicalSorter
 from pathlib import Path
 
@@ -67,18 +72,48 @@ def test_import_graph_is_a_dag():
         order = list(TopologicalSorter(g).static_order())
     except CycleError as err:
         raise AssertionError(f"import cycle: {' -> '.join(err.args[1])}") from None
-    assert "polarbump_gl.tools.cli" in order
+    assert "polarbump_gl.cli.main" in order
 
 
-def test_only_tools_import_tools():
-    # polarbump_gl.__main__ is an entry point (`python -m polarbump_gl`), not a library module
-    entry_points = ("polarbump_gl.tools", "polarbump_gl.__main__")
-    bad = {
-        m: sorted(d for d in deps if d.startswith("polarbump_gl.tools"))
-        for m, deps in graph().items()
-        if not m.startswith(entry_points)
-    }
-    assert {m: d for m, d in bad.items() if d} == {}
+CLI, LAB = "polarbump_gl.cli", "polarbump_gl.lab"
+# polarbump_gl.__main__ is an entry point (`python -m polarbump_gl`), not a library module
+ENTRY_POINTS = ("polarbump_gl.__main__",)
+
+
+def _inside(module: str, package: str) -> bool:
+    return module == package or module.startswith(package + ".")
+
+
+def _imports_into(packages: tuple[str, ...], of) -> dict[str, list[str]]:
+    bad = {m: sorted(d for d in deps if any(_inside(d, p) for p in packages)) for m, deps in graph().items() if of(m)}
+    return {m: d for m, d in bad.items() if d}
+
+
+def test_the_core_imports_neither_cli_nor_lab():
+    core = lambda m: not (_inside(m, CLI) or _inside(m, LAB) or m in ENTRY_POINTS)  # noqa: E731
+    assert _imports_into((CLI, LAB), core) == {}
+
+
+def test_lab_never_imports_cli():
+    assert _imports_into((CLI,), lambda m: _inside(m, LAB)) == {}
+
+
+def test_no_tools_grab_bag():
+    assert not (ROOT / "tools").exists()
+
+
+def test_default_render_loads_no_batch_ray_or_lab(tmp_path):
+    """`python render.py`'s own modules, read from sys.modules after a real render."""
+    code = (
+        "import sys, json; from polarbump_gl.cli.main import main; "
+        f"rc = main(['--size', '64x48', '-o', {str(tmp_path / 'f.png')!r}]); "
+        "print(json.dumps([rc, sorted(sys.modules)]))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    rc, loaded = json.loads(out.stdout.strip().splitlines()[-1])
+    assert rc == 0
+    heavy = [m for m in loaded if _inside(m, LAB) or m.startswith(("polarbump_gl.cli.batch", "ray"))]
+    assert heavy == []
 
 
 def test_modules_are_short():

@@ -20,12 +20,12 @@ from PIL import Image
 
 from polarbump_gl.builtin.primitives import ASSETS_DIR
 from polarbump_gl.builtin.scenes import builtin_scene
+from polarbump_gl.cli.preview import controls
 from polarbump_gl.formats.image import heatmap, to_srgb8
 from polarbump_gl.formats.textures import decode_normal_map, load_image
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.scene import orbit
 from polarbump_gl.scene.light import Light
-from polarbump_gl.tools.preview import controls
 
 pytestmark = [pytest.mark.gl, pytest.mark.window]
 
@@ -336,7 +336,7 @@ def test_no_display_is_one_line_and_exit_2(tmp_path):
 
 def test_missing_extra_is_one_line_and_exit_2(tmp_path):
     code = (
-        "import sys; sys.modules['moderngl_window'] = None; from polarbump_gl.tools.cli import main; "
+        "import sys; sys.modules['moderngl_window'] = None; from polarbump_gl.cli.main import main; "
         "sys.exit(main(['preview', '--frames', '1']))"
     )
     res = subprocess.run([sys.executable, "-c", code], env=_env(None), cwd=ROOT, capture_output=True, text=True)

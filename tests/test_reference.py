@@ -5,9 +5,9 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.gl.renderer import bytes_per_vertex
+from polarbump_gl.lab import validation
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.metrics import TOLERANCE
-from polarbump_gl.tools import validation
 
 from . import regress
 

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from polarbump_gl.formats.loader import load_mesh_file
-from polarbump_gl.tools.scaling_cases import grid, make_meshes, side_for
-from polarbump_gl.tools.scaling_report import dominant, exponent, write_report
+from polarbump_gl.lab.scaling_cases import grid, make_meshes, side_for
+from polarbump_gl.lab.scaling_report import dominant, exponent, write_report
 
 
 def test_exponent_is_the_log_log_slope():

@@ -1,5 +1,5 @@
 """Procedural geometry and normal maps: the meshes of the built-in scenes, the bump and hemisphere
-maps, and the normal-tangent validation scene (tools/make_assets.py writes them to files).
+maps, and the normal-tangent validation scene (scripts/make_assets.py writes them to files).
 """
 
 from __future__ import annotations

@@ -1,0 +1,1 @@
+"""The command lines: render.py and its subcommands, their options and their outputs."""

@@ -1,0 +1,66 @@
+"""The render command: each method's frame to PNG (and .npy), and the difference heatmaps."""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+
+from polarbump_gl.cli.outputs import guard_inputs, output_path
+from polarbump_gl.cli.scene_args import make_renderer, scene_from_args
+from polarbump_gl.cli.turntable import render_turntable
+from polarbump_gl.formats.image import heatmap, save_frame, save_png
+from polarbump_gl.methods.registry import parse_methods
+
+log = logging.getLogger("polarbump_gl")
+
+
+def run_render(args) -> int:
+    methods = parse_methods(args.method)
+    scene = scene_from_args(args)
+    if args.turntable is not None:
+        return render_turntable(args, scene, methods)
+    many = len(methods) > 1
+    pngs = [output_path(args.output, scene.name, m.name, many) for m in methods]
+    floats = [
+        output_path(args.save_float, scene.name, m.name, many, ".npy") if args.save_float else None for m in methods
+    ]
+    guard_inputs(pngs + [f for f in floats if f], [args.mesh, args.normal_map, args.height_map])
+    renderer = make_renderer(args)
+    frames, srgb = {}, {}  # the 8-bit pixels written, reused for the difference
+    for m, png, npy in zip(methods, pngs, floats):
+        renderer.render(scene, m, args.size, args.filter)  # warm-up: compiles and uploads
+        frame = renderer.render(scene, m, args.size, args.filter)
+        frames[m.name] = frame
+        srgb[m.name] = save_frame(frame, png, npy, args.background)
+        print(f"{m.name:<12} {frame.seconds * 1e3:8.2f} ms  {args.size[0]}x{args.size[1]}  -> {png}")
+    if not any(f.mask.any() for f in frames.values()):
+        log.warning(
+            "no pixel of %s is in view: the frames are background only (check --eye, --target, --fov)", scene.name
+        )
+    elif many:
+        ref_name = methods[0].name
+        ref = frames[ref_name]
+        for m in methods[1:]:
+            f = frames[m.name]
+            both = ref.mask & f.mask
+            diff = np.abs(srgb[m.name].astype(int) - srgb[ref_name].astype(int)).max(
+                axis=2
+            )  # differ only where covered
+            d = diff[both]
+            print(
+                f"{m.name} vs {ref_name}: max {d.max()} levels, mean {d.mean():.3f} levels over {both.sum()} "
+                "covered pixels (8-bit sRGB)"
+            )
+            path = (
+                pngs[0].with_name(pngs[0].name.replace(f"_{ref_name}", "_diff"))
+                if len(methods) == 2
+                else pngs[0].with_name(pngs[0].name.replace(f"_{ref_name}", f"_diff_{m.name}"))
+            )
+            vmax = max(float(d.max()), 1.0)
+            save_png(
+                path,
+                heatmap(np.where(both, diff, 0), both, vmax, f"|{m.name} - {ref_name}|, 8-bit sRGB levels", "levels"),
+            )
+            print(f"{'':<12} difference heatmap -> {path}")
+    return 0

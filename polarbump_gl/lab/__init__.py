@@ -1,0 +1,1 @@
+"""Measurement: the benchmark, the hard cases, the scaling table, timing; called by the commands in cli/."""

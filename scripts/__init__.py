@@ -1,0 +1,1 @@
+"""Build-time scripts beside the package, not in the wheel: python scripts/NAME.py from the checkout."""
