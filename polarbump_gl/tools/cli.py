@@ -21,6 +21,7 @@ SUBCOMMANDS = {
     "compare": ("polarbump_gl.tools.compare", "GL frames against the float64 NumPy reference"),
     "preview": ("polarbump_gl.tools.preview", "interactive window: orbit, switch methods, difference view"),
     "batch": ("polarbump_gl.tools.batch", "render many scenes, methods and turntables from one JSON list"),
+    "isa": ("polarbump_gl.tools.isa_cmd", "every method's AMD GPU code from Mesa's RADV/ACO on a null device"),
     "bench": (
         "polarbump_gl.tools.bench.cli",
         "speed against error: every method timed and checked against the reference",

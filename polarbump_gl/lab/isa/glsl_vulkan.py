@@ -1,0 +1,86 @@
+"""The GL renderer's shaders as Vulkan GLSL: the one place that says what differs.
+
+Sources, defines and the vertex layout come from gl/shaders.py and gl/renderer.py unchanged.
+Vulkan GLSL then needs three things: `#version 450` for `#version 330 core`; a location on every
+stage input and output (GL links varyings by name, Vulkan by location: each varying name gets
+one location in both stages, and each vertex input its place in the renderer's buffer layout);
+and bindings for the uniforms, which glslangValidator's `-R --amb` gives (spirv.py).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from polarbump_gl.gl import shaders
+from polarbump_gl.gl.renderer import method_defines, vertex_layout
+from polarbump_gl.methods.registry import METHODS, Method
+from polarbump_gl.scene.material import Material
+
+VERSION = "#version 450"
+# an interface declaration on a line of its own: optional interpolation qualifier, in/out, type, name
+_DECL = re.compile(r"^(\s*)((?:flat|smooth|noperspective)\s+)?(in|out)\s+(\w+)\s+(\w+)\s*;", re.M)
+
+
+@dataclass(frozen=True)
+class Variant:
+    """One program the renderer can build for a method: its key in the tables ("polar-world" or
+    "polar-world+POLAR_ONE_CHART"), the method, and the per-mesh flags on top of the default."""
+
+    key: str
+    method: Method
+    extra: tuple[str, ...] = ()
+
+    def defines(self, material: Material | None = None) -> tuple[str, ...]:
+        """The renderer's defines for the timed frame (no L'' output); its default material:
+        a normal map, no base-colour map, single-sided."""
+        return method_defines(self.method, material or Material()) + self.extra
+
+
+def variants(methods: list[Method] | None = None) -> list[Variant]:
+    """Every method's default variant, then one per flag its scene_flags can add."""
+    out = []
+    for m in methods if methods is not None else list(METHODS.values()):
+        out.append(Variant(m.name, m))
+        out += [Variant(f"{m.name}+{flag}", m, (flag,)) for flag in m.variant_flags]
+    return out
+
+
+def _retarget(text: str, name: str) -> str:
+    first, _, rest = text.partition("\n")
+    if not first.startswith("#version"):
+        raise ValueError(f"{name}: first line must be #version")
+    return f"{VERSION}\n{rest}"
+
+
+def _located(text: str, locations: dict[str, int], stage: str) -> str:
+    def put(m: re.Match) -> str:
+        indent, interp, io, typ, name = m.groups()
+        if name not in locations:
+            raise ValueError(f"{stage}: {io} {name} has no location (not in the vertex layout or varyings)")
+        return f"{indent}layout(location = {locations[name]}) {interp or ''}{io} {typ} {name};"
+
+    return _DECL.sub(put, text)
+
+
+def sources(variant: Variant, vert: str = "scene.vert", frag: str = "scene.frag") -> tuple[str, str, tuple]:
+    """(vertex source, fragment source, vertex attributes ((location, components, offset), ...), stride)."""
+    defines = tuple(sorted(set(variant.defines())))  # the renderer's program key sorts them too
+    v_text = _retarget(shaders.source(vert, defines), vert)
+    f_text = _retarget(shaders.source(frag, defines), frag)
+    fmt, names = vertex_layout(variant.method, Material())
+    comps = [int(part[:-1]) for part in fmt.split()]
+    attr_loc = {n: i for i, n in enumerate(names)}
+    # inputs of branches this variant's defines leave out still need a location to parse
+    idle = sorted({m.group(5) for m in _DECL.finditer(v_text) if m.group(3) == "in"} - attr_loc.keys())
+    inputs = {**attr_loc, **{n: len(names) + i for i, n in enumerate(idle)}}
+    varyings = sorted(
+        {m.group(5) for m in _DECL.finditer(v_text) if m.group(3) == "out"}
+        | {m.group(5) for m in _DECL.finditer(f_text) if m.group(3) == "in"}
+    )
+    vary_loc = {n: i for i, n in enumerate(varyings)}
+    v_text = _located(v_text, {**inputs, **vary_loc}, vert)
+    f_text = _located(f_text, vary_loc, frag)
+    offsets = [sum(comps[:i]) * 4 for i in range(len(comps))]
+    attrs = tuple((attr_loc[n], c, o) for n, c, o in zip(names, comps, offsets))
+    return v_text, f_text, (attrs, sum(comps) * 4)
