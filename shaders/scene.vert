@@ -47,7 +47,7 @@ out vec2 v_angles_n;
 out vec4 v_angles_lh;
 #endif
 
-#if defined(METHOD_TBN_VERTEX) || defined(METHOD_POLAR_WORLD)
+#if defined(METHOD_TBN_VERTEX) || defined(METHOD_POLAR_WORLD) || defined(METHOD_POLAR_WORLD_LEAN)
 #include "chunks/method_vertex_pars.glsl"
 #endif
 
@@ -73,7 +73,7 @@ void main() {
     vec3 h = halfway(u_light_dir, normalize(u_eye - in_position));
     v_angles_lh = vec4(polar_angles(u_light_dir), polar_angles(h));
 #endif
-#if defined(METHOD_TBN_VERTEX) || defined(METHOD_POLAR_WORLD)
+#if defined(METHOD_TBN_VERTEX) || defined(METHOD_POLAR_WORLD) || defined(METHOD_POLAR_WORLD_LEAN)
     method_vertex();
 #endif
     gl_Position = u_view_proj * vec4(in_position, 1.0);

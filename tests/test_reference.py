@@ -117,7 +117,7 @@ def test_golden_frames(renderer, scene_name, method, request):
 def test_world_space_methods_equal_tbn(measured, scene_name):
     """tbn-world is tbn with the map's normal taken out instead of L and H in, and polar-world
     the twisted polar frame used the same way: both shade like tbn."""
-    for method in ("tbn-world", "polar-world"):
+    for method in ("tbn-world", "polar-world", "polar-world-lean"):
         m = measured(scene_name, method)
         # float32 against float64 on the same pixels: half a level at p99.9 is float32 shading
         # rounding with a specular exponent, far below any frame difference (tens of levels)
@@ -140,9 +140,10 @@ def test_tbn_vertex_error_is_the_interpolated_halfway_vector(measured):
 def test_polar_world_buffer_is_smaller_than_tbn_world():
     assert bytes_per_vertex(METHODS["tbn-world"]) == 48  # position 12 + normal 12 + uv 8 + tangent 16
     assert bytes_per_vertex(METHODS["polar-world"]) == 40  # + two floats: the twist, w in its length
+    assert bytes_per_vertex(METHODS["polar-world-lean"]) == 40  # the same vertex data
 
 
 def test_polar_world_passes_the_validation_islands(renderer):
     """The validation scene's 8 turned and mirrored UV islands shade like the real hemisphere."""
-    figs = validation.measure(renderer, [METHODS["polar-world"], METHODS["tbn-world"]])
-    assert len(figs) == 16 and all(f.passed for f in figs), [(f.method, f.variant, f.quad_max) for f in figs]
+    figs = validation.measure(renderer, [METHODS["polar-world"], METHODS["tbn-world"], METHODS["polar-world-lean"]])
+    assert len(figs) == 24 and all(f.passed for f in figs), [(f.method, f.variant, f.quad_max) for f in figs]

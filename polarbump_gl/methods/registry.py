@@ -17,6 +17,7 @@ import numpy as np
 from polarbump_gl.errors import InputError
 from polarbump_gl.geometry import trig_table
 from polarbump_gl.geometry.polar_frame import polar_axis
+from polarbump_gl.mirror import polar_world_lean as kl
 from polarbump_gl.mirror import shading as k
 from polarbump_gl.mirror import shading_world as kw
 
@@ -81,6 +82,11 @@ def _polar_axes(scene) -> dict:
     ax = polar_axis(scene.mesh)
     frame = np.column_stack([ax.axis, ax.axis2, np.cross(ax.axis, ax.axis2)])  # A, A2, A3 as columns
     return {"u_polar_axis": ax.axis, "u_polar_axis2": ax.axis2, "u_polar_frame": frame}
+
+
+def _polar_lean_axes(scene) -> dict:
+    values = _polar_axes(scene)
+    return {**values, "u_polar_axis_delta": values["u_polar_axis2"] - values["u_polar_axis"]}
 
 
 def _polar_world_flags(scene) -> tuple[str, ...]:
@@ -205,6 +211,23 @@ _ALL = [
         Kernels(kw.polar_world_space, kw.polar_world_space_to_tangent, normal_to_world=kw.polar_world_space_to_world),
         flags=("SHADE_IN_WORLD",),
         uniforms=_polar_axes,
+        scene_flags=_polar_world_flags,
+        variant_flags=("POLAR_ONE_CHART",),
+    ),
+    Method(
+        "polar-world-lean",
+        "METHOD_POLAR_WORLD_LEAN",
+        "polar_world_lean_pars.glsl",
+        ("packed_twist",),
+        "polar-world with its fragment maths folded for fewer GPU instructions (ACO: 0.90x tbn-world's "
+        "busy cycles on RDNA, docs/benchmark.md)",
+        Kernels(
+            kl.polar_world_lean_space,
+            kl.polar_world_lean_space_to_tangent,
+            normal_to_world=kl.polar_world_lean_space_to_world,
+        ),
+        flags=("SHADE_IN_WORLD",),
+        uniforms=_polar_lean_axes,
         scene_flags=_polar_world_flags,
         variant_flags=("POLAR_ONE_CHART",),
     ),

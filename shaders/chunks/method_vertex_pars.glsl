@@ -15,7 +15,7 @@ void method_vertex() {
     tbn_light_at_vertex(normalize(in_normal), in_tangent, u_light_dir, h, v_light_t, v_half_t);
 }
 
-#elif defined(METHOD_POLAR_WORLD)
+#elif defined(METHOD_POLAR_WORLD) || defined(METHOD_POLAR_WORLD_LEAN)  // the same vertex stage
 #include "chunks/polar_world_pars.glsl"
 void method_vertex() {
 #ifdef POLAR_ONE_CHART

@@ -44,6 +44,21 @@ TangentSpace tangent_space(vec3 n, PolarTwists twists) {
 vec3 normal_to_world(TangentSpace ts, vec3 n_map) { return polar_world_to_world(ts.n, ts.chart, ts.w, n_map); }
 vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_world_to_tangent(ts.n, ts.chart, ts.w, v); }
 
+#elif defined(METHOD_POLAR_WORLD_LEAN)
+#include "chunks/polar_world_pars.glsl"
+#include "chunks/polar_world_lean_pars.glsl"
+struct TangentSpace { vec3 n; PolarLeanChart chart; float w; };
+TangentSpace tangent_space(vec3 n, PolarTwists twists) {
+    PolarLeanChart chart = polar_lean_chart(n, twists);
+    float w = polar_lean_handedness(chart);
+#ifdef DOUBLE_SIDED
+    if (!gl_FrontFacing) { chart.twist.y = -chart.twist.y; w = -w; }  // polar_world_back_face on the chart's pair
+#endif
+    return TangentSpace(n, chart, w);
+}
+vec3 normal_to_world(TangentSpace ts, vec3 n_map) { return polar_lean_to_world(ts.n, ts.chart, ts.w, n_map); }
+vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_lean_to_tangent(ts.n, ts.chart, ts.w, v); }
+
 #elif defined(METHOD_POLAR)
 #include "chunks/polar_pars.glsl"
 struct TangentSpace { vec2 angles_n; };

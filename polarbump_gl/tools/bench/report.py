@@ -12,7 +12,7 @@ import time
 from pathlib import Path
 
 from polarbump_gl.formats.files import write_atomic
-from polarbump_gl.tools.bench import frontier, gpu_tables
+from polarbump_gl.tools.bench import frontier, gpu_tables, isa_section
 from polarbump_gl.tools.bench import tables as bench
 from polarbump_gl.tools.bench.conclusions import conclusions
 from polarbump_gl.tools.bench.sections import GPU_SECTION, machine_line, peer_section, profile_section
@@ -104,6 +104,10 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "## Conclusions",
         "",
         conclusions(result),
+        "",
+        isa_section.HEADING,
+        "",
+        isa_section.section(result, doc.parent / "data" / "isa.json", img_dir),
         "",
         "## GPU: timer queries on a hardware GL",
         "",

@@ -1,0 +1,50 @@
+"""Method error against fragment busy cycles, one panel per AMD family, Pareto front marked."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from polarbump_gl.formats.files import write_atomic
+from polarbump_gl.lab.isa.report import FLOORS, LEVEL, NAMES, busiest, fronts, methods_of, worst_p99
+
+
+def plot(isa: dict, bench: dict, drawn: dict, path: Path) -> bool:
+    """False without matplotlib (the `plot` extra)."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return False
+    fams = list(isa["families"])
+    front = fronts(isa, bench, drawn)
+    fig, axes = plt.subplots(1, len(fams), figsize=(4.6 * len(fams), 4.8), squeeze=False)
+    floor = 0.01  # p99 of 0 on a log axis
+    for ax, fam in zip(axes.flat, fams):
+        pts = {}
+        for m in methods_of(isa):
+            e = worst_p99(bench, m)
+            if e is None:
+                continue
+            pts[m] = (busiest(isa, fam, drawn, m)["busy_cycles"], max(e, floor))
+            on = m in front[fam]
+            color = "tab:red" if m.startswith("tbn") else ("tab:gray" if m in FLOORS else "tab:blue")
+            ax.plot(*pts[m], "o", color=color, ms=7 if on else 4, mec="black" if on else color)
+            ax.annotate(m, pts[m], fontsize=6, xytext=(3, 3), textcoords="offset points")
+        xy = sorted(pts[m] for m in front[fam])
+        if xy:
+            xs, ys = zip(*xy)
+            ax.step(xs, ys, where="post", color="black", lw=0.8, ls="--", label="Pareto front")
+        ax.axhline(LEVEL, color="tab:green", lw=0.8, ls=":", label="1/255 (one 8-bit level)")
+        ax.set_yscale("log")
+        ax.set_xlabel("fragment busy cycles per wave (ACO estimate)")
+        ax.set_ylabel("method error p99 vs tbn, worst scene, levels")
+        ax.set_title(f"{fam} ({NAMES.get(fam, '?')})", fontsize=10)
+        ax.grid(True, which="both", alpha=0.25)
+        ax.legend(fontsize=7, loc="best")
+    fig.suptitle(f"polarbump_gl: method error against AMD GPU code cost, Mesa {isa['meta']['mesa']} ACO", fontsize=11)
+    fig.tight_layout()
+    write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=100, format="png"))
+    plt.close(fig)
+    return True

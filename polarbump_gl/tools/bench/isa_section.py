@@ -1,0 +1,87 @@
+"""The report's GPU-code section: docs/data/isa.json (`render.py isa --json`) beside a bench result.
+
+    python -m polarbump_gl.tools.bench.isa_section --bench-json out/bench/bench.json
+        # rewrites only that section of docs/benchmark.md and docs/img/bench_isa.png
+
+report.py calls section() for `bench --docs`; the module's own command replaces the section in
+place, so it can be refreshed after `render.py isa --json` without rerunning the timings.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from functools import cache
+from pathlib import Path
+
+from polarbump_gl.formats.files import parse_json, read_input, write_atomic
+from polarbump_gl.lab.isa import plot, report
+from polarbump_gl.methods.registry import METHODS
+from polarbump_gl.tools.bench.run import bench_scene
+from polarbump_gl.tools.entry import run_entry
+from polarbump_gl.tools.options import Parser
+
+ISA_JSON = Path("docs/data/isa.json")
+HEADING = "## GPU code: Mesa's ACO compiler for five AMD families"
+PLOT = "bench_isa.png"
+
+
+@cache
+def _scene_flags(name: str) -> dict[str, str]:
+    scene = bench_scene(name)
+    out = {}
+    for m in METHODS.values():
+        flags = m.scene_flags(scene) if m.scene_flags else ()
+        out[m.name] = "+".join((m.name, *flags))
+    return out
+
+
+def drawn(result: dict | None) -> dict[str, dict[str, str]]:
+    """{scene: {method: the ISA variant key its mesh draws}} for the result's scenes."""
+    return {s: _scene_flags(s) for s in (result or {}).get("scenes", {})}
+
+
+def section(result: dict | None, isa_json: Path, img_dir: Path) -> str:
+    if not isa_json.is_file():
+        return f"No ISA figures: run `python render.py isa --json {isa_json}` (needs {report_install()})."
+    isa = json.loads(isa_json.read_text())
+    d = drawn(result)
+    name = None
+    if result and plot.plot(isa, result, d, img_dir / PLOT):
+        name = f"img/{PLOT}"
+    return report.section(isa, result, d, name)
+
+
+def report_install() -> str:
+    return "mesa-vulkan-drivers, libvulkan1 and glslang-tools"
+
+
+def splice(doc: Path, body: str) -> None:
+    """Replace the section under HEADING (up to the next '## ') in doc, or append it."""
+    text = doc.read_text()
+    start = text.find(HEADING)
+    if start < 0:
+        new = text.rstrip() + f"\n\n{HEADING}\n\n{body}\n"
+    else:
+        end = text.find("\n## ", start + len(HEADING))
+        new = text[:start] + f"{HEADING}\n\n{body}\n" + (text[end:] if end >= 0 else "")
+    write_atomic(doc, lambda tmp: tmp.write_text(new))
+
+
+def main(argv=None) -> int:
+    def body(args: list[str]) -> int:
+        p = Parser(prog="python -m polarbump_gl.tools.bench.isa_section", description=__doc__,
+                   formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
+        p.add_argument("--bench-json", type=Path, required=True, help="a bench.json whose times and errors to show")
+        p.add_argument("--doc", type=Path, default=Path("docs/benchmark.md"))
+        a = p.parse_args(args)
+        result = parse_json(read_input(a.bench_json, "bench result"), a.bench_json, "bench result")
+        splice(a.doc, section(result, ISA_JSON, a.doc.parent / "img"))
+        print(f"wrote {a.doc} ({HEADING[3:]}) and {a.doc.parent / 'img' / PLOT}")
+        return 0
+
+    return run_entry("isa_section", body, argv)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
