@@ -338,3 +338,19 @@ def test_render_cli_accepts_the_new_methods(tmp_path):
     for m in NEW:
         px = np.asarray(Image.open(tmp_path / f"f_{m}.png").convert("RGB")).astype(int)
         assert px.std() > 10, m  # a shaded sphere, not a blank frame
+
+
+def test_tangents_turning_past_120_degrees_break_the_packed_handedness(case):
+    r = case("tangent-turn")
+    for key, row in r.items():
+        # tbn renormalises the interpolated tangent, polar-twist has w as its own attribute:
+        # float32 rounding only (the plane's other cases are 0.015 .. 0.016 at p99.9)
+        assert row["tbn"]["p99_9"] < 0.1 and row["polar-twist"]["p99_9"] < 0.1, key
+    for m in ("polar-world", "polar-world-lean"):
+        # w in the pair's length survives a turn up to 120 degrees (|t| >= cos(60) = 0.5, x 3 > 1.5)
+        for turn in (60, 100):
+            assert r[f"w-1 turn {turn}"][m]["p99_9"] < 0.1, (m, turn)
+            assert r[f"w+1 turn {turn}"][m]["p99_9"] < 0.1, (m, turn)
+        # past it, mirrored UVs decode as unmirrored in the middle of each triangle: tens of levels
+        assert r["w-1 turn 130"][m]["p99_9"] > 20 and r["w-1 turn 160"][m]["p99_9"] > 20, m
+        assert r["w+1 turn 160"][m]["p99_9"] < 0.1, m  # w = +1 is the default decode

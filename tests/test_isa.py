@@ -138,3 +138,41 @@ def test_cli_refuses_unknown_family(capsys):
         err
         == "render.py: error: --family: unknown family 'navi22'; choose from gfx1100, navi21, navi10, vega10, polaris10"
     )
+
+
+def _bench(p99: dict[str, float]) -> dict:
+    """A bench result's shape with one scene: method error p99 per method, 2 ms each, 1000 pixels, 10 vertices."""
+    res = {m: {"time": {"median_ms": 2.0}, "method": {"p99": e}} for m, e in p99.items()}
+    return {
+        "meta": {"config": {"size": [64, 48]}},
+        "methods": {m: {"bytes_per_vertex": 40} for m in p99},
+        "scenes": {"s": {"covered_pixels": 1000, "vertices": 10, "triangles": 4, "results": res}},
+    }
+
+
+def test_report_regenerates_from_the_committed_json():
+    from polarbump_gl.lab.isa import report, table
+
+    isa = json.loads(ISA_JSON.read_text())
+    nav = isa["families"]["navi21"]
+    errors = {m: 0.5 for m in report.methods_of(isa)} | {"polar": 50.0, "flat": 90.0, "fetch": 90.0}
+    text = report.section(isa, _bench(errors), {"s": {}}, None)
+    # the ISA-only table is what docs/benchmark.md shows: the page was rendered from this file
+    frag = table.markdown_table(isa, "frag")
+    assert frag in text
+    assert frag in (ISA_JSON.parents[1] / "benchmark.md").read_text()
+    # per fragment = busy cycles per wave / wave size, to two decimals, beside the llvmpipe figures
+    tw = nav["tbn-world"]
+    row = next(line for line in text.splitlines() if line.startswith("| tbn-world | 40 | 2.00 | 0.50 |"))
+    assert f"{tw['frag']['busy_cycles'] / tw['frag']['subgroup_size']:.2f} / " in row
+    # the frame estimate: 1000 fragments x cycles per fragment + 10 vertices x cycles per vertex, in millions
+    est = 1000 * tw["frag"]["busy_cycles"] / 64 + 10 * tw["vert"]["busy_cycles"] / tw["vert"]["subgroup_size"]
+    line = next(line for line in text.splitlines() if line.startswith("| s | 1,000 | 10 | tbn-world |"))
+    assert line.split("|")[6].strip() == f"{est / 1e6:.2f}"  # column 6: navi21
+
+
+def test_pareto_front_keeps_only_undominated_points():
+    from polarbump_gl.lab.isa.report import pareto
+
+    pts = {"cheap-wrong": (50.0, 100), "mid": (0.5, 200), "dominated": (0.6, 250), "exact-dear": (0.0, 300)}
+    assert pareto(pts) == ["cheap-wrong", "mid", "exact-dear"]

@@ -24,6 +24,16 @@ WHAT = (
     "measured frame time**: no memory system, a fixed guess for texture latency, no other waves. Per fragment and "
     "per vertex = busy cycles per wave / the wave size RADV chose for the stage (the `wave` column of `render.py isa`)."
 )
+MODEL = (
+    "**How ACO counts** (Mesa 22.3, `aco_statistics.cpp`): busy cycles are the most any one unit of the SIMD is "
+    "used, summed over the program: on RDNA a VALU instruction uses the VALU one cycle per 32 lanes (two for a "
+    "wave64, which RADV uses for fragments here) and a transcendental (rsq, exp, log) also four cycles per 32 lanes "
+    "of a separate unit; on GCN every VALU instruction takes four cycles and a transcendental sixteen. Code under a "
+    "divergent branch is weighted 0.75 (lanes assumed to skip it a quarter of the time), its else-only part 0.25 "
+    "of that. Every fragment shader here is VALU-bound, so its busy cycles are close to twice (RDNA) or four times "
+    "(GCN) its weighted VALU instruction count. docs/isa.md breaks `polar-world-lean` against `tbn-world` down "
+    "instruction by instruction."
+)
 MODEL_WRONG = (
     "Where this model is known to be wrong: (1) **texture latency**: a sample takes hundreds of cycles, hidden only "
     "when enough other waves are resident; ACO's figure charges a wave its issue cycles, not the wait; (2) "
@@ -175,8 +185,9 @@ def frame_estimate(isa: dict, bench: dict, drawn: dict, methods: tuple[str, ...]
         "| scene | fragments | vertices | variant | " + " | ".join(fams) + " |",
         "| --- | ---: | ---: | --- |" + " ---: |" * len(fams),
     ]
+    known = next(iter(isa["families"].values()))
     for sname, s in bench["scenes"].items():
-        for m in methods:
+        for m in (m for m in methods if m in known):
             key = drawn.get(sname, {}).get(m, m)
             cells = []
             for f in fams:
@@ -201,6 +212,8 @@ def section(isa: dict, bench: dict | None, drawn: dict, plot_name: str | None) -
         "renders this section from that file and the run above; rerun the command after a shader edit.",
         "",
         WHAT,
+        "",
+        MODEL,
         "",
         "### Busy cycles per fragment and per vertex, beside llvmpipe",
         "",
@@ -232,7 +245,7 @@ def section(isa: dict, bench: dict | None, drawn: dict, plot_name: str | None) -
         parts += [
             "### A frame from the figures",
             "",
-            *frame_estimate(isa, bench, drawn, ("tbn", BASE, "tbn-vertex", "polar", "polar-world")),
+            *frame_estimate(isa, bench, drawn, ("tbn", BASE, "tbn-vertex", "polar", "polar-world", "polar-world-lean")),
             "",
         ]
     parts += [MODEL_WRONG]

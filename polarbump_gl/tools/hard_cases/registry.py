@@ -14,6 +14,7 @@ from polarbump_gl.tools.hard_cases.cases import (
     quadrants,
     scales,
     seam,
+    tangent_turn,
     texels,
     twist_wrap,
     unit_normals,
@@ -36,6 +37,7 @@ CASES: dict[str, Case] = {
         adversarial.CASE,
         seam.CASE,
         twist_wrap.CASE,
+        tangent_turn.CASE,
         method_table.CASE,
     )
 }
