@@ -19,7 +19,9 @@ def plot(isa: dict, bench: dict, drawn: dict, path: Path) -> bool:
         return False
     fams = list(isa["families"])
     front = fronts(isa, bench, drawn)
-    fig, axes = plt.subplots(1, len(fams), figsize=(4.6 * len(fams), 4.8), squeeze=False)
+    cols = min(3, len(fams))
+    rows_n = (len(fams) + cols - 1) // cols
+    fig, axes = plt.subplots(rows_n, cols, figsize=(6.0 * cols, 4.8 * rows_n), squeeze=False)
     floor = 0.01  # p99 of 0 on a log axis
     for ax, fam in zip(axes.flat, fams):
         pts = {}
@@ -43,6 +45,8 @@ def plot(isa: dict, bench: dict, drawn: dict, path: Path) -> bool:
         ax.set_title(f"{fam} ({NAMES.get(fam, '?')})", fontsize=10)
         ax.grid(True, which="both", alpha=0.25)
         ax.legend(fontsize=7, loc="best")
+    for ax in list(axes.flat)[len(fams) :]:
+        ax.axis("off")
     fig.suptitle(f"polarbump_gl: method error against AMD GPU code cost, Mesa {isa['meta']['mesa']} ACO", fontsize=11)
     fig.tight_layout()
     write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=100, format="png"))

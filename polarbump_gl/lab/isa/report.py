@@ -201,7 +201,8 @@ def frame_estimate(isa: dict, bench: dict, drawn: dict, methods: tuple[str, ...]
     return lines
 
 
-def section(isa: dict, bench: dict | None, drawn: dict, plot_name: str | None) -> str:
+def section(isa: dict, bench: dict | None, drawn: dict, plot_name: str | None, source: str | None = None) -> str:
+    """source: where the bench figures come from when not the page's own run (isa_section's command)."""
     m = isa["meta"]
     fams = list(isa["families"])
     scene = next(iter((bench or {}).get("scenes", {})), None)
@@ -217,8 +218,8 @@ def section(isa: dict, bench: dict | None, drawn: dict, plot_name: str | None) -
         "",
         "### Busy cycles per fragment and per vertex, beside llvmpipe",
         "",
-        f"llvmpipe ms: scene `{scene}` of the run above; errors: the worst benchmark scene. A method whose variant "
-        "depends on the mesh shows the costlier variant the scenes draw.",
+        f"llvmpipe ms: scene `{scene}` of {source or 'the run above'}; errors: the worst benchmark scene. A method "
+        "whose variant depends on the mesh shows the costlier variant the scenes draw.",
         "",
         *_cost_table(isa, bench, drawn, scene),
         "",

@@ -14,6 +14,7 @@ import json
 from functools import cache
 from pathlib import Path
 
+from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import parse_json, read_input, write_atomic
 from polarbump_gl.lab.isa import plot, report
 from polarbump_gl.methods.registry import METHODS
@@ -24,11 +25,15 @@ from polarbump_gl.tools.options import Parser
 ISA_JSON = Path("docs/data/isa.json")
 HEADING = "## GPU code: Mesa's ACO compiler for five AMD families"
 PLOT = "bench_isa.png"
+BEFORE = "## GPU: timer queries on a hardware GL"  # report.py puts the section just before this one
 
 
 @cache
 def _scene_flags(name: str) -> dict[str, str]:
-    scene = bench_scene(name)
+    try:
+        scene = bench_scene(name)
+    except InputError:  # not a benchmark scene (a result made by hand): every method's default variant
+        return {}
     out = {}
     for m in METHODS.values():
         flags = m.scene_flags(scene) if m.scene_flags else ()
@@ -41,7 +46,7 @@ def drawn(result: dict | None) -> dict[str, dict[str, str]]:
     return {s: _scene_flags(s) for s in (result or {}).get("scenes", {})}
 
 
-def section(result: dict | None, isa_json: Path, img_dir: Path) -> str:
+def section(result: dict | None, isa_json: Path, img_dir: Path, source: str | None = None) -> str:
     if not isa_json.is_file():
         return f"No ISA figures: run `python render.py isa --json {isa_json}` (needs {report_install()})."
     isa = json.loads(isa_json.read_text())
@@ -49,7 +54,7 @@ def section(result: dict | None, isa_json: Path, img_dir: Path) -> str:
     name = None
     if result and plot.plot(isa, result, d, img_dir / PLOT):
         name = f"img/{PLOT}"
-    return report.section(isa, result, d, name)
+    return report.section(isa, result, d, name, source)
 
 
 def report_install() -> str:
@@ -57,14 +62,19 @@ def report_install() -> str:
 
 
 def splice(doc: Path, body: str) -> None:
-    """Replace the section under HEADING (up to the next '## ') in doc, or append it."""
+    """Replace the section under HEADING (up to the next '## ') in doc; where it has none, put it
+    where report.py does, before the timer-query section (else at the end)."""
     text = doc.read_text()
+    block = f"{HEADING}\n\n{body}\n"
     start = text.find(HEADING)
-    if start < 0:
-        new = text.rstrip() + f"\n\n{HEADING}\n\n{body}\n"
-    else:
+    if start >= 0:
         end = text.find("\n## ", start + len(HEADING))
-        new = text[:start] + f"{HEADING}\n\n{body}\n" + (text[end:] if end >= 0 else "")
+        new = text[:start] + block + (text[end:] if end >= 0 else "")
+    elif BEFORE in text:
+        at = text.index(BEFORE)
+        new = text[:at] + block + "\n" + text[at:]
+    else:
+        new = text.rstrip() + "\n\n" + block
     write_atomic(doc, lambda tmp: tmp.write_text(new))
 
 
@@ -74,9 +84,14 @@ def main(argv=None) -> int:
                    formatter_class=argparse.RawDescriptionHelpFormatter)  # fmt: skip
         p.add_argument("--bench-json", type=Path, required=True, help="a bench.json whose times and errors to show")
         p.add_argument("--doc", type=Path, default=Path("docs/benchmark.md"))
+        p.add_argument("--source", help="how the section names the bench run (default: the file's path and config)")
         a = p.parse_args(args)
         result = parse_json(read_input(a.bench_json, "bench result"), a.bench_json, "bench result")
-        splice(a.doc, section(result, ISA_JSON, a.doc.parent / "img"))
+        cfg = result["meta"]["config"]
+        source = (
+            a.source or f"a separate run (`{a.bench_json}`, {'x'.join(map(str, cfg['size']))}, {cfg['frames']} frames)"
+        )
+        splice(a.doc, section(result, ISA_JSON, a.doc.parent / "img", source))
         print(f"wrote {a.doc} ({HEADING[3:]}) and {a.doc.parent / 'img' / PLOT}")
         return 0
 

@@ -109,7 +109,7 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "",
         isa_section.section(result, doc.parent / "data" / "isa.json", img_dir),
         "",
-        "## GPU: timer queries on a hardware GL",
+        isa_section.BEFORE,
         "",
         gpu_tables.section(result, doc.parent / "data" / "bench_gpu.json"),
         "",
