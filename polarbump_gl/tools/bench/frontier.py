@@ -10,7 +10,7 @@ from polarbump_gl.tools.bench import opcost
 from polarbump_gl.tools.bench.run import LEVEL
 
 BASELINES = ("tbn", "tbn-world", "tbn-vertex")
-WORLD_POLAR = ("polar-world",)
+WORLD_POLAR = ("polar-world", "polar-world-lean")
 
 
 def _ms(r: dict) -> float:
