@@ -114,7 +114,10 @@ def test_more_work_reports_more_busy_cycles(figures):
 def test_committed_json_is_this_compilers(figures):
     # docs/data/isa.json is `render.py isa --json` from this code: regenerate it after a shader edit
     saved = json.loads(ISA_JSON.read_text())
-    if saved["meta"]["mesa"] != vulkan.NullDevice("navi21").driver_version:
+    dev = vulkan.NullDevice("navi21")
+    mesa = dev.driver_version
+    dev.close()
+    if saved["meta"]["mesa"] != mesa:
         pytest.skip(f"docs/data/isa.json is Mesa {saved['meta']['mesa']}'s; another Mesa compiles differently")
     for fam, rows in figures.items():
         assert rows == saved["families"][fam], f"{fam}: rerun python render.py isa --json {ISA_JSON.name}"
