@@ -29,6 +29,7 @@ SUBCOMMANDS = {
     "validate": ("polarbump_gl.cli.validate", "the normal-tangent validation scene: quads against the real hemisphere"),
     "heightmap": ("polarbump_gl.cli.heightmap", "bake a height map into a tangent-space normal map"),
     "scaling": ("polarbump_gl.cli.scaling", "how each cost grows with the mesh and the map (docs/scaling.md)"),
+    "isa": ("polarbump_gl.cli.isa", "every method's AMD GPU code from Mesa's RADV/ACO on a null device"),
     "batch-bench": (
         "polarbump_gl.cli.batch_bench",
         "frames per second of batch, local and Ray engines (docs/batch.md)",

@@ -12,7 +12,7 @@ import time
 from pathlib import Path
 
 from polarbump_gl.formats.files import write_atomic
-from polarbump_gl.lab.bench import frontier, gpu_tables
+from polarbump_gl.lab.bench import frontier, gpu_tables, isa_section
 from polarbump_gl.lab.bench import tables as bench
 from polarbump_gl.lab.bench.conclusions import conclusions
 from polarbump_gl.lab.bench.sections import GPU_SECTION, machine_line, peer_section, profile_section
@@ -105,7 +105,11 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "",
         conclusions(result),
         "",
-        "## GPU: timer queries on a hardware GL",
+        isa_section.HEADING,
+        "",
+        isa_section.section(result, doc.parent / "data" / "isa.json", img_dir),
+        "",
+        isa_section.BEFORE,
         "",
         gpu_tables.section(result, doc.parent / "data" / "bench_gpu.json"),
         "",
