@@ -186,7 +186,7 @@ def _load_both(path, monkeypatch):
     fast = load_mesh_file(path)
     assert obj_fast.read_obj(path) is not None  # the fast path really ran
     with monkeypatch.context() as m:
-        m.setattr("polarbump_gl.formats.trimesh_load.read_obj", lambda p: None)  # trimesh's path
+        m.setattr("polarbump_gl.formats.trimesh_load.read_obj", lambda p, *a: None)  # trimesh's path
         slow = load_mesh_file(path)
     return fast, slow
 
@@ -373,11 +373,17 @@ def test_corner_angles_from_three_unit_edges_are_the_per_corner_form_bit_for_bit
 
 
 def test_files_left_to_trimesh_get_its_normals_without_its_python_loop(tmp_path):
+    """In smoothing group 1 (a grid without UV seams: by position is by vertex) the normals are
+    trimesh's vertex normals; without `s` the faces are flat, as OBJ defines."""
     trimesh = pytest.importorskip("trimesh")
     text = _grid_obj(6, faces="vt") + "f 1/1 2/2 8/8 7/7\n"  # a quad among triangles: trimesh's path
-    p = _write(tmp_path, "mixed.obj", text)
+    p = _write(tmp_path, "mixed.obj", "s 1\n" + text)
     assert obj_fast.read_obj(p) is None
     mesh = load_mesh_file(p).mesh
     tm = trimesh.load(p, process=False)
     expected = np.asarray(tm.vertex_normals)[np.asarray(tm.faces).reshape(-1)]
     assert np.abs(mesh.normals[mesh.indices.reshape(-1)] - expected).max() <= F32
+    flat = load_mesh_file(_write(tmp_path, "flat.obj", text))
+    expected = np.repeat(np.asarray(tm.face_normals), 3, axis=0)
+    assert flat.flat_faces == len(tm.faces)
+    assert np.abs(flat.mesh.normals[flat.mesh.indices.reshape(-1)] - expected).max() <= F32

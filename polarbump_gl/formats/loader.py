@@ -3,7 +3,8 @@
 glTF/GLB goes through our own reader (gltf.py, gltf_mesh.py), which keeps TANGENT,
 normalTexture.scale and texCoord, doubleSided, node transforms and every primitive. OBJ, PLY,
 OFF and STL go through trimesh (trimesh_load.py); for OBJ the MTL is parsed by mtl.py (norm,
-map_Bump/bump with -bm, map_Kd, Kd/Ks/Ns), paths relative to the MTL file. Several materials
+map_normal, map_Bump/bump with -bm, map_Kd, Kd/Ks/Ns), and without vn the normals follow the
+smoothing groups (obj_normals.py), paths relative to the MTL file. Several materials
 in one file become Mesh.face_materials plus Scene.extra_materials. See docs/conventions.md.
 
 Every parser hands its MeshFile to sources.checked, the one place that checks the mesh
@@ -44,7 +45,8 @@ log = logging.getLogger("polarbump_gl")
 MESH_SUFFIXES = {".obj", ".ply", ".glb", ".gltf", ".off", ".stl"}
 
 
-def load_mesh_file(path) -> MeshFile:
+def load_mesh_file(path, smooth_normals: bool = False) -> MeshFile:
+    """smooth_normals: an OBJ without vn is smoothed by position, whatever its `s` lines say."""
     p = Path(path)
     if p.suffix.lower() not in MESH_SUFFIXES:
         raise InputError(
@@ -52,7 +54,7 @@ def load_mesh_file(path) -> MeshFile:
         )
     check_input(p, "mesh file")
     with Stage(f"reading {p.name}"):  # a line on a terminal if it takes over a second
-        return checked(load_gltf(p) if p.suffix.lower() in (".glb", ".gltf") else load_trimesh(p), p)
+        return checked(load_gltf(p) if p.suffix.lower() in (".glb", ".gltf") else load_trimesh(p, smooth_normals), p)
 
 
 def scene_from_file(
@@ -64,8 +66,9 @@ def scene_from_file(
     height_map: str | os.PathLike | None = None,
     bump_strength: float | None = None,
     bump_kind: str | None = None,
+    smooth_normals: bool = False,
 ) -> Scene:
-    mf = load_mesh_file(path)
+    mf = load_mesh_file(path, smooth_normals)
     override = override_normal_map(normal_map, normal_scale, normal_y, height_map, bump_strength)
     mats = [
         material_from(src, mf.mesh.name, override, normal_scale, normal_y, bump_strength, bump_kind)
@@ -73,4 +76,13 @@ def scene_from_file(
     ]
     if all(m.normal_map is None for m in mats):
         log.warning("%s: no normal map; shading with the geometric normals only", mf.mesh.name)
+    elif mf.flat_faces:
+        log.warning(
+            "%s: no vn, and %d of %d triangles in no smoothing group (`s`): shaded flat, as OBJ defines; "
+            "a normal map is usually baked on the smooth surface: --smooth-normals (batch key smooth-normals) "
+            "smooths by position",
+            mf.mesh.name,
+            mf.flat_faces,
+            len(mf.mesh.indices),
+        )
     return Scene(mf.mesh, mats[0], name=name or Path(path).stem, extra_materials=tuple(mats[1:]))

@@ -1,5 +1,6 @@
-"""OBJ materials: the MTL libraries an OBJ names (norm, map_Bump/bump with -bm, map_Kd,
-Kd/Ks/Ns), texture paths relative to the MTL file; a missing texture is a warning."""
+"""OBJ materials: the MTL libraries an OBJ names (norm/map_normal/map_Kn, map_Bump/bump with
+-bm, map_Kd, Kd/Ks/Ns), texture paths relative to the MTL file; a missing texture is a warning,
+and so is a texture key this reader does not know."""
 
 from __future__ import annotations
 
@@ -35,6 +36,14 @@ _MTL_OPTIONS = {
 # `map_Bump -pb_kind normal x.png`; other readers skip an unknown option and its argument).
 BUMP_KINDS = ("auto", "height", "normal")
 _TOKEN = re.compile(r"\S+")
+# Keys that name a tangent-space normal map: `norm` (Wavefront's PBR extension, Blender 4),
+# `map_normal` (ZBrush and others), `map_kn` (3ds Max, some converters). Lower case: keys are.
+_NORMAL_KEYS = ("norm", "map_normal", "map_kn")
+# Texture keys of the format that this renderer does not read (no warning: nothing it shows
+# depends on them), and map keys without the map_ prefix.
+_UNREAD_MAPS = {"map_ka", "map_ks", "map_ns", "map_d", "map_ke", "map_pr", "map_pm", "map_ps", "map_pc", "map_pcr"}
+_UNREAD_MAPS |= {"map_aat", "map_tr", "map_ao", "map_rma", "map_orm", "disp", "decal", "refl"}
+_OTHER_MAPS = ("disp", "decal", "refl")
 
 
 def _is_number(tok: str) -> bool:
@@ -84,10 +93,40 @@ def _texture_file(mtl: Path, name: str) -> Path | None:
     return None
 
 
+def _bump_multiplier(opts: dict) -> float:
+    bm = float(opts["-bm"][0]) if opts.get("-bm") else 1.0
+    if not np.isfinite(bm) or abs(bm) > 1e6:
+        raise ValueError(f"-bm must be a finite number up to 1e6, got {bm}")
+    return bm
+
+
+def _texture_statement(mtl: Path, cur: MaterialSource, key: str, rest: str) -> None:
+    """A texture key the renderer reads: its file, and what -bm means for it. On a height map
+    (map_Bump, bump) -bm multiplies the height, as in Wavefront's spec; on a normal map (norm,
+    map_normal, or a map_Bump image that holds one, as Blender writes) it is the map's strength,
+    a scale of its xy, as Blender's importer and exporter use it."""
+    name, opts = parse_texture_statement(rest)
+    tex = _texture_file(mtl, name) if name else None
+    if tex is None:
+        return
+    if key in _NORMAL_KEYS:
+        cur.normal_map = tex
+        cur.normal_scale = _bump_multiplier(opts)
+    elif key == "map_kd":
+        cur.base_color_map = tex
+    else:
+        cur.height_map = tex
+        cur.bump_multiplier = _bump_multiplier(opts)
+        kind = (opts.get("-pb_kind") or ["auto"])[0].lower()
+        if kind not in BUMP_KINDS:
+            raise ValueError(f"-pb_kind must be one of {', '.join(BUMP_KINDS)}")
+        cur.bump_kind = kind
+
+
 def parse_mtl(mtl: Path) -> dict[str, MaterialSource]:
     """newmtl name -> MaterialSource, in file order."""
     out: dict[str, MaterialSource] = {}
-    cur = None
+    cur, warned = None, set()
     for ln in read_input(mtl, "material library").decode("utf-8", "replace").splitlines():
         parts = ln.strip().split(None, 1)
         if not parts or parts[0].startswith("#"):
@@ -99,25 +138,12 @@ def parse_mtl(mtl: Path) -> dict[str, MaterialSource]:
         if cur is None or not rest:
             continue
         try:
-            if key in ("norm", "map_kd", "map_bump", "bump"):
-                name, opts = parse_texture_statement(rest)
-                tex = _texture_file(mtl, name) if name else None
-                if tex is None:
-                    continue
-                if key == "norm":
-                    cur.normal_map = tex
-                elif key == "map_kd":
-                    cur.base_color_map = tex
-                else:
-                    cur.height_map = tex
-                    bm = float(opts["-bm"][0]) if opts.get("-bm") else 1.0
-                    if not np.isfinite(bm) or abs(bm) > 1e6:
-                        raise ValueError(f"-bm must be a finite number up to 1e6, got {bm}")
-                    cur.bump_multiplier = bm
-                    kind = (opts.get("-pb_kind") or ["auto"])[0].lower()
-                    if kind not in BUMP_KINDS:
-                        raise ValueError(f"-pb_kind must be one of {', '.join(BUMP_KINDS)}")
-                    cur.bump_kind = kind
+            if key in _NORMAL_KEYS or key in ("map_kd", "map_bump", "bump"):
+                _texture_statement(mtl, cur, key, rest)
+            elif key.startswith("map_") or key in _OTHER_MAPS:
+                if key not in _UNREAD_MAPS and key not in warned:
+                    warned.add(key)
+                    log.warning("%s: unknown texture key %s (material %s); ignoring it", mtl, parts[0], cur.name)
             elif key in ("kd", "ks"):
                 vals = [float(x) for x in rest.split()[:3]]
                 if not all(np.isfinite(v) and 0 <= v <= 1e6 for v in vals):

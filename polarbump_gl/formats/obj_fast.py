@@ -7,8 +7,9 @@ reader splits and joins Python strings per face (docs/scaling.md has the figures
 
 The result is what trimesh gives for the same file (tests/test_fast_paths.py checks it): a
 vertex per distinct (v, vt, vn) triple in order of v, quads split as trimesh splits them
-(all first halves, then all second halves), faces grouped by `usemtl` material, and, where
-the file has no `vn`, trimesh's corner-angle-weighted vertex normals (computed vectorised).
+(all first halves, then all second halves), faces grouped by `usemtl` material. Where the
+file has no `vn`, the normals follow its smoothing groups (`s`; obj_normals.py), face by face,
+which trimesh does not read: vertices are split by normal there.
 
 A file with anything else (polygons of more than four corners, mixed face layouts, negative
 or zero indices, an index past the end, free-form geometry, lines with leading blanks, line
@@ -25,7 +26,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from polarbump_gl.scene.mesh import angle_weighted_normals
+from polarbump_gl.formats.obj_normals import flat_face_count, group_normals, smoothing_group
+from polarbump_gl.formats.obj_text import content_span
 
 # Statements that carry no geometry, and those whose lines are read one by one here.
 _SKIPPED = {b"o", b"g", b"s", b"mtllib", b"usemtl"}
@@ -39,9 +41,10 @@ class ObjPart:
     material: str | None  # the `usemtl` name its faces follow (None before any usemtl)
     positions: np.ndarray  # (V, 3) float64
     uvs: np.ndarray  # (V, 2) float64
-    normals: np.ndarray  # (V, 3) float64: the file's vn, else angle-weighted smooth normals
+    normals: np.ndarray  # (V, 3) float64: the file's vn, else by smoothing group (obj_normals.py)
     indices: np.ndarray  # (F, 3) int64
     file_normals: bool  # True when the normals came from vn lines
+    flat_faces: int = 0  # triangles shaded flat: no vn and in no smoothing group
 
 
 @dataclass
@@ -51,15 +54,16 @@ class ObjFile:
     used: list[str] = field(default_factory=list)  # usemtl names in order of first appearance
 
 
-def read_obj(path) -> ObjFile | None:
+def read_obj(path, smooth_all: bool = False) -> ObjFile | None:
     """The OBJ at `path`, or None when it is not a file the fast reader handles. The file is
-    memory-mapped: its bytes stay in the page cache, not on the heap."""
+    memory-mapped: its bytes stay in the page cache, not on the heap. smooth_all: without vn,
+    every face in one smoothing group (obj_normals.py)."""
     with open(path, "rb") as f:
         if os.fstat(f.fileno()).st_size == 0:
             return None
         mm = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
     try:
-        return parse_obj(mm)
+        return parse_obj(mm, smooth_all)
     finally:
         try:
             mm.close()
@@ -199,8 +203,11 @@ def _is_range(rows: np.ndarray) -> bool:
     return bool(rows[0] == 0 and np.all(np.diff(rows) == 1))
 
 
-def parse_obj(data) -> ObjFile | None:
+def parse_obj(data, smooth_all: bool = False) -> ObjFile | None:
     """data: bytes, or a read-only mmap of the file."""
+    start, end = content_span(data)  # a BOM, trailing NULs (ZBrush) and blanks: not content
+    if (start, end) != (0, len(data)):
+        data = bytes(data[start:end]) + b"\n"
     if data.find(b"\\\n") >= 0 or data.find(b"\\\r\n") >= 0:
         return None  # line continuations
     if data.find(b"\r") >= 0:
@@ -224,7 +231,7 @@ def parse_obj(data) -> ObjFile | None:
         b"f": (c0 == ord("f")) & blank,
     }
     other = ~(kinds[b"v"] | kinds[b"vt"] | kinds[b"vn"] | kinds[b"f"] | (c0 == 10) | (c0 == ord("#")))
-    mtllibs, used, mat_lines, mat_names = [], [], [], []
+    mtllibs, used, mat_lines, mat_names, s_lines, s_groups = [], [], [], [], [], []
     for i in np.flatnonzero(other).tolist():
         line = data[starts[i] : ends[i]]
         words = line.split(None, 1)
@@ -235,6 +242,9 @@ def parse_obj(data) -> ObjFile | None:
         rest = words[1].strip().decode("utf-8", "replace") if len(words) > 1 else ""
         if words[0] == b"mtllib" and rest:
             mtllibs.append(rest)
+        elif words[0] == b"s":
+            s_lines.append(i)
+            s_groups.append(smoothing_group(rest))
         elif words[0] == b"usemtl" and rest:
             mat_lines.append(i)
             mat_names.append(rest)
@@ -266,6 +276,8 @@ def parse_obj(data) -> ObjFile | None:
     # the material of each face: the last usemtl line above it
     mat_of = np.searchsorted(np.asarray(mat_lines, np.int64), fl, side="right") - 1
     names = [None] + mat_names
+    s_of = np.searchsorted(np.asarray(s_lines, np.int64), fl, side="right") - 1
+    group_of = np.where(s_of >= 0, np.asarray([0] + s_groups, np.int64)[s_of + 1], 0) if not smooth_all else None
     groups = {}
     for m in np.unique(mat_of).tolist():
         groups.setdefault(names[m + 1], []).append(m)
@@ -275,6 +287,13 @@ def parse_obj(data) -> ObjFile | None:
         tri = [None if a is None else _triangles(a[sel], corners) for a in (fv, ft, fn)]
         new_faces, iv, it, inn = _unmerge(*tri, (len(v), len(vt), 0 if vn is None else len(vn)))
         pos, uv = _take(v, iv), _take(vt, it)[:, :2]
-        nrm = _take(vn, inn) if inn is not None else angle_weighted_normals(pos, new_faces)
-        parts.append(ObjPart(name, pos, uv, nrm, new_faces.astype(np.int64, copy=False), inn is not None))
+        flat = 0
+        if inn is not None:
+            nrm = _take(vn, inn)
+        else:  # by smoothing group; all in one with smooth_all
+            g = np.ones(len(new_faces), np.int64) if group_of is None else group_of[sel]
+            g = g if corners == 3 or group_of is None else np.r_[g, g]  # quads split as _triangles does
+            pos, uv, nrm, new_faces = group_normals(pos, uv, new_faces, g)
+            flat = flat_face_count(g)
+        parts.append(ObjPart(name, pos, uv, nrm, new_faces.astype(np.int64, copy=False), inn is not None, flat))
     return ObjFile(parts, mtllibs, used)

@@ -14,6 +14,8 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import MAX_INPUT_BYTES, is_regular, read_input
 from polarbump_gl.formats.mtl import obj_materials, obj_statements
 from polarbump_gl.formats.obj_fast import read_obj
+from polarbump_gl.formats.obj_normals import flat_face_count, group_normals, smoothing_group
+from polarbump_gl.formats.obj_text import obj_content
 from polarbump_gl.formats.sources import MaterialSource, MeshFile
 from polarbump_gl.scene.mesh import Mesh, angle_weighted_normals, merge
 
@@ -48,7 +50,9 @@ def _geometries(loaded):
     return []
 
 
-def _to_mesh(tm, transform, name: str) -> Mesh:
+def _to_mesh(tm, transform, name: str, smooth_group: int | None = None) -> tuple[Mesh, int]:
+    """The Mesh, and how many of its faces are flat by the OBJ rule (smooth_group: for an OBJ,
+    0 = no smoothing group in the file, else every face in one; None: not an OBJ)."""
     uv = getattr(tm.visual, "uv", None)
     if uv is None or len(uv) != len(tm.vertices):
         raise InputError(name, "mesh has no UV coordinates (normal mapping needs them)")
@@ -66,14 +70,19 @@ def _to_mesh(tm, transform, name: str) -> Mesh:
         )
     if not np.isfinite(pos).all():
         raise InputError(name, "NaN or Inf in vertex positions")
+    flat = 0
     if "vertex_normals" in tm._cache:  # from the file
         normals = np.asarray(tm.vertex_normals, dtype=np.float64)
+    elif smooth_group is not None:  # an OBJ without vn: the smoothing-group rule, one group for all
+        groups = np.full(len(faces), smooth_group, np.int64)
+        pos, uv, normals, faces = group_normals(pos, uv, faces, groups)
+        flat = flat_face_count(groups)
     else:  # trimesh's formula, vectorised: its own falls back to a Python loop without scipy
         normals = angle_weighted_normals(pos, faces)
     if normals.shape != pos.shape:
         normals = None  # the file's normals do not match its vertices: Mesh computes smooth ones
     mesh = Mesh(pos, normals, uv, faces, None, name)
-    return mesh if np.allclose(transform, np.eye(4)) else mesh.transformed(transform)
+    return (mesh if np.allclose(transform, np.eye(4)) else mesh.transformed(transform)), flat
 
 
 def _check_ply_indices(loaded, p: Path) -> None:
@@ -99,22 +108,36 @@ def _check_ply_indices(loaded, p: Path) -> None:
 
 
 def _obj_text(p: Path, data: bytes) -> str:
-    if b"\0" in data:
-        raise InputError(p, "holds binary data; an OBJ file is text")
+    text, bad = obj_content(data)  # a BOM, trailing NULs and blanks, CRLF: not content
+    if bad is not None:
+        raise InputError(p, f"holds binary data; an OBJ file is text (byte 0x{data[bad]:02x} at offset {bad})")
+    data = text
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError:
         return data.decode("latin-1")  # every byte is a character; OBJ keywords are ASCII
 
 
-def load_trimesh(p: Path) -> MeshFile:
-    """`p` has passed files.check_input (a regular file within the size limit)."""
-    fast = read_obj(p) if p.suffix.lower() == ".obj" else None  # None: a file left to trimesh
+def _smooth_group(text: str | None, smooth_all: bool) -> int | None:
+    """The one group every face of an OBJ left to trimesh gets (trimesh keeps no face's `s`):
+    1 if the file smooths anything or smooth_all, else 0 (flat, the OBJ default)."""
+    if text is None:
+        return None
+    if smooth_all:
+        return 1
+    return int(any(smoothing_group(ln.split(None, 1)[1]) for ln in text.splitlines() if ln.startswith("s ")))
+
+
+def load_trimesh(p: Path, smooth_normals: bool = False) -> MeshFile:
+    """`p` has passed files.check_input (a regular file within the size limit). smooth_normals:
+    an OBJ without vn is smoothed by position, its smoothing groups aside."""
+    fast = read_obj(p, smooth_normals) if p.suffix.lower() == ".obj" else None  # None: left to trimesh
     if fast is not None:
         sources, used = obj_materials(p, fast.used, fast.mtllibs)
         parts = [(Mesh(o.positions, o.normals, o.uvs, o.indices, None, str(p)), o.material) for o in fast.parts]
         # a name the MTL does not define gets trimesh's default material name, as before
-        return _mesh_file(p, [(m, n if n in sources else "material_0") for m, n in parts], sources, used)
+        parts = [(m, n if n in sources else "material_0") for m, n in parts]
+        return _mesh_file(p, parts, sources, used, sum(o.flat_faces for o in fast.parts))
     import trimesh
 
     data = read_input(p, "mesh file")
@@ -139,17 +162,18 @@ def load_trimesh(p: Path) -> MeshFile:
     if not geoms:
         raise InputError(p, "file holds no triangle mesh")
     sources, used = obj_materials(p, *obj_statements(text)) if text is not None else ({}, [])
-    parts = []
+    parts, flat, group = [], 0, _smooth_group(text, smooth_normals)
     for tm, transform in geoms:
         try:
-            mesh = _to_mesh(tm, transform, str(p))
+            mesh, n_flat = _to_mesh(tm, transform, str(p), group)
         except InputError as err:
             raise InputError(p, err.problem) from None
         parts.append((mesh, getattr(getattr(tm.visual, "material", None), "name", None)))
-    return _mesh_file(p, parts, sources, used)
+        flat += n_flat
+    return _mesh_file(p, parts, sources, used, flat)
 
 
-def _mesh_file(p: Path, parts: list, sources: dict, used: list[str]) -> MeshFile:
+def _mesh_file(p: Path, parts: list, sources: dict, used: list[str], flat_faces: int = 0) -> MeshFile:
     """(Mesh, material name) parts in `usemtl` order, merged, with their materials."""
     order = used + [n for n in sources if n not in used]
     keyed = [(order.index(name) if name in order else len(order), name, mesh) for mesh, name in parts]
@@ -164,4 +188,4 @@ def _mesh_file(p: Path, parts: list, sources: dict, used: list[str]) -> MeshFile
         if len(names) > 1:
             mesh.face_materials = np.full(len(mesh.indices), names.index(name), np.int64)
         parts.append(mesh)
-    return MeshFile(merge(parts, str(p)), mats)
+    return MeshFile(merge(parts, str(p)), mats, flat_faces)

@@ -152,6 +152,12 @@ def add_scene_args(p: argparse.ArgumentParser, default_size="800x600") -> None:
         "(the default: grey is height, a clear normal map is one, anything else height, with a warning)",
     )
     g.add_argument(
+        "--smooth-normals",
+        action="store_true",
+        help="an OBJ without vn: smooth every face by position (default: by its `s` smoothing groups; "
+        "faces in none are flat, as OBJ defines)",
+    )
+    g.add_argument(
         "--bump-strength",
         type=finite,
         metavar="S",

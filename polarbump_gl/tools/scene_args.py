@@ -33,6 +33,7 @@ def scene_from_args(args):
             height_map=height_map,
             bump_strength=bump,
             bump_kind=getattr(args, "bump_kind", None),
+            smooth_normals=getattr(args, "smooth_normals", False),
         )
     light, cam = scene.light, scene.camera
     for key in ("kd", "ks", "shininess"):
