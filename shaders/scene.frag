@@ -4,12 +4,14 @@
 // by a METHOD_* define (chunks/tangent_space_pars.glsl).
 // Flags: HAS_<ATTRIBUTE> (a per-vertex attribute from attributes.py, e.g. HAS_TANGENT),
 // NO_NORMAL_MAP, HAS_BASE_MAP (base-colour texture), WRITE_TANGENT_LIGHT (second output:
-// L'' for the angular-error report), DOUBLE_SIDED (glTF doubleSided: a back face is shaded
+// L'' for the angular-error report), ALPHA_MASK and HAS_ALPHA_MAP (glTF alphaMode MASK,
+// chunks/alpha_mask_pars.glsl), DOUBLE_SIDED (glTF doubleSided: a back face is shaded
 // with N, T and B negated; negating the whole vec4 tangent negates B = w cross(N, T) too).
 
 #include "chunks/normal_map_pars.glsl"
 #include "chunks/blinn_phong_pars.glsl"
 #include "chunks/tangent_space_pars.glsl"
+#include "chunks/alpha_mask_pars.glsl"
 
 in vec3 v_position;
 in vec3 v_normal;
@@ -61,6 +63,11 @@ layout(location = 1) out vec4 f_light_t;
 #endif
 
 void main() {
+#ifdef ALPHA_MASK
+    if (alpha_masked(v_uv)) {
+        discard;
+    }
+#endif
     float face = 1.0;
 #ifdef DOUBLE_SIDED
     face = gl_FrontFacing ? 1.0 : -1.0;
@@ -90,7 +97,7 @@ void main() {
     vec3 n_map = sample_normal(u_normal_map, v_uv);
 #endif
 #ifdef HAS_BASE_MAP
-    vec3 base = texture(u_base_map, v_uv).rgb;
+    vec3 base = texture(u_base_map, base_uv(v_uv)).rgb;
 #else
     vec3 base = u_base_color;
 #endif

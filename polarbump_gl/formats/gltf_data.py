@@ -8,7 +8,7 @@ import logging
 import os
 import struct
 import urllib.parse
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -16,14 +16,13 @@ from PIL import Image
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import check_input, check_name, parse_json, read_input
+from polarbump_gl.formats.gltf_texture import alpha_mode, check_extensions, texture_transform
 from polarbump_gl.formats.textures import open_image
 
 log = logging.getLogger("polarbump_gl")
 
 _COMPONENTS = {5120: "<i1", 5121: "<u1", 5122: "<i2", 5123: "<u2", 5125: "<u4", 5126: "<f4"}
 _NCOMP = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4}
-# Quantized attributes are decoded by the generic accessor path, so this one is safe.
-_SUPPORTED_REQUIRED = {"KHR_mesh_quantization"}
 _GLB_JSON, _GLB_BIN = 0x4E4F534A, 0x004E4942
 MAX_ZERO_COUNT = 1 << 24  # elements of an accessor without a bufferView (16,777,216)
 
@@ -38,6 +37,10 @@ class GltfMaterial:
     normal_scale: float
     normal_texcoord: int
     double_sided: bool
+    # KHR_texture_transform of each texture, 3x3 in glTF UV space (gltf_texture.py)
+    base_color_transform: np.ndarray = field(default_factory=lambda: np.eye(3))
+    normal_transform: np.ndarray = field(default_factory=lambda: np.eye(3))
+    alpha_cutoff: float | None = None  # alphaMode MASK's cutoff; None: opaque
 
 
 @dataclass
@@ -66,9 +69,7 @@ class Reader:
         version = str(self.dict_(self.doc.get("asset", {}), "asset").get("version", ""))
         if not version.startswith("2"):
             self.fail(f"glTF asset version {version or '(missing)'!r} is not 2.x")
-        for ext in self.doc.get("extensionsRequired", []):
-            if ext not in _SUPPORTED_REQUIRED:
-                self.fail(f"requires unsupported extension {ext}")
+        check_extensions(self)  # quantized attributes: the generic accessor path decodes them
 
     def fail(self, problem: str):
         raise InputError(self.path, problem)
@@ -269,14 +270,17 @@ class Reader:
             self._images[index] = open_image(raw, f"{self.path} (image {index})")
         return self._images[index]
 
-    def texture_image(self, info: dict | None, what: str) -> tuple[Image.Image | None, int]:
+    def texture_image(self, info: dict | None, what: str) -> tuple[Image.Image | None, int, np.ndarray]:
+        """(image, TEXCOORD set, KHR_texture_transform matrix) of a textureInfo."""
         if info is None:
-            return None, 0
+            return None, 0, np.eye(3)
         info = self.dict_(info, f"{what}Texture")
         tex = self.item("textures", info.get("index"), f"{what} texture")
         if "source" not in tex:
             self.fail(f"texture {info['index']} has no image source (texture extensions are not supported)")
-        return self.image(tex["source"]), self.int_(info.get("texCoord", 0), f"{what}Texture texCoord", 0, 31)
+        matrix, override = texture_transform(self, info, what)
+        tc = self.int_(info.get("texCoord", 0), f"{what}Texture texCoord", 0, 31) if override is None else override
+        return self.image(tex["source"]), tc, matrix
 
     def material(self, index: int | None) -> GltfMaterial:
         if index is None:
@@ -290,16 +294,18 @@ class Reader:
             factor = np.array([self.float_(x, f"material {index} baseColorFactor") for x in raw])
             if factor.min() < 0 or factor.max() > 1e6:
                 self.fail(f"material {index}: baseColorFactor must be in 0 .. 1 (got {factor.tolist()})")
-            base, base_tc = self.texture_image(pbr.get("baseColorTexture"), "baseColor")
+            base, base_tc, base_m = self.texture_image(pbr.get("baseColorTexture"), "baseColor")
             normal_info = mat.get("normalTexture")
-            normal, normal_tc = self.texture_image(normal_info, "normal")
+            normal, normal_tc, normal_m = self.texture_image(normal_info, "normal")
+            name = str(mat.get("name", f"material_{index}"))
+            cutoff = alpha_mode(self, mat, index, name)
             scale = (
                 self.float_(normal_info.get("scale", 1.0), f"material {index} normalTexture scale")
                 if normal_info
                 else 1.0
             )
             self._materials[index] = GltfMaterial(
-                str(mat.get("name", f"material_{index}")),
+                name,
                 factor,
                 base,
                 base_tc,
@@ -307,5 +313,8 @@ class Reader:
                 scale,
                 normal_tc,
                 bool(mat.get("doubleSided", False)),
+                base_m,
+                normal_m,
+                cutoff,
             )
         return self._materials[index]

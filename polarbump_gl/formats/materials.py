@@ -122,6 +122,13 @@ def material_from(
     for key in ("kd", "ks", "shininess"):
         if getattr(src, key) is not None:
             setattr(mat, key, getattr(src, key))
+    mat.base_uv = src.base_uv
+    if src.alpha_cutoff is not None:
+        mat.alpha_cutoff, mat.alpha = src.alpha_cutoff, src.alpha
+        if src.alpha_map is not None:
+            texels = _texels(src.alpha_map, f"{owner} (material {src.name!r}, base colour alpha)")
+            if texels.shape[2] in (2, 4):  # L+A or RGBA: alpha is the last channel, linear
+                mat.alpha_map = np.ascontiguousarray(texels[:, :, -1:], dtype=np.float32)
     return mat
 
 

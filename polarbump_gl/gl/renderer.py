@@ -48,7 +48,26 @@ class Frame:
 
 
 def reads_uv(method: Method, material=None) -> bool:
-    return method.uses_normal_map or (material is not None and material.base_color_map is not None)
+    return method.uses_normal_map or (
+        material is not None and (material.base_color_map is not None or alpha_defines(material) != ())
+    )
+
+
+def alpha_defines(material) -> tuple[str, ...]:
+    """glTF alphaMode MASK's flags (chunks/alpha_mask_pars.glsl), for scene.frag and visibility.frag."""
+    if getattr(material, "alpha_cutoff", None) is None:
+        return ()
+    return ("ALPHA_MASK", "HAS_ALPHA_MAP") if material.alpha_map is not None else ("ALPHA_MASK",)
+
+
+def material_uniforms(material, filter: str = "bilinear") -> dict:
+    """The base colour's uv transform and the alpha test's values (chunks/alpha_mask_pars.glsl)."""
+    values = {"u_base_uv": np.eye(3) if material.base_uv is None else np.asarray(material.base_uv, np.float64)}
+    if material.alpha_cutoff is not None:
+        values["u_alpha"], values["u_alpha_cutoff"] = material.alpha, material.alpha_cutoff
+        if material.alpha_map is not None:
+            values["u_alpha_map"] = TextureInput(material.alpha_map, filter)
+    return values
 
 
 def vertex_layout(method: Method, material=None) -> tuple[str, tuple[str, ...]]:
@@ -67,6 +86,7 @@ def method_defines(method: Method, material, write_light_t: bool = False, scene=
         defines.append("NO_NORMAL_MAP")
     if material.base_color_map is not None:
         defines.append("HAS_BASE_MAP")
+    defines += alpha_defines(material)
     if getattr(material, "double_sided", False):
         defines.append("DOUBLE_SIDED")
     if write_light_t:
@@ -265,6 +285,7 @@ class Renderer:
             values["u_base_map"] = TextureInput(mat.base_color_map, filter)
         else:
             values["u_base_color"] = mat.base_color
+        values.update(material_uniforms(mat, filter))
         if method.uniforms is not None:
             values.update(method.uniforms(scene))
         unit = 0

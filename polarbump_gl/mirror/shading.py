@@ -44,6 +44,25 @@ def sample_normal(texels: np.ndarray, uv: np.ndarray) -> np.ndarray:
     return np.where(len2 > 1e-12, n / np.sqrt(np.where(len2 > 1e-12, len2, 1.0)), [0.0, 0.0, 1.0])
 
 
+# -- alpha_mask_pars.glsl -----------------------------------------------------------
+
+
+def base_uv(matrix: np.ndarray | None, uv: np.ndarray) -> np.ndarray:
+    """base_uv(): the base colour's coordinates from the mesh's uv (None: the same)."""
+    if matrix is None:
+        return uv
+    m = np.asarray(matrix, np.float64)
+    return uv @ m[:2, :2].T + m[:2, 2]
+
+
+def alpha_masked(material, uv: np.ndarray) -> np.ndarray:
+    """alpha_masked(): True where glTF alphaMode MASK discards the fragment."""
+    a = np.full(len(uv), float(material.alpha))
+    if material.alpha_map is not None:
+        a = a * texture_bilinear(material.alpha_map.astype(np.float64), base_uv(material.base_uv, uv))[:, 0]
+    return a < material.alpha_cutoff
+
+
 # -- blinn_phong_pars.glsl --------------------------------------------------------------
 def halfway(l: np.ndarray, v: np.ndarray) -> np.ndarray:
     h = l + v

@@ -21,7 +21,17 @@ from dataclasses import dataclass, replace
 import moderngl
 import numpy as np
 
-from polarbump_gl.gl.renderer import Frame, Renderer, check_size, read_attachment, set_uniforms
+from polarbump_gl.gl.renderer import (
+    FILTERS,
+    Frame,
+    Renderer,
+    alpha_defines,
+    check_size,
+    material_runs,
+    material_uniforms,
+    read_attachment,
+    set_uniforms,
+)
 from polarbump_gl.methods.attributes import ATTRIBUTES
 from polarbump_gl.methods.registry import Method, get_method
 from polarbump_gl.mirror import shading
@@ -49,27 +59,42 @@ class Surface:
 
 
 def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(mask (H, W), triangle id (H, W) int64, barycentrics (H, W, 3) float64), row 0 = top."""
+    """(mask (H, W), triangle id (H, W) int64, barycentrics (H, W, 3) float64), row 0 = top.
+    A material with glTF alphaMode MASK is drawn with the frame's own alpha test
+    (chunks/alpha_mask_pars.glsl), so its discarded pixels show what lies behind, as they do
+    in the frame."""
     size = check_size(size)
     mesh = scene.mesh
     if len(mesh.indices) >= 2**24:
         raise ValueError("the visibility buffer stores ids as float32: at most 2^24 triangles")
     ctx = renderer.ctx
-    prog = renderer.program((), "visibility.vert", "visibility.frag")
-
-    def make():
-        corners = mesh.positions[mesh.indices].reshape(-1, 3).astype(np.float32)
-        vbo = ctx.buffer(corners.tobytes())
-        return ctx.vertex_array(prog, [(vbo, "3f", "in_position")]), vbo  # both, so both are released
-
-    vao, _ = renderer.cached(mesh, ("visibility", id(prog)), make)
     fbo = renderer.target(size, 1)
     fbo.use()
     fbo.clear(-1.0, 0.0, 0.0, 0.0, depth=1.0)
     ctx.enable(moderngl.DEPTH_TEST)
     ctx.disable(moderngl.CULL_FACE)
-    set_uniforms(prog, {"u_view_proj": scene.camera.view_projection(size[0] / size[1], mesh.bounds)})
-    vao.render(moderngl.TRIANGLES)
+    view_proj = scene.camera.view_projection(size[0] / size[1], mesh.bounds)
+    for mat, first, count in material_runs(scene):
+        defines = alpha_defines(mat)
+        prog = renderer.program(defines, "visibility.vert", "visibility.frag")
+
+        def make(prog=prog, masked=bool(defines)):
+            corners = mesh.positions[mesh.indices].reshape(-1, 3).astype(np.float32)
+            if masked:  # each corner's uv beside its position, for the alpha test
+                corners = np.column_stack([corners, mesh.uvs[mesh.indices].reshape(-1, 2).astype(np.float32)])
+            vbo = ctx.buffer(np.ascontiguousarray(corners).tobytes())
+            names = ("in_position", "in_uv") if masked else ("in_position",)
+            return ctx.vertex_array(prog, [(vbo, "3f 2f" if masked else "3f", *names)]), vbo  # both released
+
+        vao, _ = renderer.cached(mesh, ("visibility", id(prog)), make)
+        values = {"u_view_proj": view_proj, **material_uniforms(mat, "bilinear")}
+        if "u_alpha_map" in values:
+            tex = renderer.texture(values["u_alpha_map"].array)
+            tex.filter = FILTERS["bilinear"]
+            tex.use(0)
+            values["u_alpha_map"] = 0
+        set_uniforms(prog, values)
+        vao.render(moderngl.TRIANGLES, vertices=3 * count, first=3 * first)
     px = read_attachment(fbo, 0).astype(np.float64)
     mask = px[:, :, 0] >= 0.0
     tri = np.where(mask, px[:, :, 0], 0).astype(np.int64)
@@ -105,7 +130,7 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
     else:
         n_map = np.broadcast_to([0.0, 0.0, 1.0], n.shape)
     if mat.base_color_map is not None:
-        base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), s.uv)
+        base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), shading.base_uv(mat.base_uv, s.uv))
     else:
         base = np.broadcast_to(np.asarray(mat.base_color, dtype=np.float64), n.shape)
     shade_args = (base, mat.kd, mat.ks, mat.shininess, light.intensity, light.ambient)
