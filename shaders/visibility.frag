@@ -5,6 +5,7 @@
 
 #include "chunks/alpha_mask_pars.glsl"
 
+uniform int u_first_triangle;  // gl_PrimitiveID counts from 0 in each draw (one per material run)
 in vec3 v_bary;
 #ifdef ALPHA_MASK
 in vec2 v_uv;
@@ -17,5 +18,5 @@ void main() {
         discard;
     }
 #endif
-    f_visibility = vec4(float(gl_PrimitiveID), v_bary);
+    f_visibility = vec4(float(gl_PrimitiveID + u_first_triangle), v_bary);
 }

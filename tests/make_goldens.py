@@ -3,7 +3,10 @@
 - tests/goldens/SCENE_METHOD.png: GL frames (160x120, trilinear, sRGB) that the golden test
   compares against, so a change in the GL path shows even when the reference moves with it;
 - tests/goldens/method_bounds.json: the measured error of every method on every scene, the
-  bounds tests/test_reference.py holds each method to, so they cannot grow silently.
+  bounds tests/test_reference.py holds each method to, so they cannot grow silently;
+- tests/goldens/third_party_NAME_tbn.png and third_party_errors.json: the same for the
+  third-party assets in assets/third_party/ (tests/test_third_party.py); --third-party
+  regenerates only these.
 Run it only after a deliberate change, and say why in the commit message.
 """
 
@@ -15,7 +18,7 @@ from PIL import Image
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import METHODS
 
-from . import regress
+from . import regress, third_party
 
 
 def bound_entry(st: dict) -> dict:
@@ -33,9 +36,13 @@ def main(argv=None) -> int:
     ap.add_argument(
         "--methods", help="comma list: only re-measure these methods' bounds and rewrite their goldens (others kept)"
     )
+    ap.add_argument("--third-party", action="store_true", help="only the third-party assets' goldens and errors")
     args = ap.parse_args(argv)
     renderer = Renderer()
     regress.GOLDEN_DIR.mkdir(parents=True, exist_ok=True)
+    third_party_goldens(renderer)
+    if args.third_party:
+        return 0
     chosen = args.methods.split(",") if args.methods else list(METHODS)
     for scene_name, method in regress.GOLDEN_CASES:
         if method in chosen:
@@ -57,6 +64,19 @@ def main(argv=None) -> int:
     regress.BOUNDS_FILE.write_text(json.dumps(bounds, indent=1, sort_keys=True) + "\n")
     print(f"wrote {regress.BOUNDS_FILE}")
     return 0
+
+
+def third_party_goldens(renderer) -> None:
+    errors = {}
+    for name in third_party.ASSETS:
+        path = third_party.golden_path(name)
+        Image.fromarray(third_party.golden_render(renderer, name)).save(path, optimize=True)
+        print(f"wrote {path}")
+        errors[name] = third_party.measure(renderer, name)
+        for method, e in errors[name].items():
+            print(f"{name:22s} {method:22s} method p99 {e['method']['p99_levels']:8.3f} levels")
+    third_party.ERRORS_FILE.write_text(json.dumps(errors, indent=1, sort_keys=True) + "\n")
+    print(f"wrote {third_party.ERRORS_FILE}")
 
 
 if __name__ == "__main__":

@@ -49,7 +49,7 @@ class Frame:
 
 def reads_uv(method: Method, material=None) -> bool:
     return method.uses_normal_map or (
-        material is not None and (material.base_color_map is not None or alpha_defines(material) != ())
+        material is not None and (material.base_color_map is not None or "HAS_ALPHA_MAP" in alpha_defines(material))
     )
 
 

@@ -74,20 +74,23 @@ def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarra
     ctx.enable(moderngl.DEPTH_TEST)
     ctx.disable(moderngl.CULL_FACE)
     view_proj = scene.camera.view_projection(size[0] / size[1], mesh.bounds)
-    for mat, first, count in material_runs(scene):
+    runs = material_runs(scene)
+    if not any(alpha_defines(mat) for mat, _, _ in runs):
+        runs = [(scene.material, 0, len(mesh.indices))]  # nothing masked: one draw
+    for mat, first, count in runs:
         defines = alpha_defines(mat)
         prog = renderer.program(defines, "visibility.vert", "visibility.frag")
 
-        def make(prog=prog, masked=bool(defines)):
+        def make(prog=prog, masked="HAS_ALPHA_MAP" in defines):
             corners = mesh.positions[mesh.indices].reshape(-1, 3).astype(np.float32)
-            if masked:  # each corner's uv beside its position, for the alpha test
+            if masked:  # each corner's uv beside its position, for the alpha map
                 corners = np.column_stack([corners, mesh.uvs[mesh.indices].reshape(-1, 2).astype(np.float32)])
             vbo = ctx.buffer(np.ascontiguousarray(corners).tobytes())
             names = ("in_position", "in_uv") if masked else ("in_position",)
             return ctx.vertex_array(prog, [(vbo, "3f 2f" if masked else "3f", *names)]), vbo  # both released
 
         vao, _ = renderer.cached(mesh, ("visibility", id(prog)), make)
-        values = {"u_view_proj": view_proj, **material_uniforms(mat, "bilinear")}
+        values = {"u_view_proj": view_proj, "u_first_triangle": first, **material_uniforms(mat, "bilinear")}
         if "u_alpha_map" in values:
             tex = renderer.texture(values["u_alpha_map"].array)
             tex.filter = FILTERS["bilinear"]

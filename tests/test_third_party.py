@@ -1,0 +1,67 @@
+"""The third-party assets (assets/third_party/*/SOURCE.md): each one's golden GL frame, and every
+method's error on it against tbn, held to the figures committed in
+tests/goldens/third_party_errors.json (`python -m tests.make_goldens --third-party`)."""
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from polarbump_gl.methods.registry import METHODS
+
+from . import third_party
+
+pytestmark = pytest.mark.gl
+
+ERRORS = third_party.load_errors()
+
+
+def _recorded(name, method):
+    try:
+        return ERRORS[name][method]
+    except KeyError:
+        pytest.fail(f"no committed errors for {name}/{method}: run python -m tests.make_goldens --third-party")
+
+
+# As tests/test_reference.py's margin on its committed bounds: the figures are deterministic on
+# one machine; 10 % plus 0.25 of a level absorbs llvmpipe's float32 differences between CPUs,
+# while a real regression (a level or more) fails.
+def _allowed(recorded: float) -> float:
+    return recorded * 1.10 + 0.25
+
+
+@pytest.fixture(scope="module")
+def measured(renderer):
+    return {name: third_party.measure(renderer, name) for name in third_party.ASSETS}
+
+
+@pytest.mark.parametrize("name", list(third_party.ASSETS))
+def test_golden_frame(renderer, name):
+    golden = np.asarray(Image.open(third_party.golden_path(name)).convert("RGB")).astype(int)
+    got = third_party.golden_render(renderer, name).astype(int)
+    diff = np.abs(got - golden).max(axis=2)
+    # as tests/test_reference.py's golden frames: 1 level is sRGB rounding noise; 2 levels on
+    # 99.9 % of pixels and at most 8 anywhere catch a change in the GL path
+    assert np.mean(diff <= 2) >= 0.999 and diff.max() <= 8, (
+        f"GL frame moved from {third_party.golden_path(name).name} (max {diff.max()} levels); if deliberate, "
+        "regenerate with python -m tests.make_goldens --third-party"
+    )
+
+
+@pytest.mark.parametrize("name", list(third_party.ASSETS))
+@pytest.mark.parametrize("method", list(METHODS))
+def test_method_errors_against_tbn(measured, name, method):
+    got, rec = measured[name][method], _recorded(name, method)
+    # GL against its own float64 mirror: the project's 2/255 on 99.9 % of pixels, except the
+    # nearest-entry sine tables (0.5 %, as tests/test_reference.py explains)
+    need = 0.995 if method.endswith("-nearest") else 0.999
+    assert got["implementation"]["fraction_within_tolerance"] >= need, got
+    assert got["method"]["p99_levels"] <= _allowed(rec["method"]["p99_levels"]), (got, rec)
+    assert got["method"]["mean_levels"] <= _allowed(rec["method"]["mean_levels"]), (got, rec)
+
+
+def test_the_recorded_errors_tell_methods_apart():
+    """The bounds are not vacuous: on the Barrel's baked normal map tbn is its own reference
+    (p99 under a level) while polar, which ignores the file's frames, is tens of levels off."""
+    assert ERRORS["Barrel"]["tbn"]["method"]["p99_levels"] < 1.0
+    assert ERRORS["Barrel"]["tbn-world"]["method"]["p99_levels"] < 1.0
+    assert ERRORS["Barrel"]["polar"]["method"]["p99_levels"] > 50.0
