@@ -14,7 +14,6 @@ from PIL import Image
 from polarbump_gl.builtin.primitives import bump_normals, encode_normals_8bit, plane
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.gltf import write_glb
-from polarbump_gl.formats.gltf_texture import transform_matrix
 from polarbump_gl.formats.image import to_srgb8
 from polarbump_gl.formats.loader import scene_from_file
 from polarbump_gl.geometry.tangents import compute_tangents
@@ -28,6 +27,14 @@ from . import third_party
 pytestmark = pytest.mark.gl
 
 SIZE = (96, 96)
+
+
+def transform_matrix(*args):
+    """gltf_texture.transform_matrix, imported late: on a tree without it, only the tests
+    that use it fail (each test here is a regression test that failed there)."""
+    from polarbump_gl.formats.gltf_texture import transform_matrix
+
+    return transform_matrix(*args)
 
 
 def _png(pixels, mode=None) -> bytes:
@@ -132,9 +139,11 @@ def _transformed(doc, _, rotation=0.7, scale=(1.5, 0.8), offset=(0.2, -0.1), tex
 
 
 def _baked(mesh, rotation=0.7, scale=(1.5, 0.8), offset=(0.2, -0.1)):
-    """The same plane with the transform applied to its UVs in the file (glTF UV space)."""
-    gl_uv = np.column_stack([mesh.uvs[:, 0], 1.0 - mesh.uvs[:, 1], np.ones(len(mesh.uvs))])
-    t = gl_uv @ transform_matrix(offset, rotation, scale).T
+    """The same plane with the transform applied to its UVs in the file (glTF UV space), by
+    the extension's formula written out here: u' = ou + sx (c u) + sy (s v), v' = ov - sx s u + sy c v."""
+    c, s = np.cos(rotation), np.sin(rotation)
+    u, v = mesh.uvs[:, 0] * scale[0], (1.0 - mesh.uvs[:, 1]) * scale[1]
+    t = np.column_stack([offset[0] + c * u + s * v, offset[1] - s * u + c * v])
     return Mesh(mesh.positions, mesh.normals, np.column_stack([t[:, 0], 1.0 - t[:, 1]]), mesh.indices, None, "baked")
 
 
