@@ -3,10 +3,11 @@
 // into tangent space (or, under SHADE_IN_WORLD, the map's normal out to world space) is chosen
 // by a METHOD_* define (chunks/tangent_space_pars.glsl).
 // Flags: HAS_<ATTRIBUTE> (a per-vertex attribute from attributes.py, e.g. HAS_TANGENT),
-// NO_NORMAL_MAP, HAS_BASE_MAP (base-colour texture), WRITE_TANGENT_LIGHT (second output:
-// L'' for the angular-error report), ALPHA_MASK and HAS_ALPHA_MAP (glTF alphaMode MASK,
-// chunks/alpha_mask_pars.glsl), DOUBLE_SIDED (glTF doubleSided: a back face is shaded
-// with N, T and B negated; negating the whole vec4 tangent negates B = w cross(N, T) too).
+// NO_NORMAL_MAP, HAS_BASE_MAP (base-colour texture), BASE_UV (its own coordinates, in_uv_base),
+// WRITE_TANGENT_LIGHT (second output: L'' for the angular-error report), ALPHA_MASK and
+// ALPHA_MAP (glTF alphaMode MASK, chunks/alpha_mask_pars.glsl), DOUBLE_SIDED (glTF
+// doubleSided: a back face is shaded with N, T and B negated; negating the whole vec4
+// tangent negates B = w cross(N, T) too).
 
 #include "chunks/normal_map_pars.glsl"
 #include "chunks/blinn_phong_pars.glsl"
@@ -16,6 +17,9 @@
 in vec3 v_position;
 in vec3 v_normal;
 in vec2 v_uv;
+#ifdef BASE_UV
+in vec2 v_uv_base;  // the base colour's own coordinates (scene.vert)
+#endif
 #if defined(HAS_TANGENT) && !defined(METHOD_TBN_VERTEX)
 in vec4 v_tangent;
 #endif
@@ -63,8 +67,13 @@ layout(location = 1) out vec4 f_light_t;
 #endif
 
 void main() {
+#ifdef BASE_UV
+    vec2 base_uv = v_uv_base;
+#else
+    vec2 base_uv = v_uv;
+#endif
 #ifdef ALPHA_MASK
-    if (alpha_masked(v_uv)) {
+    if (alpha_masked(base_uv)) {
         discard;
     }
 #endif
@@ -97,7 +106,7 @@ void main() {
     vec3 n_map = sample_normal(u_normal_map, v_uv);
 #endif
 #ifdef HAS_BASE_MAP
-    vec3 base = texture(u_base_map, base_uv(v_uv)).rgb;
+    vec3 base = texture(u_base_map, base_uv).rgb;
 #else
     vec3 base = u_base_color;
 #endif

@@ -54,11 +54,19 @@ out vec4 v_angles_lh;
 out vec3 v_position;
 out vec3 v_normal;
 out vec2 v_uv;
+#ifdef BASE_UV
+// the base colour's own coordinates (Mesh.base_uvs: another glTF TEXCOORD set or transform)
+in vec2 in_uv_base;
+out vec2 v_uv_base;
+#endif
 
 void main() {
     v_position = in_position;
     v_normal = in_normal;
     v_uv = in_uv;
+#ifdef BASE_UV
+    v_uv_base = in_uv_base;
+#endif
 #if defined(HAS_TANGENT) && !defined(METHOD_TBN_VERTEX)
     v_tangent = in_tangent;
 #endif

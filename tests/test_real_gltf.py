@@ -169,39 +169,49 @@ def test_texcoord_override_reads_texcoord_1(renderer, tmp_path):
 
     def change(doc, binary):
         _transformed(doc, binary, 0.0, (1.0, 1.0), (0.0, 0.0), tex_coord=1)
-        uv1 = np.column_stack([baked.uvs[:, 0], 1.0 - baked.uvs[:, 1]]).astype("<f4").tobytes()
-        binary.extend(b"\0" * (-len(binary) % 4))
-        doc["bufferViews"].append({"buffer": 0, "byteOffset": len(binary), "byteLength": len(uv1)})
-        binary.extend(uv1)
-        doc["accessors"].append(
-            {"bufferView": len(doc["bufferViews"]) - 1, "componentType": 5126, "count": len(baked.uvs), "type": "VEC2"}
-        )
-        doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_1"] = len(doc["accessors"]) - 1
+        _add_texcoord_1(doc, binary, baked.uvs)
 
     got, _ = _frame(renderer, _glb(tmp_path, "tc1.glb", mesh, change))
     want, _ = _frame(renderer, _glb(tmp_path, "b.glb", baked))
     assert np.abs(got - want).max() <= 1  # the same UVs, the same frame: float32 rounding at most
 
 
-def test_base_colour_transform_differs_from_the_normal_maps(renderer, tmp_path):
-    """The base colour has its own transform (u_base_uv in GLSL, base_uv in the reference):
-    GL equals the float64 reference, and the colours moved."""
+def _add_texcoord_1(doc, binary, uvs):
+    """TEXCOORD_1 = `uvs` (our convention) on the plane's primitive."""
+    raw = np.column_stack([uvs[:, 0], 1.0 - uvs[:, 1]]).astype("<f4").tobytes()
+    binary.extend(b"\0" * (-len(binary) % 4))
+    doc["bufferViews"].append({"buffer": 0, "byteOffset": len(binary), "byteLength": len(raw)})
+    binary.extend(raw)
+    acc = {"bufferView": len(doc["bufferViews"]) - 1, "componentType": 5126, "count": len(uvs), "type": "VEC2"}
+    doc["accessors"].append(acc)
+    doc["meshes"][0]["primitives"][0]["attributes"]["TEXCOORD_1"] = len(doc["accessors"]) - 1
 
-    def change(doc, binary, ext=True):
+
+@pytest.mark.parametrize("how", ["transform", "texCoord 1"])
+def test_base_colour_on_its_own_coordinates(renderer, tmp_path, how):
+    """The base colour under its own transform, or on TEXCOORD_1 while the normal map reads
+    TEXCOORD_0 (Mesh.base_uvs, in_uv_base in GLSL): GL equals the float64 reference, and the
+    colours moved from the plain file's."""
+    mesh = plane(2.0, 4)
+
+    def change(doc, binary, own=True):
         tex = _add_image(doc, binary, BASE_PNG)
         info = {"index": tex}
-        if ext:
+        if own and how == "transform":
             info["extensions"] = {"KHR_texture_transform": {"offset": [0.25, 0.0], "rotation": 0.4}}
             doc["extensionsUsed"] = ["KHR_texture_transform"]
+        elif own:
+            _add_texcoord_1(doc, binary, _baked(mesh).uvs)
+            info["texCoord"] = 1
         doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = info
 
-    path = _glb(tmp_path, "base.glb", plane(2.0, 4), change)
+    path = _glb(tmp_path, "base.glb", mesh, change)
     scene = _view(scene_from_file(path))
-    assert scene.material.base_uv is not None
+    assert scene.mesh.base_uvs is not None
     p = measure_pair(renderer, scene, "tbn", SIZE)
     # as in tests/test_reference.py: 2/255 on 99.9 % of covered pixels
     assert p.implementation["all"]["fraction_within_tolerance"] >= 0.999
-    plain, _ = _frame(renderer, _glb(tmp_path, "plain.glb", plane(2.0, 4), lambda d, b: change(d, b, False)))
+    plain, _ = _frame(renderer, _glb(tmp_path, "plain.glb", mesh, lambda d, b: change(d, b, False)))
     got, _ = _frame(renderer, path)
     assert np.abs(got - plain).max() > 20
 

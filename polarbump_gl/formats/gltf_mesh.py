@@ -18,22 +18,33 @@ from polarbump_gl.vectors import unit_rows
 log = logging.getLogger("polarbump_gl")
 
 
-def _uv_sets(prim, mat, path: Path, where: str) -> tuple[int, np.ndarray]:
-    """(the TEXCOORD set the mesh's uv holds, the KHR_texture_transform applied to it, in glTF
-    UV space): the normal map's, else the base colour's. The base colour reads the same set
-    through its own transform relative to that one (base_uv in load_gltf)."""
-    if mat.normal_image is None:
-        return mat.base_color_texcoord, mat.base_color_transform
-    if mat.base_color_image is not None and mat.normal_texcoord != mat.base_color_texcoord:
-        log.warning(
-            "%s: material %s: baseColorTexture reads TEXCOORD_%d, normalTexture TEXCOORD_%d; both use TEXCOORD_%d here",
-            path,
-            mat.name,
-            mat.base_color_texcoord,
-            mat.normal_texcoord,
-            mat.normal_texcoord,
+def _texcoords(prim, tex_coord: int, matrix: np.ndarray, mat, path: Path, where: str) -> np.ndarray:
+    """TEXCOORD_<tex_coord> (our convention, gltf.py) under a KHR_texture_transform `matrix`
+    (glTF UV space)."""
+    if tex_coord >= len(prim.texcoords):
+        raise InputError(
+            path, f"{where}: material {mat.name!r} reads TEXCOORD_{tex_coord}, which the primitive does not have"
         )
-    return mat.normal_texcoord, mat.normal_transform
+    uv = prim.texcoords[tex_coord]
+    if np.array_equal(matrix, np.eye(3)):
+        return uv
+    ours = in_our_uvs(matrix)
+    return uv @ ours[:2, :2].T + ours[:2, 2]
+
+
+def _uv_sets(prim, mat, path: Path, where: str) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """(uv, its transform in glTF UV space, base_uvs): uv is the normal map's coordinates (the
+    tangent frame follows them), else the base colour's; base_uvs the base colour's where they
+    differ (another TEXCOORD set or another transform), else None."""
+    if mat.normal_image is None and mat.base_color_image is None:
+        return np.zeros((len(prim.positions), 2)), np.eye(3), None  # untextured: nothing follows the UVs
+    own = (mat.normal_texcoord, mat.normal_transform) if mat.normal_image is not None else None
+    base = (mat.base_color_texcoord, mat.base_color_transform) if mat.base_color_image is not None else None
+    first = own or base
+    uv = _texcoords(prim, *first, mat, path, where)
+    if base is None or (base[0] == first[0] and np.array_equal(base[1], first[1])):
+        return uv, first[1], None
+    return uv, first[1], _texcoords(prim, *base, mat, path, where)
 
 
 def transformed_tangents(normals: np.ndarray, tangents: np.ndarray, uv_matrix: np.ndarray) -> np.ndarray:
@@ -55,33 +66,24 @@ def transformed_tangents(normals: np.ndarray, tangents: np.ndarray, uv_matrix: n
 
 def _gltf_part(prim, mat, path: Path, where: str) -> Mesh:
     """One glTF primitive as a Mesh: the normal map's TEXCOORD set as uv, its
-    KHR_texture_transform applied (and to a file's tangents), flat normals if none."""
-    uv_set, matrix = _uv_sets(prim, mat, path, where)
+    KHR_texture_transform applied (and to a file's tangents), the base colour's own set and
+    transform as base_uvs where they differ, flat normals if none."""
+    uv, matrix, base_uv = _uv_sets(prim, mat, path, where)
     pos, idx, tan = prim.positions, prim.indices, prim.tangents
-    ours = in_our_uvs(matrix)
-    if uv_set < len(prim.texcoords):
-        uv = prim.texcoords[uv_set]  # already in our convention (gltf.py)
-        if not np.array_equal(matrix, np.eye(3)):
-            uv = uv @ ours[:2, :2].T + ours[:2, 2]
-    elif mat.normal_image is not None or mat.base_color_image is not None:
-        raise InputError(
-            path, f"{where}: material {mat.name!r} reads TEXCOORD_{uv_set}, which the primitive does not have"
-        )
-    else:
-        uv = np.zeros((len(pos), 2))  # untextured: nothing follows the UVs
     nrm = prim.normals
     if tan is not None and nrm is not None and not np.array_equal(matrix, np.eye(3)):
-        tan = transformed_tangents(unit_rows(nrm)[0], tan, ours)
+        tan = transformed_tangents(unit_rows(nrm)[0], tan, in_our_uvs(matrix))
     if nrm is None:  # glTF: without NORMAL the surface is flat-shaded
         corners = idx.reshape(-1)
         pos, uv = pos[corners], uv[corners]
+        base_uv = None if base_uv is None else base_uv[corners]
         tan = None if tan is None else tan[corners]
         p = pos.reshape(-1, 3, 3)
         face_n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
         length = np.linalg.norm(face_n, axis=1, keepdims=True)
         nrm = np.repeat(face_n / np.where(length > 0, length, 1.0), 3, axis=0)  # zero: Mesh fills in
         idx = np.arange(len(corners)).reshape(-1, 3)
-    return Mesh(pos, nrm, uv, idx, tan, str(path))
+    return Mesh(pos, nrm, uv, idx, tan, str(path), base_uvs=base_uv)
 
 
 def load_gltf(p: Path) -> MeshFile:
@@ -100,7 +102,9 @@ def load_gltf(p: Path) -> MeshFile:
     if any(m.tangents is not None for m in meshes) and not all(m.tangents is not None for m in meshes):
         # merge() keeps tangents only when every part has them: generate the missing ones
         meshes = [
-            m if m.tangents is not None else Mesh(m.positions, m.normals, m.uvs, m.indices, compute_tangents(m), m.name)
+            m
+            if m.tangents is not None
+            else Mesh(m.positions, m.normals, m.uvs, m.indices, compute_tangents(m), m.name, base_uvs=m.base_uvs)
             for m in meshes
         ]
     if len(gl_mats) > 1:
@@ -112,9 +116,6 @@ def load_gltf(p: Path) -> MeshFile:
         src = MaterialSource(
             m.name, m.normal_image, m.normal_scale, None, 1.0, m.base_color_image, base, double_sided=m.double_sided
         )
-        if m.base_color_image is not None and m.normal_image is not None:
-            # the base colour read through its own transform from the normal map's coordinates
-            src.base_uv = in_our_uvs(m.base_color_transform) @ np.linalg.inv(in_our_uvs(m.normal_transform))
         if m.alpha_cutoff is not None:
             src.alpha_cutoff, src.alpha = m.alpha_cutoff, float(m.base_color_factor[3])
             src.alpha_map = m.base_color_image  # its alpha channel, if it has one (materials.py)

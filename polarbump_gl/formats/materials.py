@@ -122,7 +122,6 @@ def material_from(
     for key in ("kd", "ks", "shininess"):
         if getattr(src, key) is not None:
             setattr(mat, key, getattr(src, key))
-    mat.base_uv = src.base_uv
     if src.alpha_cutoff is not None:
         mat.alpha_cutoff, mat.alpha = src.alpha_cutoff, src.alpha
         if src.alpha_map is not None:

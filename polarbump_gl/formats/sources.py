@@ -31,7 +31,6 @@ class MaterialSource:
     shininess: float | None = None
     double_sided: bool = False
     bump_kind: str = "auto"  # what height_map holds: auto (sniffed), height or normal
-    base_uv: np.ndarray | None = None  # 3x3: the mesh's uv -> the base-colour map's (glTF transforms)
     alpha_cutoff: float | None = None  # glTF alphaMode MASK: discard below it; None: opaque
     alpha: float = 1.0  # glTF baseColorFactor's alpha
     alpha_map: object = None  # MASK: the base-colour image (a PIL image) whose alpha is read

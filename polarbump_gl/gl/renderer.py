@@ -47,22 +47,29 @@ class Frame:
         return out
 
 
-def reads_uv(method: Method, material=None) -> bool:
-    return method.uses_normal_map or (
-        material is not None and (material.base_color_map is not None or "HAS_ALPHA_MAP" in alpha_defines(material))
-    )
+def _reads_base_map(material) -> bool:
+    return material is not None and (material.base_color_map is not None or "ALPHA_MAP" in alpha_defines(material))
+
+
+def reads_base_uv(material, mesh) -> bool:
+    """The base colour (or MASK's alpha) reads the mesh's base_uvs (BASE_UV), not its uv."""
+    return mesh is not None and mesh.base_uvs is not None and _reads_base_map(material)
+
+
+def reads_uv(method: Method, material=None, mesh=None) -> bool:
+    return method.uses_normal_map or (_reads_base_map(material) and not reads_base_uv(material, mesh))
 
 
 def alpha_defines(material) -> tuple[str, ...]:
     """glTF alphaMode MASK's flags (chunks/alpha_mask_pars.glsl), for scene.frag and visibility.frag."""
     if getattr(material, "alpha_cutoff", None) is None:
         return ()
-    return ("ALPHA_MASK", "HAS_ALPHA_MAP") if material.alpha_map is not None else ("ALPHA_MASK",)
+    return ("ALPHA_MASK", "ALPHA_MAP") if material.alpha_map is not None else ("ALPHA_MASK",)
 
 
 def material_uniforms(material, filter: str = "bilinear") -> dict:
-    """The base colour's uv transform and the alpha test's values (chunks/alpha_mask_pars.glsl)."""
-    values = {"u_base_uv": np.eye(3) if material.base_uv is None else np.asarray(material.base_uv, np.float64)}
+    """The alpha test's values (chunks/alpha_mask_pars.glsl)."""
+    values = {}
     if material.alpha_cutoff is not None:
         values["u_alpha"], values["u_alpha_cutoff"] = material.alpha, material.alpha_cutoff
         if material.alpha_map is not None:
@@ -70,9 +77,12 @@ def material_uniforms(material, filter: str = "bilinear") -> dict:
     return values
 
 
-def vertex_layout(method: Method, material=None) -> tuple[str, tuple[str, ...]]:
+def vertex_layout(method: Method, material=None, mesh=None) -> tuple[str, tuple[str, ...]]:
     """The buffer format and attribute names a method's program reads: nothing more."""
-    return attributes.layout(method.attributes, reads_uv(method, material))
+    fmt, names = attributes.layout(method.attributes, reads_uv(method, material, mesh))
+    if reads_base_uv(material, mesh):
+        return f"{fmt} 2f", (*names, "in_uv_base")
+    return fmt, names
 
 
 def method_defines(method: Method, material, write_light_t: bool = False, scene=None) -> tuple[str, ...]:
@@ -87,6 +97,8 @@ def method_defines(method: Method, material, write_light_t: bool = False, scene=
     if material.base_color_map is not None:
         defines.append("HAS_BASE_MAP")
     defines += alpha_defines(material)
+    if scene is not None and reads_base_uv(material, scene.mesh):
+        defines.append("BASE_UV")
     if getattr(material, "double_sided", False):
         defines.append("DOUBLE_SIDED")
     if write_light_t:
@@ -120,11 +132,13 @@ def upload_texture(ctx: moderngl.Context, array: np.ndarray, repeat: bool = True
     return tex
 
 
-def interleaved(mesh, names: tuple[str, ...], with_uv: bool = True) -> np.ndarray:
+def interleaved(mesh, names: tuple[str, ...], with_uv: bool = True, with_base_uv: bool = False) -> np.ndarray:
     """(V, k) float32: attributes.vertex_data's buffer, filled column block by column block into
-    one float32 array (no float64 hstack of every column first: half the peak memory)."""
+    one float32 array (no float64 hstack of every column first: half the peak memory);
+    with_base_uv: the mesh's base_uvs last (vertex_layout's in_uv_base)."""
     cols = [mesh.positions, mesh.normals] + ([mesh.uvs] if with_uv else [])
     cols += [attributes.ATTRIBUTES[n].compute(mesh) for n in names]
+    cols += [mesh.base_uvs] if with_base_uv else []
     out = np.empty((len(mesh.positions), sum(c.shape[1] for c in cols)), np.float32)
     at = 0
     for c in cols:
@@ -202,12 +216,12 @@ class Renderer:
 
     def vertex_array(self, scene: Scene, method: Method, prog: moderngl.Program) -> moderngl.VertexArray:
         mesh = scene.mesh
-        fmt, names = vertex_layout(method, scene.material)
-        with_uv = reads_uv(method, scene.material)
+        fmt, names = vertex_layout(method, scene.material, mesh)
+        with_uv, with_base_uv = reads_uv(method, scene.material, mesh), reads_base_uv(scene.material, mesh)
 
         def make_buffers():
             with Stage(f"vertex buffers for {Path(mesh.name).name}"):
-                data = interleaved(mesh, method.attributes, with_uv)
+                data = interleaved(mesh, method.attributes, with_uv, with_base_uv)
                 return self.ctx.buffer(data), self.ctx.buffer(mesh.indices.astype(np.uint32))
 
         def make():

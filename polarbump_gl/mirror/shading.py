@@ -47,19 +47,12 @@ def sample_normal(texels: np.ndarray, uv: np.ndarray) -> np.ndarray:
 # -- alpha_mask_pars.glsl -----------------------------------------------------------
 
 
-def base_uv(matrix: np.ndarray | None, uv: np.ndarray) -> np.ndarray:
-    """base_uv(): the base colour's coordinates from the mesh's uv (None: the same)."""
-    if matrix is None:
-        return uv
-    m = np.asarray(matrix, np.float64)
-    return uv @ m[:2, :2].T + m[:2, 2]
-
-
 def alpha_masked(material, uv: np.ndarray) -> np.ndarray:
-    """alpha_masked(): True where glTF alphaMode MASK discards the fragment."""
+    """alpha_masked(): True where glTF alphaMode MASK discards the fragment (uv: the base
+    colour's coordinates)."""
     a = np.full(len(uv), float(material.alpha))
     if material.alpha_map is not None:
-        a = a * texture_bilinear(material.alpha_map.astype(np.float64), base_uv(material.base_uv, uv))[:, 0]
+        a = a * texture_bilinear(material.alpha_map.astype(np.float64), uv)[:, 0]
     return a < material.alpha_cutoff
 
 

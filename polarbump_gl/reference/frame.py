@@ -50,6 +50,12 @@ class Surface:
     normal: np.ndarray  # (P, 3) normalised interpolated normal (H, W, 3 via .image())
     uv: np.ndarray  # (P, 2)
     attributes: dict  # name -> (P, k) interpolated extra attribute (attributes.py)
+    base_uvs: np.ndarray | None = None  # (P, 2) Mesh.base_uvs interpolated, where the mesh has them
+
+    @property
+    def base_uv(self) -> np.ndarray:
+        """scene.frag's base_uv: the base colour's coordinates."""
+        return self.uv if self.base_uvs is None else self.base_uvs
 
     def image(self, values: np.ndarray, fill=np.nan) -> np.ndarray:
         """Scatter per-pixel rows back into an (H, W, C) image."""
@@ -81,10 +87,11 @@ def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarra
         defines = alpha_defines(mat)
         prog = renderer.program(defines, "visibility.vert", "visibility.frag")
 
-        def make(prog=prog, masked="HAS_ALPHA_MAP" in defines):
+        def make(prog=prog, masked="ALPHA_MAP" in defines):
             corners = mesh.positions[mesh.indices].reshape(-1, 3).astype(np.float32)
             if masked:  # each corner's uv beside its position, for the alpha map
-                corners = np.column_stack([corners, mesh.uvs[mesh.indices].reshape(-1, 2).astype(np.float32)])
+                uv = mesh.uvs if mesh.base_uvs is None else mesh.base_uvs  # the base colour's
+                corners = np.column_stack([corners, uv[mesh.indices].reshape(-1, 2).astype(np.float32)])
             vbo = ctx.buffer(np.ascontiguousarray(corners).tobytes())
             names = ("in_position", "in_uv") if masked else ("in_position",)
             return ctx.vertex_array(prog, [(vbo, "3f 2f" if masked else "3f", *names)]), vbo  # both released
@@ -116,8 +123,9 @@ def visible_surface(renderer: Renderer, scene: Scene, size, attribute_names: tup
         return np.einsum("pk,pkc->pc", bary, attr[corners])
 
     extra = {name: interp(ATTRIBUTES[name].compute(mesh)) for name in attribute_names}
+    base = None if mesh.base_uvs is None else interp(mesh.base_uvs)
     return Surface(
-        mask, tri, bary, interp(mesh.positions), shading.normalize(interp(mesh.normals)), interp(mesh.uvs), extra
+        mask, tri, bary, interp(mesh.positions), shading.normalize(interp(mesh.normals)), interp(mesh.uvs), extra, base
     )
 
 
@@ -133,7 +141,7 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
     else:
         n_map = np.broadcast_to([0.0, 0.0, 1.0], n.shape)
     if mat.base_color_map is not None:
-        base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), shading.base_uv(mat.base_uv, s.uv))
+        base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), s.base_uv)
     else:
         base = np.broadcast_to(np.asarray(mat.base_color, dtype=np.float64), n.shape)
     shade_args = (base, mat.kd, mat.ks, mat.shininess, light.intensity, light.ambient)
@@ -180,6 +188,7 @@ def shade(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.ndar
             normal=s.normal[sel],
             uv=s.uv[sel],
             attributes={k2: v[sel] for k2, v in s.attributes.items()},
+            base_uvs=None if s.base_uvs is None else s.base_uvs[sel],
         )
         if mat.double_sided:
             sub = flip_back_faces(scene, sub)

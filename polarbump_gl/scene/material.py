@@ -14,10 +14,8 @@ class Material:
     is (H, W, 3) float32 linear RGB (already sRGB-decoded) and replaces it.
     double_sided: back faces are shaded with N, T and B flipped (glTF doubleSided);
     otherwise a back face keeps the front's frame (nothing is culled either way).
-    base_uv: 3x3 affine from the mesh's uv to the base-colour map's (glTF KHR_texture_transform
-    of a base colour that differs from the normal map's), None = the same uv.
     alpha_cutoff: glTF alphaMode MASK, a fragment whose alpha (alpha times alpha_map's texel,
-    read with the base colour's uv) is below it is discarded; None = opaque."""
+    read at the base colour's coordinates) is below it is discarded; None = opaque."""
 
     normal_map: np.ndarray | None = None
     kd: float = 0.8
@@ -27,7 +25,6 @@ class Material:
     base_color_map: np.ndarray | None = None
     name: str = "material"
     double_sided: bool = False
-    base_uv: np.ndarray | None = None
     alpha_cutoff: float | None = None
     alpha: float = 1.0
     alpha_map: np.ndarray | None = None  # (H, W, 1) float32 linear alpha, row 0 = top

@@ -23,6 +23,8 @@ class Mesh:
     tangents, when supplied, are (V, 4): xyz unit, w = +-1 with B = w * cross(N, T).
     face_materials, when supplied, is (F,) int: face f is shaded with
     Scene.materials[face_materials[f]]; None means every face uses Scene.material.
+    base_uvs, when supplied, is (V, 2): the base colour's coordinates where they are not uvs
+    (a glTF base colour on another TEXCOORD set, or under its own KHR_texture_transform).
     """
 
     positions: np.ndarray
@@ -32,6 +34,7 @@ class Mesh:
     tangents: np.ndarray | None = None
     name: str = "mesh"
     face_materials: np.ndarray | None = None
+    base_uvs: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.positions = np.asarray(self.positions, dtype=np.float64).reshape(-1, 3)
@@ -51,6 +54,8 @@ class Mesh:
             self.tangents = np.asarray(self.tangents, dtype=np.float64).reshape(-1, 4)
         if self.face_materials is not None:
             self.face_materials = np.asarray(self.face_materials, dtype=np.int64).reshape(-1)
+        if self.base_uvs is not None:
+            self.base_uvs = np.asarray(self.base_uvs, dtype=np.float64).reshape(-1, 2)
         validate(self)
 
     def derived(self, name: str, make: Callable[[Mesh], T]) -> T:
@@ -85,6 +90,7 @@ class Mesh:
             tan,
             self.name,
             None if self.face_materials is None else self.face_materials.copy(),
+            None if self.base_uvs is None else self.base_uvs.copy(),
         )
 
 
@@ -188,10 +194,13 @@ def validate(mesh: Mesh) -> None:
         ("normals", mesh.normals),
         ("UVs", mesh.uvs),
         ("tangents", mesh.tangents),
+        ("base-colour UVs", mesh.base_uvs),
     ):
         if arr is not None and not np.isfinite(arr).all():
             bad = int(np.flatnonzero(~np.isfinite(arr).all(axis=1))[0])
             raise InputError(src, f"NaN or Inf in {label} (first at vertex {bad})")
+    if mesh.base_uvs is not None and len(mesh.base_uvs) != nv:
+        raise InputError(src, f"{len(mesh.base_uvs)} base-colour UVs for {nv} vertices")
     if mesh.tangents is not None and len(mesh.tangents) != nv:
         raise InputError(src, f"{len(mesh.tangents)} tangents for {nv} vertices")
     fm = mesh.face_materials
@@ -204,7 +213,7 @@ def merge(meshes: list[Mesh], name: str) -> Mesh:
     face_materials when any part has them (a part without counts as material 0)."""
     if len(meshes) == 1:
         m = meshes[0]
-        return Mesh(m.positions, m.normals, m.uvs, m.indices, m.tangents, name, m.face_materials)
+        return Mesh(m.positions, m.normals, m.uvs, m.indices, m.tangents, name, m.face_materials, m.base_uvs)
     offsets = np.cumsum([0] + [len(m.positions) for m in meshes[:-1]])
     tangents = None
     if all(m.tangents is not None for m in meshes):
@@ -221,4 +230,7 @@ def merge(meshes: list[Mesh], name: str) -> Mesh:
         else np.concatenate(
             [m.face_materials if m.face_materials is not None else np.zeros(len(m.indices), np.int64) for m in meshes]
         ),
+        None  # base_uvs when any part has them; a part without reads its base colour at its uvs
+        if all(m.base_uvs is None for m in meshes)
+        else np.concatenate([m.uvs if m.base_uvs is None else m.base_uvs for m in meshes]),
     )
