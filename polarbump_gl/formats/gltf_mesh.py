@@ -71,8 +71,6 @@ def _gltf_part(prim, mat, path: Path, where: str) -> Mesh:
     uv, matrix, base_uv = _uv_sets(prim, mat, path, where)
     pos, idx, tan = prim.positions, prim.indices, prim.tangents
     nrm = prim.normals
-    if tan is not None and nrm is not None and not np.array_equal(matrix, np.eye(3)):
-        tan = transformed_tangents(unit_rows(nrm)[0], tan, in_our_uvs(matrix))
     if nrm is None:  # glTF: without NORMAL the surface is flat-shaded
         corners = idx.reshape(-1)
         pos, uv = pos[corners], uv[corners]
@@ -83,6 +81,8 @@ def _gltf_part(prim, mat, path: Path, where: str) -> Mesh:
         length = np.linalg.norm(face_n, axis=1, keepdims=True)
         nrm = np.repeat(face_n / np.where(length > 0, length, 1.0), 3, axis=0)  # zero: Mesh fills in
         idx = np.arange(len(corners)).reshape(-1, 3)
+    if tan is not None and not np.array_equal(matrix, np.eye(3)):
+        tan = transformed_tangents(unit_rows(nrm)[0], tan, in_our_uvs(matrix))
     return Mesh(pos, nrm, uv, idx, tan, str(path), base_uvs=base_uv)
 
 
