@@ -74,15 +74,11 @@ def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarra
     if len(mesh.indices) >= 2**24:
         raise ValueError("the visibility buffer stores ids as float32: at most 2^24 triangles")
     ctx = renderer.ctx
-    fbo = renderer.target(size, 1)
-    fbo.use()
-    fbo.clear(-1.0, 0.0, 0.0, 0.0, depth=1.0)
-    ctx.enable(moderngl.DEPTH_TEST)
-    ctx.disable(moderngl.CULL_FACE)
     view_proj = scene.camera.view_projection(size[0] / size[1], mesh.bounds)
     runs = material_runs(scene)
     if not any(alpha_defines(mat) for mat, _, _ in runs):
         runs = [(scene.material, 0, len(mesh.indices))]  # nothing masked: one draw
+    draws = []  # programs, buffers and textures made first: making them may rebind the framebuffer
     for mat, first, count in runs:
         defines = alpha_defines(mat)
         prog = renderer.program(defines, "visibility.vert", "visibility.frag")
@@ -98,8 +94,15 @@ def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarra
 
         vao, _ = renderer.cached(mesh, ("visibility", id(prog)), make)
         values = {"u_view_proj": view_proj, "u_first_triangle": first, **material_uniforms(mat, "bilinear")}
-        if "u_alpha_map" in values:
-            tex = renderer.texture(values["u_alpha_map"].array)
+        tex = renderer.texture(values["u_alpha_map"].array) if "u_alpha_map" in values else None
+        draws.append((prog, vao, values, tex, first, count))
+    fbo = renderer.target(size, 1)
+    fbo.use()
+    fbo.clear(-1.0, 0.0, 0.0, 0.0, depth=1.0)
+    ctx.enable(moderngl.DEPTH_TEST)
+    ctx.disable(moderngl.CULL_FACE)
+    for prog, vao, values, tex, first, count in draws:
+        if tex is not None:
             tex.filter = FILTERS["bilinear"]
             tex.use(0)
             values["u_alpha_map"] = 0
