@@ -25,21 +25,24 @@ def position_ids(positions: np.ndarray) -> np.ndarray:
 
 def group_normals(positions: np.ndarray, uvs: np.ndarray, faces: np.ndarray, groups: np.ndarray):
     """(positions, uvs, normals, faces): the mesh with its vertices split by normal.
-    groups: (F,) smoothing group per triangle, 0 = flat."""
+    groups: (F,) smoothing group per triangle, 0 = flat. Keys are single int64s, so each
+    grouping is one 1-D sort (np.unique), the fastest of those measured."""
     corners = faces.reshape(-1).astype(np.int64)
     g = np.repeat(np.asarray(groups, np.int64), 3)
     flat = g <= 0
     pos_of = position_ids(positions)[corners]
     # a smooth corner's bucket is its (position, group); a flat corner is a bucket of its own
-    key = np.column_stack([np.where(flat, -1, pos_of), np.where(flat, np.arange(len(corners)), g)])
-    bucket, first = row_groups(key)
+    span = int(g.max(initial=0)) + 1
+    key = np.where(flat, -1 - np.arange(len(corners)), pos_of * span + g)
+    _, first, bucket = np.unique(key, return_index=True, return_inverse=True)
+    bucket = bucket.reshape(-1)
     normals = angle_weighted_normals(positions[corners[first]], bucket.reshape(-1, 3))
-    vert, vfirst = row_groups(np.column_stack([corners, bucket]))
+    _, vfirst, vert = np.unique(corners * len(first) + bucket, return_index=True, return_inverse=True)
     order = np.argsort(vfirst, kind="stable")  # new vertices in order of first use
     rank = np.empty_like(order)
     rank[order] = np.arange(len(order))
     src = corners[vfirst[order]]
-    return positions[src], uvs[src], normals[bucket[vfirst[order]]], rank[vert].reshape(-1, 3)
+    return positions[src], uvs[src], normals[bucket[vfirst[order]]], rank[vert.reshape(-1)].reshape(-1, 3)
 
 
 def smoothing_group(rest: str) -> int:
