@@ -13,8 +13,13 @@ from polarbump_gl.formats import obj_fast
 from polarbump_gl.formats.loader import load_mesh_file, scene_from_file
 from polarbump_gl.formats.obj import write_obj
 from polarbump_gl.formats.textures import decode_normal_map, load_image
-from polarbump_gl.tools import cli
-from polarbump_gl.tools.batch import item_argv, item_parser
+
+try:  # the command line after the tools/ split (cli/); the fallback can go once that is merged
+    from polarbump_gl.cli.batch import item_argv, item_parser
+    from polarbump_gl.cli.main import main as cli_main
+except ImportError:
+    from polarbump_gl.tools.batch import item_argv, item_parser
+    from polarbump_gl.tools.cli import main as cli_main
 
 pytestmark = pytest.mark.gl
 
@@ -24,7 +29,7 @@ TOL = 1e-6
 
 def run(capsys, *argv):
     try:
-        code = cli.main([str(a) for a in argv])
+        code = cli_main([str(a) for a in argv])
     except SystemExit as e:
         code = e.code
     out, err = capsys.readouterr()
