@@ -21,7 +21,17 @@ from dataclasses import dataclass, replace
 import moderngl
 import numpy as np
 
-from polarbump_gl.gl.renderer import Frame, Renderer, check_size, read_attachment, set_uniforms
+from polarbump_gl.gl.renderer import (
+    FILTERS,
+    Frame,
+    Renderer,
+    alpha_defines,
+    check_size,
+    material_runs,
+    material_uniforms,
+    read_attachment,
+    set_uniforms,
+)
 from polarbump_gl.methods.attributes import ATTRIBUTES
 from polarbump_gl.methods.registry import Method, get_method
 from polarbump_gl.mirror import shading
@@ -40,6 +50,12 @@ class Surface:
     normal: np.ndarray  # (P, 3) normalised interpolated normal (H, W, 3 via .image())
     uv: np.ndarray  # (P, 2)
     attributes: dict  # name -> (P, k) interpolated extra attribute (attributes.py)
+    base_uvs: np.ndarray | None = None  # (P, 2) Mesh.base_uvs interpolated, where the mesh has them
+
+    @property
+    def base_uv(self) -> np.ndarray:
+        """scene.frag's base_uv: the base colour's coordinates."""
+        return self.uv if self.base_uvs is None else self.base_uvs
 
     def image(self, values: np.ndarray, fill=np.nan) -> np.ndarray:
         """Scatter per-pixel rows back into an (H, W, C) image."""
@@ -49,27 +65,49 @@ class Surface:
 
 
 def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(mask (H, W), triangle id (H, W) int64, barycentrics (H, W, 3) float64), row 0 = top."""
+    """(mask (H, W), triangle id (H, W) int64, barycentrics (H, W, 3) float64), row 0 = top.
+    A material with glTF alphaMode MASK is drawn with the frame's own alpha test
+    (chunks/alpha_mask_pars.glsl), so its discarded pixels show what lies behind, as they do
+    in the frame."""
     size = check_size(size)
     mesh = scene.mesh
     if len(mesh.indices) >= 2**24:
         raise ValueError("the visibility buffer stores ids as float32: at most 2^24 triangles")
     ctx = renderer.ctx
-    prog = renderer.program((), "visibility.vert", "visibility.frag")
+    view_proj = scene.camera.view_projection(size[0] / size[1], mesh.bounds)
+    runs = material_runs(scene)
+    if not any(alpha_defines(mat) for mat, _, _ in runs):
+        runs = [(scene.material, 0, len(mesh.indices))]  # nothing masked: one draw
+    draws = []  # programs, buffers and textures made first: making them may rebind the framebuffer
+    for mat, first, count in runs:
+        defines = alpha_defines(mat)
+        prog = renderer.program(defines, "visibility.vert", "visibility.frag")
 
-    def make():
-        corners = mesh.positions[mesh.indices].reshape(-1, 3).astype(np.float32)
-        vbo = ctx.buffer(corners.tobytes())
-        return ctx.vertex_array(prog, [(vbo, "3f", "in_position")]), vbo  # both, so both are released
+        def make(prog=prog, masked="ALPHA_MAP" in defines):
+            corners = mesh.positions[mesh.indices].reshape(-1, 3).astype(np.float32)
+            if masked:  # each corner's uv beside its position, for the alpha map
+                uv = mesh.uvs if mesh.base_uvs is None else mesh.base_uvs  # the base colour's
+                corners = np.column_stack([corners, uv[mesh.indices].reshape(-1, 2).astype(np.float32)])
+            vbo = ctx.buffer(np.ascontiguousarray(corners).tobytes())
+            names = ("in_position", "in_uv") if masked else ("in_position",)
+            return ctx.vertex_array(prog, [(vbo, "3f 2f" if masked else "3f", *names)]), vbo  # both released
 
-    vao, _ = renderer.cached(mesh, ("visibility", id(prog)), make)
+        vao, _ = renderer.cached(mesh, ("visibility", id(prog)), make)
+        values = {"u_view_proj": view_proj, "u_first_triangle": first, **material_uniforms(mat, "bilinear")}
+        tex = renderer.texture(values["u_alpha_map"].array) if "u_alpha_map" in values else None
+        draws.append((prog, vao, values, tex, first, count))
     fbo = renderer.target(size, 1)
     fbo.use()
     fbo.clear(-1.0, 0.0, 0.0, 0.0, depth=1.0)
     ctx.enable(moderngl.DEPTH_TEST)
     ctx.disable(moderngl.CULL_FACE)
-    set_uniforms(prog, {"u_view_proj": scene.camera.view_projection(size[0] / size[1], mesh.bounds)})
-    vao.render(moderngl.TRIANGLES)
+    for prog, vao, values, tex, first, count in draws:
+        if tex is not None:
+            tex.filter = FILTERS["bilinear"]
+            tex.use(0)
+            values["u_alpha_map"] = 0
+        set_uniforms(prog, values)
+        vao.render(moderngl.TRIANGLES, vertices=3 * count, first=3 * first)
     px = read_attachment(fbo, 0).astype(np.float64)
     mask = px[:, :, 0] >= 0.0
     tri = np.where(mask, px[:, :, 0], 0).astype(np.int64)
@@ -88,8 +126,9 @@ def visible_surface(renderer: Renderer, scene: Scene, size, attribute_names: tup
         return np.einsum("pk,pkc->pc", bary, attr[corners])
 
     extra = {name: interp(ATTRIBUTES[name].compute(mesh)) for name in attribute_names}
+    base = None if mesh.base_uvs is None else interp(mesh.base_uvs)
     return Surface(
-        mask, tri, bary, interp(mesh.positions), shading.normalize(interp(mesh.normals)), interp(mesh.uvs), extra
+        mask, tri, bary, interp(mesh.positions), shading.normalize(interp(mesh.normals)), interp(mesh.uvs), extra, base
     )
 
 
@@ -105,7 +144,7 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
     else:
         n_map = np.broadcast_to([0.0, 0.0, 1.0], n.shape)
     if mat.base_color_map is not None:
-        base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), s.uv)
+        base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), s.base_uv)
     else:
         base = np.broadcast_to(np.asarray(mat.base_color, dtype=np.float64), n.shape)
     shade_args = (base, mat.kd, mat.ks, mat.shininess, light.intensity, light.ambient)
@@ -152,6 +191,7 @@ def shade(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.ndar
             normal=s.normal[sel],
             uv=s.uv[sel],
             attributes={k2: v[sel] for k2, v in s.attributes.items()},
+            base_uvs=None if s.base_uvs is None else s.base_uvs[sel],
         )
         if mat.double_sided:
             sub = flip_back_faces(scene, sub)
