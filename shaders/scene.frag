@@ -1,43 +1,19 @@
 #version 330 core
 // fragment(): Blinn-Phong with a tangent-space normal map. The method that takes L and H
-// into tangent space (or, under SHADE_IN_WORLD, the map's normal out to world space) is chosen
-// by a METHOD_* define (chunks/tangent_space_pars.glsl).
-// Flags: HAS_<ATTRIBUTE> (a per-vertex attribute from attributes.py, e.g. HAS_TANGENT),
-// NO_NORMAL_MAP, HAS_BASE_MAP (base-colour texture), WRITE_TANGENT_LIGHT (second output:
+// into tangent space (or, under SHADE_IN_WORLD, the map's normal out to world space) is its
+// fragment hook: tangent_space(Fragment) and what goes with it (chunks/tangent_space_pars.glsl).
+// Flags: NO_NORMAL_MAP, HAS_BASE_MAP (base-colour texture), WRITE_TANGENT_LIGHT (second output:
 // L'' for the angular-error report), DOUBLE_SIDED (glTF doubleSided: a back face is shaded
 // with N, T and B negated; negating the whole vec4 tangent negates B = w cross(N, T) too).
 
 #include "chunks/normal_map_pars.glsl"
 #include "chunks/blinn_phong_pars.glsl"
-#include "chunks/tangent_space_pars.glsl"
 
 in vec3 v_position;
 in vec3 v_normal;
 in vec2 v_uv;
-#if defined(HAS_TANGENT) && !defined(METHOD_TBN_VERTEX)
-in vec4 v_tangent;
-#endif
-#ifdef HAS_TWIST
-in vec4 v_twist;       // polar-twist: (cos, sin) of the twist in two charts
-#endif
-#ifdef HAS_HANDEDNESS
-in float v_handedness; // and w
-#endif
-#ifdef HAS_PACKED_TWIST
-#ifdef POLAR_ONE_CHART
-in vec2 v_polar_twist;  // polar-world: (cos, sin) of the twist on its one chart
-#else
-in vec4 v_polar_twist;  // polar-world: (cos, sin) of the twist on two charts
-#endif
-#endif
-#ifdef METHOD_TBN_VERTEX
-in vec3 v_light_t;      // tbn-vertex: L and H in tangent space, per vertex
-in vec3 v_half_t;
-#endif
-#ifdef METHOD_POLAR_VERTEX
-in vec2 v_angles_n;    // polar-vertex: alpha_N, beta_N
-in vec4 v_angles_lh;   // xy: alpha_L, beta_L; zw: alpha_H, beta_H
-#endif
+
+#include "chunks/tangent_space_pars.glsl"
 
 uniform vec3 u_eye;
 uniform vec3 u_light_dir;       // unit, towards the light
@@ -68,22 +44,7 @@ void main() {
     vec3 n = face * normalize(v_normal);
     vec3 l = u_light_dir;
     vec3 h = halfway(l, normalize(u_eye - v_position));
-    // each method's tangent_space() takes exactly the inputs it uses
-#if defined(METHOD_TBN_VERTEX)
-    TangentSpace ts = tangent_space(face * v_light_t, face * v_half_t);  // T, B, N all negate
-#elif defined(HAS_TANGENT)
-    TangentSpace ts = tangent_space(n, face * v_tangent);
-#elif defined(HAS_TWIST)
-    TangentSpace ts = tangent_space(n, v_twist, v_handedness);
-#elif defined(HAS_PACKED_TWIST)
-    TangentSpace ts = tangent_space(n, v_polar_twist);
-#elif defined(METHOD_TBN_DERIV)
-    TangentSpace ts = tangent_space(n, v_position, v_uv);
-#elif defined(METHOD_POLAR_VERTEX)
-    TangentSpace ts = tangent_space(v_angles_n, v_angles_lh);
-#else
-    TangentSpace ts = tangent_space(n);
-#endif
+    TangentSpace ts = tangent_space(Fragment(n, face, v_position, v_uv));
 #ifdef NO_NORMAL_MAP
     vec3 n_map = vec3(0.0, 0.0, 1.0);
 #else

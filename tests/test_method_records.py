@@ -20,25 +20,39 @@ from polarbump_gl.scene.material import Material
 
 from . import regress
 
-DISPATCH = "chunks/tangent_space_pars.glsl"
+DISPATCH = "chunks/tangent_space_pars.glsl"  # the fragment hooks
+VERTEX_HOOKS = "chunks/method_vertex_pars.glsl"
+HOSTS = ("scene.vert", "scene.frag")  # method-blind: a flat list of includes and the shared lighting
 INLINE = "tangent_space_pars.glsl"  # a method whose few lines live in its dispatch branch
-STAGE_FILES = ("scene.vert", "scene.frag", "chunks/method_vertex_pars.glsl", DISPATCH)
-_BRANCH = re.compile(r"^#(?:el)?if defined\((METHOD_\w+)\)\s*$", re.M)
+STAGE_FILES = (*HOSTS, VERTEX_HOOKS, DISPATCH)
+_BRANCH = re.compile(r"^#(?:el)?if (defined\(METHOD_\w+\)(?: \|\| defined\(METHOD_\w+\))*)\s*$", re.M)
 
 
 def _text(name: str) -> str:
     return (shaders.shader_dir() / name).read_text()
 
 
-def dispatch_branches() -> dict[str, str]:
-    """METHOD_* define -> the text of its #if/#elif branch in the dispatch."""
-    text = _text(DISPATCH)
-    text = text[: text.index("#else\n#error")]
+def hook_branches(name: str) -> dict[str, str]:
+    """METHOD_* define -> the text of its #if/#elif branch in the dispatch file `name` (a branch
+    shared by several defines, `#if defined(A) || defined(B)`, is each one's)."""
+    text = _text(name)
+    text = text[: text.rindex("#else\n")]  # the chain's last #else: no method's branch
     marks = list(_BRANCH.finditer(text))
-    return {
-        m.group(1): text[m.end() : (marks[i + 1].start() if i + 1 < len(marks) else len(text))]
-        for i, m in enumerate(marks)
-    }
+    out = {}
+    for i, m in enumerate(marks):
+        body = text[m.end() : (marks[i + 1].start() if i + 1 < len(marks) else len(text))]
+        for define in re.findall(r"METHOD_\w+", m.group(1)):
+            out[define] = body
+    return out
+
+
+def dispatch_branches() -> dict[str, str]:
+    return hook_branches(DISPATCH)
+
+
+def _declared(storage: str, text: str) -> set[str]:
+    """Names declared `in` or `out` at the start of a line in GLSL text."""
+    return set(re.findall(rf"^{storage} \w+ (\w+);", text, re.M))
 
 
 def record_problems(m: Method) -> list[str]:
@@ -65,12 +79,17 @@ def record_problems(m: Method) -> list[str]:
         problems.append(f"{m.name}: exactly one of the to_tangent and light_to_tangent kernels is needed")
     elif (k.light_to_tangent is not None) != ("#define OWN_LIGHT_TO_TANGENT" in branch):
         problems.append(f"{m.name}: a light_to_tangent kernel goes with OWN_LIGHT_TO_TANGENT in its branch")
-    vert = _text("scene.vert")
+    vertex_hook = hook_branches(VERTEX_HOOKS).get(m.define, "")
     for a in m.attributes:
         if a not in ATTRIBUTES:
             problems.append(f"{m.name}: attribute {a!r} is not in methods/attributes.py")
-        elif not re.search(rf"#ifdef HAS_{a.upper()}\n(?:.*\n)*?in \w+ {ATTRIBUTES[a].glsl_name};", vert):
-            problems.append(f"{m.name}: scene.vert declares no `in {ATTRIBUTES[a].glsl_name}` under HAS_{a.upper()}")
+        elif ATTRIBUTES[a].glsl_name not in _declared("in", vertex_hook):
+            problems.append(
+                f"{m.name}: its vertex hook (shaders/{VERTEX_HOOKS}) declares no `in {ATTRIBUTES[a].glsl_name}`"
+            )
+    missing_varyings = _declared("in", branch) - _declared("out", vertex_hook)
+    if missing_varyings:
+        problems.append(f"{m.name}: its vertex hook writes no {', '.join(sorted(missing_varyings))}")
     all_glsl = "".join(_text(f) for f in STAGE_FILES) + "".join(
         p.read_text() for p in (shaders.shader_dir() / "chunks").glob("*.glsl")
     )
@@ -96,11 +115,18 @@ def test_every_method_define_in_the_shaders_has_a_record():
     named = {d for f in STAGE_FILES for d in re.findall(r"\bMETHOD_[A-Z0-9_]+\b", _text(f))}
     assert named - known == set()
     assert set(dispatch_branches()) == known  # one branch per define, no orphan branch
+    assert set(hook_branches(VERTEX_HOOKS)) <= known
 
 
-def test_every_has_flag_in_the_shaders_is_an_attribute():
-    named = {d for f in STAGE_FILES for d in re.findall(r"\bHAS_([A-Z0-9_]+)\b", _text(f))}
-    assert named - {"BASE_MAP"} == {a.upper() for a in ATTRIBUTES}
+def test_the_host_shaders_name_no_method():
+    """Everything a method needs in either stage is its hooks; the hosts only call them."""
+    for host in HOSTS:
+        assert re.findall(r"METHOD_\w*", _text(host)) == [], host
+
+
+def test_every_attribute_a_vertex_hook_reads_is_declared():
+    glsl_names = {a.glsl_name for a in ATTRIBUTES.values()}
+    assert _declared("in", _text(VERTEX_HOOKS)) == glsl_names
 
 
 def test_the_check_catches_a_missing_part():
@@ -112,6 +138,8 @@ def test_the_check_catches_a_missing_part():
         assert part in got
     no_kernel = replace(tbn, kernels=Kernels(tbn.kernels.tangent_space))
     assert any("exactly one of" in p for p in record_problems(no_kernel))
+    no_input = replace(METHODS["polar"], attributes=("tangent",))  # polar's vertex hook reads no tangent
+    assert any("declares no `in in_tangent`" in p for p in record_problems(no_input))
     world = replace(tbn, flags=("SHADE_IN_WORLD",))
     assert any("normal_to_world" in p for p in record_problems(world))
 

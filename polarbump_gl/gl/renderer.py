@@ -62,7 +62,6 @@ def method_defines(method: Method, material, write_light_t: bool = False, scene=
     defines = list(method.defines)
     if scene is not None and method.scene_flags is not None:
         defines += method.scene_flags(scene)
-    defines += [f"HAS_{name.upper()}" for name in method.attributes]
     if not method.uses_normal_map:
         defines.append("NO_NORMAL_MAP")
     if material.base_color_map is not None:

@@ -1,5 +1,5 @@
-// polar-vertex: the angles of N, L and H are computed per vertex (scene.vert, under the same
-// METHOD_POLAR_VERTEX define) and interpolated; per fragment only sin/cos and eq. 5 remain.
+// polar-vertex: the angles of N, L and H are computed per vertex (its vertex hook in
+// chunks/method_vertex_pars.glsl) and interpolated; per fragment only sin/cos and eq. 5 remain.
 // Interpolated angles are not the angles of the interpolated vectors, and beta jumps by 2pi
 // on a triangle that straddles beta = +-pi (direction -Z): both are this variant's method
 // error, left in on purpose and measured by the benchmark.

@@ -4,6 +4,8 @@ reach the GL code as they are."""
 
 from __future__ import annotations
 
+import re
+
 import moderngl
 import numpy as np
 
@@ -23,6 +25,17 @@ _PROBE_CHUNKS = (
     '#include "chunks/normal_map_pars.glsl"\n#include "chunks/blinn_phong_pars.glsl"\n'
     '#include "chunks/tangent_space_pars.glsl"\n'
 )
+_VARYING = re.compile(r"^in (\w+ \w+;)", re.M)  # a fragment hook's varying: a global here, set per row
+_ZERO_FRAGMENT = "Fragment(n, 1.0, vec3(0.0), vec2(0.0))"  # a front face; no case's method reads position or uv
+# probe_space(...): the method's fragment hook on a probe row, its varyings set from the arguments
+_PROBE_SPACE = {
+    "tbn": f"TangentSpace probe_space(vec3 n, vec4 t) {{ v_tangent = t; return tangent_space({_ZERO_FRAGMENT}); }}",
+    "polar-twist": (
+        "TangentSpace probe_space(vec3 n, vec4 twists, float w) {\n"
+        f"    v_twist = twists; v_handedness = w; return tangent_space({_ZERO_FRAGMENT});\n}}"
+    ),
+}
+_PROBE_SPACE_N = f"TangentSpace probe_space(vec3 n) {{ return tangent_space({_ZERO_FRAGMENT}); }}"
 
 
 def probe(
@@ -30,7 +43,8 @@ def probe(
 ) -> np.ndarray:
     """(P, 4) float32: `expr` (a vec4 GLSL expression over in0, in1, ... (vec4 each)) for
     every row of `inputs` (arrays of P rows, up to 4 columns), compiled with `method`'s
-    defines after the chunks scene.frag includes, and `helper` (GLSL functions) after them.
+    defines after the chunks scene.frag includes, then probe_space(n, ...) (the method's fragment
+    hook on one row) and `helper` (GLSL functions).
     `uniforms`: values for the chunks' uniforms (u_polar_rotation, ...)."""
     m = get_method(method)
     ctx = renderer.ctx
@@ -38,7 +52,8 @@ def probe(
     w = min(n, 4096)
     h = -(-n // w)
     text = "#version 330 core\n" + "".join(f"#define {d}\n" for d in m.defines)
-    text += shaders._INCLUDE.sub(lambda mt: shaders._expand(mt.group(1), ()), _PROBE_CHUNKS) + helper + "\n"
+    chunks = shaders._INCLUDE.sub(lambda mt: shaders._expand(mt.group(1), ()), _PROBE_CHUNKS)
+    text += _VARYING.sub(r"\1", chunks) + _PROBE_SPACE.get(method, _PROBE_SPACE_N) + "\n" + helper + "\n"
     text += "".join(f"uniform sampler2D u_in{k};\n" for k in range(len(inputs)))
     text += "out vec4 f_out;\nvoid main() {\n    ivec2 p = ivec2(gl_FragCoord.xy);\n"
     text += "".join(f"    vec4 in{k} = texelFetch(u_in{k}, p, 0);\n" for k in range(len(inputs)))
@@ -75,7 +90,7 @@ def probe(
 
 
 def probe_to_tangent(renderer, method: str, n, v, mesh: Mesh | None = None, tangent=None) -> np.ndarray:
-    """(P, 3) float32 to_tangent(tangent_space(n, ...), v) in GLSL. polar-safe/-twist use the
+    """(P, 3) float32 to_tangent(probe_space(n, ...), v) in GLSL. polar-safe/-twist use the
     axes of `mesh`; tbn takes `tangent` (P, 4); polar-twist takes the twist of `tangent`."""
     uniforms = {}
     if mesh is not None and method in ("polar-safe", "polar-twist"):
@@ -83,7 +98,7 @@ def probe_to_tangent(renderer, method: str, n, v, mesh: Mesh | None = None, tang
         uniforms = {"u_polar_rotation": ax.rotation, "u_polar_rotation2": ax.rotation2}
     if method == "tbn":
         return probe(
-            renderer, method, "vec4(to_tangent(tangent_space(in0.xyz, in2), in1.xyz), 0.0)", [n, v, tangent], uniforms
+            renderer, method, "vec4(to_tangent(probe_space(in0.xyz, in2), in1.xyz), 0.0)", [n, v, tangent], uniforms
         )[:, :3]
     if method == "polar-twist":
         ax = polar_axis(mesh)
@@ -96,8 +111,8 @@ def probe_to_tangent(renderer, method: str, n, v, mesh: Mesh | None = None, tang
         return probe(
             renderer,
             method,
-            "vec4(to_tangent(tangent_space(in0.xyz, in2, in1.w), in1.xyz), 0.0)",
+            "vec4(to_tangent(probe_space(in0.xyz, in2, in1.w), in1.xyz), 0.0)",
             [n, np.column_stack([v, tangent[:, 3]]), tw],
             uniforms,
         )[:, :3]
-    return probe(renderer, method, "vec4(to_tangent(tangent_space(in0.xyz), in1.xyz), 0.0)", [n, v], uniforms)[:, :3]
+    return probe(renderer, method, "vec4(to_tangent(probe_space(in0.xyz), in1.xyz), 0.0)", [n, v], uniforms)[:, :3]

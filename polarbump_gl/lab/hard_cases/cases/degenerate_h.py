@@ -25,12 +25,12 @@ def case6_degenerate_h(renderer) -> dict:
     ax = polar_axis(assets.uv_sphere(1.0, 16, 8))  # any mesh: polar-safe and -twist need axes
     twists = np.hstack([twist_in_chart(n, tangent, ax.rotation), twist_in_chart(n, tangent, ax.rotation2)])
     spaces = {
-        "tbn": ("tangent_space(in0.xyz, in2)", tangent),
-        "polar-twist": ("tangent_space(in0.xyz, in2, 1.0)", twists),
+        "tbn": ("probe_space(in0.xyz, in2)", tangent),
+        "polar-twist": ("probe_space(in0.xyz, in2, 1.0)", twists),
     }
     out = {"probe": {}}
     for m in ALL_METHODS:
-        space, third = spaces.get(m, ("tangent_space(in0.xyz)", l))
+        space, third = spaces.get(m, ("probe_space(in0.xyz)", l))
         helper = (
             f"vec4 degenerate_h(vec4 in0, vec4 in1, vec4 in2, vec4 in3) {{\n"
             f"    vec3 l = in1.xyz, h = halfway(l, -l), l_t, h_t;  // V = -L\n"
