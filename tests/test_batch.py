@@ -1,17 +1,21 @@
 """render.py --turntable and render.py batch: file names, frame content, resume, workers, and
-
 bad items reported at the end without stopping the batch."""
 
 import json
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
 from PIL import Image
 
 from polarbump_gl.builtin import scenes
-from polarbump_gl.cli import batch
+from polarbump_gl.builtin.primitives import plane
 from polarbump_gl.cli.main import main as cli_main
+from polarbump_gl.cli.turntable import frame_path
 from polarbump_gl.formats.image import to_srgb8
+from polarbump_gl.formats.obj import write_obj
 from polarbump_gl.scene.camera import Camera
 
 from .test_gltf import glb_bytes
@@ -56,8 +60,8 @@ def test_turntable_names_and_frames(renderer, tmp_path, capsys):
 
 
 def test_turntable_pads_to_the_frame_count(tmp_path):
-    assert batch.frame_path(tmp_path / "a.png", 7, 1200).name == "a_0007.png"
-    assert batch.frame_path(tmp_path / "a.png", 7, 12).name == "a_007.png"
+    assert frame_path(tmp_path / "a.png", 7, 1200).name == "a_0007.png"
+    assert frame_path(tmp_path / "a.png", 7, 12).name == "a_007.png"
 
 
 def _bad_inputs(tmp_path):
@@ -95,14 +99,15 @@ def test_batch_renders_good_items_and_reports_bad_ones(renderer, tmp_path, capsy
     failed = [ln for ln in err.splitlines() if "failed:" in ln]
     assert len(failed) == 5
     reasons = {
-        "item 1": ["corrupt.glb", "truncated GLB"],
-        "item 2": ["past.glb", "accessor 0", "past the end"],
-        "item 3": ["texidx.glb", "texture index 5 out of range"],
-        "item 4": ["grey.png", "height map"],  # greyscale refused as a normal map, with the reason
-        "item 5": ["--size", "nonsense"],
+        # numbered as the user counts, from 1 (the plane is item 1), with the item's name or mesh
+        "item 2 (corrupt.glb)": ["truncated GLB"],
+        "item 3 (past.glb)": ["accessor 0", "past the end"],
+        "item 4 (texidx.glb)": ["texture index 5 out of range"],
+        "item 5 (grey)": ["grey.png", "height map"],  # greyscale refused as a normal map, with the reason
+        "item 6 (torus)": ["--size", "nonsense"],
     }
     for key, words in reasons.items():
-        line = next(ln for ln in failed if f"{key} " in ln)
+        line = next(ln for ln in failed if f"failed: {key}: " in ln)
         for w in words:
             assert w in line, (w, line)
     assert "5 of 7 items failed" in err and "Traceback" not in err
@@ -144,7 +149,8 @@ def test_jobs_two_gives_the_same_files(tmp_path, capsys):
 def test_colliding_outputs_and_bad_lists(tmp_path, capsys):
     lst = _write_list(tmp_path, [{"scene": "plane"}, {"scene": "plane", "kd": 0.2}])
     code, _, err = run_cli(capsys, "batch", lst, "--out", tmp_path / "o")
-    assert code == 1 and "item 1" in err and "also written by item 0" in err
+    assert code == 1
+    assert "render.py batch: failed: item 2 (plane): " in err and "also written by item 1 (plane);" in err
     bad = tmp_path / "bad.json"
     bad.write_text("{not json")
     code, _, err = run_cli(capsys, "batch", bad)
@@ -169,7 +175,7 @@ def test_resume_renders_cut_or_wrong_sized_frames_again(tmp_path, capsys):
 
 
 def test_frame_complete_reads_headers_and_chunks(tmp_path):
-    from polarbump_gl.cli.batch_resume import frame_complete
+    from polarbump_gl.cli.batch.resume import frame_complete
 
     Image.new("RGB", (48, 36), (10, 20, 30)).save(tmp_path / "f.png")
     np.save(tmp_path / "f.npy", np.zeros((36, 48, 3), np.float32))
@@ -184,3 +190,20 @@ def test_frame_complete_reads_headers_and_chunks(tmp_path):
     assert not frame_complete(tmp_path / "h.png", None, (48, 36))
     Image.new("L", (48, 36)).save(tmp_path / "grey.png")
     assert not frame_complete(tmp_path / "grey.png", None, (48, 36))  # batch frames are RGB
+
+
+def test_worker_warnings_are_said_once_with_the_prefix(tmp_path):
+    """--jobs 2: both workers build the item's scene and each meets the missing MTL; the driver
+    says the warning once, as `render.py batch: warning: ...`, as the render command would."""
+    write_obj(tmp_path / "m.obj", [plane(2.0, 2)], "missing.mtl", "mat")  # no missing.mtl written
+    lst = _write_list(tmp_path, [{"mesh": "m.obj", "method": "tbn", "size": "32x24", "turntable": 6}])
+    cmd = [sys.executable, "render.py", "batch", str(lst), "--out", str(tmp_path / "o"), "--jobs", "2"]
+    proc = subprocess.run(cmd, cwd=Path(__file__).parents[1], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    lines = [ln for ln in proc.stderr.splitlines() if "material library" in ln]
+    mtl = tmp_path / "missing.mtl"
+    assert lines == [
+        f"render.py batch: warning: {tmp_path / 'm.obj'}: material library {mtl} not found; rendering without it"
+    ]
+    warnings = [ln for ln in proc.stderr.splitlines() if "warning" in ln]
+    assert len(warnings) == len(set(warnings)) and all(w.startswith("render.py batch: warning: ") for w in warnings)

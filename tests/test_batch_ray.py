@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from polarbump_gl.cli import batch_ray
+from polarbump_gl.cli.batch import engine_ray as batch_ray
 from polarbump_gl.cli.main import main as cli_main
 
 pytestmark = pytest.mark.gl
@@ -80,7 +80,7 @@ def test_engine_options_checked_in_one_line(tmp_path, capsys):
 
 
 def test_cluster_bound_from_the_measured_costs():
-    from polarbump_gl.cli.batch_bench import cluster_estimate
+    from polarbump_gl.cli.batch.bench import cluster_estimate
 
     costs = {"encode_s": 0.5, "write_s": 0.001, "ray_s": 0.003, "png_bytes": 250_000}
     est = cluster_estimate({"costs": {"big": costs}}, gpus=16, render_s=0.0, link_bytes_s=1.25e9)
@@ -107,7 +107,7 @@ def test_same_files_as_local_and_a_corrupt_mesh_reported(cluster, tmp_path, caps
     assert "7/7 frames" in err  # the driver's progress: 4 + 1 (the corrupt mesh's, failed) + 2
     failed = [ln for ln in err.splitlines() if "failed:" in ln]
     assert failed == [ln for ln in local[2].splitlines() if "failed:" in ln]  # the same report, word for word
-    assert len(failed) == 1 and "item 1 (corrupt.glb)" in failed[0] and "truncated GLB" in failed[0]
+    assert len(failed) == 1 and "item 2 (corrupt.glb)" in failed[0] and "truncated GLB" in failed[0]
     # the same names and the same bytes: PNGs encoded on the worker, .npy frames too
     want = files(tmp_path / "local")
     assert sorted(want) == sorted(
@@ -153,7 +153,7 @@ def test_a_worker_that_keeps_dying_ends_the_batch(cluster, tmp_path, capsys, mon
     # each of the 2 lives ends in a kill; a kill that lands while the worker is off the rota (being
     # probed after a restart) loses no frame and so is not counted as a death with a frame
     assert 1 <= deaths <= 2, err
-    assert "failed: item 0 (torus): no Ray worker is running (each died 2 times)" in err
+    assert "failed: item 1 (torus): no Ray worker is running (each died 2 times)" in err
     names = sorted(p.name for p in (tmp_path / "ray").iterdir())
     assert len(names) == written and all(n.startswith("torus_tbn_0") for n in names)  # no temporary file
     for n in names:

@@ -99,11 +99,12 @@ _STATE: dict = {}
 
 def _install():
     if "frames" not in _STATE:
-        from polarbump_gl.cli import batch, scene_args
+        from polarbump_gl.cli import scene_args
+        from polarbump_gl.cli.batch import engine_local
 
         fr = _Frames()
         scene_args.Renderer = fr.make
-        batch.Renderer = fr.make
+        engine_local.Renderer = fr.make
         _STATE["frames"] = fr
     return _STATE["frames"]
 

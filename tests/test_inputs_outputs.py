@@ -155,7 +155,7 @@ def _batch(capsys, tmp_path, items):
 def test_batch_item_asking_for_help(capsys, tmp_path):
     code, out, err = _batch(capsys, tmp_path, [{"scene": "torus", "help": True}])
     assert code == 1 and "usage" not in out
-    assert 'failed: item 0 (torus): options: "help" is not a render option an item can set' in err
+    assert 'failed: item 1 (torus): options: "help" is not a render option an item can set' in err
 
 
 def test_batch_negative_xyz_as_list_and_as_text(capsys, tmp_path):

@@ -30,7 +30,7 @@ SUBCOMMANDS = {
     "heightmap": ("polarbump_gl.cli.heightmap", "bake a height map into a tangent-space normal map"),
     "scaling": ("polarbump_gl.cli.scaling", "how each cost grows with the mesh and the map (docs/scaling.md)"),
     "batch-bench": (
-        "polarbump_gl.cli.batch_bench",
+        "polarbump_gl.cli.batch.bench",
         "frames per second of batch, local and Ray engines (docs/batch.md)",
     ),
 }

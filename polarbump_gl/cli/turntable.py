@@ -33,6 +33,14 @@ def frame_path(path: Path, index: int | None, frames: int) -> Path:
     return path.with_name(f"{path.stem}_{index:0{frame_digits(frames)}d}{path.suffix}")
 
 
+def render_frame(renderer, scene, method, size, filter: str, index: int | None = None, frames: int = 1):
+    """One frame, `scene` or its turntable frame `index` of `frames`, drawn with `method`: the
+    render command's turntable and both batch engines render through this."""
+    if index is not None:
+        scene = scene.with_(camera=turntable_camera(scene.camera, index, frames))
+    return renderer.render(scene, method, size, filter)
+
+
 def check_turntable(n) -> int:
     if n is None or not 1 <= int(n) <= 100000:
         raise InputError("--turntable", f"expected a number of frames from 1 to 100000, got {n}")
@@ -58,7 +66,7 @@ def render_turntable(args, scene, methods) -> int:
     progress = Progress(len(jobs), "frames")
     start = time.perf_counter()
     for m, i, png, npy in jobs:
-        frame = renderer.render(scene.with_(camera=turntable_camera(scene.camera, i, n)), m, args.size, args.filter)
+        frame = render_frame(renderer, scene, m, args.size, args.filter, i, n)
         save_frame(frame, png, npy, args.background)
         progress.update()
     for m in methods:

@@ -6,7 +6,7 @@ cluster's throughput is estimated (docs/batch.md).
     python render.py batch-bench --frames 24 --rounds 1 # a quick look
 
 Every configuration renders the same list (the default scene, method polar, a --frames turntable)
-into a fresh folder through batch.run_batch, as `render.py batch` does; the four run interleaved,
+into a fresh folder through batch.core.run_batch, as `render.py batch` does; the four run interleaved,
 forward then reversed in the next round, and each figure is the median over rounds. Ray is
 started once (ray.init, timed); each Ray run starts its own actors (timed: actor process + GL
 context). Per-frame costs are timed in this process, medians over --samples frames: render
@@ -25,8 +25,9 @@ import tempfile
 import time
 from pathlib import Path
 
-from polarbump_gl.cli.batch import run_batch
-from polarbump_gl.cli.batch_ray import RayEngine, encode_png, import_ray
+from polarbump_gl.cli.batch.core import run_batch
+from polarbump_gl.cli.batch.engine_local import LocalEngine
+from polarbump_gl.cli.batch.engine_ray import RayEngine, encode_png, import_ray
 from polarbump_gl.cli.options import build_render_parser, size
 from polarbump_gl.cli.scene_args import scene_from_args
 from polarbump_gl.formats.files import write_atomic
@@ -85,15 +86,15 @@ def ray_round_trip(ray, nbytes: int, calls: int) -> float:
 
 def one_run(engine: str, n: int, lst: Path, out: Path) -> dict:
     with open(os.devnull, "w") as quiet:
-        eng = RayEngine(workers=n, log=quiet) if engine == "ray" else None
+        eng = RayEngine(workers=n, log=quiet) if engine == "ray" else LocalEngine(jobs=n)
         start = time.perf_counter()
-        items, written, _ = run_batch(lst, out, jobs=n, engine=eng, stream=quiet)
+        items, written, _ = run_batch(lst, out, eng, stream=quiet)
         wall = time.perf_counter() - start
     bad = [it.error for it in items if it.error]
     if bad:
         raise RuntimeError(f"{engine} x{n}: {bad[0]}")
     run = {"wall_s": wall, "frames": written}
-    if eng is not None:
+    if isinstance(eng, RayEngine):
         run["startup_s"] = eng.stats.startup_s
         run["workers"] = eng.stats.workers
     return run

@@ -3,9 +3,9 @@ per-item report as the local pool, with the frames rendered by Ray actors.
 
 Who does what, so that workers need nothing from the driver's disk:
 - the driver (the process running render.py batch) reads the inputs: it builds each item's
-  scene once, puts it in Ray's object store, and computes each turntable frame's camera;
+  scene once and puts it in Ray's object store;
 - an actor holds one GL context for its life (num_gpus=1 where the cluster has GPUs, one CPU on
-  llvmpipe), keeps the scenes of its last two items, renders, and encodes the PNG (and .npy);
+  llvmpipe), keeps the scenes of its last two items, renders (the turntable's camera too), and encodes the PNG (and .npy);
 - the driver writes the returned bytes under a temporary name next to the final one and renames
   it (files.write_atomic): one writer per output folder, on its own disk, so a frame under its
   final name is whole, a frame retried after a worker died is written once, and no worker
@@ -30,8 +30,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from PIL import Image
 
+from polarbump_gl.cli.batch.core import Result, SceneCache, describe_error, set_llvmpipe_threads
 from polarbump_gl.cli.scene_args import scene_from_args
-from polarbump_gl.cli.turntable import turntable_camera
+from polarbump_gl.cli.turntable import render_frame
 from polarbump_gl.errors import InputError, PolarbumpError
 from polarbump_gl.formats.files import write_atomic
 from polarbump_gl.formats.image import to_srgb8
@@ -76,11 +77,6 @@ def check_reachable(address: str | None, timeout: float = 5.0) -> None:
         raise InputError("--address", f"cannot reach Ray at {host}:{port} ({err.strerror or err})") from None
 
 
-def describe_error(err: BaseException) -> str:
-    """The one line a failed frame is reported with, as the local engine words it."""
-    return str(err) if isinstance(err, PolarbumpError) else f"{type(err).__name__}: {err}"
-
-
 def encode_png(pixels: np.ndarray) -> bytes:
     buf = io.BytesIO()
     Image.fromarray(pixels).save(buf, format="PNG")  # the bytes formats.image.save_png writes
@@ -99,8 +95,7 @@ class FrameWorker:
     def __init__(self, backend: str = "auto", threads: int | None = None):
         import ray
 
-        if threads and "LP_NUM_THREADS" not in os.environ:
-            os.environ["LP_NUM_THREADS"] = str(threads)  # read by llvmpipe when the context is made
+        set_llvmpipe_threads(threads)
         gpus = ray.get_gpu_ids()
         if gpus and "GLCONTEXT_DEVICE_INDEX" not in os.environ:
             # EGL lists every GPU of the machine whatever CUDA_VISIBLE_DEVICES says; glcontext's EGL
@@ -108,27 +103,21 @@ class FrameWorker:
             # (assuming EGL lists the GPUs in CUDA's order, as NVIDIA's driver does)
             os.environ["GLCONTEXT_DEVICE_INDEX"] = str(int(gpus[0]))
         self.renderer = Renderer(backend=backend)
-        self.scenes: dict = {}
+        self.scenes = SceneCache()
 
     def ready(self) -> tuple[int, str]:
         return os.getpid(), describe(self.renderer.ctx)
 
-    def _scene(self, item: int, boxed: list):
-        if item not in self.scenes:
-            import ray
-
-            if len(self.scenes) >= 2:
-                self.scenes.pop(next(iter(self.scenes)))
-            self.scenes[item] = ray.get(boxed[0])  # boxed, so Ray hands over the ref, not a copy per call
-        return self.scenes[item]
-
     def render(self, job: dict, boxed: list) -> tuple[bytes | None, bytes | None, str | None]:
         """(png, npy or None, None), or (None, None, the reason) when the frame failed."""
+        import ray
+
         try:
-            scene = self._scene(job["item"], boxed)
-            if job["camera"] is not None:
-                scene = scene.with_(camera=job["camera"])
-            frame = self.renderer.render(scene, job["method"], job["size"], job["filter"])
+            # boxed, so Ray hands over the ref, not a copy per call
+            scene = self.scenes.get(job["item"], lambda: ray.get(boxed[0]))
+            frame = render_frame(
+                self.renderer, scene, job["method"], job["size"], job["filter"], job["frame"], job["frames"]
+            )
             png = encode_png(to_srgb8(frame.color, frame.mask, job["background"]))
             npy = encode_npy(frame.with_background(np.nan)) if job["npy"] else None
             return png, npy, None
@@ -147,7 +136,7 @@ class Stats:
 
 
 class RayEngine:
-    """Renders planned batch tasks on Ray; `collect((task, error))` is called once per task."""
+    """Renders planned batch tasks on Ray; `collect(Result)` is called once per task."""
 
     def __init__(self, address=None, workers=None, backend="auto", threads=None, log=None):
         self.address, self.workers, self.backend, self.threads = address, workers, backend, threads
@@ -196,33 +185,24 @@ class RayEngine:
         live, load, start_errors = set(), Counter(), []
         failed_probes = Counter()  # actor -> ready() calls failed in a row since it last answered
         remaining = Counter(t.item for t in tasks)
-        scenes: dict = {}  # item -> (ref in the object store, the scene's camera), or the reason it failed
+        scenes = SceneCache(keep=None)  # item -> its ref in the object store, until its last frame
 
         def finish(task, error):
             remaining[task.item] -= 1
             if remaining[task.item] == 0:
-                scenes.pop(task.item, None)  # drops the driver's ref: Ray frees the scene
-            collect((task, error))
+                scenes.drop(task.item)  # drops the driver's ref: Ray frees the scene
+            collect(Result(task, error))
             self.after_result()
-
-        def scene_for(item):
-            if item not in scenes:
-                try:
-                    scene = scene_from_args(arg_map[item])
-                    scenes[item] = (ray.put(scene), scene.camera)
-                except Exception as err:
-                    scenes[item] = describe_error(err)
-            return scenes[item]
 
         def dispatch(i):
             while load[i] < DEPTH and pending:
                 task, attempt = pending.popleft()
-                scene = scene_for(task.item)
-                if isinstance(scene, str):
-                    finish(task, scene)
-                    continue
-                ref, camera = scene
                 args = arg_map[task.item]
+                try:  # the driver builds each scene once (its warnings are said here, once)
+                    ref = scenes.get(task.item, lambda a=args: ray.put(scene_from_args(a)))
+                except Exception as err:
+                    finish(task, describe_error(err))
+                    continue
                 job = {
                     "item": task.item,
                     "method": task.method,
@@ -230,7 +210,8 @@ class RayEngine:
                     "filter": args.filter,
                     "background": args.background,
                     "npy": task.npy is not None,
-                    "camera": None if task.frame is None else turntable_camera(camera, task.frame, task.frames),
+                    "frame": task.frame,
+                    "frames": task.frames,
                 }
                 inflight[self.actors[i].render.remote(job, [ref])] = (i, task, attempt)
                 load[i] += 1
