@@ -100,8 +100,9 @@ def upload_texture(ctx: moderngl.Context, array: np.ndarray, repeat: bool = True
 
 
 def interleaved(mesh, names: tuple[str, ...], with_uv: bool = True) -> np.ndarray:
-    """(V, k) float32: attributes.vertex_data's buffer, filled column block by column block into
-    one float32 array (no float64 hstack of every column first: half the peak memory)."""
+    """(V, k) float32: position, normal, uv (when read) and the attributes `names`, per vertex in
+    attributes.layout's order, filled column block by column block into one float32 array (no
+    float64 hstack of every column first: half the peak memory)."""
     cols = [mesh.positions, mesh.normals] + ([mesh.uvs] if with_uv else [])
     cols += [attributes.ATTRIBUTES[n].compute(mesh) for n in names]
     out = np.empty((len(mesh.positions), sum(c.shape[1] for c in cols)), np.float32)

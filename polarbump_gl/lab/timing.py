@@ -18,6 +18,7 @@ import gc
 import math
 import statistics
 import time
+from collections.abc import Callable
 
 import moderngl
 
@@ -100,6 +101,27 @@ def calibrate(variants: list[Variant], query=None, target_s: float = TARGET_S) -
     return max(1, min(MAX_REPS, math.ceil(target_s / fastest)))
 
 
+def round_robin(runs: dict[str, Callable[[], object]], rounds: int, after_round=None) -> dict[str, list]:
+    """{name: what runs[name]() returned in each round}: every run once a round, the first one
+    rotating so none always follows the same one, the garbage collector off while timing.
+    after_round(r), if given, is called after round r (from 0)."""
+    got: dict[str, list] = {name: [] for name in runs}
+    names = list(runs)
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        for r in range(rounds):
+            k = r % len(names)
+            for name in names[k:] + names[:k]:
+                got[name].append(runs[name]())
+            if after_round:
+                after_round(r)
+    finally:
+        if was_enabled:
+            gc.enable()
+    return got
+
+
 def time_variants(
     renderer: Renderer,
     scene: Scene,
@@ -123,21 +145,10 @@ def time_variants(
         for v in variants:
             sample(v, 1, query)
     reps = calibrate(variants, query, target_s)
-    samples = {v.method.name: {"wall": [], "submit": [], "gpu": []} for v in variants}
-    was_enabled = gc.isenabled()
-    gc.disable()
-    try:
-        for r in range(frames):
-            k = r % len(variants)
-            for v in variants[k:] + variants[:k]:
-                s = sample(v, reps, query)
-                for key in ("wall", "submit", "gpu"):
-                    samples[v.method.name][key].append(s[key])
-            if progress:
-                progress(f"{scene.name} {size[0]}x{size[1]}: GPU timing round {r + 1}/{frames}")
-    finally:
-        if was_enabled:
-            gc.enable()
+    runs = {v.method.name: (lambda v=v: sample(v, reps, query)) for v in variants}
+    label = f"{scene.name} {size[0]}x{size[1]}: GPU timing round"
+    rounds = round_robin(runs, frames, progress and (lambda r: progress(f"{label} {r + 1}/{frames}")))
+    samples = {name: {key: [s[key] for s in got] for key in ("wall", "submit", "gpu")} for name, got in rounds.items()}
     return {"reps": reps, "samples": samples}
 
 

@@ -41,8 +41,3 @@ def layout(names: tuple[str, ...], with_uv: bool = True) -> tuple[str, tuple[str
     glsl = [g for g, _ in base] + [ATTRIBUTES[n].glsl_name for n in names]
     return " ".join(fmts), tuple(glsl)
 
-
-def vertex_data(mesh: Mesh, names: tuple[str, ...], with_uv: bool = True) -> np.ndarray:
-    cols = [mesh.positions, mesh.normals] + ([mesh.uvs] if with_uv else [])
-    cols += [ATTRIBUTES[n].compute(mesh) for n in names]
-    return np.hstack(cols).astype(np.float32)

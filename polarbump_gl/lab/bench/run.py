@@ -4,7 +4,6 @@ command line in cli.py."""
 
 from __future__ import annotations
 
-import gc
 import os
 import platform
 import statistics
@@ -146,20 +145,8 @@ def time_frames(
         for name in names:
             runs[name]()
     ctx.finish()
-    samples = {name: [] for name in names}
-    was_enabled = gc.isenabled()
-    gc.disable()
-    try:
-        for r in range(frames):
-            k = r % len(names)
-            for name in names[k:] + names[:k]:
-                samples[name].append(runs[name]())
-            if progress:
-                progress(f"{scene.name}: timing round {r + 1}/{frames}")
-    finally:
-        if was_enabled:
-            gc.enable()
-    return samples
+    after_round = progress and (lambda r: progress(f"{scene.name}: timing round {r + 1}/{frames}"))
+    return timing.round_robin(runs, frames, after_round)
 
 
 def _our_frame(renderer: Renderer, scene: Scene, method: Method, size, filter: str) -> float:
