@@ -1,9 +1,9 @@
-"""Property-based fuzz of every input a user can bring (see test_fuzz_contract.py for the
-contract and test_fuzz_strategies.py for the inputs).
+"""Property-based fuzz of every input a user can bring (see tests/fuzz/contract.py for the
+contract and tests/fuzz/strategies.py for the inputs).
 
 The default run tries a few dozen cases per kind (bounded so the whole test command stays
 within its minute or two); `-m slow` runs POLARBUMP_FUZZ_EXAMPLES per kind (default 500), and
-`python -m tests.test_fuzz_contract 10000` is the long counting run.
+`python -m tests.fuzz 10000` is the long counting run.
 """
 
 import os
@@ -11,8 +11,8 @@ import os
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from tests import test_fuzz_strategies as strategies
-from tests.test_fuzz_contract import violations
+from tests.fuzz import strategies
+from tests.fuzz.contract import violations
 
 pytestmark = pytest.mark.gl
 

@@ -10,7 +10,8 @@ every way it broke the contract of the bad-input rule:
 - no temporary file is left and no input file is changed (case["inputs"], default every file;
   a file the case does not read may be replaced by an output named after it).
 
-    python -m tests.test_fuzz_contract 10000     # the long run: counts, signatures, time
+    python -m tests.fuzz 10000              # the long run: counts, signatures, time
+    python -m tests.fuzz 2000 gltf          # one kind of input only (a key of strategies.ALL, or large)
 """
 
 from __future__ import annotations
@@ -220,7 +221,7 @@ def _run_kind(name, strategy, examples, counts, found, first) -> None:
 
 def main(argv=None) -> int:
     """The long run: every strategy, N cases in all, failures counted by signature."""
-    from tests import test_fuzz_strategies as strategies
+    from tests.fuzz import strategies
 
     total = int((argv or sys.argv[1:] or ["10000"])[0])
     only = (argv or sys.argv[1:] or [None, None])[1:2]

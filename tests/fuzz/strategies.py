@@ -18,7 +18,7 @@ import numpy as np
 from hypothesis import strategies as st
 from PIL import Image
 
-from tests.test_fuzz_contract import DIR, FIFO
+from tests.fuzz.contract import DIR, FIFO
 
 SIZE = ["--size", "64x48"]
 NASTY_NUMBERS = [
