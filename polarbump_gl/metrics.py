@@ -66,7 +66,7 @@ def error_stats(gl: Frame, ref: Frame, tolerance: float = TOLERANCE) -> dict:
         raise AssertionError("GL and reference coverage differ; the visibility buffer is broken")
     err = pixel_error(gl, ref)
     edge = silhouette(gl.mask)
-    out = {"covered_pixels": int(gl.mask.sum()), "silhouette_pixels": int(edge.sum())}
+    out: dict[str, object] = {"covered_pixels": int(gl.mask.sum()), "silhouette_pixels": int(edge.sum())}
     for label, sel in (("all", gl.mask), ("interior", gl.mask & ~edge), ("silhouette", edge)):
         e = err[sel]
         if e.size == 0:
@@ -135,7 +135,8 @@ def measure_pair(
     if ref_tbn is None:
         ref_tbn = reference.render(renderer, scene, "tbn", size)
     gl = renderer.render(scene, m, size, "bilinear", write_light_t=True)
-    ref, note = ref_tbn, ""
+    ref: Frame | None = ref_tbn
+    note = ""
     if m.name != "tbn":
         try:
             ref = reference.render(renderer, scene, m, size) if surface is None else shade_frame(scene, m, surface)
@@ -153,12 +154,12 @@ def measure_methods(
     """measure_pair for each method in turn, over one visibility pass and one reference tbn
     frame. A generator, so a caller that keeps only the figures holds one method's frames at a
     time."""
-    methods = [get_method(m) if isinstance(m, str) else m for m in methods]
+    records = [get_method(m) if isinstance(m, str) else m for m in methods]
     tbn = get_method("tbn")
-    names = tuple(dict.fromkeys(a for m in [*methods, tbn] for a in m.attributes))
+    names = tuple(dict.fromkeys(a for m in [*records, tbn] for a in m.attributes))
     surface = reference.visible_surface(renderer, scene, size, names)
     ref_tbn = shade_frame(scene, tbn, surface)
-    for m in methods:
+    for m in records:
         yield measure_pair(renderer, scene, m, size, ref_tbn, surface=surface, **kwargs)
 
 
@@ -170,7 +171,7 @@ def compare_scene(renderer: Renderer, scene: Scene, methods, size) -> tuple[dict
         results[name] = {
             "implementation": p.implementation,
             "method": p.error,
-            "reference_seconds": p.ref.seconds,
+            "reference_seconds": p.ref.seconds if p.ref is not None else None,
         }
         frames[(name, "implementation")] = (p.gl, p.ref)
         frames[(name, "method")] = (p.gl, p.ref_tbn)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.heightmap import height_to_normal
@@ -434,7 +434,7 @@ def test_validation_polar_holds_only_where_the_frames_coincide(figures):
 def test_validation_glb_round_trip(renderer, tmp_path):
     glb, png = make_assets.write_validation_scene(tmp_path)
     loaded = scene_from_file(glb)
-    scene, layout = assets.validation_scene()
+    scene, layout = primitives.validation_scene()
     assert [m.name for m in loaded.materials] == ["hemisphere-map", "plain"]
     assert len(loaded.mesh.indices) == len(scene.mesh.indices) and loaded.mesh.tangents is None
     loaded = loaded.with_(camera=scene.camera, light=scene.light)

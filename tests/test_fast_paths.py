@@ -17,7 +17,7 @@ import polarbump_gl.formats.obj_fast as obj_fast
 import polarbump_gl.formats.png16 as png16
 import polarbump_gl.formats.textures as textures
 import polarbump_gl.geometry.tangents as tangents
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.formats.image import _SRGB8_EDGES, to_srgb8
 from polarbump_gl.formats.loader import load_mesh_file
 from polarbump_gl.geometry import polar_frame, rows
@@ -30,7 +30,7 @@ F32 = 2.0**-24  # float32 rounding of a unit-length component (half an ulp of 1.
 
 
 def _meshes() -> list[Mesh]:
-    quad = assets.plane(1.0, 3)
+    quad = primitives.plane(1.0, 3)
     mirrored = Mesh(quad.positions, quad.normals, np.column_stack([1 - quad.uvs[:, 0], quad.uvs[:, 1]]), quad.indices)
     sliver = Mesh(  # a zero-area face and a collinear-UV face beside a good one
         [[0, 0, 0], [1, 0, 0], [0, 1, 0], [2, 0, 0], [1, 1, 0]],
@@ -39,12 +39,12 @@ def _meshes() -> list[Mesh]:
         [[0, 1, 2], [0, 1, 3], [1, 4, 2]],
     )
     return [
-        assets.uv_sphere(1.0, 48, 24),
-        assets.torus(),
-        assets.dome(1.0, 32, 12),
+        primitives.uv_sphere(1.0, 48, 24),
+        primitives.torus(),
+        primitives.dome(1.0, 32, 12),
         mirrored,
         sliver,
-        *assets.default_meshes(),
+        *primitives.default_meshes(),
     ]
 
 
@@ -202,7 +202,7 @@ def _same(fast, slow):
 
 
 def test_fast_obj_matches_trimesh_on_the_committed_asset(monkeypatch):
-    _same(*_load_both(assets.ASSETS_DIR / "default.obj", monkeypatch))
+    _same(*_load_both(primitives.ASSETS_DIR / "default.obj", monkeypatch))
 
 
 def _write(tmp_path, name, text, mtl=None):

@@ -8,7 +8,7 @@ has a unit roundoff of 6e-8 (so a handful of operations on unit vectors stays be
 import numpy as np
 import pytest
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene, bump_map
 from polarbump_gl.geometry.polar_frame import choose_axis, polar_axis, rotation_to_y
 from polarbump_gl.lab.hard_cases.cases.method_table import axis_report
@@ -266,7 +266,7 @@ def test_polar_twist_on_mirrored_uvs(renderer, case):
 
 
 def test_polar_twist_double_sided_back_faces(renderer):
-    quad = assets.plane(2.0, 8, uv_repeat=(2.0, 2.0)).transformed(assets.rotation((0, 1, 0), 30))
+    quad = primitives.plane(2.0, 8, uv_repeat=(2.0, 2.0)).transformed(primitives.rotation((0, 1, 0), 30))
     sc = make_scene(
         quad,
         (0.4, 0.3, -3.2),
@@ -288,7 +288,7 @@ def test_polar_safe_axis_choice():
     assert abs(ax.axis @ n) < 1e-9 and ax.min_angle_deg == pytest.approx(90.0)
     want = np.array([0.0, 1.0, 0.0]) - n * n[1]
     assert np.allclose(ax.axis, want / np.linalg.norm(want))  # the clear axis nearest +Y
-    sphere = assets.uv_sphere(1.0, 64, 32)
+    sphere = primitives.uv_sphere(1.0, 64, 32)
     a, cos_min = choose_axis(sphere.normals)
     assert np.degrees(np.arccos(cos_min)) > 3.5  # a 64 x 32 sphere's widest gap (cells 5.6 deg)
     assert np.array_equal(choose_axis(sphere.normals)[0], a)  # deterministic

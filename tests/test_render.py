@@ -128,7 +128,7 @@ def test_srgb8_float32_table_equals_the_edges_at_every_edge():
 def test_trilinear_filtering_averages_a_minified_normal_map(renderer):
     """Seen from far away, a map whose texels tilt alternately left and right must average
     towards flat under trilinear mipmapping, while bilinear level 0 aliases."""
-    from polarbump_gl.builtin import primitives as assets
+    from polarbump_gl.builtin import primitives
     from polarbump_gl.scene.camera import Camera
     from polarbump_gl.scene.light import Light
     from polarbump_gl.scene.material import Material
@@ -138,7 +138,7 @@ def test_trilinear_filtering_averages_a_minified_normal_map(renderer):
     nm[..., 0] = x[None, :]
     nm[..., 2] = np.sqrt(1 - 0.36)
     scene = Scene(
-        assets.plane(2.0, 1, uv_repeat=(8.0, 8.0)),
+        primitives.plane(2.0, 1, uv_repeat=(8.0, 8.0)),
         Material(normal_map=nm, ks=0.0, kd=1.0),
         Light(np.array([1.0, 0.0, 1.0]), 1.0, 0.0),
         Camera(np.array([0.0, 0.0, 6.0]), np.zeros(3), (0.0, 1.0, 0.0), 20.0),

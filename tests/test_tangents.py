@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.geometry.tangents import compute_tangents
 from polarbump_gl.scene.mesh import Mesh
 
@@ -16,7 +16,7 @@ def _check_frame(mesh, tan):
 
 
 def test_uv_sphere_tangent_within_1_degree_of_analytic():
-    mesh = assets.uv_sphere(1.0, 64, 32)
+    mesh = primitives.uv_sphere(1.0, 64, 32)
     tan = compute_tangents(mesh)
     _check_frame(mesh, tan)
     beta = np.arctan2(mesh.positions[:, 0], mesh.positions[:, 2])
@@ -28,7 +28,7 @@ def test_uv_sphere_tangent_within_1_degree_of_analytic():
 
 
 def test_mirrored_quad_gets_w_minus_one():
-    quad = assets.plane(1.0, 1)
+    quad = primitives.plane(1.0, 1)
     mirrored = Mesh(quad.positions, quad.normals, np.column_stack([1 - quad.uvs[:, 0], quad.uvs[:, 1]]), quad.indices)
     t_plain, t_mirror = compute_tangents(quad), compute_tangents(mirrored)
     _check_frame(quad, t_plain)
@@ -38,7 +38,7 @@ def test_mirrored_quad_gets_w_minus_one():
 
 
 def test_degenerate_uvs_fall_back_to_a_unit_frame():
-    quad = assets.plane(1.0, 1)
+    quad = primitives.plane(1.0, 1)
     for uvs in (np.zeros((4, 2)), np.column_stack([np.linspace(0, 1, 4), np.linspace(0, 1, 4)])):
         m = Mesh(quad.positions, quad.normals, uvs, quad.indices)
         _check_frame(m, compute_tangents(m))

@@ -4,7 +4,7 @@ a float64 point-in-triangle test at pixel centres with a depth test."""
 import numpy as np
 import pytest
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.reference.frame import visibility_buffer
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.mesh import Mesh
@@ -66,7 +66,7 @@ def _reference_ids(scene, size):
     return ids, bary, edge
 
 
-@pytest.mark.parametrize("make", [_overlap_scene, lambda: Scene(assets.plane(2.0, 3))])
+@pytest.mark.parametrize("make", [_overlap_scene, lambda: Scene(primitives.plane(2.0, 3))])
 def test_visibility_ids_and_barycentrics(renderer, make):
     scene = make()
     size = (64, 48)

@@ -220,6 +220,6 @@ def validation_scene(normal_size: int = 128):
     mesh, layout = validation_meshes()
     bumpy = Material(normal_map=hemisphere_normals(normal_size).astype(np.float32), name="hemisphere-map")
     plain = Material(name="plain")
-    camera = Camera(np.array([0.0, -2.0, 15.0]), np.zeros(3), (0.0, 1.0, 0.0), 11.0)
+    camera = Camera(np.array([0.0, -2.0, 15.0]), np.zeros(3), np.array([0.0, 1.0, 0.0]), 11.0)
     scene = Scene(mesh, bumpy, Light(np.array(VALIDATION_LIGHT)), camera, "validation", extra_materials=(plain,))
     return scene, layout

@@ -138,7 +138,7 @@ def _no_constant(name: str):
     raise ValueError(f"{name} is not a JSON number")
 
 
-def write_atomic(path, write: Callable[[Path], None]) -> Path:
+def write_atomic(path, write: Callable[[Path], object]) -> Path:
     """write(tmp) fills a temporary file next to `path`, which then replaces `path`.
 
     The temporary name is unique, short (it cannot exceed NAME_MAX when the final name does not)

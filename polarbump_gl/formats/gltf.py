@@ -79,7 +79,7 @@ class _SceneReader(Reader):
 
     def walk(self, root: int, parent: np.ndarray, path: set, out: list):
         """Depth first from `root`, without recursion; bounded in depth and node instances."""
-        stack = [(root, parent, ())]
+        stack: list[tuple[int, np.ndarray, tuple[int, ...]]] = [(root, parent, ())]
         while stack:
             index, parent, above = stack.pop()
             node = self.item("nodes", index, "node")

@@ -8,6 +8,7 @@ import logging
 import os
 import struct
 import urllib.parse
+from typing import NoReturn
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -60,7 +61,7 @@ class Reader:
         self.bin_chunk: bytes | None = None
         self.doc = self._parse_container()
         self._buffers: dict[int, bytes] = {}
-        self._images: dict[int, Image.Image] = {}
+        self._images: dict[int, Image.Image | None] = {}
         self._materials: dict[int, GltfMaterial] = {}
         self._accessors: dict[int, np.ndarray] = {}
         version = str(self.dict_(self.doc.get("asset", {}), "asset").get("version", ""))
@@ -70,7 +71,7 @@ class Reader:
             if ext not in _SUPPORTED_REQUIRED:
                 self.fail(f"requires unsupported extension {ext}")
 
-    def fail(self, problem: str):
+    def fail(self, problem: str) -> NoReturn:
         raise InputError(self.path, problem)
 
     def int_(self, value, what: str, lo: int = 0, hi: int = 1 << 53) -> int:
@@ -119,7 +120,8 @@ class Reader:
             self.fail(f"GLB version {version} is not supported (need 2)")
         if length > len(data):
             self.fail(f"truncated GLB: header says {length} bytes, file has {len(data)}")
-        chunks, offset = [], 12
+        chunks: list[tuple[int, bytes]] = []
+        offset = 12
         while offset < length:
             if offset + 8 > length:
                 self.fail(f"truncated GLB chunk header at byte {offset}")

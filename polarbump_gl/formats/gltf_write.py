@@ -42,7 +42,9 @@ def write_glb(path, parts: list, materials: list[dict]) -> Path:
         accessors.append(acc)
         return len(accessors) - 1
 
-    images, textures, mats = [], [], []
+    images: list[dict] = []
+    textures: list[dict] = []
+    mats: list[dict] = []
     for m in materials:
         entry = {
             "name": m.get("name", f"material_{len(mats)}"),

@@ -55,7 +55,7 @@ def parse_texture_statement(rest: str) -> tuple[str, dict]:
     while i < len(toks) and toks[i].group().lower() in options:
         name = toks[i].group().lower()
         n = options[name]
-        args = []
+        args: list[str] = []
         i += 1
         while len(args) < n and i < len(toks) - 1 and (n < 3 or _is_number(toks[i].group())):
             args.append(toks[i].group())

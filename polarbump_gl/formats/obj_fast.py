@@ -266,15 +266,15 @@ def parse_obj(data) -> ObjFile | None:
     # the material of each face: the last usemtl line above it
     mat_of = np.searchsorted(np.asarray(mat_lines, np.int64), fl, side="right") - 1
     names = [None] + mat_names
-    groups = {}
+    groups: dict[str | None, list[int]] = {}
     for m in np.unique(mat_of).tolist():
         groups.setdefault(names[m + 1], []).append(m)
     parts = []
     for name, ms in groups.items():
         sel = np.isin(mat_of, ms) if len(groups) > 1 else slice(None)
-        tri = [None if a is None else _triangles(a[sel], corners) for a in (fv, ft, fn)]
-        new_faces, iv, it, inn = _unmerge(*tri, (len(v), len(vt), 0 if vn is None else len(vn)))
+        tv, tt, tn = (None if a is None else _triangles(a[sel], corners) for a in (fv, ft, fn))
+        new_faces, iv, it, inn = _unmerge(tv, tt, tn, (len(v), len(vt), 0 if vn is None else len(vn)))
         pos, uv = _take(v, iv), _take(vt, it)[:, :2]
-        nrm = _take(vn, inn) if inn is not None else angle_weighted_normals(pos, new_faces)
+        nrm = _take(vn, inn) if vn is not None and inn is not None else angle_weighted_normals(pos, new_faces)
         parts.append(ObjPart(name, pos, uv, nrm, new_faces.astype(np.int64, copy=False), inn is not None))
     return ObjFile(parts, mtllibs, used)

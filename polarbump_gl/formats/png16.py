@@ -121,7 +121,7 @@ def png_header(data: bytes):
 def read_png16(source) -> np.ndarray | None:
     """(H, W, C) uint16 for a non-interlaced 16-bit PNG (a path or its bytes); None for any other
     file. Check png_header's size against a pixel limit first: this allocates what the header says."""
-    data = source if isinstance(source, (bytes, bytearray)) else Path(source).read_bytes()
+    data = bytes(source) if isinstance(source, (bytes, bytearray)) else Path(source).read_bytes()
     head = png_header(data)
     if head is None:
         return None

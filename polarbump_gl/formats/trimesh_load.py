@@ -66,13 +66,14 @@ def _to_mesh(tm, transform, name: str) -> Mesh:
         )
     if not np.isfinite(pos).all():
         raise InputError(name, "NaN or Inf in vertex positions")
+    normals: np.ndarray | None
     if "vertex_normals" in tm._cache:  # from the file
         normals = np.asarray(tm.vertex_normals, dtype=np.float64)
     else:  # trimesh's formula, vectorised: its own falls back to a Python loop without scipy
         normals = angle_weighted_normals(pos, faces)
     if normals.shape != pos.shape:
         normals = None  # the file's normals do not match its vertices: Mesh computes smooth ones
-    mesh = Mesh(pos, normals, uv, faces, None, name)
+    mesh = Mesh(pos, normals, uv, faces, None, name)  # type: ignore[arg-type]  # None: Mesh makes smooth normals
     return mesh if np.allclose(transform, np.eye(4)) else mesh.transformed(transform)
 
 

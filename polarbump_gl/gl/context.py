@@ -93,7 +93,7 @@ def _osmesa() -> moderngl.Context:
     loader = _OSMesa()
     moderngl.init_context(loader=loader)  # returns None in moderngl 5.x; the context is stored
     ctx = moderngl.get_context()
-    ctx._osmesa_loader = loader  # keep the ctypes context alive with the moderngl one
+    ctx._osmesa_loader = loader  # type: ignore[attr-defined]  # keeps the ctypes context alive with the moderngl one
     return ctx
 
 
@@ -107,7 +107,7 @@ def create_context(backend: str = "auto", egl_device: int | None = None) -> mode
     for name in order:
         try:
             ctx = _egl(egl_device) if name == "egl" else _osmesa()
-            ctx.backend_name = name
+            ctx.backend_name = name  # type: ignore[attr-defined]  # ours: which backend made it
             return ctx
         except InputError:  # a bad --egl-device / POLARBUMP_EGL_DEVICE is the user's, not the backend's
             raise

@@ -36,7 +36,7 @@ _SOFTWARE = re.compile(r"llvmpipe|softpipe|swrast|software rasterizer|swiftshade
 
 def is_software_renderer(name: str | None) -> bool:
     """True for a CPU rasteriser's GL_RENDERER string (Mesa llvmpipe / softpipe / swrast...)."""
-    return bool(name) and bool(_SOFTWARE.search(name))
+    return name is not None and _SOFTWARE.search(name) is not None
 
 
 @dataclass(frozen=True)
@@ -166,9 +166,10 @@ def create_egl_context(option: int | None = None, require: int = 330):
     devices = list_devices()
     chosen = choose(devices, index, source)
     with _without(GLCONTEXT_ENV):
-        ctx = moderngl.create_context(standalone=True, backend="egl", require=require, device_index=chosen)
-    ctx.egl_device = chosen
-    ctx.egl_devices = devices
+        # moderngl's stub types **settings as dicts; glcontext takes these two as they are
+        ctx = moderngl.create_context(standalone=True, backend="egl", require=require, device_index=chosen)  # type: ignore[arg-type]
+    ctx.egl_device = chosen  # type: ignore[attr-defined]  # ours, on moderngl's context: which device
+    ctx.egl_devices = devices  # type: ignore[attr-defined]
     return ctx
 
 

@@ -8,8 +8,10 @@ from __future__ import annotations
 
 import time
 import weakref
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, TypeVar
 
 import moderngl
 import numpy as np
@@ -19,7 +21,11 @@ from polarbump_gl.gl.context import create_context
 from polarbump_gl.methods import attributes
 from polarbump_gl.methods.registry import Method, TextureInput, get_method
 from polarbump_gl.progress import Stage
+from polarbump_gl.scene.material import Material
+from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.scene import Scene
+
+T = TypeVar("T")
 
 FILTERS = {
     "trilinear": (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR),
@@ -47,16 +53,18 @@ class Frame:
         return out
 
 
-def reads_uv(method: Method, material=None) -> bool:
+def reads_uv(method: Method, material: Material | None = None) -> bool:
     return method.uses_normal_map or (material is not None and material.base_color_map is not None)
 
 
-def vertex_layout(method: Method, material=None) -> tuple[str, tuple[str, ...]]:
+def vertex_layout(method: Method, material: Material | None = None) -> tuple[str, tuple[str, ...]]:
     """The buffer format and attribute names a method's program reads: nothing more."""
     return attributes.layout(method.attributes, reads_uv(method, material))
 
 
-def method_defines(method: Method, material, write_light_t: bool = False, scene=None) -> tuple[str, ...]:
+def method_defines(
+    method: Method, material: Material, write_light_t: bool = False, scene: Scene | None = None
+) -> tuple[str, ...]:
     """The #define flags of the variant that draws `method` with `material` (on `scene`'s mesh,
     for a method with per-mesh flags; without a scene, its default variant)."""
     defines = list(method.defines)
@@ -73,7 +81,7 @@ def method_defines(method: Method, material, write_light_t: bool = False, scene=
     return tuple(defines)
 
 
-def material_runs(scene: Scene) -> list[tuple[object, int, int]]:
+def material_runs(scene: Scene) -> list[tuple[Material, int, int]]:
     """(material, first face, face count) for each run of faces sharing a material."""
     fm, n = scene.mesh.face_materials, len(scene.mesh.indices)
     mats = scene.materials
@@ -99,7 +107,7 @@ def upload_texture(ctx: moderngl.Context, array: np.ndarray, repeat: bool = True
     return tex
 
 
-def interleaved(mesh, names: tuple[str, ...], with_uv: bool = True) -> np.ndarray:
+def interleaved(mesh: Mesh, names: tuple[str, ...], with_uv: bool = True) -> np.ndarray:
     """(V, k) float32: position, normal, uv (when read) and the attributes `names`, per vertex in
     attributes.layout's order, filled column block by column block into one float32 array (no
     float64 hstack of every column first: half the peak memory)."""
@@ -113,12 +121,12 @@ def interleaved(mesh, names: tuple[str, ...], with_uv: bool = True) -> np.ndarra
     return out
 
 
-def bytes_per_vertex(method: Method, material=None) -> int:
+def bytes_per_vertex(method: Method, material: Material | None = None) -> int:
     fmt, _ = vertex_layout(method, material)
     return sum(int(part[:-1]) * 4 for part in fmt.split())
 
 
-def check_size(size) -> tuple[int, int]:
+def check_size(size: Sequence[int]) -> tuple[int, int]:
     w, h = (int(size[0]), int(size[1]))
     if not (0 < w <= MAX_SIZE and 0 < h <= MAX_SIZE):
         raise ValueError(f"frame size {w}x{h} must be between 1 and {MAX_SIZE} per side")
@@ -126,19 +134,19 @@ def check_size(size) -> tuple[int, int]:
 
 
 class Renderer:
-    def __init__(self, ctx: moderngl.Context | None = None, backend: str = "auto"):
+    def __init__(self, ctx: moderngl.Context | None = None, backend: str = "auto") -> None:
         self.ctx = ctx if ctx is not None else create_context(backend)
-        self._programs: dict[tuple, moderngl.Program] = {}
-        self._resources: dict[tuple, object] = {}  # (id(owner), tag) -> GL object(s)
-        self._orphans: list = []  # GL objects whose owner died; released with our context current
-        self._targets: dict[tuple, moderngl.Framebuffer] = {}
+        self._programs: dict[tuple[str, str, tuple[str, ...]], moderngl.Program] = {}
+        self._resources: dict[tuple[int, object], Any] = {}  # (id(owner), tag) -> GL object(s)
+        self._orphans: list[Any] = []  # GL objects whose owner died; released with our context current
+        self._targets: dict[tuple[tuple[int, int], int], moderngl.Framebuffer] = {}
 
     def make_current(self) -> None:
         """Send GL calls to this renderer's context. Creating another context in the process
         (a second Renderer, render.py run in-process) makes that one current, and moderngl
         never switches back by itself: our cached objects would then be drawn in a context
         that does not own them (garbage frames). Costs ~0.3 us with EGL."""
-        self.ctx.__enter__()
+        self.ctx.__enter__()  # type: ignore[no-untyped-call]  # moderngl's stub leaves it unannotated
 
     # -- cached GL objects -------------------------------------------------------------
     def program(self, defines: tuple[str, ...], vert: str = "scene.vert", frag: str = "scene.frag") -> moderngl.Program:
@@ -150,7 +158,7 @@ class Renderer:
             )
         return self._programs[key]
 
-    def cached(self, owner, tag, make):
+    def cached(self, owner: object, tag: object, make: Callable[[], T]) -> T:
         """make() once per live `owner` (a Mesh or an array) and `tag`. When the owner is garbage
         collected its GL objects are queued and released at the next draw, with this context
         current (a finalizer may run while another context is), so a long batch does not
@@ -159,9 +167,10 @@ class Renderer:
         if key not in self._resources:
             self._resources[key] = make()
             weakref.finalize(owner, self._orphan, key)  # runs before id(owner) can be reused
-        return self._resources[key]
+        made: T = self._resources[key]
+        return made
 
-    def _orphan(self, key) -> None:
+    def _orphan(self, key: tuple[int, object]) -> None:
         if key in self._resources:
             self._orphans.append(self._resources.pop(key))
 
@@ -172,7 +181,7 @@ class Renderer:
     def texture(self, array: np.ndarray, repeat: bool = True) -> moderngl.Texture:
         """(H, W, C) float32, row 0 = top of the image; GL's row 0 is v = 0, the bottom."""
 
-        def make():
+        def make() -> moderngl.Texture:
             with Stage(f"uploading a {array.shape[1]}x{array.shape[0]} map"):
                 tex = upload_texture(self.ctx, array, repeat)
                 tex.build_mipmaps()  # on the GL side: faster than NumPy once its blit is compiled
@@ -185,12 +194,12 @@ class Renderer:
         fmt, names = vertex_layout(method, scene.material)
         with_uv = reads_uv(method, scene.material)
 
-        def make_buffers():
+        def make_buffers() -> tuple[moderngl.Buffer, moderngl.Buffer]:
             with Stage(f"vertex buffers for {Path(mesh.name).name}"):
                 data = interleaved(mesh, method.attributes, with_uv)
                 return self.ctx.buffer(data), self.ctx.buffer(mesh.indices.astype(np.uint32))
 
-        def make():
+        def make() -> moderngl.VertexArray:
             vbo, ibo = self.cached(mesh, ("buffers", fmt), make_buffers)
             # no skip_errors: a buffer input the program does not read is a layout bug, not noise
             return self.ctx.vertex_array(prog, [(vbo, fmt, *names)], index_buffer=ibo, index_element_size=4)
@@ -205,7 +214,7 @@ class Renderer:
             self._targets[key] = self.ctx.framebuffer(color_attachments=colors, depth_attachment=depth)
         return self._targets[key]
 
-    def release_targets(self, keep_size=None) -> None:
+    def release_targets(self, keep_size: tuple[int, int] | None = None) -> None:
         """Release the cached offscreen targets, except those of `keep_size` (a window that
         is resized by hand would otherwise leave one per size behind)."""
         for key in [k for k in self._targets if k[0] != keep_size]:
@@ -245,12 +254,19 @@ class Renderer:
         return fbo
 
     def _draw_faces(
-        self, scene: Scene, method: Method, size, filter: str, write_light_t: bool, first: int, count: int
+        self,
+        scene: Scene,
+        method: Method,
+        size: tuple[int, int],
+        filter: str,
+        write_light_t: bool,
+        first: int,
+        count: int,
     ) -> None:
         """Faces first .. first + count - 1, all shaded with scene.material."""
         mat = scene.material
         prog = self.program(method_defines(method, mat, write_light_t, scene))
-        values = {
+        values: dict[str, object] = {
             "u_view_proj": scene.camera.view_projection(size[0] / size[1], scene.mesh.bounds),
             "u_eye": scene.camera.eye,
             "u_light_dir": scene.light.direction,
@@ -295,7 +311,7 @@ class Renderer:
         return Frame(rgba[:, :, :3].copy(), rgba[:, :, 3] > 0.5, light_t, seconds)
 
 
-def _release(obj) -> None:
+def _release(obj: Any) -> None:
     """A GL object, or a tuple of them; a framebuffer takes its attachments along."""
     for o in obj if isinstance(obj, tuple) else (obj,):
         if isinstance(o, moderngl.Framebuffer):
@@ -311,19 +327,19 @@ def read_attachment(fbo: moderngl.Framebuffer, index: int) -> np.ndarray:
     return np.flipud(np.frombuffer(raw, dtype=np.float32).reshape(h, w, 4))
 
 
-def set_uniforms(prog: moderngl.Program, values: dict) -> None:
+def set_uniforms(prog: moderngl.Program, values: dict[str, Any]) -> None:
     """Set every uniform the program uses, and fail loudly on one left unset.
 
     The compiler drops uniforms a variant does not use, so extra values are skipped;
     a uniform the program has but `values` lacks is a bug in the caller.
     """
-    active = {name for name in prog if isinstance(prog[name], moderngl.Uniform)}
-    missing = active - values.keys()
+    active = {name: u for name in prog if isinstance(u := prog[name], moderngl.Uniform)}
+    missing = active.keys() - values.keys()
     if missing:
         raise RuntimeError(f"uniforms not set: {sorted(missing)}")
-    for name in active:
+    for name, u in active.items():
         v = values[name]
         if isinstance(v, np.ndarray):
-            prog[name].write(np.ascontiguousarray(v.T if v.ndim == 2 else v, dtype=np.float32).tobytes())
+            u.write(np.ascontiguousarray(v.T if v.ndim == 2 else v, dtype=np.float32).tobytes())
         else:
-            prog[name].value = tuple(float(x) for x in v) if isinstance(v, (tuple, list)) else v
+            u.value = tuple(float(x) for x in v) if isinstance(v, (tuple, list)) else v

@@ -2,7 +2,7 @@
 
     python render.py validate [--size 640x170] [--method all] [--images DIR]
 
-Renders the validation scene (assets.validation_scene: quads with a hemisphere normal map in
+Renders the validation scene (primitives.validation_scene: quads with a hemisphere normal map in
 turned and mirrored UV islands, each beside a real dome) with the GL renderer, filter
 bilinear, and compares every pixel in the bump's interior (r < INTERIOR * radius) with the
 analytic hemisphere shading at that point: Blinn-Phong with the exact normal
@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.formats.image import save_png, to_srgb8
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import METHODS
@@ -59,14 +59,14 @@ def analytic_shading(scene, position: np.ndarray, normal: np.ndarray) -> np.ndar
 
 def measure(renderer, methods=None, size=(640, 170), interior: float = INTERIOR) -> list[Figures]:
 
-    scene, layout = assets.validation_scene()
+    scene, layout = primitives.validation_scene()
     surf = visible_surface(renderer, scene, size)
     cell = layout.face_cell[surf.triangle]
     kind = layout.face_kind[surf.triangle]
     centre = np.where((kind == 0)[:, None], layout.quad_centres[cell], layout.dome_centres[cell])
     local = surf.position - centre
     r = np.linalg.norm(local[:, :2], axis=1)
-    big_r = assets.VALIDATION_RADIUS
+    big_r = primitives.VALIDATION_RADIUS
     inside = r < interior * big_r
     exact = np.column_stack([local[:, :2], np.sqrt(np.clip(big_r**2 - r**2, 0.0, None))]) / big_r
     expected = analytic_shading(scene, surf.position, exact)
@@ -118,7 +118,7 @@ def table(figures: list[Figures]) -> str:
 
 def write_images(renderer: Renderer, methods, size: tuple[int, int], folder: Path) -> list[Path]:
     """folder/validation_METHOD.png for each method: the pictures docs/conventions.md shows."""
-    scene, _ = assets.validation_scene()
+    scene, _ = primitives.validation_scene()
     written = []
     for m in methods:
         f = renderer.render(scene, m, size)

@@ -40,4 +40,3 @@ def layout(names: tuple[str, ...], with_uv: bool = True) -> tuple[str, tuple[str
     fmts = [f for _, f in base] + [ATTRIBUTES[n].fmt for n in names]
     glsl = [g for g, _ in base] + [ATTRIBUTES[n].glsl_name for n in names]
     return " ".join(fmts), tuple(glsl)
-

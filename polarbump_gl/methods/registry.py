@@ -17,8 +17,7 @@ import numpy as np
 from polarbump_gl.errors import InputError
 from polarbump_gl.geometry import trig_table
 from polarbump_gl.geometry.polar_frame import polar_axis
-from polarbump_gl.mirror import shading as k
-from polarbump_gl.mirror import shading_world as kw
+from polarbump_gl.mirror import shading, shading_world
 
 
 @dataclass(frozen=True)
@@ -84,11 +83,11 @@ def _polar_axes(scene) -> dict:
 
 
 def _polar_world_flags(scene) -> tuple[str, ...]:
-    return ("POLAR_ONE_CHART",) if kw.polar_world_one_chart(polar_axis(scene.mesh)) else ()
+    return ("POLAR_ONE_CHART",) if shading_world.polar_world_one_chart(polar_axis(scene.mesh)) else ()
 
 
 def _lut(n: int, f: str) -> Method:
-    space, to_tangent = k.polar_lut_space(n, f)
+    space, to_tangent = shading.polar_lut_space(n, f)
     return Method(
         trig_table.variant_name(n, f),
         "METHOD_POLAR_LUT",
@@ -107,7 +106,7 @@ _ALL = [
         "tbn_pars.glsl",
         ("tangent",),
         "classic TBN matrix, the paper's eq. 1 baseline (per-vertex tangents)",
-        Kernels(k.tbn_space, k.tbn_to_tangent),
+        Kernels(shading.tbn_space, shading.tbn_to_tangent),
     ),
     Method(
         "polar",
@@ -115,7 +114,7 @@ _ALL = [
         "polar_pars.glsl",
         (),
         "the paper's eq. 5: polar angles with native trig, no tangent attribute",
-        Kernels(k.polar_space, k.polar_space_to_tangent),
+        Kernels(shading.polar_space, shading.polar_space_to_tangent),
     ),
     Method(
         "polar-stable",
@@ -123,7 +122,7 @@ _ALL = [
         "polar_stable_pars.glsl",
         (),
         "eq. 5 with sin/cos read off N (no asin/atan2): well-conditioned at |y| ~ 1 (hard case 4)",
-        Kernels(k.polar_stable_space, k.polar_stable_space_to_tangent),
+        Kernels(shading.polar_stable_space, shading.polar_stable_space_to_tangent),
     ),
     Method(
         "polar-safe",
@@ -131,7 +130,7 @@ _ALL = [
         "polar_safe_pars.glsl",
         (),
         "polar-stable about a per-mesh axis away from every vertex normal (uniform u_polar_rotation)",
-        Kernels(k.polar_safe_space, k.polar_safe_space_to_tangent),
+        Kernels(shading.polar_safe_space, shading.polar_safe_space_to_tangent),
         uniforms=lambda scene: _polar_rotation(scene),
     ),
     Method(
@@ -140,7 +139,7 @@ _ALL = [
         "polar_twist_pars.glsl",
         ("twist", "handedness"),
         "polar frames (two charts) turned about N per vertex onto the UV frame, w included",
-        Kernels(k.polar_twist_space, k.polar_twist_space_to_tangent),
+        Kernels(shading.polar_twist_space, shading.polar_twist_space_to_tangent),
         uniforms=lambda scene: _polar_rotation(scene, both=True),
     ),
     Method(
@@ -149,7 +148,7 @@ _ALL = [
         "tangent_space_pars.glsl",
         (),
         "floor for lighting: no normal map, the geometric normal",
-        Kernels(k.normal_space, k.flat_to_tangent),
+        Kernels(shading.normal_space, shading.flat_to_tangent),
         uses_normal_map=False,
     ),
     Method(
@@ -159,7 +158,7 @@ _ALL = [
         (),
         "floor for normal mapping: the map's normal used untransformed, "
         "only the horizon test geometric (wrong on purpose)",
-        Kernels(k.normal_space, k.fetch_to_tangent),
+        Kernels(shading.normal_space, shading.fetch_to_tangent),
     ),
     Method(
         "tbn-deriv",
@@ -167,7 +166,7 @@ _ALL = [
         "tbn_deriv_pars.glsl",
         (),
         "TBN from screen-space derivatives (Schueler 2013), no tangent attribute",
-        Kernels(k.cotangent_frame, k.tbn_to_tangent),
+        Kernels(shading.cotangent_frame, shading.tbn_to_tangent),
     ),
     *(_lut(n, f) for n in trig_table.SIZES for f in trig_table.FILTERS),
     Method(
@@ -176,7 +175,7 @@ _ALL = [
         "polar_vertex_pars.glsl",
         (),
         "eq. 5 with the angles of N, L and H computed per vertex and interpolated",
-        Kernels(k.polar_vertex_space, light_to_tangent=k.polar_vertex_light_to_tangent),
+        Kernels(shading.polar_vertex_space, light_to_tangent=shading.polar_vertex_light_to_tangent),
     ),
     Method(
         "tbn-world",
@@ -184,7 +183,7 @@ _ALL = [
         "tbn_world_pars.glsl",
         ("tangent",),
         "the map's normal out to world space, one mat3 product (three.js, Filament, glTF viewer)",
-        Kernels(k.tbn_space, k.tbn_to_tangent, normal_to_world=kw.tbn_to_world),
+        Kernels(shading.tbn_space, shading.tbn_to_tangent, normal_to_world=shading_world.tbn_to_world),
         flags=("SHADE_IN_WORLD",),
     ),
     Method(
@@ -193,7 +192,7 @@ _ALL = [
         "tbn_vertex_pars.glsl",
         ("tangent",),
         "L and H into tangent space per vertex, interpolated, renormalised per fragment",
-        Kernels(kw.tbn_vertex_space, light_to_tangent=kw.tbn_vertex_light_to_tangent),
+        Kernels(shading_world.tbn_vertex_space, light_to_tangent=shading_world.tbn_vertex_light_to_tangent),
     ),
     Method(
         "polar-world",
@@ -202,7 +201,11 @@ _ALL = [
         ("packed_twist",),
         "the map's normal out of the twisted polar frame (two floats per vertex; one chart where "
         "the mesh allows, else two)",
-        Kernels(kw.polar_world_space, kw.polar_world_space_to_tangent, normal_to_world=kw.polar_world_space_to_world),
+        Kernels(
+            shading_world.polar_world_space,
+            shading_world.polar_world_space_to_tangent,
+            normal_to_world=shading_world.polar_world_space_to_world,
+        ),
         flags=("SHADE_IN_WORLD",),
         uniforms=_polar_axes,
         scene_flags=_polar_world_flags,

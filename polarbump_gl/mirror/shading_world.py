@@ -139,9 +139,12 @@ def polar_world_space(s: Any, scene: Any) -> tuple[np.ndarray, ...]:
     mesh = scene.mesh
     axes = polar_axis(mesh)
     one = polar_world_one_chart(axes)
-    frame = None if one else np.column_stack([axes.axis, axes.axis2, np.cross(axes.axis, axes.axis2)])
     stored = packed_twist(mesh).astype(np.float32).astype(np.float64)  # what the buffer holds
-    per_vertex = stored if one else polar_world_vertex(stored, normalize(mesh.normals), frame)
+    if one:
+        per_vertex = stored
+    else:
+        frame = np.column_stack([axes.axis, axes.axis2, np.cross(axes.axis, axes.axis2)])
+        per_vertex = polar_world_vertex(stored, normalize(mesh.normals), frame)
     twists = _interp(s, per_vertex, mesh.indices[s.triangle])
     w = polar_world_handedness(twists)
     if scene.material.double_sided:
@@ -154,8 +157,10 @@ def polar_world_space(s: Any, scene: Any) -> tuple[np.ndarray, ...]:
 
 
 def polar_world_space_to_world(ts: tuple, n_map: np.ndarray) -> np.ndarray:
-    return polar_world_to_world(*ts, n_map)
+    n, axis, axis_n, twist, w = ts
+    return polar_world_to_world(n, axis, axis_n, twist, w, n_map)
 
 
 def polar_world_space_to_tangent(ts: tuple, v: np.ndarray) -> np.ndarray:
-    return polar_world_to_tangent(*ts, np.broadcast_to(v, ts[0].shape))
+    n, axis, axis_n, twist, w = ts
+    return polar_world_to_tangent(n, axis, axis_n, twist, w, np.broadcast_to(v, n.shape))

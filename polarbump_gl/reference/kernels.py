@@ -33,10 +33,16 @@ def light_to_tangent(method: Method | str, ts: Any, l: np.ndarray, h: np.ndarray
     k = kernels_of(method)
     if k.light_to_tangent is not None:
         return k.light_to_tangent(ts)
+    to = k.to_tangent
+    if to is None:  # a record without either (tests/test_method_records.py refuses one)
+        raise ValueError(f"method {method!r} has neither light_to_tangent nor to_tangent")
     with np.errstate(invalid="ignore", divide="ignore"):
-        h_t = np.where((dot(h, h) > 0.0)[..., None], k.to_tangent(ts, h), 0.0)
-    return k.to_tangent(ts, l), h_t
+        h_t = np.where((dot(h, h) > 0.0)[..., None], to(ts, h), 0.0)
+    return to(ts, l), h_t
 
 
 def normal_to_world(method: Method | str, ts: Any, n_map: np.ndarray) -> np.ndarray:
-    return kernels_of(method).normal_to_world(ts, n_map)
+    to_world = kernels_of(method).normal_to_world
+    if to_world is None:
+        raise ValueError(f"method {method!r} does not shade in world space: no normal_to_world(ts, n_map)")
+    return to_world(ts, n_map)

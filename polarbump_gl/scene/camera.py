@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -12,7 +12,7 @@ from numpy.typing import ArrayLike
 class Camera:
     eye: np.ndarray
     target: np.ndarray
-    up: np.ndarray = (0.0, 1.0, 0.0)
+    up: np.ndarray = field(default_factory=lambda: np.array([0.0, 1.0, 0.0]))
     fov_y: float = 40.0  # vertical field of view, degrees
 
     def __post_init__(self) -> None:
@@ -47,7 +47,7 @@ class Camera:
         # max(|x|, |y|) <= (D - rel . d) * tan_half
         dist = float(np.max(np.maximum(np.abs(rel @ side), np.abs(rel @ up)) / tan_half + rel @ d))
         dist = max(dist, 1e-30, float(np.linalg.norm(rel, axis=1).max()) * 1.01)  # the eye stays outside
-        return cls(centre + d * dist, centre, (0.0, 1.0, 0.0), fov_y)
+        return cls(centre + d * dist, centre, np.array([0.0, 1.0, 0.0]), fov_y)
 
     def view_matrix(self) -> np.ndarray:
         f = self.target - self.eye
@@ -66,7 +66,7 @@ class Camera:
         dist = np.linalg.norm(centre - self.eye)
         far = dist + radius * 1.01 + 1e-30
         near = max(dist - radius * 1.01, far * 1e-4)  # keeps depth precision when the eye is inside
-        return near, far
+        return float(near), float(far)
 
     def projection_matrix(self, aspect: float, near: float, far: float) -> np.ndarray:
         t = 1.0 / np.tan(np.radians(self.fov_y) / 2)
@@ -79,4 +79,5 @@ class Camera:
 
     def view_projection(self, aspect: float, bounds: np.ndarray) -> np.ndarray:
         near, far = self.near_far(bounds)
-        return self.projection_matrix(aspect, near, far) @ self.view_matrix()
+        m: np.ndarray = self.projection_matrix(aspect, near, far) @ self.view_matrix()
+        return m

@@ -59,7 +59,8 @@ class Mesh:
         cache = self.__dict__.setdefault("_derived", {})
         if name not in cache:
             cache[name] = make(self)
-        return cache[name]
+        value: T = cache[name]
+        return value
 
     @cached_property
     def bounds(self) -> np.ndarray:
@@ -88,7 +89,13 @@ class Mesh:
         )
 
 
-def scatter_add(indices: np.ndarray, values: np.ndarray, count: int, corner_weights=None, out=None) -> np.ndarray:
+def scatter_add(
+    indices: np.ndarray,
+    values: np.ndarray,
+    count: int,
+    corner_weights: np.ndarray | None = None,
+    out: np.ndarray | None = None,
+) -> np.ndarray:
     """(count, C): per-face values (F, C), times corner_weights (F, 3) when given, summed at
     the three vertices `indices` (F, 3) names, added into `out` when given. One np.bincount
     per column over all corners, over the index range the faces use only: a batch of faces
@@ -122,7 +129,7 @@ def smooth_normals(positions: np.ndarray, indices: np.ndarray) -> np.ndarray:
 _FACES_PER_STEP = 1 << 18  # faces per step of angle_weighted_normals: bounded temporaries
 
 
-def _face_frames(positions: np.ndarray, indices: np.ndarray):
+def _face_frames(positions: np.ndarray, indices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(unit face normals, valid mask, (F, 3) corner angles) as trimesh computes them."""
     p = positions[indices]
     face_n, ok = unit_rows(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]), 1e-12)  # trimesh's TOL_ZERO

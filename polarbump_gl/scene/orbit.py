@@ -61,4 +61,5 @@ def turn_light(direction: np.ndarray, camera: Camera, right: float, up: float) -
     s, u, _ = view_axes(camera)
     d = rotate(direction, u, right)  # about +up, positive turns back (towards the viewer) into +right
     d = rotate(d, s, -up)  # about +right, negative turns back into +up
-    return d / np.linalg.norm(d)
+    unit: np.ndarray = d / np.linalg.norm(d)
+    return unit

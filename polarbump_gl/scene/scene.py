@@ -16,7 +16,9 @@ class Scene:
     mesh: Mesh
     material: Material = field(default_factory=Material)
     light: Light = field(default_factory=Light)
-    camera: Camera | None = None  # None: Camera.framing(mesh.positions)
+    # None (the default) becomes Camera.framing(mesh.positions) in __post_init__, so a Scene's
+    # camera is always a Camera
+    camera: Camera = None  # type: ignore[assignment]
     name: str = "scene"
     # Materials 1, 2, ... for a mesh with face_materials; `material` is number 0.
     extra_materials: tuple[Material, ...] = ()

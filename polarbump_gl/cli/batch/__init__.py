@@ -40,9 +40,9 @@ from polarbump_gl.gl.context import BACKENDS
 
 def ray_engine(args):
     """The Ray engine, imported only when asked for (Ray itself only when it runs)."""
-    from polarbump_gl.cli.batch.engine_ray import ray_engine as make
+    from polarbump_gl.cli.batch import engine_ray
 
-    return make(args)
+    return engine_ray.ray_engine(args)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:

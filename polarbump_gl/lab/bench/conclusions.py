@@ -57,18 +57,14 @@ def _saving_vs_additions(c: dict) -> str:
     )
 
 
-def conclusions(result: dict) -> str:
-    res_all, methods, a = result["scenes"], result["methods"], result["analysis"]
-    costs = result.get("opcost") or {}
-    out = []
-    ops = {n: (m["ops"] or {}).get("fragment") for n, m in methods.items()}
+def _op_counts(ops: dict) -> str | None:
+    """1. eq. 5 against the TBN matrix in ALU ops over `fetch`, as Mesa compiles them."""
     fetch = ops.get("fetch")
-    # 1. op counts
     if ops.get("tbn") and ops.get("polar") and fetch:
         dt = ops["tbn"]["alu"] - fetch["alu"]
         dp = ops["polar"]["alu"] - fetch["alu"]
         verdict = "does not hold once the angles are counted" if dp > dt else "holds, even with the angles counted"
-        out.append(
+        return (
             f'1. **"Fewer operations than the TBN matrix" {verdict}.** '
             f"Taking L and H into tangent space costs `tbn` {dt} ALU ops over `fetch` (frame build with "
             f"Gram-Schmidt and the fallback, two 3x3 products, two normalizations) and `polar` {dp}. "
@@ -77,6 +73,11 @@ def conclusions(result: dict) -> str:
             f"fragment (N, L and H), each a polynomial expansion of tens of ops in Mesa, and its 6 "
             f'"look-ups" are {ops["polar"]["fsin_fcos"]} sin/cos per fragment when done natively.'
         )
+    return None
+
+
+def _op_prices(result: dict, res_all: dict, costs: dict) -> str | None:
+    """2. what one op costs here, and what eq. 5 saves against what it adds."""
     lat = result.get("opcost_latency") or {}
     if costs:
         rng = (lambda k: f"{costs[k]:.2f}–{lat[k]:.2f}") if lat else (lambda k: f"{costs[k]:.2f}")
@@ -84,7 +85,7 @@ def conclusions(result: dict) -> str:
         nm = ""
         if all(k in res0 for k in ("flat", "fetch", "tbn")):
             nm = _map_read_vs_transform(res_all)
-        out.append(
+        return (
             "2. **On llvmpipe the ops are not equally priced.** Measured here, ns per op per pixel "
             "(throughput–latency): fmul "
             + rng("fmul")
@@ -111,13 +112,17 @@ def conclusions(result: dict) -> str:
             + _saving_vs_additions(costs)
             + nm
         )
-    # 3. tables
+    return None
+
+
+def _sine_tables(res_all: dict, ops: dict, costs: dict) -> str | None:
+    """3. sine tables against native sin/cos."""
     lut_lin = [n for n in res_all[next(iter(res_all))]["results"] if n.startswith(LUT) and n.endswith("linear")]
     if lut_lin and costs and ops.get("polar"):
         sname = next(iter(res_all))
         res = res_all[sname]["results"]
         faster = [n for n in res if n.startswith(LUT) and median_ms(res[n]) < median_ms(res["polar"])]
-        out.append(
+        return (
             f"3. **Sine tables.** Replacing {ops['polar']['fsin_fcos']} sin/cos by "
             f"{ops[lut_lin[0]]['tex'] - 1} RG look-ups trades {ops['polar']['fsin_fcos']} x "
             f"{(costs['fsin'] + costs['fcos']) / 2:.2f} ns for {ops[lut_lin[0]]['tex'] - 1} x "
@@ -127,7 +132,11 @@ def conclusions(result: dict) -> str:
             "tables cost up to the angle in the tables' L'' column (≈ 3°, 0.8°, 0.2° for 256, 1024, 4096), "
             "linear ones are indistinguishable from native trig at 8 bits, as docs/method.md records."
         )
-    # 4. accuracy
+    return None
+
+
+def _accuracy(res_all: dict, methods: dict) -> str | None:
+    """4. the method error of `polar` (and `polar-twist`) against reference `tbn`."""
     dense = res_all.get("dense")
     worst = {sn: s["results"]["polar"]["method"]["p99"] for sn, s in res_all.items() if "polar" in s["results"]}
     if worst:
@@ -150,8 +159,12 @@ def conclusions(result: dict) -> str:
                 + ", ".join(f"{sn} {v:.2f}" for sn, v in tw.items())
                 + " levels. "
             )
-        out.append(txt)
-    # 5. faster polar within one level
+        return txt
+    return None
+
+
+def _faster_polar(res_all: dict, methods: dict, ops: dict, a: dict) -> str | None:
+    """5. a polar variant faster than `tbn` within one level, or none."""
     fp = a["faster_polar_within_level"]
     found = {sn: v for sn, v in fp.items() if v}
     if found:
@@ -201,16 +214,20 @@ def conclusions(result: dict) -> str:
                     + ", ".join(f"{x:.2f}" for x in tw)
                     + (": slower than `tbn` everywhere." if min(tw) > 1 else ".")
                 )
-        out.append(txt)
+        return txt
     else:
-        out.append(
+        return (
             "5. **No polar variant is both faster than `tbn` and within 1/255 (method p99 under one level) "
             "on any scene here.** The op counts say why: see points 1 and 2."
         )
-    # 6. tbn-deriv, polar-vertex
+    return None
+
+
+def _tbn_deriv(res_all: dict, methods: dict) -> str | None:
+    """6. `tbn-deriv` against its mirror and against `tbn`."""
     if "tbn-deriv" in methods:
         d = {sn: s["results"]["tbn-deriv"] for sn, s in res_all.items()}
-        out.append(
+        return (
             "6. **`tbn-deriv`** (no tangent attribute, 32 instead of 48 bytes per vertex) matches its own "
             "per-triangle float64 mirror (implementation p99 "
             + ", ".join(f"{r['impl']['p99']:.2f}" for r in d.values())
@@ -224,9 +241,14 @@ def conclusions(result: dict) -> str:
             + ", ".join(f"{sn} {r['time']['ratio_tbn']:.2f}" for sn, r in d.items())
             + "."
         )
+    return None
+
+
+def _polar_vertex(res_all: dict, methods: dict, ops: dict) -> str | None:
+    """7. `polar-vertex`: the angles per vertex."""
     if "polar-vertex" in methods:
         v = {sn: s["results"]["polar-vertex"] for sn, s in res_all.items()}
-        out.append(
+        return (
             "7. **`polar-vertex`** moves the 3 asin and 3 atan2 to the vertex shader (its fragment shader keeps "
             f"{ops['polar-vertex']['fsin_fcos'] if ops.get('polar-vertex') else '?'} sin/cos and eq. 5). × tbn: "
             + ", ".join(f"{sn} {r['time']['ratio_tbn']:.2f}" for sn, r in v.items())
@@ -238,4 +260,20 @@ def conclusions(result: dict) -> str:
             "are not the angles of the interpolated vectors, and a triangle that straddles beta = ±pi "
             "interpolates across the 2pi jump: the max shows it where such triangles are visible."
         )
-    return "\n\n".join(out)
+    return None
+
+
+def conclusions(result: dict) -> str:
+    res_all, methods, a = result["scenes"], result["methods"], result["analysis"]
+    costs = result.get("opcost") or {}
+    ops = {n: (m["ops"] or {}).get("fragment") for n, m in methods.items()}
+    points = [
+        _op_counts(ops),
+        _op_prices(result, res_all, costs),
+        _sine_tables(res_all, ops, costs),
+        _accuracy(res_all, methods),
+        _faster_polar(res_all, methods, ops, a),
+        _tbn_deriv(res_all, methods),
+        _polar_vertex(res_all, methods, ops),
+    ]
+    return "\n\n".join(p for p in points if p is not None)

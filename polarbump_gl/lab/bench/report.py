@@ -12,19 +12,18 @@ import time
 from pathlib import Path
 
 from polarbump_gl.formats.files import write_atomic
-from polarbump_gl.lab.bench import frontier, gpu_tables
-from polarbump_gl.lab.bench import tables as bench
+from polarbump_gl.lab.bench import frontier, gpu_tables, tables
 from polarbump_gl.lab.bench.conclusions import conclusions
 from polarbump_gl.lab.bench.sections import GPU_SECTION, machine_line, peer_section, profile_section
 
 
 def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -> list[Path]:
-    """Write doc and its pictures (from out_dir, where bench.write_outputs put them)."""
+    """Write doc and its pictures (from out_dir, where tables.write_outputs put them)."""
     img_dir.mkdir(parents=True, exist_ok=True)
     written = []
     src_dir = out_dir
     scatter = img_dir / "bench_scatter.png"
-    if not bench.plot(result, scatter):
+    if not tables.plot(result, scatter):
         scatter = None
     else:
         written.append(scatter)
@@ -66,7 +65,7 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "",
         "## Results",
         "",
-        bench.markdown_tables(result),
+        tables.markdown_tables(result),
         "",
         "## Plot",
         "",
@@ -83,11 +82,11 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "counts as Mesa compiles them: each variant's fragment shader minus `fetch`'s (same lighting, no "
         "transform), so the frame construction is included.",
         "",
-        bench.paper_table(result),
+        tables.paper_table(result),
         "",
         "## What one op costs here",
         "",
-        bench.opcost_table(result.get("opcost"), result.get("opcost_latency")),
+        tables.opcost_table(result.get("opcost"), result.get("opcost_latency")),
         "",
         "## Profile of the slowest variant",
         "",

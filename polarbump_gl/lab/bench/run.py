@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene, bump_map
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import to_srgb8
@@ -78,7 +78,7 @@ def bench_scene(name: str) -> Scene:
 
     if name == "dense":
         return Scene(
-            assets.dense_sphere(),
+            primitives.dense_sphere(),
             Material(normal_map=bump_map()),
             Light(np.array([0.35, 0.45, 1.0])),
             Camera(np.array([0.0, 0.0, 4.2]), np.zeros(3), (0.0, 1.0, 0.0), 36.0),

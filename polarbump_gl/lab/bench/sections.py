@@ -5,8 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.lab.bench import gpu_tables
-from polarbump_gl.lab.bench import tables as bench
+from polarbump_gl.lab.bench import gpu_tables, tables
 
 LUT = ("polar-lut256", "polar-lut1024", "polar-lut4096")
 
@@ -16,7 +15,7 @@ def median_ms(r) -> float:
 
 
 def fmt(x, d=2) -> str:
-    return bench._f(x, d)
+    return tables._f(x, d)
 
 
 def machine_line(result: dict) -> str:

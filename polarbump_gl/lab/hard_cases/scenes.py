@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.builtin.scenes import bump_map
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light
@@ -26,8 +26,8 @@ def make_scene(mesh: Mesh, eye, light, up=(0.0, 1.0, 0.0), name="scene", materia
 def pole_top_scene() -> Scene:
     """The paper's pole faces the camera: a UV sphere around Z (the sphere-pole mesh, whose UV
     frame is smooth at +Y) seen from +Y, so N = +Y lies at the centre of the frame."""
-    mesh = assets.uv_sphere(1.0, 128, 64, uv_repeat=(8.0, 4.0), name="sphere").transformed(
-        assets.rotation((1.0, 0.0, 0.0), 90.0)
+    mesh = primitives.uv_sphere(1.0, 128, 64, uv_repeat=(8.0, 4.0), name="sphere").transformed(
+        primitives.rotation((1.0, 0.0, 0.0), 90.0)
     )
     return make_scene(mesh, (0.0, 4.2, 0.0), (0.35, 1.0, 0.45), up=(0.0, 0.0, -1.0), name="pole-top")
 
@@ -35,7 +35,7 @@ def pole_top_scene() -> Scene:
 def seam_scene() -> Scene:
     """A UV sphere around +Y seen from -Z: its duplicated-vertex UV seam (u = 0 | 1) and the
     polar angle's jump (beta = +-pi) both run down the middle of the frame."""
-    mesh = assets.uv_sphere(1.0, 128, 64, uv_repeat=(8.0, 4.0), name="sphere")
+    mesh = primitives.uv_sphere(1.0, 128, 64, uv_repeat=(8.0, 4.0), name="sphere")
     return make_scene(mesh, (0.0, 0.0, -4.2), (-0.35, 0.45, -1.0), name="seam")
 
 
@@ -43,8 +43,8 @@ def pole_plane(tilt: float, sign: float = 1.0, n: int = 8) -> Scene:
     """A plane facing sign * Y whose vertex normals lean `tilt` (radians) off the axis, each
     vertex towards its own azimuth (golden-angle steps), so the interpolated normal's tiny
     x/z part points every way. UV frame: T = +X; the camera looks down the normal."""
-    quad = assets.plane(2.0, n, uv_repeat=(2.0, 2.0), name="pole-plane").transformed(
-        assets.rotation((1.0, 0.0, 0.0), -90.0 * sign)
+    quad = primitives.plane(2.0, n, uv_repeat=(2.0, 2.0), name="pole-plane").transformed(
+        primitives.rotation((1.0, 0.0, 0.0), -90.0 * sign)
     )
     k = np.arange(len(quad.positions))
     phi = k * np.pi * (3.0 - np.sqrt(5.0))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.geometry.polar_frame import polar_axis, twist_in_chart
 from polarbump_gl.lab.hard_cases.case import H_LEN, Case, fmt
 from polarbump_gl.lab.hard_cases.measure import ALL_METHODS, levels, unit
@@ -22,7 +22,7 @@ def case6_degenerate_h(renderer) -> dict:
     l = np.where(np.sum(n * l, 1, keepdims=True) > 0, l, -l)  # lit side: the gate is open
     nm = unit(np.column_stack([rng.normal(0, 0.5, (k, 2)), np.ones(k)]))  # bumped map normals
     tangent = np.column_stack([unit(np.cross(n, [0.3, 1.0, 0.2])), np.ones(k)])
-    ax = polar_axis(assets.uv_sphere(1.0, 16, 8))  # any mesh: polar-safe and -twist need axes
+    ax = polar_axis(primitives.uv_sphere(1.0, 16, 8))  # any mesh: polar-safe and -twist need axes
     twists = np.hstack([twist_in_chart(n, tangent, ax.rotation), twist_in_chart(n, tangent, ax.rotation2)])
     spaces = {
         "tbn": ("probe_space(in0.xyz, in2)", tangent),
@@ -51,7 +51,7 @@ def case6_degenerate_h(renderer) -> dict:
             "max_specular": float(np.nanmax(res[:, 1])),
         }
     # a frame: the plane seen from behind, the light straight through it along the centre ray
-    quad = assets.plane(2.0, 8, uv_repeat=(2.0, 2.0))
+    quad = primitives.plane(2.0, 8, uv_repeat=(2.0, 2.0))
     eye = np.array([0.0, 0.0, -3.2])
     sc = make_scene(quad, eye, -eye, name="L = -V")  # L = -V at the centre pixel; its back is lit
     size = (161, 121)  # odd: a pixel centre on the centre ray

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.geometry.tangents import compute_tangents, uv_orientation
 from polarbump_gl.lab.hard_cases.case import Case, fmt
@@ -16,7 +16,7 @@ from polarbump_gl.scene.mesh import Mesh
 
 def case8_degenerate_uvs(renderer) -> dict:
     """Zero-area and collinear UV triangles, mirrored UVs, a seam: tbn's tangents stay a frame."""
-    quad = assets.plane(2.0, 4, uv_repeat=(2.0, 2.0))
+    quad = primitives.plane(2.0, 4, uv_repeat=(2.0, 2.0))
     zero = quad.uvs.copy()
     zero[quad.indices[5]] = zero[quad.indices[5][0]]  # one triangle's three corners share a UV
     meshes = {
@@ -26,7 +26,7 @@ def case8_degenerate_uvs(renderer) -> dict:
         ),
         "all UVs equal": Mesh(quad.positions, quad.normals, np.zeros_like(quad.uvs), quad.indices),
         "mirrored islands": builtin_scene("mirrored").mesh,
-        "UV sphere seam + poles": assets.uv_sphere(1.0, 32, 16, uv_repeat=(2.0, 1.0)),
+        "UV sphere seam + poles": primitives.uv_sphere(1.0, 32, 16, uv_repeat=(2.0, 1.0)),
     }
     out = {}
     for label, mesh in meshes.items():

@@ -7,9 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.builtin.scenes import builtin_scene
-from polarbump_gl.formats.png16 import write_png16 as png16_write
+from polarbump_gl.formats.png16 import write_png16
 from polarbump_gl.formats.textures import decode_normal_map, load_image
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import SIZE, levels
@@ -41,11 +41,11 @@ def case9_texels(renderer) -> dict:
     cancel = np.array([[[1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]]], np.float32)
     out["cancelling_average"] = [float(x) for x in shading.sample_normal(cancel, np.array([[0.5, 0.5]]))[0]]
     # quantisation: the committed bump map's float normals through 8 and 16 bits
-    exact = assets.bump_normals(256, 4)
+    exact = primitives.bump_normals(256, 4)
     with tempfile.TemporaryDirectory() as tmp:
         p8, p16 = Path(tmp) / "n8.png", Path(tmp) / "n16.png"
-        assets.encode_normals_8bit(exact).save(p8)
-        png16_write(p16, np.clip(np.rint((exact + 1) * 0.5 * 65535), 0, 65535).astype(np.uint16))
+        primitives.encode_normals_8bit(exact).save(p8)
+        write_png16(p16, np.clip(np.rint((exact + 1) * 0.5 * 65535), 0, 65535).astype(np.uint16))
         maps = {
             "8-bit": decode_normal_map(load_image(p8), p8),
             "16-bit": decode_normal_map(load_image(p16), p16),

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.geometry.polar_frame import vertex_twist
 from polarbump_gl.gl.renderer import Frame
 from polarbump_gl.lab.hard_cases.case import Case, fmt
@@ -19,7 +19,7 @@ def twist_wrap(renderer) -> dict:
     """gamma at the corners alternates between pi - e and -pi + e (a UV layout turned half a
     circle against the polar frame): interpolating the angle sweeps through 0, interpolating
     (cos, sin) does not."""
-    quad = assets.plane(2.0, 8, uv_repeat=(2.0, 2.0))
+    quad = primitives.plane(2.0, 8, uv_repeat=(2.0, 2.0))
     k = np.arange(len(quad.positions))
     delta = np.where(k % 2 == 0, 0.03, -0.03)  # corners at pi +- 0.03
     tangent = np.column_stack([np.cos(np.pi + delta), np.sin(np.pi + delta), np.zeros(len(k)), np.ones(len(k))])

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.lab.hard_cases.case import UNNORM_ANGLE, Case, fmt
 from polarbump_gl.lab.hard_cases.measure import ALL_METHODS, SIZE, levels, unit
 from polarbump_gl.lab.hard_cases.scenes import make_scene
@@ -14,7 +14,7 @@ from polarbump_gl.reference import frame as reference
 
 def case7_unit_normals(renderer) -> dict:
     """Interpolated normals on a coarse mesh are shorter than 1: must N be normalised first?"""
-    mesh = assets.uv_sphere(1.0, 12, 6, uv_repeat=(2.0, 1.0), name="coarse sphere")
+    mesh = primitives.uv_sphere(1.0, 12, 6, uv_repeat=(2.0, 1.0), name="coarse sphere")
     sc = make_scene(mesh, (0.0, 0.4, 4.2), (0.35, 0.45, 1.0), name="coarse sphere")
     s = reference.visible_surface(renderer, sc, SIZE, ("tangent", "twist", "handedness"))
     corners = mesh.indices[s.triangle]
