@@ -19,6 +19,11 @@ ROOT = Path(polarbump_gl.__file__).resolve().parent
 MAX_LINES = 400
 # A longer module says why here.
 LONG_OK: dict[str, str] = {}
+# Lines of one function, `def` to its last line with its docstring: past this a function holds
+# several steps that each deserve a name (the module cap above had pushed length into functions).
+MAX_FUNCTION_LINES = 80
+# "module.function" that must stay longer, and why (none today).
+LONG_FUNCTIONS_OK: dict[str, str] = {}
 
 
 def module_name(path: Path) -> str:
@@ -123,6 +128,34 @@ def test_modules_are_short():
         if (n := len(p.read_text().splitlines())) > MAX_LINES and module_name(p) not in LONG_OK
     }
     assert long == {}
+
+
+def long_functions(source: str, module: str, limit: int = MAX_FUNCTION_LINES) -> dict[str, int]:
+    """{"module.function": lines} for each function (methods and nested ones too) over `limit`."""
+    found = {}
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            lines = node.end_lineno - node.lineno + 1
+            if lines > limit:
+                found[f"{module}.{node.name}"] = lines
+    return found
+
+
+def test_functions_are_short():
+    long = {
+        name: n
+        for p in ROOT.rglob("*.py")
+        for name, n in long_functions(p.read_text(), module_name(p)).items()
+        if name not in LONG_FUNCTIONS_OK
+    }
+    assert long == {}
+
+
+def test_the_function_check_counts_def_to_last_line():
+    body = "".join(f"        x{i} = {i}\n" for i in range(MAX_FUNCTION_LINES))  # with its def: one too many
+    source = f"class C:\n    def long(self):\n{body}\n    def short(self):\n        pass\n"
+    assert long_functions(source, "m") == {"m.long": MAX_FUNCTION_LINES + 1}
+    assert long_functions(source, "m", MAX_FUNCTION_LINES + 1) == {}
 
 
 def test_every_subpackage_is_in_the_wheel():

@@ -8,9 +8,9 @@ import logging
 import os
 import struct
 import urllib.parse
-from typing import NoReturn
 from dataclasses import dataclass
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 from PIL import Image

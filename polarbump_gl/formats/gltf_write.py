@@ -46,14 +46,7 @@ def write_glb(path, parts: list, materials: list[dict]) -> Path:
     textures: list[dict] = []
     mats: list[dict] = []
     for m in materials:
-        entry = {
-            "name": m.get("name", f"material_{len(mats)}"),
-            "doubleSided": bool(m.get("double_sided", False)),
-            "pbrMetallicRoughness": {
-                "baseColorFactor": [*map(float, m.get("base_color", (1, 1, 1))), 1.0],
-                "metallicFactor": 0.0,
-            },
-        }
+        entry = _material(m, len(mats))
         if m.get("normal_png") is not None:
             images.append({"bufferView": view(m["normal_png"]), "mimeType": "image/png"})
             textures.append({"source": len(images) - 1})
@@ -91,8 +84,25 @@ def write_glb(path, parts: list, materials: list[dict]) -> Path:
     }
     if images:
         doc["images"], doc["textures"] = images, textures
+    data = _glb(doc, binary)
+    return write_atomic(Path(path), lambda tmp: tmp.write_bytes(data))
+
+
+def _material(m: dict, index: int) -> dict:
+    """A glTF material from one of write_glb's material dicts (its normal texture added after)."""
+    return {
+        "name": m.get("name", f"material_{index}"),
+        "doubleSided": bool(m.get("double_sided", False)),
+        "pbrMetallicRoughness": {
+            "baseColorFactor": [*map(float, m.get("base_color", (1, 1, 1))), 1.0],
+            "metallicFactor": 0.0,
+        },
+    }
+
+
+def _glb(doc: dict, binary: bytearray) -> bytes:
+    """The GLB container: header, JSON chunk (space-padded), BIN chunk."""
     js = json.dumps(doc, separators=(",", ":")).encode()
     js += b" " * (-len(js) % 4)
     body = struct.pack("<II", len(js), _GLB_JSON) + js + struct.pack("<II", len(binary), _GLB_BIN) + bytes(binary)
-    data = struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body
-    return write_atomic(Path(path), lambda tmp: tmp.write_bytes(data))
+    return struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body

@@ -134,6 +134,50 @@ class Stats:
     gl: str = ""
     pids: dict = field(default_factory=dict)  # actor number -> process id
 
+    def answered(self, i: int, pid: int, gl: str, live: int, start: float) -> None:
+        """Worker i answered ready() (again, after a restart); `live` of them are on the rota."""
+        self.pids[i], self.gl, self.workers = pid, gl, max(self.workers, live)
+        if not self.startup_s:
+            self.startup_s = time.perf_counter() - start
+
+    def summary(self) -> str:
+        return (
+            f"Ray: {self.workers} worker{'s' if self.workers > 1 else ''} ({self.gl}), "
+            f"ready {self.startup_s:.1f} s after start; {self.deaths} worker deaths, {self.retried} frames retried"
+        )
+
+
+def _job(task, args) -> dict:
+    """What an actor needs to render `task` (the scene comes as a ref beside it)."""
+    return {
+        "item": task.item,
+        "method": task.method,
+        "size": args.size,
+        "filter": args.filter,
+        "background": args.background,
+        "npy": task.npy is not None,
+        "frame": task.frame,
+        "frames": task.frames,
+    }
+
+
+def _write_frame(task, png: bytes, npy: bytes | None) -> str | None:
+    """The returned bytes under their final names (atomically); the reason when that failed."""
+    try:
+        write_atomic(task.png, lambda tmp: tmp.write_bytes(png))
+        if task.npy is not None and npy is not None:
+            write_atomic(task.npy, lambda tmp: tmp.write_bytes(npy))
+    except (PolarbumpError, OSError) as err:
+        return describe_error(err)
+    return None
+
+
+def _none_started(ray) -> PolarbumpError:
+    return PolarbumpError(
+        f"no Ray worker started in {READY_TIMEOUT:.0f} s "
+        f"(the cluster has {ray.cluster_resources()}; each worker needs a GPU, or a CPU where there is none)"
+    )
+
 
 class RayEngine:
     """Renders planned batch tasks on Ray; `collect(Result)` is called once per task."""
@@ -203,25 +247,8 @@ class RayEngine:
                 except Exception as err:
                     finish(task, describe_error(err))
                     continue
-                job = {
-                    "item": task.item,
-                    "method": task.method,
-                    "size": args.size,
-                    "filter": args.filter,
-                    "background": args.background,
-                    "npy": task.npy is not None,
-                    "frame": task.frame,
-                    "frames": task.frames,
-                }
-                inflight[self.actors[i].render.remote(job, [ref])] = (i, task, attempt)
+                inflight[self.actors[i].render.remote(_job(task, args), [ref])] = (i, task, attempt)
                 load[i] += 1
-
-        def answered(i, pid, gl):
-            live.add(i)
-            failed_probes[i] = 0
-            stats.pids[i], stats.gl, stats.workers = pid, gl, max(stats.workers, len(live))
-            if not stats.startup_s:
-                stats.startup_s = time.perf_counter() - start
 
         def probe(i):
             """Take worker i off the rota until it answers again (Ray restarts a dead one)."""
@@ -242,15 +269,15 @@ class RayEngine:
                 break
             done, _ = ray.wait(list(inflight) + list(probes), num_returns=1, timeout=None if live else READY_TIMEOUT)
             if not done:
-                raise PolarbumpError(
-                    f"no Ray worker started in {READY_TIMEOUT:.0f} s "
-                    f"(the cluster has {ray.cluster_resources()}; each worker needs a GPU, or a CPU where there is none)"
-                )
+                raise _none_started(ray)
             ref = done[0]
             if ref in probes:
                 i = probes.pop(ref)
                 try:
-                    answered(i, *ray.get(ref))
+                    pid, gl = ray.get(ref)
+                    live.add(i)
+                    failed_probes[i] = 0
+                    stats.answered(i, pid, gl, len(live), start)
                 except RayError as err:
                     failed_probes[i] += 1
                     if i not in stats.pids:
@@ -270,17 +297,6 @@ class RayEngine:
                 else:
                     finish(task, f"the Ray worker rendering it died {attempt + 1} times ({type(err).__name__})")
                 continue
-            if error is None:
-                try:
-                    write_atomic(task.png, lambda tmp, data=png: tmp.write_bytes(data))
-                    if task.npy is not None:
-                        write_atomic(task.npy, lambda tmp, data=npy: tmp.write_bytes(data))
-                except (PolarbumpError, OSError) as err:
-                    error = describe_error(err)
-            finish(task, error)
+            finish(task, error if error is not None else _write_frame(task, png, npy))
         if stats.workers:
-            print(
-                f"Ray: {stats.workers} worker{'s' if stats.workers > 1 else ''} ({stats.gl}), "
-                f"ready {stats.startup_s:.1f} s after start; {stats.deaths} worker deaths, {stats.retried} frames retried",
-                file=self.log,
-            )
+            print(stats.summary(), file=self.log)

@@ -198,6 +198,41 @@ def machine_info(renderer: Renderer) -> dict:
 
 
 # -- the run -----------------------------------------------------------------------------
+def _method_records(cfg: Config, methods: list[Method], material, bar) -> dict:
+    """Per method: its summary, defines, bytes per vertex and (with cfg.ops) Mesa's op counts."""
+    ops = {}
+    if cfg.ops:
+        bar.update(1, "op counts from Mesa's NIR")
+        ops = nir.dump([method_defines(m, material) for m in methods])
+    return {
+        m.name: {
+            "summary": m.summary,
+            "defines": list(method_defines(m, material)),
+            "bytes_per_vertex": bytes_per_vertex(m),
+            "ops": ops.get(method_defines(m, material)) if cfg.ops else None,
+        }
+        for m in methods
+    }
+
+
+def _paired_timing(samples: dict, name: str, covered: int) -> dict:
+    """timing_stats of `name`, and its ratio to tbn round by round (same round: same load)."""
+    t = timing_stats(samples[name], covered)
+    paired = [a / b for a, b in zip(samples[name], samples["tbn"])]
+    t["paired_ratio_tbn"] = statistics.median(paired)
+    t["rounds_faster_than_tbn"] = sum(x < 1.0 for x in paired)
+    return t
+
+
+def _peer_timing(peer, seconds: list[float], covered: int) -> dict:
+    return {
+        "name": "pyrender",
+        "renderer": peer.renderer,
+        **timing_stats(seconds, covered),
+        "render_call_ms": statistics.median(peer.render_seconds() for _ in range(3)) * 1e3,
+    }
+
+
 def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) -> dict:
     started = time.perf_counter()
     renderer = renderer if renderer is not None else Renderer()
@@ -221,19 +256,7 @@ def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) 
         "scenes": {},
         "opcost": None,
     }
-    material = scenes[0].material
-    ops = {}
-    if cfg.ops:
-        bar.update(1, "op counts from Mesa's NIR")
-        ops = nir.dump([method_defines(m, material) for m in methods])
-    for m in methods:
-        counts = ops.get(method_defines(m, material)) if cfg.ops else None
-        result["methods"][m.name] = {
-            "summary": m.summary,
-            "defines": list(method_defines(m, material)),
-            "bytes_per_vertex": bytes_per_vertex(m),
-            "ops": counts,
-        }
+    result["methods"] = _method_records(cfg, methods, scenes[0].material, bar)
     for scene in scenes:
         tri = len(scene.mesh.indices)
         entry = {"triangles": tri, "vertices": len(scene.mesh.positions), "results": {}, "peer": None}
@@ -262,12 +285,7 @@ def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) 
                 lambda label: bar.update(1, label),
             )
             if peer is not None:
-                entry["peer"] = {
-                    "name": "pyrender",
-                    "renderer": peer.renderer,
-                    **timing_stats(samples.pop("pyrender"), covered),
-                    "render_call_ms": statistics.median(peer.render_seconds() for _ in range(3)) * 1e3,
-                }
+                entry["peer"] = _peer_timing(peer, samples.pop("pyrender"), covered)
                 result["meta"]["peer"] = "pyrender " + _version("pyrender") + ", PyOpenGL " + _version("OpenGL")
                 if scene.name == scenes[0].name:  # the side-by-side picture of the report
                     ours = renderer.render(scene, "tbn", cfg.size, cfg.filter)
@@ -275,12 +293,7 @@ def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) 
         finally:
             if peer is not None:
                 peer.close()
-        for m in methods:
-            t = timing_stats(samples[m.name], covered)
-            paired = [a / b for a, b in zip(samples[m.name], samples["tbn"])]  # same round: same load
-            t["paired_ratio_tbn"] = statistics.median(paired)
-            t["rounds_faster_than_tbn"] = sum(x < 1.0 for x in paired)
-            entry["results"][m.name] = {"time": t, **errs[m.name]}
+        entry["results"] = {m.name: {"time": _paired_timing(samples, m.name, covered), **errs[m.name]} for m in methods}
         _ratios(entry["results"])
         result["scenes"][scene.name] = entry
     if cfg.gpu_sizes:  # GL timer queries; on llvmpipe only the reason they are not reported

@@ -88,6 +88,105 @@ def peer_section(result: dict) -> str:
     return "\n".join(out)
 
 
+def _op_rows(result: dict, slow: str, parts: dict, lat: dict, total: float, lat_total: float | None) -> list[str]:
+    """The slowest variant's op kinds: count, and ns per pixel at throughput and latency prices."""
+    lines = []
+    f = result["methods"][slow]["ops"]["fragment"]
+    counts = {
+        "fmul": f["fmul"],
+        "fadd/ffma": f["fadd"] + f["ffma"],
+        "fsin/fcos": f["fsin_fcos"],
+        "frsq/fsqrt": f["frsq_fsqrt"],
+        "fdiv/frcp": f["fdiv_frcp"],
+        "tex": f["tex"],
+        "fddx/fddy": f["fddx_fddy"],
+        "other": f["other"],
+    }
+    for k, v in sorted(parts.items(), key=lambda kv: -kv[1]):
+        lv = lat.get(k)
+        lines.append(
+            f"| {k} | {counts[k]} | {v:.2f} | {100 * v / total if total else 0:.0f}% | "
+            f"{fmt(lv)} | {(f'{100 * lv / lat_total:.0f}%') if lat_total else '–'} |"
+        )
+    return lines
+
+
+def _dominant(result: dict, slow: str, parts: dict, lat: dict, total: float, lat_total: float | None) -> list[str]:
+    """What dominates the slowest variant's modelled cost."""
+    f = result["methods"][slow]["ops"]["fragment"]
+    lines: list[str] = []
+    top = max(parts, key=parts.get)
+    top_lat = max(lat, key=lat.get) if lat else top
+    lines += [
+        "",
+        f"By this model `{slow}`'s fragment work is {total:.1f} to {fmt(lat_total, 1)} ns per pixel, "
+        f"dominated by **{top}** ({100 * parts[top] / total:.0f}% at throughput"
+        + (f", {top_lat} {100 * lat[top_lat] / lat_total:.0f}% at latency)" if lat else ")")
+        + (
+            f"; its {f['atan']} atan2 and {f['asin']} asin expansions are inside the fmul/fadd/fdiv/other rows"
+            if f["atan"] or f["asin"]
+            else ""
+        )
+        + "."
+        + _table_vs_trig(result),
+    ]
+    return lines
+
+
+def _model_rows(result: dict) -> list[str]:
+    """Model against measurement, every variant: the cost over `fetch` per covered pixel."""
+    a = result["analysis"]
+    lines = [
+        "",
+        "Model against measurement, every variant: the extra cost over `fetch` per covered pixel "
+        "(ns), priced from the op counts (throughput – latency) and as measured (frame-time difference / "
+        "covered pixels, from the medians). The measurement also holds what op counts miss (register "
+        "spills in long shaders, varyings, vertex work, the 2x2 quads at triangle edges, the branch both "
+        "sides of which llvmpipe runs under a mask); the small-coverage scenes are noisy.",
+        "",
+        "| variant | model | " + " | ".join(f"measured, {sn}" for sn in result["scenes"]) + " |",
+        "| --- | ---: | " + "---: | " * len(result["scenes"]),
+    ]
+    for n, mod in a["model"].items():
+        meas = mod["measured_vs_fetch_ns_px"]
+        lat_v = mod.get("latency_vs_fetch_ns_px")
+        lines.append(
+            f"| {n} | {mod['vs_fetch_ns_px']:.1f} – {fmt(lat_v, 1)} | "
+            + " | ".join(fmt(meas.get(sn), 1) for sn in result["scenes"])
+            + " |"
+        )
+    return lines
+
+
+def _model_reading(a: dict) -> list[str]:
+    """How far the op-count model is to be trusted, from this run."""
+    lines: list[str] = []
+    ratios = sorted(
+        m["measured_vs_fetch_ns_px"][sn] / m["latency_vs_fetch_ns_px"]
+        for m in a["model"].values()
+        if m.get("latency_vs_fetch_ns_px") and m["latency_vs_fetch_ns_px"] > 1.0
+        for sn in m["measured_vs_fetch_ns_px"]
+    )
+    if ratios:
+        med = ratios[len(ratios) // 2]
+        rho = _rank_correlation(a["model"])
+        ranking = (
+            "explains the ranking" if rho is not None and rho >= 0.7 else "does not reliably reproduce even the ranking"
+        )
+        lines += [
+            "",
+            f"Read honestly, the model {ranking} (Spearman rank correlation of model and measured "
+            f"cost over the variants, averaged over scenes: {fmt(rho, 2)}) and not the size: measured "
+            f"differences are a median {med:.1f}x the latency-priced model (range {ratios[0]:.1f}x to {ratios[-1]:.1f}x over "
+            "variants and scenes). Ops priced one kind at a time in a short probe shader are cheaper than "
+            "the same ops inside a long shader, where llvmpipe's generated code runs out of the 16 AVX "
+            "registers and spills, evaluates both sides of the lighting branch under a mask, and shades "
+            "whole 2x2 quads along every triangle edge. So the op counts are the deterministic part of the "
+            "cost and the frame times the real one; where they disagree, the frame times win.",
+        ]
+    return lines
+
+
 def profile_section(result: dict) -> str:
     a = result["analysis"]
     slow = a.get("slowest")
@@ -117,78 +216,10 @@ def profile_section(result: dict) -> str:
         "| op kind | count | ns per pixel, throughput | share | ns per pixel, latency | share |",
         "| --- | ---: | ---: | ---: | ---: | ---: |",
     ]
-    f = result["methods"][slow]["ops"]["fragment"]
-    counts = {
-        "fmul": f["fmul"],
-        "fadd/ffma": f["fadd"] + f["ffma"],
-        "fsin/fcos": f["fsin_fcos"],
-        "frsq/fsqrt": f["frsq_fsqrt"],
-        "fdiv/frcp": f["fdiv_frcp"],
-        "tex": f["tex"],
-        "fddx/fddy": f["fddx_fddy"],
-        "other": f["other"],
-    }
-    for k, v in sorted(parts.items(), key=lambda kv: -kv[1]):
-        lv = lat.get(k)
-        lines.append(
-            f"| {k} | {counts[k]} | {v:.2f} | {100 * v / total if total else 0:.0f}% | "
-            f"{fmt(lv)} | {(f'{100 * lv / lat_total:.0f}%') if lat_total else '–'} |"
-        )
-    top = max(parts, key=parts.get)
-    top_lat = max(lat, key=lat.get) if lat else top
-    lines += [
-        "",
-        f"By this model `{slow}`'s fragment work is {total:.1f} to {fmt(lat_total, 1)} ns per pixel, "
-        f"dominated by **{top}** ({100 * parts[top] / total:.0f}% at throughput"
-        + (f", {top_lat} {100 * lat[top_lat] / lat_total:.0f}% at latency)" if lat else ")")
-        + (
-            f"; its {f['atan']} atan2 and {f['asin']} asin expansions are inside the fmul/fadd/fdiv/other rows"
-            if f["atan"] or f["asin"]
-            else ""
-        )
-        + "."
-        + _table_vs_trig(result),
-        "",
-        "Model against measurement, every variant: the extra cost over `fetch` per covered pixel "
-        "(ns), priced from the op counts (throughput – latency) and as measured (frame-time difference / "
-        "covered pixels, from the medians). The measurement also holds what op counts miss (register "
-        "spills in long shaders, varyings, vertex work, the 2x2 quads at triangle edges, the branch both "
-        "sides of which llvmpipe runs under a mask); the small-coverage scenes are noisy.",
-        "",
-        "| variant | model | " + " | ".join(f"measured, {sn}" for sn in result["scenes"]) + " |",
-        "| --- | ---: | " + "---: | " * len(result["scenes"]),
-    ]
-    for n, mod in a["model"].items():
-        meas = mod["measured_vs_fetch_ns_px"]
-        lat_v = mod.get("latency_vs_fetch_ns_px")
-        lines.append(
-            f"| {n} | {mod['vs_fetch_ns_px']:.1f} – {fmt(lat_v, 1)} | "
-            + " | ".join(fmt(meas.get(sn), 1) for sn in result["scenes"])
-            + " |"
-        )
-    ratios = sorted(
-        m["measured_vs_fetch_ns_px"][sn] / m["latency_vs_fetch_ns_px"]
-        for m in a["model"].values()
-        if m.get("latency_vs_fetch_ns_px") and m["latency_vs_fetch_ns_px"] > 1.0
-        for sn in m["measured_vs_fetch_ns_px"]
-    )
-    if ratios:
-        med = ratios[len(ratios) // 2]
-        rho = _rank_correlation(a["model"])
-        ranking = (
-            "explains the ranking" if rho is not None and rho >= 0.7 else "does not reliably reproduce even the ranking"
-        )
-        lines += [
-            "",
-            f"Read honestly, the model {ranking} (Spearman rank correlation of model and measured "
-            f"cost over the variants, averaged over scenes: {fmt(rho, 2)}) and not the size: measured "
-            f"differences are a median {med:.1f}x the latency-priced model (range {ratios[0]:.1f}x to {ratios[-1]:.1f}x over "
-            "variants and scenes). Ops priced one kind at a time in a short probe shader are cheaper than "
-            "the same ops inside a long shader, where llvmpipe's generated code runs out of the 16 AVX "
-            "registers and spills, evaluates both sides of the lighting branch under a mask, and shades "
-            "whole 2x2 quads along every triangle edge. So the op counts are the deterministic part of the "
-            "cost and the frame times the real one; where they disagree, the frame times win.",
-        ]
+    lines += _op_rows(result, slow, parts, lat, total, lat_total)
+    lines += _dominant(result, slow, parts, lat, total, lat_total)
+    lines += _model_rows(result)
+    lines += _model_reading(a)
     return "\n".join(lines)
 
 
