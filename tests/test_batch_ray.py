@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from polarbump_gl.cli.batch import engine_ray as batch_ray
+from polarbump_gl.cli.batch import engine_ray
 from polarbump_gl.cli.main import main as cli_main
 
 pytestmark = pytest.mark.gl
@@ -55,7 +55,7 @@ def test_without_ray_one_line_naming_the_extra(tmp_path, capsys, monkeypatch):
     lst = write_list(tmp_path / "l.json", [{"scene": "plane"}])
     code, out, err = run_cli(capsys, "batch", lst, "--out", tmp_path / "o", "--engine", "ray")
     assert code == 2 and out == ""
-    assert err == f"render.py batch: error: --engine: {batch_ray.MISSING}\n"
+    assert err == f"render.py batch: error: --engine: {engine_ray.MISSING}\n"
     assert "polarbump_gl[cluster]" in err and not (tmp_path / "o").exists()
 
 
@@ -128,22 +128,24 @@ def test_a_worker_killed_mid_batch(cluster, tmp_path, capsys, monkeypatch):
             killed.append(pid)
             os.kill(pid, signal.SIGKILL)  # it has a frame rendering and one queued
 
-    monkeypatch.setattr(batch_ray.RayEngine, "after_result", kill_once)
+    monkeypatch.setattr(engine_ray.RayEngine, "after_result", kill_once)
     code, out, err = run_cli(capsys, "batch", lst, "--out", tmp_path / "ray", "--engine", "ray", "--workers", 2)
     assert killed and code == 0
     assert "12 frames written, 0 skipped" in out  # each frame written once: nothing lost, nothing twice
     line = next(ln for ln in err.splitlines() if ln.startswith("Ray:"))
     assert "1 worker deaths" in line
     retried = int(line.split(", ")[-1].split()[0])
-    assert 1 <= retried <= batch_ray.DEPTH  # the frames the dead worker held, and no others
+    assert 1 <= retried <= engine_ray.DEPTH  # the frames the dead worker held, and no others
     assert files(tmp_path / "ray") == files(tmp_path / "local")  # no partial or temporary file either
 
 
 def test_a_worker_that_keeps_dying_ends_the_batch(cluster, tmp_path, capsys, monkeypatch):
     """Restarts are bounded: a worker killed after every frame is given up, the frames it
     finished are whole, the others are reported, and the batch ends instead of waiting."""
-    monkeypatch.setattr(batch_ray, "RESTARTS", 1)
-    monkeypatch.setattr(batch_ray.RayEngine, "after_result", lambda e: ray_module().kill(e.actors[0], no_restart=False))
+    monkeypatch.setattr(engine_ray, "RESTARTS", 1)
+    monkeypatch.setattr(
+        engine_ray.RayEngine, "after_result", lambda e: ray_module().kill(e.actors[0], no_restart=False)
+    )
     lst = write_list(tmp_path / "l.json", [{"scene": "torus", "turntable": 12}])
     code, out, err = run_cli(capsys, "batch", lst, "--out", tmp_path / "ray", "--engine", "ray", "--workers", 1)
     assert code == 1
