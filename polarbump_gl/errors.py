@@ -8,7 +8,7 @@ class PolarbumpError(Exception):
 class InputError(PolarbumpError):
     """Bad user input: a file that is missing, unreadable or malformed, or a bad option value."""
 
-    def __init__(self, source, problem: str):
+    def __init__(self, source: object, problem: str) -> None:
         self.source = str(source)
         self.problem = problem
         super().__init__(f"{self.source}: {problem}")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from functools import cache
 
 import numpy as np
@@ -25,7 +26,9 @@ def bump_map() -> np.ndarray:
     return decode_normal_map(load_image(primitives.ASSETS_DIR / "bumps_normal.png"), "bumps_normal.png")
 
 
-def _front(mesh: Mesh, name: str, eye=(0.0, 0.0, 4.2), light=(0.35, 0.45, 1.0)) -> Scene:
+def _front(
+    mesh: Mesh, name: str, eye: tuple[float, ...] = (0.0, 0.0, 4.2), light: tuple[float, ...] = (0.35, 0.45, 1.0)
+) -> Scene:
     return Scene(
         mesh,
         Material(normal_map=bump_map()),
@@ -70,7 +73,7 @@ def default_scene() -> Scene:
     return scene_from_file(DEFAULT_MESH, name="default")
 
 
-BUILTIN = {
+BUILTIN: dict[str, Callable[[], Scene]] = {
     "default": default_scene,
     "sphere-equator": lambda: _front(_sphere(), "sphere-equator"),
     "sphere-pole": lambda: _front(_sphere().transformed(primitives.rotation((1.0, 0.0, 0.0), 90.0)), "sphere-pole"),

@@ -44,7 +44,7 @@ log = logging.getLogger("polarbump_gl")
 MESH_SUFFIXES = {".obj", ".ply", ".glb", ".gltf", ".off", ".stl"}
 
 
-def load_mesh_file(path) -> MeshFile:
+def load_mesh_file(path: str | os.PathLike[str]) -> MeshFile:
     p = Path(path)
     if p.suffix.lower() not in MESH_SUFFIXES:
         raise InputError(
@@ -56,12 +56,12 @@ def load_mesh_file(path) -> MeshFile:
 
 
 def scene_from_file(
-    path: str | os.PathLike,
-    normal_map: str | os.PathLike | None = None,
+    path: str | os.PathLike[str],
+    normal_map: str | os.PathLike[str] | None = None,
     normal_scale: float = 1.0,
     normal_y: str = "up",
     name: str | None = None,
-    height_map: str | os.PathLike | None = None,
+    height_map: str | os.PathLike[str] | None = None,
     bump_strength: float | None = None,
     bump_kind: str | None = None,
 ) -> Scene:

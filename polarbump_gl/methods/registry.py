@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -18,6 +19,9 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.geometry import trig_table
 from polarbump_gl.geometry.polar_frame import polar_axis
 from polarbump_gl.mirror import shading, shading_world
+from polarbump_gl.scene.scene import Scene
+
+Uniforms = dict[str, Any]  # uniform name -> value (a number, a vector, an array, a TextureInput)
 
 
 @dataclass(frozen=True)
@@ -36,10 +40,10 @@ class Kernels:
     method that interpolates them; a SHADE_IN_WORLD method adds normal_to_world(ts, n_map)
     (its to_tangent then only gives the L'' output)."""
 
-    tangent_space: Callable
-    to_tangent: Callable | None = None
-    light_to_tangent: Callable | None = None
-    normal_to_world: Callable | None = None
+    tangent_space: Callable[..., Any]
+    to_tangent: Callable[..., Any] | None = None
+    light_to_tangent: Callable[..., Any] | None = None
+    normal_to_world: Callable[..., Any] | None = None
 
 
 @dataclass(frozen=True)
@@ -52,8 +56,8 @@ class Method:
     kernels: Kernels = field(compare=False)
     flags: tuple[str, ...] = ()  # further fixed defines (SHADE_IN_WORLD)
     uses_normal_map: bool = True
-    uniforms: Callable[[object], dict] | None = field(default=None, compare=False)  # scene -> values
-    scene_flags: Callable[[object], tuple[str, ...]] | None = field(default=None, compare=False)  # scene -> defines
+    uniforms: Callable[[Scene], Uniforms] | None = field(default=None, compare=False)  # scene -> values
+    scene_flags: Callable[[Scene], tuple[str, ...]] | None = field(default=None, compare=False)  # scene -> defines
     variant_flags: tuple[str, ...] = ()  # every define scene_flags can give, so tests compile each
 
     @property
@@ -65,24 +69,24 @@ class Method:
         return "SHADE_IN_WORLD" in self.flags
 
 
-def _trig_table_uniform(size: int, filter: str):
+def _trig_table_uniform(size: int, filter: str) -> Callable[[Scene], Uniforms]:
     """polar-lut's table texture (trig_table.py); GL_LINEAR is TextureInput's "bilinear"."""
     value = TextureInput(trig_table.table(size), "nearest" if filter == "nearest" else "bilinear", True)
     return lambda scene: {"u_trig_table": value}
 
 
-def _polar_rotation(scene, both: bool = False) -> dict:
+def _polar_rotation(scene: Scene, both: bool = False) -> Uniforms:
     ax = polar_axis(scene.mesh)
     return {"u_polar_rotation": ax.rotation, **({"u_polar_rotation2": ax.rotation2} if both else {})}
 
 
-def _polar_axes(scene) -> dict:
+def _polar_axes(scene: Scene) -> Uniforms:
     ax = polar_axis(scene.mesh)
     frame = np.column_stack([ax.axis, ax.axis2, np.cross(ax.axis, ax.axis2)])  # A, A2, A3 as columns
     return {"u_polar_axis": ax.axis, "u_polar_axis2": ax.axis2, "u_polar_frame": frame}
 
 
-def _polar_world_flags(scene) -> tuple[str, ...]:
+def _polar_world_flags(scene: Scene) -> tuple[str, ...]:
     return ("POLAR_ONE_CHART",) if shading_world.polar_world_one_chart(polar_axis(scene.mesh)) else ()
 
 
