@@ -207,3 +207,35 @@ def test_worker_warnings_are_said_once_with_the_prefix(tmp_path):
     ]
     warnings = [ln for ln in proc.stderr.splitlines() if "warning" in ln]
     assert len(warnings) == len(set(warnings)) and all(w.startswith("render.py batch: warning: ") for w in warnings)
+
+
+def test_captured_warnings_and_the_scene_cache():
+    """The two pieces both engines share: what a worker would have printed is kept for the
+    driver (log warnings and Python warnings, not NumPy's RuntimeWarnings, and nothing after
+    the block); a scene is built once, two are held, and a failure is held as well."""
+    import logging
+    import warnings
+
+    from polarbump_gl.cli.batch.core import SceneCache, captured_warnings
+
+    with captured_warnings() as said:
+        logging.getLogger("polarbump_gl.formats.mtl").warning("m.obj: texture %s not found", "a.png")
+        warnings.warn("truncated file", UserWarning, stacklevel=1)
+        warnings.warn("overflow", RuntimeWarning, stacklevel=1)
+    assert said == ["m.obj: texture a.png not found", "truncated file"]
+    builds = []
+    cache = SceneCache(keep=2)
+
+    def build(k):
+        builds.append(k)
+        if k == 3:
+            raise ValueError("bad item")
+        return f"scene {k}"
+
+    assert [cache.get(k, lambda k=k: build(k)) for k in (1, 1, 2, 1)] == ["scene 1", "scene 1", "scene 2", "scene 1"]
+    assert builds == [1, 2]  # 1 and 2 held
+    for _ in range(2):
+        with pytest.raises(ValueError, match="bad item"):
+            cache.get(3, lambda: build(3))
+    assert builds == [1, 2, 3]  # the failure held too (1 dropped for it)
+    assert cache.get(1, lambda: build(1)) == "scene 1" and builds == [1, 2, 3, 1]

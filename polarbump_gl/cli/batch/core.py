@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 import os
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -72,10 +73,16 @@ class _Keep(logging.Handler):
         self.into.append(record.getMessage())
 
 
+def _as_log(message, category, filename, lineno, file=None, line=None) -> None:
+    log.warning("%s", message)
+
+
 class captured_warnings:
-    """with captured_warnings() as said: the package's warnings go into the list `said` instead
-    of stderr, for the driver to print once with its own prefix (a spawned worker's logging is
-    not set up: it would print them bare, once per worker)."""
+    """with captured_warnings() as said: the package's log warnings, and Python warnings from
+    the libraries (Pillow on a truncated file, say), go into the list `said` instead of stderr,
+    for the driver to print once with its own prefix (a spawned worker's logging is not set up:
+    it would print them bare, once per worker). As cli/entry.py does, NumPy's RuntimeWarnings
+    are left out: what they lead to is checked."""
 
     def __enter__(self) -> list[str]:
         self.said: list[str] = []
@@ -83,9 +90,14 @@ class captured_warnings:
         self.propagate = log.propagate
         log.addHandler(self.handler)
         log.propagate = False
+        self.python_warnings = warnings.catch_warnings()
+        self.python_warnings.__enter__()
+        warnings.showwarning = _as_log
+        warnings.simplefilter("ignore", RuntimeWarning)
         return self.said
 
     def __exit__(self, *exc) -> None:
+        self.python_warnings.__exit__(*exc)
         log.removeHandler(self.handler)
         log.propagate = self.propagate
 
