@@ -9,7 +9,7 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.builtin.primitives import bump_normals, encode_normals_8bit, plane, uv_sphere
-from polarbump_gl.cli.batch import item_argv, item_parser
+from polarbump_gl.cli.batch.plan import item_argv, item_parser
 from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.formats import obj_fast
 from polarbump_gl.formats.loader import load_mesh_file, scene_from_file

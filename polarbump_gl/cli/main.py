@@ -31,7 +31,7 @@ SUBCOMMANDS = {
     "scaling": ("polarbump_gl.cli.scaling", "how each cost grows with the mesh and the map (docs/scaling.md)"),
     "isa": ("polarbump_gl.cli.isa", "every method's AMD GPU code from Mesa's RADV/ACO on a null device"),
     "batch-bench": (
-        "polarbump_gl.cli.batch_bench",
+        "polarbump_gl.cli.batch.bench",
         "frames per second of batch, local and Ray engines (docs/batch.md)",
     ),
 }

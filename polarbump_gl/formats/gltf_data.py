@@ -10,6 +10,7 @@ import struct
 import urllib.parse
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 from PIL import Image
@@ -63,7 +64,7 @@ class Reader:
         self.bin_chunk: bytes | None = None
         self.doc = self._parse_container()
         self._buffers: dict[int, bytes] = {}
-        self._images: dict[int, Image.Image] = {}
+        self._images: dict[int, Image.Image | None] = {}
         self._materials: dict[int, GltfMaterial] = {}
         self._accessors: dict[int, np.ndarray] = {}
         version = str(self.dict_(self.doc.get("asset", {}), "asset").get("version", ""))
@@ -71,7 +72,7 @@ class Reader:
             self.fail(f"glTF asset version {version or '(missing)'!r} is not 2.x")
         check_extensions(self)  # quantized attributes: the generic accessor path decodes them
 
-    def fail(self, problem: str):
+    def fail(self, problem: str) -> NoReturn:
         raise InputError(self.path, problem)
 
     def int_(self, value, what: str, lo: int = 0, hi: int = 1 << 53) -> int:
@@ -120,7 +121,8 @@ class Reader:
             self.fail(f"GLB version {version} is not supported (need 2)")
         if length > len(data):
             self.fail(f"truncated GLB: header says {length} bytes, file has {len(data)}")
-        chunks, offset = [], 12
+        chunks: list[tuple[int, bytes]] = []
+        offset = 12
         while offset < length:
             if offset + 8 > length:
                 self.fail(f"truncated GLB chunk header at byte {offset}")

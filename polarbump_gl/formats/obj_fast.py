@@ -278,17 +278,17 @@ def parse_obj(data, smooth_all: bool = False) -> ObjFile | None:
     names = [None] + mat_names
     s_of = np.searchsorted(np.asarray(s_lines, np.int64), fl, side="right") - 1
     group_of = np.where(s_of >= 0, np.asarray([0] + s_groups, np.int64)[s_of + 1], 0) if not smooth_all else None
-    groups = {}
+    groups: dict[str | None, list[int]] = {}
     for m in np.unique(mat_of).tolist():
         groups.setdefault(names[m + 1], []).append(m)
     parts = []
     for name, ms in groups.items():
         sel = np.isin(mat_of, ms) if len(groups) > 1 else slice(None)
-        tri = [None if a is None else _triangles(a[sel], corners) for a in (fv, ft, fn)]
-        new_faces, iv, it, inn = _unmerge(*tri, (len(v), len(vt), 0 if vn is None else len(vn)))
+        tv, tt, tn = (None if a is None else _triangles(a[sel], corners) for a in (fv, ft, fn))
+        new_faces, iv, it, inn = _unmerge(tv, tt, tn, (len(v), len(vt), 0 if vn is None else len(vn)))
         pos, uv = _take(v, iv), _take(vt, it)[:, :2]
         flat = 0
-        if inn is not None:
+        if vn is not None and inn is not None:
             nrm = _take(vn, inn)
         else:  # by smoothing group; all in one with smooth_all
             g = np.ones(len(new_faces), np.int64) if group_of is None else group_of[sel]

@@ -11,15 +11,17 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.geometry import trig_table
 from polarbump_gl.geometry.polar_frame import polar_axis
-from polarbump_gl.mirror import polar_world_lean as kl
-from polarbump_gl.mirror import shading as k
-from polarbump_gl.mirror import shading_world as kw
+from polarbump_gl.mirror import polar_world_lean, shading, shading_world
+from polarbump_gl.scene.scene import Scene
+
+Uniforms = dict[str, Any]  # uniform name -> value (a number, a vector, an array, a TextureInput)
 
 
 @dataclass(frozen=True)
@@ -38,10 +40,10 @@ class Kernels:
     method that interpolates them; a SHADE_IN_WORLD method adds normal_to_world(ts, n_map)
     (its to_tangent then only gives the L'' output)."""
 
-    tangent_space: Callable
-    to_tangent: Callable | None = None
-    light_to_tangent: Callable | None = None
-    normal_to_world: Callable | None = None
+    tangent_space: Callable[..., Any]
+    to_tangent: Callable[..., Any] | None = None
+    light_to_tangent: Callable[..., Any] | None = None
+    normal_to_world: Callable[..., Any] | None = None
 
 
 @dataclass(frozen=True)
@@ -54,8 +56,8 @@ class Method:
     kernels: Kernels = field(compare=False)
     flags: tuple[str, ...] = ()  # further fixed defines (SHADE_IN_WORLD)
     uses_normal_map: bool = True
-    uniforms: Callable[[object], dict] | None = field(default=None, compare=False)  # scene -> values
-    scene_flags: Callable[[object], tuple[str, ...]] | None = field(default=None, compare=False)  # scene -> defines
+    uniforms: Callable[[Scene], Uniforms] | None = field(default=None, compare=False)  # scene -> values
+    scene_flags: Callable[[Scene], tuple[str, ...]] | None = field(default=None, compare=False)  # scene -> defines
     variant_flags: tuple[str, ...] = ()  # every define scene_flags can give, so tests compile each
 
     @property
@@ -67,34 +69,34 @@ class Method:
         return "SHADE_IN_WORLD" in self.flags
 
 
-def _trig_table_uniform(size: int, filter: str):
+def _trig_table_uniform(size: int, filter: str) -> Callable[[Scene], Uniforms]:
     """polar-lut's table texture (trig_table.py); GL_LINEAR is TextureInput's "bilinear"."""
     value = TextureInput(trig_table.table(size), "nearest" if filter == "nearest" else "bilinear", True)
     return lambda scene: {"u_trig_table": value}
 
 
-def _polar_rotation(scene, both: bool = False) -> dict:
+def _polar_rotation(scene: Scene, both: bool = False) -> Uniforms:
     ax = polar_axis(scene.mesh)
     return {"u_polar_rotation": ax.rotation, **({"u_polar_rotation2": ax.rotation2} if both else {})}
 
 
-def _polar_axes(scene) -> dict:
+def _polar_axes(scene: Scene) -> Uniforms:
     ax = polar_axis(scene.mesh)
     frame = np.column_stack([ax.axis, ax.axis2, np.cross(ax.axis, ax.axis2)])  # A, A2, A3 as columns
     return {"u_polar_axis": ax.axis, "u_polar_axis2": ax.axis2, "u_polar_frame": frame}
 
 
-def _polar_lean_axes(scene) -> dict:
+def _polar_lean_axes(scene: Scene) -> Uniforms:
     values = _polar_axes(scene)
     return {**values, "u_polar_axis_delta": values["u_polar_axis2"] - values["u_polar_axis"]}
 
 
-def _polar_world_flags(scene) -> tuple[str, ...]:
-    return ("POLAR_ONE_CHART",) if kw.polar_world_one_chart(polar_axis(scene.mesh)) else ()
+def _polar_world_flags(scene: Scene) -> tuple[str, ...]:
+    return ("POLAR_ONE_CHART",) if shading_world.polar_world_one_chart(polar_axis(scene.mesh)) else ()
 
 
 def _lut(n: int, f: str) -> Method:
-    space, to_tangent = k.polar_lut_space(n, f)
+    space, to_tangent = shading.polar_lut_space(n, f)
     return Method(
         trig_table.variant_name(n, f),
         "METHOD_POLAR_LUT",
@@ -113,7 +115,7 @@ _ALL = [
         "tbn_pars.glsl",
         ("tangent",),
         "classic TBN matrix, the paper's eq. 1 baseline (per-vertex tangents)",
-        Kernels(k.tbn_space, k.tbn_to_tangent),
+        Kernels(shading.tbn_space, shading.tbn_to_tangent),
     ),
     Method(
         "polar",
@@ -121,7 +123,7 @@ _ALL = [
         "polar_pars.glsl",
         (),
         "the paper's eq. 5: polar angles with native trig, no tangent attribute",
-        Kernels(k.polar_space, k.polar_space_to_tangent),
+        Kernels(shading.polar_space, shading.polar_space_to_tangent),
     ),
     Method(
         "polar-stable",
@@ -129,7 +131,7 @@ _ALL = [
         "polar_stable_pars.glsl",
         (),
         "eq. 5 with sin/cos read off N (no asin/atan2): well-conditioned at |y| ~ 1 (hard case 4)",
-        Kernels(k.polar_stable_space, k.polar_stable_space_to_tangent),
+        Kernels(shading.polar_stable_space, shading.polar_stable_space_to_tangent),
     ),
     Method(
         "polar-safe",
@@ -137,7 +139,7 @@ _ALL = [
         "polar_safe_pars.glsl",
         (),
         "polar-stable about a per-mesh axis away from every vertex normal (uniform u_polar_rotation)",
-        Kernels(k.polar_safe_space, k.polar_safe_space_to_tangent),
+        Kernels(shading.polar_safe_space, shading.polar_safe_space_to_tangent),
         uniforms=lambda scene: _polar_rotation(scene),
     ),
     Method(
@@ -146,7 +148,7 @@ _ALL = [
         "polar_twist_pars.glsl",
         ("twist", "handedness"),
         "polar frames (two charts) turned about N per vertex onto the UV frame, w included",
-        Kernels(k.polar_twist_space, k.polar_twist_space_to_tangent),
+        Kernels(shading.polar_twist_space, shading.polar_twist_space_to_tangent),
         uniforms=lambda scene: _polar_rotation(scene, both=True),
     ),
     Method(
@@ -155,7 +157,7 @@ _ALL = [
         "tangent_space_pars.glsl",
         (),
         "floor for lighting: no normal map, the geometric normal",
-        Kernels(k.normal_space, k.flat_to_tangent),
+        Kernels(shading.normal_space, shading.flat_to_tangent),
         uses_normal_map=False,
     ),
     Method(
@@ -165,7 +167,7 @@ _ALL = [
         (),
         "floor for normal mapping: the map's normal used untransformed, "
         "only the horizon test geometric (wrong on purpose)",
-        Kernels(k.normal_space, k.fetch_to_tangent),
+        Kernels(shading.normal_space, shading.fetch_to_tangent),
     ),
     Method(
         "tbn-deriv",
@@ -173,7 +175,7 @@ _ALL = [
         "tbn_deriv_pars.glsl",
         (),
         "TBN from screen-space derivatives (Schueler 2013), no tangent attribute",
-        Kernels(k.cotangent_frame, k.tbn_to_tangent),
+        Kernels(shading.cotangent_frame, shading.tbn_to_tangent),
     ),
     *(_lut(n, f) for n in trig_table.SIZES for f in trig_table.FILTERS),
     Method(
@@ -182,7 +184,7 @@ _ALL = [
         "polar_vertex_pars.glsl",
         (),
         "eq. 5 with the angles of N, L and H computed per vertex and interpolated",
-        Kernels(k.polar_vertex_space, light_to_tangent=k.polar_vertex_light_to_tangent),
+        Kernels(shading.polar_vertex_space, light_to_tangent=shading.polar_vertex_light_to_tangent),
     ),
     Method(
         "tbn-world",
@@ -190,7 +192,7 @@ _ALL = [
         "tbn_world_pars.glsl",
         ("tangent",),
         "the map's normal out to world space, one mat3 product (three.js, Filament, glTF viewer)",
-        Kernels(k.tbn_space, k.tbn_to_tangent, normal_to_world=kw.tbn_to_world),
+        Kernels(shading.tbn_space, shading.tbn_to_tangent, normal_to_world=shading_world.tbn_to_world),
         flags=("SHADE_IN_WORLD",),
     ),
     Method(
@@ -199,7 +201,7 @@ _ALL = [
         "tbn_vertex_pars.glsl",
         ("tangent",),
         "L and H into tangent space per vertex, interpolated, renormalised per fragment",
-        Kernels(kw.tbn_vertex_space, light_to_tangent=kw.tbn_vertex_light_to_tangent),
+        Kernels(shading_world.tbn_vertex_space, light_to_tangent=shading_world.tbn_vertex_light_to_tangent),
     ),
     Method(
         "polar-world",
@@ -208,7 +210,11 @@ _ALL = [
         ("packed_twist",),
         "the map's normal out of the twisted polar frame (two floats per vertex; one chart where "
         "the mesh allows, else two)",
-        Kernels(kw.polar_world_space, kw.polar_world_space_to_tangent, normal_to_world=kw.polar_world_space_to_world),
+        Kernels(
+            shading_world.polar_world_space,
+            shading_world.polar_world_space_to_tangent,
+            normal_to_world=shading_world.polar_world_space_to_world,
+        ),
         flags=("SHADE_IN_WORLD",),
         uniforms=_polar_axes,
         scene_flags=_polar_world_flags,
@@ -222,9 +228,9 @@ _ALL = [
         "polar-world with its fragment maths folded for fewer GPU instructions (ACO: 0.90x tbn-world's "
         "busy cycles on RDNA, docs/benchmark.md)",
         Kernels(
-            kl.polar_world_lean_space,
-            kl.polar_world_lean_space_to_tangent,
-            normal_to_world=kl.polar_world_lean_space_to_world,
+            polar_world_lean.polar_world_lean_space,
+            polar_world_lean.polar_world_lean_space_to_tangent,
+            normal_to_world=polar_world_lean.polar_world_lean_space_to_world,
         ),
         flags=("SHADE_IN_WORLD",),
         uniforms=_polar_lean_axes,

@@ -4,7 +4,6 @@ command line in cli.py."""
 
 from __future__ import annotations
 
-import gc
 import os
 import platform
 import statistics
@@ -15,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.builtin import primitives
 from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene, bump_map
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import to_srgb8
@@ -79,7 +78,7 @@ def bench_scene(name: str) -> Scene:
 
     if name == "dense":
         return Scene(
-            assets.dense_sphere(),
+            primitives.dense_sphere(),
             Material(normal_map=bump_map()),
             Light(np.array([0.35, 0.45, 1.0])),
             Camera(np.array([0.0, 0.0, 4.2]), np.zeros(3), (0.0, 1.0, 0.0), 36.0),
@@ -146,20 +145,8 @@ def time_frames(
         for name in names:
             runs[name]()
     ctx.finish()
-    samples = {name: [] for name in names}
-    was_enabled = gc.isenabled()
-    gc.disable()
-    try:
-        for r in range(frames):
-            k = r % len(names)
-            for name in names[k:] + names[:k]:
-                samples[name].append(runs[name]())
-            if progress:
-                progress(f"{scene.name}: timing round {r + 1}/{frames}")
-    finally:
-        if was_enabled:
-            gc.enable()
-    return samples
+    after_round = progress and (lambda r: progress(f"{scene.name}: timing round {r + 1}/{frames}"))
+    return timing.round_robin(runs, frames, after_round)
 
 
 def _our_frame(renderer: Renderer, scene: Scene, method: Method, size, filter: str) -> float:
@@ -211,6 +198,41 @@ def machine_info(renderer: Renderer) -> dict:
 
 
 # -- the run -----------------------------------------------------------------------------
+def _method_records(cfg: Config, methods: list[Method], material, bar) -> dict:
+    """Per method: its summary, defines, bytes per vertex and (with cfg.ops) Mesa's op counts."""
+    ops = {}
+    if cfg.ops:
+        bar.update(1, "op counts from Mesa's NIR")
+        ops = nir.dump([method_defines(m, material) for m in methods])
+    return {
+        m.name: {
+            "summary": m.summary,
+            "defines": list(method_defines(m, material)),
+            "bytes_per_vertex": bytes_per_vertex(m),
+            "ops": ops.get(method_defines(m, material)) if cfg.ops else None,
+        }
+        for m in methods
+    }
+
+
+def _paired_timing(samples: dict, name: str, covered: int) -> dict:
+    """timing_stats of `name`, and its ratio to tbn round by round (same round: same load)."""
+    t = timing_stats(samples[name], covered)
+    paired = [a / b for a, b in zip(samples[name], samples["tbn"])]
+    t["paired_ratio_tbn"] = statistics.median(paired)
+    t["rounds_faster_than_tbn"] = sum(x < 1.0 for x in paired)
+    return t
+
+
+def _peer_timing(peer, seconds: list[float], covered: int) -> dict:
+    return {
+        "name": "pyrender",
+        "renderer": peer.renderer,
+        **timing_stats(seconds, covered),
+        "render_call_ms": statistics.median(peer.render_seconds() for _ in range(3)) * 1e3,
+    }
+
+
 def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) -> dict:
     started = time.perf_counter()
     renderer = renderer if renderer is not None else Renderer()
@@ -234,19 +256,7 @@ def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) 
         "scenes": {},
         "opcost": None,
     }
-    material = scenes[0].material
-    ops = {}
-    if cfg.ops:
-        bar.update(1, "op counts from Mesa's NIR")
-        ops = nir.dump([method_defines(m, material) for m in methods])
-    for m in methods:
-        counts = ops.get(method_defines(m, material)) if cfg.ops else None
-        result["methods"][m.name] = {
-            "summary": m.summary,
-            "defines": list(method_defines(m, material)),
-            "bytes_per_vertex": bytes_per_vertex(m),
-            "ops": counts,
-        }
+    result["methods"] = _method_records(cfg, methods, scenes[0].material, bar)
     for scene in scenes:
         tri = len(scene.mesh.indices)
         entry = {"triangles": tri, "vertices": len(scene.mesh.positions), "results": {}, "peer": None}
@@ -275,12 +285,7 @@ def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) 
                 lambda label: bar.update(1, label),
             )
             if peer is not None:
-                entry["peer"] = {
-                    "name": "pyrender",
-                    "renderer": peer.renderer,
-                    **timing_stats(samples.pop("pyrender"), covered),
-                    "render_call_ms": statistics.median(peer.render_seconds() for _ in range(3)) * 1e3,
-                }
+                entry["peer"] = _peer_timing(peer, samples.pop("pyrender"), covered)
                 result["meta"]["peer"] = "pyrender " + _version("pyrender") + ", PyOpenGL " + _version("OpenGL")
                 if scene.name == scenes[0].name:  # the side-by-side picture of the report
                     ours = renderer.render(scene, "tbn", cfg.size, cfg.filter)
@@ -288,12 +293,7 @@ def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) 
         finally:
             if peer is not None:
                 peer.close()
-        for m in methods:
-            t = timing_stats(samples[m.name], covered)
-            paired = [a / b for a, b in zip(samples[m.name], samples["tbn"])]  # same round: same load
-            t["paired_ratio_tbn"] = statistics.median(paired)
-            t["rounds_faster_than_tbn"] = sum(x < 1.0 for x in paired)
-            entry["results"][m.name] = {"time": t, **errs[m.name]}
+        entry["results"] = {m.name: {"time": _paired_timing(samples, m.name, covered), **errs[m.name]} for m in methods}
         _ratios(entry["results"])
         result["scenes"][scene.name] = entry
     if cfg.gpu_sizes:  # GL timer queries; on llvmpipe only the reason they are not reported
