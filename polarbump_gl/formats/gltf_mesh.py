@@ -40,11 +40,12 @@ def _uv_sets(prim, mat, path: Path, where: str) -> tuple[np.ndarray, np.ndarray,
         return np.zeros((len(prim.positions), 2)), np.eye(3), None  # untextured: nothing follows the UVs
     own = (mat.normal_texcoord, mat.normal_transform) if mat.normal_image is not None else None
     base = (mat.base_color_texcoord, mat.base_color_transform) if mat.base_color_image is not None else None
-    first = own or base
-    uv = _texcoords(prim, *first, mat, path, where)
+    first = own if own is not None else base
+    assert first is not None  # one of the two maps exists (the untextured case returned above)
+    uv = _texcoords(prim, first[0], first[1], mat, path, where)
     if base is None or (base[0] == first[0] and np.array_equal(base[1], first[1])):
         return uv, first[1], None
-    return uv, first[1], _texcoords(prim, *base, mat, path, where)
+    return uv, first[1], _texcoords(prim, base[0], base[1], mat, path, where)
 
 
 def transformed_tangents(normals: np.ndarray, tangents: np.ndarray, uv_matrix: np.ndarray) -> np.ndarray:

@@ -148,7 +148,7 @@ def interleaved(mesh: Mesh, names: tuple[str, ...], with_uv: bool = True, with_b
     first: half the peak memory)."""
     cols = [mesh.positions, mesh.normals] + ([mesh.uvs] if with_uv else [])
     cols += [attributes.ATTRIBUTES[n].compute(mesh) for n in names]
-    cols += [mesh.base_uvs] if with_base_uv else []
+    cols += [mesh.base_uvs] if with_base_uv and mesh.base_uvs is not None else []
     out = np.empty((len(mesh.positions), sum(c.shape[1] for c in cols)), np.float32)
     at = 0
     for c in cols:

@@ -73,7 +73,7 @@ def polar_world_lean_space(s: Any, scene: Any) -> tuple[np.ndarray, ...]:
     one = polar_world_one_chart(axes)
     frame = None if one else np.column_stack([axes.axis, axes.axis2, np.cross(axes.axis, axes.axis2)])
     stored = packed_twist(mesh).astype(np.float32).astype(np.float64)  # what the buffer holds
-    per_vertex = stored if one else polar_world_vertex(stored, normalize(mesh.normals), frame)
+    per_vertex = stored if frame is None else polar_world_vertex(stored, normalize(mesh.normals), frame)
     twists = _interp(s, per_vertex, mesh.indices[s.triangle])
     axis, axis_n, twist = polar_lean_chart(s.normal, twists, axes, one)
     w = polar_lean_handedness(twist)
@@ -85,8 +85,10 @@ def polar_world_lean_space(s: Any, scene: Any) -> tuple[np.ndarray, ...]:
 
 
 def polar_world_lean_space_to_world(ts: tuple, n_map: np.ndarray) -> np.ndarray:
-    return polar_lean_to_world(*ts, n_map)
+    n, axis, axis_n, twist, w = ts
+    return polar_lean_to_world(n, axis, axis_n, twist, w, n_map)
 
 
 def polar_world_lean_space_to_tangent(ts: tuple, v: np.ndarray) -> np.ndarray:
-    return polar_lean_to_tangent(*ts, np.broadcast_to(v, ts[0].shape))
+    n, axis, axis_n, twist, w = ts
+    return polar_lean_to_tangent(n, axis, axis_n, twist, w, np.broadcast_to(v, n.shape))
