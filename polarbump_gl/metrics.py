@@ -126,15 +126,18 @@ def measure_pair(
     tolerance: float = TOLERANCE,
     mirror_required: bool = True,
     surface: reference.Surface | None = None,
+    gl_filter: str = "bilinear",
 ) -> Pair:
     """GL X (filter "bilinear", which the reference emulates exactly; L'' written too) against
     reference X and reference tbn (pass `ref_tbn` to share one over several methods, and a
     `surface` with X's attributes to shade reference X on it). With `mirror_required` False a
-    method the reference cannot shade gets implementation None."""
+    method the reference cannot shade gets implementation None. Another `gl_filter` renders the GL
+    side so (compare --filter): the reference still samples bilinear, and the figures include the
+    difference."""
     m = get_method(method) if isinstance(method, str) else method
     if ref_tbn is None:
         ref_tbn = reference.render(renderer, scene, "tbn", size)
-    gl = renderer.render(scene, m, size, "bilinear", write_light_t=True)
+    gl = renderer.render(scene, m, size, gl_filter, write_light_t=True)
     ref, note = ref_tbn, ""
     if m.name != "tbn":
         try:
@@ -162,10 +165,10 @@ def measure_methods(
         yield measure_pair(renderer, scene, m, size, ref_tbn, surface=surface, **kwargs)
 
 
-def compare_scene(renderer: Renderer, scene: Scene, methods, size) -> tuple[dict, dict]:
+def compare_scene(renderer: Renderer, scene: Scene, methods, size, gl_filter="bilinear") -> tuple[dict, dict]:
     """({method: {"implementation": stats, "method": stats}}, {key: (gl, ref) frames})."""
     results, frames = {}, {}
-    for p in measure_methods(renderer, scene, methods, size):
+    for p in measure_methods(renderer, scene, methods, size, gl_filter=gl_filter):
         name = p.method.name
         results[name] = {
             "implementation": p.implementation,

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from polarbump_gl.builtin import primitives as assets
-from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene, bump_map
+from polarbump_gl.builtin.scenes import SMALL_SCENES, builtin_scene, bump_map
 from polarbump_gl.geometry.polar_frame import choose_axis, polar_axis, rotation_to_y
 from polarbump_gl.lab.hard_cases.cases.method_table import axis_report
 from polarbump_gl.lab.hard_cases.measure import ALL_METHODS, measure_scene
@@ -304,7 +304,7 @@ def test_polar_safe_axis_choice():
 @pytest.mark.parametrize("method", NEW)
 def test_new_variants_render_finite_on_every_builtin_scene(renderer, method):
     assert method in METHODS
-    for name in BUILTIN:
+    for name in SMALL_SCENES:
         f = renderer.render(builtin_scene(name), method, (160, 120))
         assert np.isfinite(f.color).all() and f.mask.mean() > 0.05, name
 

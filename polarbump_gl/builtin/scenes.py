@@ -81,7 +81,10 @@ BUILTIN = {
     ),
     "mirrored": lambda: _front(_mirrored(), "mirrored", eye=(0.0, 0.0, 3.4)),
     "tangents": lambda: _front(_with_tangents(), "tangents"),
+    "dense": lambda: _front(assets.dense_sphere(), "dense"),  # the benchmark's 200k-triangle sphere
 }
+# Every built-in scene but the benchmark's 200k-triangle `dense`: what tests and tables loop over.
+SMALL_SCENES = tuple(name for name in BUILTIN if name != "dense")
 
 
 def builtin_scene(name: str) -> Scene:

@@ -5,7 +5,9 @@ Two kinds of error, reported separately for each method X:
   method          GL X against reference tbn: what X's tangent frame costs for a normal map
                   authored in UV tangent space (the ground truth).
 Both sides sample the normal map with GL_LINEAR on level 0 (the reference emulates it
-exactly), so mipmap selection is not part of either figure. Errors are linear intensities
+exactly), so mipmap selection is not part of either figure; --filter nearest or trilinear
+renders the GL side so, against the same bilinear reference, and the figures then include
+the difference between the filters. Errors are linear intensities
 clipped to the displayable [0, 1]; "levels" are the same numbers times 255. Silhouette pixels (covered, with an uncovered
 neighbour) are reported on their own.
 """
@@ -35,7 +37,7 @@ def write_heatmap(path: Path, gl: Frame, ref: Frame, title: str) -> Path:
 # -- CLI ---------------------------------------------------------------------------------
 def add_arguments(p) -> None:
     p.add_argument("--method", default="tbn,polar", help="methods to compare (comma list or `all`)")
-    add_scene_args(p, default_size="512x512")
+    add_scene_args(p, default_size="512x512", default_filter="bilinear")  # what the reference emulates exactly
     p.add_argument(
         "-o",
         "--output",
@@ -65,9 +67,10 @@ def run(args) -> int:
             "camera",
             f"no pixel of {scene.name} is in view, so there is nothing to compare (check --eye, --target, --fov)",
         )
-    results, frames = compare_scene(renderer, scene, methods, args.size)
+    results, frames = compare_scene(renderer, scene, methods, args.size, args.filter)
+    against = "" if args.filter == "bilinear" else " against the bilinear reference"
     print(
-        f"scene {scene.name}, {args.size[0]}x{args.size[1]}, GL filter bilinear; errors over "
+        f"scene {scene.name}, {args.size[0]}x{args.size[1]}, GL filter {args.filter}{against}; errors over "
         f"{next(iter(results.values()))['implementation']['covered_pixels']} covered pixels, "
         f"levels = linear x 255, tolerance {TOLERANCE * 255:.0f} levels"
     )
@@ -88,7 +91,8 @@ def run(args) -> int:
     out = {
         "scene": scene.name,
         "size": list(args.size),
-        "filter": "bilinear",
+        "filter": args.filter,
+        "reference_filter": "bilinear",
         "levels": "linear x 255",
         "tolerance_levels": TOLERANCE * 255,
         "methods": results,

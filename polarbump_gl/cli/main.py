@@ -8,6 +8,7 @@ python render.py SUBCOMMAND --help       # compare, and the others listed below
 from __future__ import annotations
 
 import argparse
+import difflib
 import importlib
 import sys
 
@@ -36,6 +37,12 @@ SUBCOMMANDS = {
 }
 
 
+def unknown_subcommand(word: str) -> str:
+    near = difflib.get_close_matches(word, SUBCOMMANDS, n=1)
+    hint = f"did you mean {near[0]}? " if near else ""
+    return f"unknown subcommand {word!r}; {hint}choose from {', '.join(SUBCOMMANDS)}"
+
+
 def _dispatch(argv: list[str]) -> int:
     if argv and argv[0] in SUBCOMMANDS:
         module = importlib.import_module(SUBCOMMANDS[argv[0]][0])
@@ -45,7 +52,10 @@ def _dispatch(argv: list[str]) -> int:
         module.add_arguments(p)
         return module.run(p.parse_args(argv[1:]))
 
-    args = build_render_parser({name: desc for name, (_, desc) in SUBCOMMANDS.items()}).parse_args(argv)
+    parser = build_render_parser({name: desc for name, (_, desc) in SUBCOMMANDS.items()})
+    if argv and not argv[0].startswith("-"):  # the render command takes no word: a misspelt subcommand
+        parser.error(unknown_subcommand(argv[0]))
+    args = parser.parse_args(argv)
     return render.run_render(args)
 
 

@@ -15,6 +15,7 @@ import numpy as np
 from polarbump_gl.builtin.scenes import BUILTIN
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import check_name
+from polarbump_gl.formats.loader import mesh_formats
 from polarbump_gl.formats.mtl import BUMP_KINDS
 from polarbump_gl.gl.context import BACKENDS
 from polarbump_gl.gl.renderer import FILTERS, MAX_SIZE
@@ -122,14 +123,15 @@ def non_negative(text: str) -> float:
     return v
 
 
-def add_scene_args(p: argparse.ArgumentParser, default_size="800x600") -> None:
+def add_scene_args(p: argparse.ArgumentParser, default_size="800x600", default_filter="trilinear") -> None:
     """Options shared by every subcommand that renders a scene."""
     g = p.add_argument_group("scene")
     src = g.add_mutually_exclusive_group()
     src.add_argument(
         "--mesh",
         type=Path,
-        help="GLB/glTF, OBJ (MTL norm, map_Bump, map_Kd) or PLY file (default: the built-in default scene)",
+        help=f"mesh file: {mesh_formats()}; an OBJ's MTL gives norm, map_Bump, map_Kd "
+        "(default: the built-in default scene)",
     )
     src.add_argument("--scene", choices=list(BUILTIN), help="a built-in scene instead of --mesh")
     g.add_argument("--normal-map", type=Path, help="tangent-space normal map; overrides the material's")
@@ -181,7 +183,12 @@ def add_scene_args(p: argparse.ArgumentParser, default_size="800x600") -> None:
         metavar="N",
         help="EGL device index (default: $POLARBUMP_EGL_DEVICE, else the first hardware device; -v names it)",
     )
-    r.add_argument("--filter", choices=list(FILTERS), default="trilinear", help="normal-map filtering")
+    r.add_argument(
+        "--filter",
+        choices=list(FILTERS),
+        default=default_filter,
+        help=f"normal-map filtering (default {default_filter})",
+    )
     r.add_argument(
         "-v", "--verbose", action="store_true", help="print the GL renderer, driver, GL version and EGL device"
     )

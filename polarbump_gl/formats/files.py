@@ -76,6 +76,19 @@ def is_regular(path) -> bool:
         return False
 
 
+_KINDS = (
+    (stat.S_ISCHR, "a character device"),
+    (stat.S_ISBLK, "a block device"),
+    (stat.S_ISFIFO, "a named pipe"),
+    (stat.S_ISSOCK, "a socket"),
+)
+
+
+def file_kind(mode: int) -> str:
+    """What a file that is not a regular file or a directory is, in words."""
+    return next((name for test, name in _KINDS if test(mode)), "a special file")
+
+
 def check_input(path, what: str = "file") -> Path:
     """An existing regular file of at most MAX_INPUT_BYTES, noted as an input; else an InputError."""
     p = check_name(path)
@@ -86,9 +99,9 @@ def check_input(path, what: str = "file") -> Path:
     except OSError as err:
         raise InputError(p, f"cannot open {what} ({err.strerror or err})") from None
     if stat.S_ISDIR(st.st_mode):
-        raise InputError(p, f"not a file (a folder; give a {what})")
+        raise InputError(p, f"is a directory; give a {what}")
     if not stat.S_ISREG(st.st_mode):
-        raise InputError(p, f"not a regular file (a pipe or device); give a {what} on disk")
+        raise InputError(p, f"not a regular file ({file_kind(st.st_mode)}); give a {what} on disk")
     if st.st_size > MAX_INPUT_BYTES:
         raise InputError(p, f"{what} is {st.st_size} bytes; the limit is {MAX_INPUT_BYTES}")
     note_read(p)

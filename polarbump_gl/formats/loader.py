@@ -31,6 +31,7 @@ __all__ = [
     "MaterialSource",
     "MeshFile",
     "load_mesh_file",
+    "mesh_formats",
     "looks_like_normal_map",
     "material_from",
     "override_normal_map",
@@ -41,16 +42,19 @@ __all__ = [
 
 log = logging.getLogger("polarbump_gl")
 
-MESH_SUFFIXES = {".obj", ".ply", ".glb", ".gltf", ".off", ".stl"}
+# The one list of mesh formats: the reader dispatches on it, --help and the error quote it.
+MESH_SUFFIXES = (".glb", ".gltf", ".obj", ".ply", ".off", ".stl")
+
+
+def mesh_formats() -> str:
+    return ", ".join(MESH_SUFFIXES)
 
 
 def load_mesh_file(path) -> MeshFile:
     p = Path(path)
+    check_input(p, "mesh file")  # first: a folder or a device is named as what it is, whatever its name
     if p.suffix.lower() not in MESH_SUFFIXES:
-        raise InputError(
-            p, f"unsupported mesh format {p.suffix or '(no suffix)'}; use one of {', '.join(sorted(MESH_SUFFIXES))}"
-        )
-    check_input(p, "mesh file")
+        raise InputError(p, f"unsupported mesh format {p.suffix or '(no suffix)'}; use one of {mesh_formats()}")
     with Stage(f"reading {p.name}"):  # a line on a terminal if it takes over a second
         return checked(load_gltf(p) if p.suffix.lower() in (".glb", ".gltf") else load_trimesh(p), p)
 

@@ -14,6 +14,7 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import MAX_INPUT_BYTES, is_regular, read_input
 from polarbump_gl.formats.mtl import obj_materials, obj_statements
 from polarbump_gl.formats.obj_fast import read_obj
+from polarbump_gl.formats.obj_index import bad_face_index
 from polarbump_gl.formats.sources import MaterialSource, MeshFile
 from polarbump_gl.scene.mesh import Mesh, angle_weighted_normals, merge
 
@@ -127,7 +128,8 @@ def load_trimesh(p: Path) -> MeshFile:
             # maintain_order=True drops UVs in trimesh 4
             loaded = trimesh.load(stream, file_type=kind, resolver=_resolver(p.parent), process=False)
     except IndexError as err:  # trimesh indexes the vertex arrays with the file's face indices
-        raise InputError(p, f"a face index is out of range ({err})") from None
+        where = bad_face_index(text) if text is not None else None  # the line and index as the file counts
+        raise InputError(p, where or f"a face index is out of range ({err})") from None
     except (MemoryError, RecursionError) as err:
         raise InputError(
             p, f"cannot read mesh: the file describes more than fits in memory ({type(err).__name__})"
@@ -143,8 +145,9 @@ def load_trimesh(p: Path) -> MeshFile:
     for tm, transform in geoms:
         try:
             mesh = _to_mesh(tm, transform, str(p))
-        except InputError as err:
-            raise InputError(p, err.problem) from None
+        except InputError as err:  # trimesh drops UVs an index points past: say so where it is
+            where = bad_face_index(text) if text is not None else None
+            raise InputError(p, where or err.problem) from None
         parts.append((mesh, getattr(getattr(tm.visual, "material", None), "name", None)))
     return _mesh_file(p, parts, sources, used)
 

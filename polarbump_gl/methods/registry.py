@@ -9,6 +9,7 @@ docs/adding_a_method.md. tests/test_method_records.py fails when a record's part
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -216,7 +217,9 @@ def get_method(name: str) -> Method:
     try:
         return METHODS[name]
     except KeyError:
-        raise InputError("--method", f"unknown method {name!r}; choose from {', '.join(METHODS)}") from None
+        near = difflib.get_close_matches(name, [*METHODS, "all"], n=1)
+        hint = f"did you mean {near[0]}? " if near else ""
+        raise InputError("--method", f"unknown method {name!r}; {hint}choose from {', '.join(METHODS)}, all") from None
 
 
 def parse_methods(spec: str) -> list[Method]:

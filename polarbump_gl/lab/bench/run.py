@@ -15,8 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl.builtin import primitives as assets
-from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene, bump_map
+from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import to_srgb8
 from polarbump_gl.gl import egl_devices
@@ -28,9 +27,6 @@ from polarbump_gl.lab.bench.peers import PyrenderPeer
 from polarbump_gl.methods.registry import METHODS, Method
 from polarbump_gl.metrics import measure_methods
 from polarbump_gl.progress import Progress
-from polarbump_gl.scene.camera import Camera
-from polarbump_gl.scene.light import Light
-from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.scene import Scene
 
 FULL_SCENES = ("default", "sphere-pole", "torus", "dense")
@@ -76,17 +72,8 @@ def quick_config() -> Config:
 
 # -- scenes ------------------------------------------------------------------------------
 def bench_scene(name: str) -> Scene:
-
-    if name == "dense":
-        return Scene(
-            assets.dense_sphere(),
-            Material(normal_map=bump_map()),
-            Light(np.array([0.35, 0.45, 1.0])),
-            Camera(np.array([0.0, 0.0, 4.2]), np.zeros(3), (0.0, 1.0, 0.0), 36.0),
-            "dense",
-        )
     if name not in BUILTIN:
-        raise InputError("--scenes", f"unknown scene {name!r}; choose from {', '.join((*BUILTIN, 'dense'))}")
+        raise InputError("--scenes", f"unknown scene {name!r}; choose from {', '.join(BUILTIN)}")
     return builtin_scene(name)
 
 

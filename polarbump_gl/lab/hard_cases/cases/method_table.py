@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene
+from polarbump_gl.builtin.scenes import SMALL_SCENES, builtin_scene
 from polarbump_gl.geometry.polar_frame import polar_axis
 from polarbump_gl.lab.hard_cases.case import Case
 from polarbump_gl.lab.hard_cases.measure import SIZE, measure_scene
@@ -32,7 +32,7 @@ def method_table(renderer, methods=("polar-stable", "polar-safe", "polar-twist")
     """{scene: {method: {implementation, method}}} at 160x120, GL bilinear: the figures the
     regression bounds (tests/goldens/method_bounds.json) are set from."""
     out = {}
-    for name in scene_names or list(BUILTIN):
+    for name in scene_names or list(SMALL_SCENES):
         sc = builtin_scene(name)
         out[name] = measure_scene(renderer, sc, methods)
         out[name]["axis"] = axis_report(sc, renderer)
