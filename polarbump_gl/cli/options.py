@@ -123,8 +123,11 @@ def non_negative(text: str) -> float:
     return v
 
 
-def add_scene_args(p: argparse.ArgumentParser, default_size="800x600", default_filter="trilinear") -> None:
-    """Options shared by every subcommand that renders a scene."""
+def add_scene_args(
+    p: argparse.ArgumentParser, default_size="800x600", default_filter="trilinear", own_context=True
+) -> None:
+    """Options shared by every subcommand that renders a scene; with own_context False (the
+    preview, whose window brings its context) no --backend or --egl-device."""
     g = p.add_argument_group("scene")
     src = g.add_mutually_exclusive_group()
     src.add_argument(
@@ -176,13 +179,14 @@ def add_scene_args(p: argparse.ArgumentParser, default_size="800x600", default_f
     m.add_argument("--ks", type=non_negative, help="specular coefficient k_s")
     m.add_argument("--shininess", type=positive, help="Blinn-Phong exponent n")
     r = p.add_argument_group("OpenGL")
-    r.add_argument("--backend", choices=BACKENDS, default="auto", help="auto tries EGL, then OSMesa")
-    r.add_argument(
-        "--egl-device",
-        type=int,
-        metavar="N",
-        help="EGL device index (default: $POLARBUMP_EGL_DEVICE, else the first hardware device; -v names it)",
-    )
+    if own_context:
+        r.add_argument("--backend", choices=BACKENDS, default="auto", help="auto tries EGL, then OSMesa")
+        r.add_argument(
+            "--egl-device",
+            type=int,
+            metavar="N",
+            help="EGL device index (default: $POLARBUMP_EGL_DEVICE, else the first hardware device; -v names it)",
+        )
     r.add_argument(
         "--filter",
         choices=list(FILTERS),

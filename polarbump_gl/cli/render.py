@@ -33,7 +33,8 @@ def run_render(args) -> int:
         frame = renderer.render(scene, m, args.size, args.filter)
         frames[m.name] = frame
         srgb[m.name] = save_frame(frame, png, npy, args.background)
-        print(f"{m.name:<12} {frame.seconds * 1e3:8.2f} ms  {args.size[0]}x{args.size[1]}  -> {png}")
+        also = f", {npy}" if npy else ""  # every path written is said
+        print(f"{m.name:<12} {frame.seconds * 1e3:8.2f} ms  {args.size[0]}x{args.size[1]}  -> {png}{also}")
     if not any(f.mask.any() for f in frames.values()):
         log.warning(
             "no pixel of %s is in view: the frames are background only (check --eye, --target, --fov)", scene.name

@@ -63,6 +63,8 @@ def render_turntable(args, scene, methods) -> int:
         progress.update()
     for m in methods:
         first = [j[2] for j in jobs if j[0] is m]
-        print(f"{m.name:<12} {n} frames  -> {first[0]} .. {first[-1].name}")
+        floats = [j[3] for j in jobs if j[0] is m and j[3]]
+        also = f", {floats[0]} .. {floats[-1].name}" if floats else ""
+        print(f"{m.name:<12} {n} frames  -> {first[0]} .. {first[-1].name}{also}")
     print(f"{len(jobs)} frames in {time.perf_counter() - start:.2f} s")
     return 0

@@ -10,8 +10,8 @@ keys:   1..9 method (in the order `render.py --help` lists them), Tab next metho
         D difference vs tbn
         + / - normal scale   arrows turn the light   S screenshot   R reset camera
         H help text   Esc quit
-The title bar shows the method, the frame time in ms and the FPS. --backend does not
-apply here: the window brings its own OpenGL context.
+The title bar shows the method, the frame time in ms and the FPS. --method sets the method
+shown first. The window brings its own OpenGL context, so there is no --backend here.
 
 --script FILE replays timed input, a JSON list of events, each with one time and one action:
   time:    "frame": N (before frame N is drawn; frames count from 0)  or  "t": seconds

@@ -13,11 +13,13 @@ from polarbump_gl.cli.preview.window import Preview, open_window
 from polarbump_gl.cli.scene_args import scene_from_args
 from polarbump_gl.errors import InputError
 from polarbump_gl.gl.context import describe
+from polarbump_gl.methods.registry import get_method
 
 
 def add_arguments(p) -> None:
-    options.add_scene_args(p)
+    options.add_scene_args(p, own_context=False)  # the window brings its own OpenGL context
     w = p.add_argument_group("preview")
+    w.add_argument("--method", default="tbn", help="the method shown first (default tbn; keys switch it)")
     w.add_argument(
         "--background",
         type=options.rgb01,
@@ -47,6 +49,7 @@ def add_arguments(p) -> None:
 def run(args) -> int:
     if args.frames is not None and args.frames < 1:
         raise InputError("--frames", "must be at least 1")
+    args.method = get_method(args.method).name  # a bad name fails before the window opens
     events = load_script(args.script, args.frames) if args.script else []
     if args.screenshot:
         guard_inputs([args.screenshot], [args.mesh, args.normal_map])

@@ -16,14 +16,38 @@ HELP = [  # rows of (key, action, key, action)
 ]
 
 
-def text_picture(rows, pad: int = 8, gap: int = 16) -> np.ndarray:
+FONT_PX = 10  # Pillow's default font size
+SMALLEST_PX = 6  # below this the text is not legible: a window too small for it clips it
+
+
+def _font(px: int):
+    from PIL import ImageFont
+
+    try:
+        return ImageFont.load_default(px)
+    except (TypeError, ValueError, ImportError, OSError):  # Pillow without FreeType: one bitmap size
+        return ImageFont.load_default()
+
+
+def fitted_picture(rows, limit: tuple[int, int], pad: int = 8) -> np.ndarray:
+    """text_picture at the largest font size from FONT_PX down whose box fits in `limit` (W, H),
+    so the help is never cut off by a small window (320x240 fits at 8 px)."""
+    for px in range(FONT_PX, SMALLEST_PX - 1, -1):
+        scale = px / FONT_PX
+        pic = text_picture(rows, max(2, round(pad * scale)), max(4, round(16 * scale)), px)
+        if pic.shape[1] <= limit[0] and pic.shape[0] <= limit[1]:
+            break
+    return pic
+
+
+def text_picture(rows, pad: int = 8, gap: int = 16, px: int = FONT_PX) -> np.ndarray:
     """White text on a translucent dark box, (H, W, 4) uint8. A row is a string, or a tuple
     of cells set in columns (the font is proportional, so spaces cannot align them)."""
-    from PIL import Image, ImageDraw, ImageFont
+    from PIL import Image, ImageDraw
 
-    font = ImageFont.load_default()
+    font = _font(px)
     probe = ImageDraw.Draw(Image.new("RGBA", (1, 1)))
-    line = probe.textbbox((0, 0), "Ag|", font=font)[3] + 4
+    line = probe.textbbox((0, 0), "Ag|", font=font)[3] + max(2, round(4 * px / FONT_PX))
     tables = [r for r in rows if isinstance(r, tuple)]
     cols = [
         max((probe.textlength(r[i], font=font) for r in tables if len(r) > i), default=0)
@@ -31,7 +55,7 @@ def text_picture(rows, pad: int = 8, gap: int = 16) -> np.ndarray:
     ]
     x = np.concatenate([[0.0], np.cumsum(np.asarray(cols) + gap)])
     width = max([x[-1] - gap if cols else 0.0] + [probe.textlength(r, font=font) for r in rows if isinstance(r, str)])
-    img = Image.new("RGBA", (int(width) + 2 * pad, line * len(rows) + 2 * pad - 4), (0, 0, 0, 180))
+    img = Image.new("RGBA", (int(np.ceil(width)) + 2 * pad, line * len(rows) + 2 * pad - 4), (0, 0, 0, 180))
     draw = ImageDraw.Draw(img)
     for j, row in enumerate(rows):
         for i, cell in enumerate((row,) if isinstance(row, str) else row):

@@ -21,7 +21,7 @@ from polarbump_gl.cli.preview.controls import (
     ZOOM_RANGE,
     NormalScale,
 )
-from polarbump_gl.cli.preview.overlay import HELP, diff_colors, text_picture
+from polarbump_gl.cli.preview.overlay import HELP, diff_colors, fitted_picture
 from polarbump_gl.cli.preview.script import Event, replay
 from polarbump_gl.errors import ContextError, PolarbumpError
 from polarbump_gl.formats.image import save_png
@@ -75,7 +75,7 @@ class Preview:
         self.filter, self.diff_max = args.filter, float(args.diff_max)
         self.background = np.rint(np.asarray(args.background, dtype=np.float64) * 255.0) / 255.0
         self.methods = list(METHODS.values())  # read now: other modules may register more
-        self.method = 0
+        self.method = [m.name for m in self.methods].index(args.method)
         self.diff = self.show_help = self.quit = self.gone = False
         self.scales = NormalScale(getattr(scene, "materials", [scene.material]), args.normal_scale)
         self.shots_dir, self.pending_shots = args.shots, []
@@ -230,10 +230,11 @@ class Preview:
 
     def _overlay(self, name, rows, margin, size, pad=8) -> None:
         """Text in a translucent box at the top-left corner, blended over the frame."""
-        old_rows, tex = self._overlays.get(name, (None, None))
-        if rows != old_rows:
-            tex = self._rgba_texture(tex, text_picture(rows, pad))
-            self._overlays[name] = (rows, tex)
+        limit = (size[0] - 2 * margin, size[1] - 2 * margin)
+        old_key, tex = self._overlays.get(name, (None, None))
+        if (rows, limit) != old_key:
+            tex = self._rgba_texture(tex, fitted_picture(rows, limit, pad))
+            self._overlays[name] = ((rows, limit), tex)
         w, h = tex.size
         ctx = self.ctx
         ctx.enable(self.moderngl.BLEND)
