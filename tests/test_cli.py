@@ -53,7 +53,9 @@ def test_help_lists_methods_and_subcommands():
 def test_bad_method_in_a_subprocess_has_no_traceback():
     out = subprocess.run([sys.executable, "render.py", "--method", "nope"], cwd=ROOT, capture_output=True, text=True)
     assert out.returncode == 2 and "Traceback" not in out.stderr
-    assert out.stderr.strip() == "render.py: error: --method: unknown method 'nope'; choose from " + ", ".join(METHODS)
+    assert out.stderr.strip() == "render.py: error: --method: unknown method 'nope'; choose from " + ", ".join(
+        [*METHODS, "all"]
+    )
 
 
 def test_missing_mesh(capsys, tmp_path):

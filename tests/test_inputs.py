@@ -225,7 +225,12 @@ def test_gltf_buffer_that_is_a_pipe_or_a_device(capsys, tmp_path, uri):
     os.mkfifo(tmp_path / "pipe.bin")
     p = gltf_with(tmp_path, lambda d: d["buffers"][0].update(uri=uri))
     code, _, err = run(capsys, "--mesh", p, "--size", "64x48")
-    one_line(code, err, uri, "not a regular file (a named pipe)" if uri == "pipe.bin" else "not a regular file (a character device)")
+    one_line(
+        code,
+        err,
+        uri,
+        "not a regular file (a named pipe)" if uri == "pipe.bin" else "not a regular file (a character device)",
+    )
 
 
 def test_gltf_image_that_is_a_pipe(tmp_path):

@@ -7,6 +7,7 @@ from pathlib import Path
 
 from polarbump_gl.cli.options import finite
 from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_to_normal, load_height, save_normal_map
+from polarbump_gl.formats.materials import warn_if_doubtful
 
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:
@@ -28,7 +29,7 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    n = height_to_normal(load_height(args.height), args.strength, y_up=args.green == "up")
+    n = height_to_normal(load_height(args.height, warn_if_doubtful), args.strength, y_up=args.green == "up")
     save_normal_map(n, args.normal, args.bits)
     print(f"wrote {args.normal} ({n.shape[1]}x{n.shape[0]}, {args.bits}-bit, green {args.green})")
     return 0

@@ -25,15 +25,19 @@ from polarbump_gl.formats.textures import load_image
 DEFAULT_STRENGTH = 10.0
 
 
-def load_height(path) -> np.ndarray:
+def load_height(path, check=None) -> np.ndarray:
     """Read an image as linear height data in [0, 1], shape (H, W).
 
     Grey (L, I;16, 16-bit grey PNG) is used as is; colour is averaged over R, G, B;
-    alpha is ignored; a palette image is expanded first (textures.load_image).
+    alpha is ignored; a palette image is expanded first (textures.load_image). `check(texels,
+    path, "height")`, when given, sees the image first (materials.warn_if_doubtful).
     """
     if not Path(path).exists():
         raise InputError(path, "height map file not found")
-    return height_from_texels(load_image(path), path)  # 8 or 16 bits, no sRGB decode
+    texels = load_image(path)  # 8 or 16 bits, no sRGB decode
+    if check is not None:
+        check(texels, path, "height")
+    return height_from_texels(texels, path)
 
 
 def height_from_texels(texels: np.ndarray, source) -> np.ndarray:

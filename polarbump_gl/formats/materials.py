@@ -9,6 +9,7 @@ import numpy as np
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_from_texels, height_to_normal, load_height
+from polarbump_gl.formats.map_kind import height_map_doubt, normal_map_doubt
 from polarbump_gl.formats.mtl import BUMP_KINDS
 from polarbump_gl.formats.sources import MaterialSource
 from polarbump_gl.formats.textures import as_rgb, decode_normal_map, image_to_array, load_image, srgb_to_linear
@@ -102,9 +103,9 @@ def material_from(
             if isinstance(src.normal_map, (str, Path))
             else f"{owner} (material {src.name!r}, embedded normal map)"
         )
-        mat.normal_map = decode_normal_map(
-            _texels(src.normal_map, label), label, normal_scale * src.normal_scale, normal_y == "up"
-        )
+        texels = _texels(src.normal_map, label)
+        warn_if_doubtful(texels, label, "normal")
+        mat.normal_map = decode_normal_map(texels, label, normal_scale * src.normal_scale, normal_y == "up")
     elif src.height_map is not None:
         strength = DEFAULT_STRENGTH if bump_strength is None else bump_strength
         mat.normal_map = _decode_bump(src, owner, strength, normal_y, bump_kind)
@@ -136,8 +137,18 @@ def override_normal_map(
     if normal_map is not None and height_map is not None:
         raise InputError("--height-map", "give either --normal-map or --height-map, not both")
     if normal_map is not None:
-        return decode_normal_map(load_image(normal_map), normal_map, normal_scale, normal_y == "up")
+        texels = load_image(normal_map)
+        warn_if_doubtful(texels, normal_map, "normal")
+        return decode_normal_map(texels, normal_map, normal_scale, normal_y == "up")
     if height_map is not None:
         strength = DEFAULT_STRENGTH if bump_strength is None else bump_strength
-        return height_to_normal(load_height(height_map), strength).astype(np.float32)
+        height = load_height(height_map, warn_if_doubtful)
+        return height_to_normal(height, strength).astype(np.float32)
     return None
+
+
+def warn_if_doubtful(texels: np.ndarray, label, kind: str) -> None:
+    """A warning when a map given as `kind` ('normal', 'height') does not look like one."""
+    doubt = (normal_map_doubt if kind == "normal" else height_map_doubt)(texels)
+    if doubt:
+        log.warning("%s: given as a %s map, but %s", label, kind, doubt)

@@ -1,0 +1,147 @@
+"""One error vocabulary, and useful words on success (issue 23, items 3 and 4): errors name the
+file, the line and the index as the format counts them; what is not a regular file is named as
+what it is; a misspelt name gets the nearest; every path written is printed; a map that does not
+look like what it is passed as gets a warning."""
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from polarbump_gl.builtin.primitives import ASSETS_DIR
+from polarbump_gl.cli.main import main as cli_main
+from polarbump_gl.formats.loader import MESH_SUFFIXES
+from scripts.measure_map_kinds import photo_like
+
+pytestmark = pytest.mark.gl
+
+TRIANGLE = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
+
+
+def run(capsys, *argv):
+    try:
+        code = cli_main([str(a) for a in argv])
+    except SystemExit as e:  # argparse's usage errors exit directly
+        code = e.code
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def error_line(code, err) -> str:
+    lines = [ln for ln in err.strip().splitlines() if ": warning: " not in ln]
+    assert code == 2 and len(lines) == 1 and "Traceback" not in err, err
+    return lines[0]
+
+
+# -- item 3: errors in the user's terms ------------------------------------------------------------
+@pytest.mark.parametrize(
+    ("face", "problem"),
+    [
+        ("f 1/1 2/2 9/3", "line 7: face index 9 (v) is out of range: the file has 3 v lines"),
+        ("f 1/1 2/2 3/9", "line 7: face index 9 (vt) is out of range: the file has 3 vt lines"),
+        ("f 1/1 2/2 -4/3", "line 7: face index -4 (v) is out of range: the file has 3 v lines"),
+    ],
+)
+def test_obj_face_index_past_the_end_names_line_and_index_as_the_file_counts(capsys, tmp_path, face, problem):
+    (tmp_path / "m.obj").write_text(TRIANGLE + face + "\n")
+    code, _, err = run(capsys, "--mesh", tmp_path / "m.obj", "--size", "16x16", "-o", tmp_path / "o.png")
+    assert error_line(code, err) == f"render.py: error: {tmp_path / 'm.obj'}: {problem}"
+
+
+def test_a_folder_given_as_a_mesh_is_named_a_directory_whatever_its_suffix(capsys, tmp_path):
+    for name in ("SOMEFOLDER", "looks.obj"):
+        (tmp_path / name).mkdir()
+        code, _, err = run(capsys, "--mesh", tmp_path / name)
+        assert error_line(code, err) == f"render.py: error: {tmp_path / name}: is a directory; give a mesh file"
+
+
+def test_a_device_given_as_a_mesh_is_named_a_character_device(capsys, tmp_path):
+    os.symlink("/dev/zero", tmp_path / "z.obj")
+    for path in ("/dev/zero", tmp_path / "z.obj"):
+        code, _, err = run(capsys, "--mesh", path)
+        assert error_line(code, err) == (
+            f"render.py: error: {path}: not a regular file (a character device); give a mesh file on disk"
+        )
+
+
+def test_the_mesh_formats_help_lists_are_the_ones_the_error_lists(capsys, tmp_path):
+    (tmp_path / "m.xyz").write_text("x")
+    code, _, err = run(capsys, "--mesh", tmp_path / "m.xyz")
+    listed = ", ".join(MESH_SUFFIXES)
+    assert error_line(code, err).endswith(f"unsupported mesh format .xyz; use one of {listed}")
+    assert set(MESH_SUFFIXES) == {".glb", ".gltf", ".obj", ".ply", ".off", ".stl"}
+    assert run(capsys, "--help")[0] == 0
+    code, out, _ = run(capsys, "--help")
+    assert f"mesh file: {listed};" in " ".join(out.split())
+
+
+def test_a_misspelt_subcommand_suggests_the_nearest(capsys):
+    code, _, err = run(capsys, "benchh")
+    line = error_line(code, err)
+    assert line.startswith("render.py: error: unknown subcommand 'benchh'; did you mean bench? choose from compare,")
+
+
+def test_a_misspelt_method_suggests_the_nearest_and_the_choices_include_all(capsys):
+    code, _, err = run(capsys, "--method", "polr")
+    line = error_line(code, err)
+    assert line.startswith("render.py: error: --method: unknown method 'polr'; did you mean polar? choose from tbn,")
+    assert line.endswith(", polar-world, all")
+
+
+# -- item 4: useful words on success ---------------------------------------------------------------
+def test_save_float_paths_are_printed(capsys, tmp_path):
+    code, out, _ = run(capsys, "--size", "24x16", "-o", f"{tmp_path}/o/", "--save-float", tmp_path / "f")
+    assert code == 0
+    for m in ("tbn", "polar"):
+        npy = tmp_path / f"f_{m}.npy"
+        line = next(ln for ln in out.splitlines() if ln.startswith(m + " "))
+        assert line.endswith(f"-> {tmp_path / 'o' / f'default_{m}.png'}, {npy}")
+        assert np.load(npy).shape == (16, 24, 3)
+
+
+def test_turntable_prints_its_float_paths(capsys, tmp_path):
+    code, out, _ = run(
+        capsys, "--size", "16x16", "--method", "tbn", "--turntable", "2", "-o", f"{tmp_path}/t/", "--save-float",
+        f"{tmp_path}/t/",
+    )  # fmt: skip
+    t = tmp_path / "t"
+    assert code == 0
+    assert f"tbn          2 frames  -> {t / 'default_tbn_000.png'} .. default_tbn_001.png, " in out
+    assert out.splitlines()[0].endswith(f"{t / 'default_tbn_000.npy'} .. default_tbn_001.npy")
+
+
+def _save(path: Path, texels: np.ndarray) -> Path:
+    Image.fromarray(np.rint(texels * 255).astype(np.uint8)).save(path)
+    return path
+
+
+def _warnings(caplog) -> list[str]:
+    return [r.getMessage() for r in caplog.records if r.levelname == "WARNING"]
+
+
+def test_a_photograph_given_as_a_normal_map_is_warned_about(capsys, caplog, tmp_path):
+    photo = _save(tmp_path / "photo.png", photo_like(np.random.default_rng(1), 64))
+    code, _, err = run(capsys, "--size", "16x16", "--method", "tbn", "-o", f"{tmp_path}/o/", "--normal-map", photo)
+    assert code == 0
+    (warning,) = _warnings(caplog)
+    assert warning.startswith(f"{photo}: given as a normal map, but only ")
+    assert "decode to unit vectors pointing out of the surface" in warning
+
+
+def test_a_colour_normal_map_given_as_a_height_map_is_warned_about(capsys, caplog, tmp_path):
+    bumps = ASSETS_DIR / "bumps_normal.png"
+    code, _, err = run(capsys, "--size", "16x16", "--method", "tbn", "-o", f"{tmp_path}/o/", "--height-map", bumps)
+    assert code == 0
+    assert _warnings(caplog) == [
+        f"{bumps}: given as a height map, but 100% of its texels are coloured, where a height "
+        "map is grey; using the mean of R, G, B. It looks like a normal map: pass it as --normal-map."
+    ]
+
+
+def test_maps_that_are_what_they_are_passed_as_get_no_warning(capsys, caplog, tmp_path):
+    grey = _save(tmp_path / "h.png", np.random.default_rng(2).uniform(size=(32, 32)))
+    for option, path in (("--normal-map", ASSETS_DIR / "bumps_normal.png"), ("--height-map", grey)):
+        code, _, err = run(capsys, "--size", "16x16", "--method", "tbn", "-o", f"{tmp_path}/o/", option, path)
+        assert code == 0 and _warnings(caplog) == [], (option, caplog.text)
