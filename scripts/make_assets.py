@@ -1,4 +1,5 @@
-"""The committed assets, regenerated: the default scene in assets/, or the validation scene.
+"""The committed assets, regenerated: the default scene and the example GLB in assets/, or the
+validation scene.
 
 python scripts/make_assets.py [--out assets]
 python scripts/make_assets.py --validation DIR
@@ -11,18 +12,23 @@ import io
 from pathlib import Path
 
 import numpy as np
+from PIL import Image
 
 from polarbump_gl.builtin.primitives import (
     ASSETS_DIR,
+    bump_heights,
     bump_normals,
     default_meshes,
     encode_normals_8bit,
     hemisphere_normals,
+    rotation,
+    torus,
     validation_meshes,
 )
 from polarbump_gl.cli.entry import run_entry
 from polarbump_gl.formats.gltf import write_glb
 from polarbump_gl.formats.obj import write_obj
+from polarbump_gl.geometry.tangents import tangents_for
 from polarbump_gl.scene.mesh import Mesh
 
 PROG = "python scripts/make_assets.py"
@@ -36,7 +42,34 @@ def write_default_scene(out: Path) -> list[Path]:
         "newmtl bumps\nKd 0.75 0.75 0.75\nKs 0.35 0.35 0.35\nNs 40\nnorm bumps_normal.png\n"
     )
     write_obj(out / "default.obj", default_meshes(), "default.mtl", "bumps")
-    return [out / "default.obj", out / "default.mtl", out / "bumps_normal.png"]
+    Image.fromarray(np.rint(bump_heights(128, 4) * 255).astype(np.uint8), "L").save(
+        out / "bumps_height.png", optimize=True
+    )
+    (out / "example_batch.json").write_text(EXAMPLE_BATCH)
+    written = [out / n for n in ("default.obj", "default.mtl", "bumps_normal.png", "bumps_height.png")]
+    return [*written, write_example_glb(out), out / "example_batch.json"]
+
+
+# The README's batch example: paths are relative to the list, outputs go to --out (out/batch).
+EXAMPLE_BATCH = """{
+  "defaults": {"size": "320x240"},
+  "items": [
+    {"mesh": "example.glb", "turntable": 4},
+    {"scene": "sphere-pole", "method": "tbn,polar-stable", "name": "pole"}
+  ]
+}
+"""
+
+
+def write_example_glb(out: Path) -> Path:
+    """example.glb, the README's glTF example: a tilted torus with an embedded 8-bit bump normal
+    map and its TANGENT attribute (generated from the UVs as the renderer would), about 60 KB."""
+    ring = torus(0.8, 0.32, 48, 24, uv_repeat=(6.0, 2.0), name="example").transformed(rotation((1.0, 0.0, 0.0), 50.0))
+    ring.tangents = tangents_for(ring)
+    buf = io.BytesIO()
+    encode_normals_8bit(bump_normals(128, 4)).save(buf, format="PNG", optimize=True)
+    material = {"name": "bumps", "normal_png": buf.getvalue(), "base_color": (0.75, 0.75, 0.75)}
+    return write_glb(out / "example.glb", [(ring, 0)], [material])
 
 
 def write_validation_scene(out: Path, normal_size: int = 128) -> list[Path]:

@@ -62,7 +62,7 @@ def generated(seed: int = 0) -> dict[str, dict[str, np.ndarray]]:
         normal[f"bump_normals({size}, {bumps})"] = _encode(bump_normals(size, bumps))
     normal["hemisphere_normals(128)"] = _encode(hemisphere_normals(128))
     normal["flat (128, 128, 255)"] = _encode(np.tile([0.0, 0.0, 1.0], (32, 32, 1)))
-    height = {}
+    height = {"assets/bumps_height.png": load_image(ASSETS_DIR / "bumps_height.png")}
     for i in range(4):
         h = _fractal(rng, 256, 1, 1.0 + 0.3 * i)[..., 0]
         height[f"fractal height {i} (grey)"] = h[..., None]

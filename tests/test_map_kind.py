@@ -18,7 +18,7 @@ def test_no_false_positive_and_every_wrong_map_detected_on_the_generated_set(map
     got = rates(verdicts(maps))
     assert got == {
         "normal map as --normal-map (false positive)": (0, 30),
-        "grey height map as --height-map (false positive)": (0, 13),
+        "grey height map as --height-map (false positive)": (0, 14),
         "photograph as --normal-map (detected)": (24, 24),
         "normal map as --height-map (detected)": (30, 30),
     }

@@ -33,10 +33,10 @@ ROOT = Path(__file__).resolve().parent.parent
 SIZE = (160, 120)
 FRAMES = 8
 # The window pass sRGB-encodes in float32 GLSL, to_srgb8 in float64: a value within float32
-# rounding of a half level can land on either side (1 level). The window's GLX context and
-# the tests' EGL context are separate llvmpipe contexts; allow one more level for them.
-# Measured: 0 levels on every scripted frame (the same llvmpipe draws both).
-TOL = 2
+# rounding of a half level can land on either side (1 level), as README.md states. Measured:
+# 3 of 1.44 million channel values 1 level off at 800x600, 0 on every scripted frame here.
+TOL = 1
+OFF_SHARE = 1e-4  # of channel values 1 level off: 50x the share measured at 800x600 (2e-6)
 POLAR_KEY = str(list(METHODS).index("polar") + 1)  # keys follow METHODS order, read at run time
 TBN_KEY = str(list(METHODS).index("tbn") + 1)
 BUMPS = ASSETS_DIR / "bumps_normal.png"
@@ -176,8 +176,8 @@ def _shot(tmp, name):
 def _assert_matches(shot, expected):
     diff = np.abs(shot - expected)
     assert diff.max() <= TOL
-    # rounding noise touches few pixels; a biased encode (truncating, say) moves about half by a level
-    assert np.mean(diff.max(axis=2) > 0) < 0.01
+    # rounding noise touches few values; a biased encode (truncating, say) moves about half by a level
+    assert np.mean(diff > 0) <= OFF_SHARE
 
 
 def _offscreen(renderer, scene, method, size=SIZE):

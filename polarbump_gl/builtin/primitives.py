@@ -117,6 +117,13 @@ def bump_normals(size=256, bumps=4, radius=0.42) -> np.ndarray:
     return n / np.linalg.norm(n, axis=-1, keepdims=True)
 
 
+def bump_heights(size=128, bumps=4, radius=0.42) -> np.ndarray:
+    """(size, size) heights in [0, 1] of the same grid of hemispherical bumps as bump_normals."""
+    c = (np.arange(size) + 0.5) / size * bumps
+    x, y = np.meshgrid(c % 1.0 - 0.5, -(c % 1.0 - 0.5))
+    return np.sqrt(np.clip(1.0 - (x * x + y * y) / radius**2, 0.0, 1.0))
+
+
 def encode_normals_8bit(n: np.ndarray) -> Image.Image:
     t = np.clip(np.rint((n + 1.0) * 0.5 * 255.0), 0, 255).astype(np.uint8)
     return Image.fromarray(t, "RGB")

@@ -16,6 +16,12 @@ HELP = [  # rows of (key, action, key, action)
 ]
 
 
+def help_rows(status: str, method_names: list[str]) -> list:
+    """The help overlay's rows: the status line, the keys, and the first nine methods in pairs."""
+    keys = [(str(i + 1), name) for i, name in enumerate(method_names[:9])]
+    return [status, "", *HELP, "", "methods:", *[sum(keys[i : i + 2], ()) for i in range(0, len(keys), 2)]]
+
+
 FONT_PX = 10  # Pillow's default font size
 SMALLEST_PX = 6  # below this the text is not legible: a window too small for it clips it
 

@@ -21,7 +21,7 @@ from polarbump_gl.cli.preview.controls import (
     ZOOM_RANGE,
     NormalScale,
 )
-from polarbump_gl.cli.preview.overlay import HELP, diff_colors, fitted_picture
+from polarbump_gl.cli.preview.overlay import diff_colors, fitted_picture, help_rows
 from polarbump_gl.cli.preview.script import Event, replay
 from polarbump_gl.errors import ContextError, PolarbumpError
 from polarbump_gl.formats.image import save_png
@@ -217,16 +217,7 @@ class Preview:
                 u_background=tuple(float(c) for c in self.background),
             )
         if self.show_help:
-            keys = [(str(i + 1), m.name) for i, m in enumerate(self.methods[:9])]
-            rows = [
-                self.status(),
-                "",
-                *HELP,
-                "",
-                "methods:",
-                *[sum(keys[i : i + 2], ()) for i in range(0, len(keys), 2)],
-            ]
-            self._overlay("help", rows, 8, size)
+            self._overlay("help", help_rows(self.status(), [m.name for m in self.methods]), 8, size)
 
     def _overlay(self, name, rows, margin, size, pad=8) -> None:
         """Text in a translucent box at the top-left corner, blended over the frame."""
