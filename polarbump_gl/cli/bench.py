@@ -70,8 +70,7 @@ def add_gpu_report_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--budget-s",
         type=float,
-        default=gpu_report.BUDGET_S,
-        help=f"--gpu-report: timer-query scenes not started this many seconds after the start are skipped "
+        help=f"--gpu-report only: timer-query scenes not started this many seconds after the start are skipped "
         f"(default {gpu_report.BUDGET_S:g})",
     )
 
@@ -136,13 +135,18 @@ def config_from_args(args) -> Config:
     cfg.filter = args.filter
     if getattr(args, "gpu_sizes", None):
         cfg.gpu_sizes = args.gpu_sizes
-    cfg.peer = (cfg.peer or args.peer) and not args.no_peer
+    peer, no_peer = args.peer, args.no_peer
+    cfg.peer = (cfg.peer or peer) and not no_peer
     cfg.ops = not args.no_ops
     cfg.opcost = not args.no_opcost
     return cfg
 
 
 def run(args) -> int:
+    if args.budget_s is not None and not args.gpu_report:
+        raise InputError("--budget-s", "applies only with --gpu-report (the timer-query run)")
+    if args.budget_s is None:
+        args.budget_s = gpu_report.BUDGET_S
     if args.gpu_report:
         return gpu_report.run(config_from_args(args), args)
     if args.from_json:
