@@ -145,3 +145,28 @@ def test_maps_that_are_what_they_are_passed_as_get_no_warning(capsys, caplog, tm
     for option, path in (("--normal-map", ASSETS_DIR / "bumps_normal.png"), ("--height-map", grey)):
         code, _, err = run(capsys, "--size", "16x16", "--method", "tbn", "-o", f"{tmp_path}/o/", option, path)
         assert code == 0 and _warnings(caplog) == [], (option, caplog.text)
+
+
+# -- docs items checked in code: the dense scene, the preview's help at 320x240 -------------------------
+def test_dense_is_a_builtin_scene_and_the_benchmarks(capsys, tmp_path):
+    from polarbump_gl.builtin.scenes import builtin_scene
+    from polarbump_gl.lab.bench.run import bench_scene
+
+    dense = builtin_scene("dense")
+    assert len(dense.mesh.indices) == len(bench_scene("dense").mesh.indices) == 201_600
+    code, out, _ = run(capsys, "--scene", "dense", "--size", "16x12", "--method", "tbn", "-o", f"{tmp_path}/")
+    assert code == 0 and out.rstrip().endswith(f"-> {tmp_path / 'dense_tbn.png'}")
+
+
+def test_the_preview_help_fits_a_320x240_window():
+    from polarbump_gl.cli.preview.overlay import FONT_PX, fitted_picture, help_rows, text_picture
+    from polarbump_gl.methods.registry import METHODS
+
+    status = "polar-lut4096-nearest - tbn (difference) [12/18] | 123.4 ms | 8.1 FPS | normal scale 1.19"
+    rows = help_rows(status, list(METHODS))
+    full = text_picture(rows).shape
+    assert full[0] > 224 or full[1] > 304  # at the default font size it would be cut off
+    limit = (320 - 2 * 8, 240 - 2 * 8)  # the window less the overlay's margin
+    pic = fitted_picture(rows, limit)
+    assert pic.shape[1] <= limit[0] and pic.shape[0] <= limit[1]
+    assert fitted_picture(rows, (1000, 1000)).shape == text_picture(rows, px=FONT_PX).shape  # big: unchanged
