@@ -170,3 +170,18 @@ def test_the_preview_help_fits_a_320x240_window():
     pic = fitted_picture(rows, limit)
     assert pic.shape[1] <= limit[0] and pic.shape[0] <= limit[1]
     assert fitted_picture(rows, (1000, 1000)).shape == text_picture(rows, px=FONT_PX).shape  # big: unchanged
+
+
+def test_mtl_warnings_name_the_line(capsys, caplog, tmp_path):
+    from polarbump_gl.builtin.primitives import plane
+    from polarbump_gl.formats.obj import write_obj
+
+    write_obj(tmp_path / "m.obj", [plane(2.0, 2)], "m.mtl", "mat")
+    (tmp_path / "m.mtl").write_text("newmtl mat\nKd x y z\nnorm gone.png\n")
+    code, _, _ = run(capsys, "--mesh", tmp_path / "m.obj", "--size", "16x12", "--method", "tbn", "-o", f"{tmp_path}/")
+    assert code == 0
+    mtl = tmp_path / "m.mtl"
+    assert _warnings(caplog)[:2] == [
+        f"{mtl}: line 2: cannot read 'Kd x y z'; ignoring it",
+        f"{mtl}: line 3: texture {tmp_path / 'gone.png'} not found; rendering without it",
+    ]

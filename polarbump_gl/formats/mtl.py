@@ -64,23 +64,25 @@ def parse_texture_statement(rest: str) -> tuple[str, dict]:
     return (rest[toks[i].start() :].strip() if i < len(toks) else ""), opts
 
 
-def _texture_file(mtl: Path, name: str) -> Path | None:
+def _texture_file(mtl: Path, name: str, line: int = 0) -> Path | None:
     """The file a texture statement names, relative to the MTL; None (after a warning) if absent.
-    Every candidate that exists is noted as an input, used or not: no output may replace it."""
+    Every candidate that exists is noted as an input, used or not: no output may replace it.
+    `line`, the statement's line in the MTL (1-based), is named in the warnings."""
+    where = f"{mtl}: line {line}" if line else str(mtl)
     candidates = [mtl.parent / name, mtl.parent / name.replace("\\", "/")]
     candidates.append(mtl.parent / Path(name.replace("\\", "/")).name)  # an absolute path from elsewhere
     for c in candidates:
         try:
             check_name(c)
         except InputError as err:
-            log.warning("%s: texture %s: %s; rendering without it", mtl, name[:80], err.problem)
+            log.warning("%s: texture %s: %s; rendering without it", where, name[:80], err.problem)
             return None
         if is_regular(c):
             note_read(c)
             if c != candidates[0]:
-                log.warning("%s: texture %s not found; using %s", mtl, candidates[0], c)
+                log.warning("%s: texture %s not found; using %s", where, candidates[0], c)
             return c
-    log.warning("%s: texture %s not found; rendering without it", mtl, candidates[0])
+    log.warning("%s: texture %s not found; rendering without it", where, candidates[0])
     return None
 
 
@@ -88,7 +90,7 @@ def parse_mtl(mtl: Path) -> dict[str, MaterialSource]:
     """newmtl name -> MaterialSource, in file order."""
     out: dict[str, MaterialSource] = {}
     cur = None
-    for ln in read_input(mtl, "material library").decode("utf-8", "replace").splitlines():
+    for number, ln in enumerate(read_input(mtl, "material library").decode("utf-8", "replace").splitlines(), 1):
         parts = ln.strip().split(None, 1)
         if not parts or parts[0].startswith("#"):
             continue
@@ -101,7 +103,7 @@ def parse_mtl(mtl: Path) -> dict[str, MaterialSource]:
         try:
             if key in ("norm", "map_kd", "map_bump", "bump"):
                 name, opts = parse_texture_statement(rest)
-                tex = _texture_file(mtl, name) if name else None
+                tex = _texture_file(mtl, name, number) if name else None
                 if tex is None:
                     continue
                 if key == "norm":
@@ -129,7 +131,7 @@ def parse_mtl(mtl: Path) -> dict[str, MaterialSource]:
                     raise ValueError(f"Ns must be positive, got {ns}")
                 cur.shininess = ns
         except ValueError:
-            log.warning("%s: cannot read %r; ignoring it", mtl, ln.strip()[:200])
+            log.warning("%s: line %d: cannot read %r; ignoring it", mtl, number, ln.strip()[:200])
     return out
 
 
