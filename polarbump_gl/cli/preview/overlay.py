@@ -35,14 +35,20 @@ def _font(px: int):
         return ImageFont.load_default()
 
 
+_LAST_PX: dict[tuple[int, int], int] = {}  # limit -> the size that fitted last: the status line redraws each frame
+
+
 def fitted_picture(rows, limit: tuple[int, int], pad: int = 8) -> np.ndarray:
     """text_picture at the largest font size from FONT_PX down whose box fits in `limit` (W, H),
-    so the help is never cut off by a small window (320x240 fits at 8 px)."""
-    for px in range(FONT_PX, SMALLEST_PX - 1, -1):
+    so the help is never cut off by a small window (320x240 fits at 8 px). The search starts one
+    size above the last fit for the same limit, so a redraw tries two sizes, not five."""
+    start = min(FONT_PX, _LAST_PX.get(tuple(limit), FONT_PX) + 1)
+    for px in range(start, SMALLEST_PX - 1, -1):
         scale = px / FONT_PX
         pic = text_picture(rows, max(2, round(pad * scale)), max(4, round(16 * scale)), px)
         if pic.shape[1] <= limit[0] and pic.shape[0] <= limit[1]:
             break
+    _LAST_PX[tuple(limit)] = px
     return pic
 
 
