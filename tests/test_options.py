@@ -118,7 +118,14 @@ def test_compare_filter_reaches_the_gl_side_and_is_reported(capsys, tmp_path):
     assert tbn["bilinear"] < 2 < 10 < tbn["nearest"]
 
 
-def test_an_option_that_does_not_apply_is_refused_in_one_line(capsys):
-    code, _, err = run(capsys, "bench", "--budget-s", "5")
-    assert code == 2
-    assert err.strip() == "render.py bench: error: --budget-s: applies only with --gpu-report (the timer-query run)"
+@pytest.mark.parametrize(
+    ("argv", "line"),
+    [
+        (["bench", "--budget-s", "5"], "render.py bench: error: --budget-s: applies only with --gpu-report (the timer-query run)"),
+        (["--backend", "osmesa", "--egl-device", "0", "--size", "8x8"], "render.py: error: --egl-device: applies only to EGL (--backend egl or auto), not to OSMesa"),
+        (["hard-cases", "--case", "3", "--doc", str(ROOT / "docs/hard_cases.md")], "render.py hard-cases: error: --doc: rewrites the whole table: run every case (leave out --case)"),
+    ],
+)  # fmt: skip
+def test_an_option_that_does_not_apply_is_refused_in_one_line(capsys, argv, line):
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and err.strip() == line

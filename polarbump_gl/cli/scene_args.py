@@ -62,7 +62,10 @@ def scene_from_args(args):
 
 
 def make_renderer(args) -> Renderer:
-    r = Renderer(create_context(args.backend, getattr(args, "egl_device", None)))
+    device = getattr(args, "egl_device", None)
+    if device is not None and args.backend == "osmesa":
+        raise InputError("--egl-device", "applies only to EGL (--backend egl or auto), not to OSMesa")
+    r = Renderer(create_context(args.backend, device))
     if args.verbose:
         print(f"OpenGL {describe(r.ctx)}")
     return r
