@@ -3,6 +3,7 @@ file, the line and the index as the format counts them; what is not a regular fi
 what it is; a misspelt name gets the nearest; every path written is printed; a map that does not
 look like what it is passed as gets a warning."""
 
+import json
 import os
 from pathlib import Path
 
@@ -185,3 +186,9 @@ def test_mtl_warnings_name_the_line(capsys, caplog, tmp_path):
         f"{mtl}: line 2: cannot read 'Kd x y z'; ignoring it",
         f"{mtl}: line 3: texture {tmp_path / 'gone.png'} not found; rendering without it",
     ]
+
+
+def test_hard_cases_json_path_is_printed(capsys, tmp_path):
+    code, out, _ = run(capsys, "hard-cases", "--case", "3", "--json", tmp_path / "h.json")
+    assert code == 0 and out.rstrip().endswith(f"wrote {tmp_path / 'h.json'}")
+    assert "3" in json.loads((tmp_path / "h.json").read_text())

@@ -240,4 +240,5 @@ def run(a: argparse.Namespace) -> int:
     a.json.parent.mkdir(parents=True, exist_ok=True)
     write_atomic(a.json, lambda tmp: tmp.write_text(json.dumps(res, indent=2) + "\n"))
     sys.stdout.write(report(res))
+    print(f"wrote {a.json}")
     return 0

@@ -39,6 +39,7 @@ def run(args: argparse.Namespace) -> int:
         print("[methods] GL bilinear, 160x120, levels = linear x 255\n" + methods_markdown(results["methods"]))
     if args.json:
         write_atomic(args.json, lambda tmp: tmp.write_text(json.dumps(results, indent=1, default=float)))
+        print(f"wrote {args.json}")
     if args.doc:
         update_doc(args.doc, results)
         print(f"updated {args.doc}")
