@@ -14,6 +14,7 @@ from PIL import Image
 from polarbump_gl.builtin.primitives import ASSETS_DIR
 from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.formats.loader import MESH_SUFFIXES
+from polarbump_gl.methods.registry import METHODS
 from scripts.measure_map_kinds import photo_like
 
 pytestmark = pytest.mark.gl
@@ -88,7 +89,7 @@ def test_a_misspelt_method_suggests_the_nearest_and_the_choices_include_all(caps
     code, _, err = run(capsys, "--method", "polr")
     line = error_line(code, err)
     assert line.startswith("render.py: error: --method: unknown method 'polr'; did you mean polar? choose from tbn,")
-    assert line.endswith(", polar-world, all")
+    assert line.endswith("choose from " + ", ".join([*METHODS, "all"]))
 
 
 # -- item 4: useful words on success ---------------------------------------------------------------

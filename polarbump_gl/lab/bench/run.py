@@ -8,7 +8,6 @@ import gc
 import os
 import platform
 import statistics
-import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -198,7 +197,7 @@ def machine_info(renderer: Renderer) -> dict:
 
 
 # -- the run -----------------------------------------------------------------------------
-def run_bench(cfg: Config, renderer: Renderer | None = None, stream=sys.stderr) -> dict:
+def run_bench(cfg: Config, renderer: Renderer | None = None, stream=None) -> dict:  # None: stderr when called
     started = time.perf_counter()
     renderer = renderer if renderer is not None else Renderer()
     methods = [METHODS[n] for n in cfg.methods] if cfg.methods else list(METHODS.values())
