@@ -48,6 +48,9 @@ def names_in_checkout() -> set[str]:
 
 
 def resolves(path: str, doc: Path, names: set[str]) -> bool:
+    if "::" in path:  # a pytest node id: the file, and the test in it
+        file, test = path.split("::", 1)
+        return (ROOT / file).is_file() and f"def {test.split('[')[0]}(" in (ROOT / file).read_text()
     if path.startswith("out/") or path in WRITTEN or PLACEHOLDER.search(path):
         return True  # an output, or a placeholder for the reader's own name
     if "*" in path:
@@ -74,6 +77,8 @@ def test_the_path_check_catches_a_missing_path(tmp_path):
     ]
     assert not resolves("polarbump_gl/opcost.py", doc, names) and not resolves("reference.py", doc, names)
     assert resolves("polarbump_gl/lab/bench/opcost.py", doc, names) and resolves("scene.frag", doc, names)
+    assert resolves("tests/test_docs.py::test_the_path_check_catches_a_missing_path", doc, names)
+    assert not resolves("tests/test_docs.py::test_gone", doc, names)
 
 
 # -- generated files name the command that regenerates them ----------------------------------------
