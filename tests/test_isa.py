@@ -179,3 +179,16 @@ def test_pareto_front_keeps_only_undominated_points():
 
     pts = {"cheap-wrong": (50.0, 100), "mid": (0.5, 200), "dominated": (0.6, 250), "exact-dear": (0.0, 300)}
     assert pareto(pts) == ["cheap-wrong", "mid", "exact-dear"]
+
+
+@pytest.mark.parametrize(
+    "argv, line",
+    [
+        (["--section-from", "b.json", "--family", "navi21"], "--family: does not apply with --section-from"),
+        (["--dump-isa", "tbn", "--json", "i.json"], "--json: does not apply with --dump-isa"),
+        (["--doc", "d.md"], "--doc: only with --section-from"),
+    ],
+)
+def test_an_option_its_mode_ignores_is_refused(argv, line, capsys):
+    assert main(["isa", *argv]) == 2
+    assert capsys.readouterr().err.startswith(f"render.py isa: error: {line}")

@@ -27,6 +27,9 @@ class MissingTools(PolarbumpError):
     pass
 
 
+DOC = Path("docs/benchmark.md")
+
+
 def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--family",
@@ -43,7 +46,28 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         metavar="BENCH_JSON",
         help="instead: rewrite --doc's GPU-code section from this bench.json and docs/data/isa.json (no compiling)",
     )
-    p.add_argument("--doc", type=Path, default=Path("docs/benchmark.md"), help="the page --section-from rewrites")
+    p.add_argument("--doc", type=Path, default=DOC, help="the page --section-from rewrites (default %(default)s)")
+
+
+def check_combination(args: argparse.Namespace) -> None:
+    """Each mode reads its own options; one given to a mode that would ignore it is refused."""
+    given = {
+        "--family": args.family != ",".join(vulkan.FAMILIES),
+        "--method": args.method != "all",
+        "--stage": args.stage is not None,
+        "--dump-isa": args.dump_isa is not None,
+        "--json": args.json is not None,
+    }
+    if args.section_from is not None:
+        extra = [name for name, on in given.items() if on]
+        if extra:
+            raise InputError(extra[0], "does not apply with --section-from (it compiles nothing)")
+    elif args.doc != DOC:
+        raise InputError("--doc", "only with --section-from")
+    if args.dump_isa is not None:
+        extra = [name for name in ("--method", "--json") if given[name]]
+        if extra:
+            raise InputError(extra[0], "does not apply with --dump-isa (it prints one variant)")
 
 
 def families(spec: str) -> tuple[str, ...]:
@@ -64,6 +88,7 @@ def variant(key: str) -> glsl_vulkan.Variant:
 
 
 def run(args) -> int:
+    check_combination(args)
     if args.section_from:
         plot_path = isa_section.splice_from_bench(args.section_from, args.doc)
         print(f"wrote {args.doc} ({isa_section.HEADING[3:]}) and {plot_path}")

@@ -14,6 +14,7 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import MAX_INPUT_BYTES, is_regular, read_input
 from polarbump_gl.formats.mtl import obj_materials, obj_statements
 from polarbump_gl.formats.obj_fast import read_obj
+from polarbump_gl.formats.obj_index import bad_face_index
 from polarbump_gl.formats.obj_normals import flat_face_count, group_normals, smoothing_group
 from polarbump_gl.formats.obj_text import obj_content
 from polarbump_gl.formats.sources import MaterialSource, MeshFile
@@ -151,7 +152,8 @@ def load_trimesh(p: Path, smooth_normals: bool = False) -> MeshFile:
             # maintain_order=True drops UVs in trimesh 4
             loaded = trimesh.load(stream, file_type=kind, resolver=_resolver(p.parent), process=False)
     except IndexError as err:  # trimesh indexes the vertex arrays with the file's face indices
-        raise InputError(p, f"a face index is out of range ({err})") from None
+        where = bad_face_index(text) if text is not None else None  # the line and index as the file counts
+        raise InputError(p, where or f"a face index is out of range ({err})") from None
     except (MemoryError, RecursionError) as err:
         raise InputError(
             p, f"cannot read mesh: the file describes more than fits in memory ({type(err).__name__})"
@@ -167,8 +169,9 @@ def load_trimesh(p: Path, smooth_normals: bool = False) -> MeshFile:
     for tm, transform in geoms:
         try:
             mesh, n_flat = _to_mesh(tm, transform, str(p), group)
-        except InputError as err:
-            raise InputError(p, err.problem) from None
+        except InputError as err:  # trimesh drops UVs an index points past: say so where it is
+            where = bad_face_index(text) if text is not None else None
+            raise InputError(p, where or err.problem) from None
         parts.append((mesh, getattr(getattr(tm.visual, "material", None), "name", None)))
         flat += n_flat
     return _mesh_file(p, parts, sources, used, flat)
