@@ -16,11 +16,11 @@ import pytest
 import polarbump_gl.formats.obj_fast as obj_fast
 import polarbump_gl.formats.png16 as png16
 import polarbump_gl.formats.textures as textures
-import polarbump_gl.geometry.tangents as tangents
+from polarbump_gl import rows
 from polarbump_gl.builtin import primitives as assets
 from polarbump_gl.formats.image import _SRGB8_EDGES, to_srgb8
 from polarbump_gl.formats.loader import load_mesh_file
-from polarbump_gl.geometry import polar_frame, rows
+from polarbump_gl.geometry import polar_frame
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.mesh import Mesh, angle_weighted_normals, smooth_normals
 from polarbump_gl.vectors import length3, unit_rows
@@ -57,28 +57,6 @@ def _previous_smooth_normals(positions, indices):
         np.add.at(acc, indices[:, k], face_n)
     acc[np.linalg.norm(acc, axis=1) == 0] = (0.0, 0.0, 1.0)
     return acc / np.linalg.norm(acc, axis=1, keepdims=True)
-
-
-def _previous_tangents(mesh):
-    pos, nrm, idx = mesh.positions, mesh.normals, mesh.indices
-    sdir, tdir, ok = tangents.face_tangent_dirs(pos, mesh.uvs, idx)
-    weight = tangents._corner_angles(pos[idx]) * ok[:, None]
-    t = mesh.uvs[idx]
-    d1, d2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
-    det = d1[:, 0] * d2[:, 1] - d2[:, 0] * d1[:, 1]
-    side = np.zeros(len(pos))
-    for k in range(3):
-        np.add.at(side, idx[:, k], det)
-    scale = max(float(np.abs(pos).max()), 1e-30)
-    frac = np.mod(mesh.uvs, 1.0)
-    frac = np.where(frac > 1.0 - 1e-7, 0.0, frac)
-    key = np.column_stack([np.rint(pos / scale * 1e7), np.rint(nrm * 1e6), np.rint(frac * 1e6), np.sign(side)])
-    group = np.unique(key, axis=0, return_inverse=True)[1].reshape(-1)
-    acc_t, acc_b = np.zeros((group.max() + 1, 3)), np.zeros((group.max() + 1, 3))
-    for k in range(3):
-        np.add.at(acc_t, group[idx[:, k]], sdir * weight[:, k : k + 1])
-        np.add.at(acc_b, group[idx[:, k]], tdir * weight[:, k : k + 1])
-    return tangents.orthonormal_tangents(nrm, acc_t[group], acc_b[group])
 
 
 def _previous_choose_axis(normals, candidates=polar_frame.CANDIDATES):
@@ -121,15 +99,6 @@ def test_angle_weighted_normals_match_trimesh(mesh):
     assert np.abs(got - expected).max() <= F32  # same formula; sums in another order
 
 
-@pytest.mark.parametrize("mesh", _meshes(), ids=lambda m: m.name)
-@pytest.mark.parametrize("step", [tangents.FACES_PER_STEP, 7])  # 7: many batches, uneven last one
-def test_tangents_match_the_previous_implementation(mesh, step, monkeypatch):
-    monkeypatch.setattr(tangents, "FACES_PER_STEP", step)
-    new, old = tangents.compute_tangents(mesh), _previous_tangents(mesh)
-    assert np.array_equal(new[:, 3], old[:, 3])  # handedness: exactly
-    assert np.abs(new[:, :3] - old[:, :3]).max() <= F32
-
-
 def test_length3_is_np_linalg_norm_bit_for_bit():
     v = np.random.default_rng(5).standard_normal((5000, 3)) * np.logspace(-150, 150, 5000)[:, None]
     assert np.array_equal(length3(v), np.linalg.norm(v, axis=-1, keepdims=True))
@@ -145,6 +114,17 @@ def test_row_groups_partition_equals_np_unique_even_on_hash_collisions(monkeypat
         group, firsts = rows.row_groups(keys)
         assert np.array_equal(group[first[inverse.reshape(-1)]], group)  # same classes ...
         assert len(firsts) == len(first) and np.array_equal(np.sort(firsts), np.sort(first))  # ... same count
+
+
+def test_row_ids_partition_equals_np_unique_even_on_hash_collisions(monkeypatch):
+    keys = np.random.default_rng(2).integers(-3, 3, (20000, 5))
+    inverse = np.unique(keys, axis=0, return_inverse=True)[1].reshape(-1)
+    for collide in (False, True):
+        if collide:  # every row hashes alike: the fallback must give the same partition
+            monkeypatch.setattr(rows, "_hash", lambda k: np.zeros(len(k), np.uint64))
+        ids = rows.row_ids(keys)
+        pairs = np.unique(np.column_stack([ids, inverse]), axis=0)
+        assert len(pairs) == ids.max() + 1 == inverse.max() + 1  # a bijection between the classes
 
 
 # -- the polar axis search ------------------------------------------------------------------
@@ -359,17 +339,6 @@ def test_stage_shows_a_line_on_a_terminal_only_when_work_is_long():
     with Stage("reading big.obj", stream=log, after=0.0):
         time.sleep(0.1)
     assert quick.getvalue() == "" and log.getvalue() == ""  # quick work, or not a terminal: nothing
-
-
-def test_corner_angles_from_three_unit_edges_are_the_per_corner_form_bit_for_bit():
-    p = np.random.default_rng(7).standard_normal((4000, 3, 3))
-    p[:5, 1] = p[:5, 0]  # degenerate corners too
-    old = np.zeros(p.shape[:2])
-    for k in range(3):
-        a, _ = unit_rows(p[:, (k + 1) % 3] - p[:, k], 0.0)
-        b, _ = unit_rows(p[:, (k + 2) % 3] - p[:, k], 0.0)
-        old[:, k] = np.arccos(np.clip(np.sum(a * b, axis=1), -1.0, 1.0))
-    assert np.array_equal(tangents._corner_angles(p), old)
 
 
 def test_files_left_to_trimesh_get_its_normals_without_its_python_loop(tmp_path):

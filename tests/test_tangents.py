@@ -22,8 +22,12 @@ def test_uv_sphere_tangent_within_1_degree_of_analytic():
     beta = np.arctan2(mesh.positions[:, 0], mesh.positions[:, 2])
     analytic = np.column_stack([np.cos(beta), np.zeros_like(beta), -np.sin(beta)])
     not_pole = np.abs(mesh.normals[:, 1]) < 0.999  # the tangent is undefined at the poles
-    cos_err = np.sum(tan[not_pole, :3] * analytic[not_pole], axis=1)
-    assert np.degrees(np.arccos(np.clip(cos_err, -1, 1))).max() < 1.0
+    err = np.degrees(np.arccos(np.clip(np.sum(tan[:, :3] * analytic, axis=1), -1, 1)))
+    seam = np.isin(mesh.uvs[:, 0], (0.0, 1.0))
+    assert err[not_pole & ~seam].max() < 1.0
+    # the seam's duplicates each keep their own side's tangent, as MikkTSpace does: off by up to
+    # half a cell (360 / 64 / 2 = 2.81 degrees); test_mikktspace holds them to the reference
+    assert err[not_pole & seam].max() < 360 / 64 / 2 + 0.01
     assert (tan[:, 3] == 1.0).all()
 
 

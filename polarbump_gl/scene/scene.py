@@ -9,6 +9,7 @@ from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.mesh import Mesh
+from polarbump_gl.scene.tangent_split import split_for_tangents
 
 
 @dataclass
@@ -22,6 +23,9 @@ class Scene:
     extra_materials: tuple[Material, ...] = ()
 
     def __post_init__(self) -> None:
+        # every consumer (renderer, reference, methods) draws the mesh split where MikkTSpace
+        # gives a vertex's corners different frames (scene/tangent_split.py); cached per mesh
+        self.mesh = split_for_tangents(self.mesh)
         if self.camera is None:
             self.camera = Camera.framing(self.mesh.positions)
 

@@ -45,3 +45,25 @@ def row_groups(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     group[order] = sorted_group
     first = order[new]  # stable sort: the first of each run is the lowest index
     return group, first
+
+
+def row_ids(keys: np.ndarray) -> np.ndarray:
+    """(n,) an id per row, equal exactly for equal rows (0 .. G-1, not in row order). The row
+    number is packed below the hash's top bits, so one np.sort (several times faster than an
+    argsort) orders the rows; rows sharing those bits are checked to be equal, and a collision
+    falls back to row_groups."""
+    keys = np.asarray(keys, dtype=np.int64).reshape(len(keys), -1)
+    n = len(keys)
+    if n == 0:
+        return np.zeros(0, np.int64)
+    bits = np.uint64(max(1, (n - 1).bit_length()))
+    packed = np.sort((_hash(keys) >> bits << bits) | np.arange(n, dtype=np.uint64))
+    order = (packed & ((np.uint64(1) << bits) - np.uint64(1))).astype(np.int64)
+    top = packed >> bits
+    new = np.r_[True, top[1:] != top[:-1]]
+    dup = np.flatnonzero(~new)
+    if not np.array_equal(keys[order[dup]], keys[order[dup - 1]]):  # a collision: exact slow path
+        return row_groups(keys)[0]
+    ids = np.empty(n, np.int64)
+    ids[order] = np.cumsum(new) - 1
+    return ids

@@ -1,0 +1,160 @@
+"""Per-corner tangents as MikkTSpace computes them (Mikkelsen 2008, and the comments of the
+reference mikktspace.c), vectorised with NumPy; written from the algorithm, not from its code.
+
+T points along +u, B = w * cross(N, T) points along +v, w = -1 on mirrored UV islands.
+1. The corners are grouped (scene/mikk_groups.py): welded by equal position, normal and UV,
+   joined only through shared edges, split by UV orientation.
+2. Each good triangle's unit dP/du is projected onto the tangent plane of the corner's normal
+   and normalised, weighted by the corner angle between its two edges, themselves projected
+   onto that plane, and summed over the group; the sum normalised is the group's tangent.
+   w is the group's orientation (+1 where the UV triangle is counter-clockwise).
+3. A triangle with two corners at one position copies, per corner, the frame of the first good
+   corner welded to it.
+Where the reference has no frame (a corner no group reached, a group whose sum is zero) it
+returns (1, 0, 0) or (0, 0, 0): `defined` is False there, and T is the axis least aligned
+with N made orthogonal to it (what tbn_pars.glsl falls back to), w the reference's (-1 for
+an ungrouped corner).
+Not reproduced: the 180-degree angular threshold splits a group only where two of its
+projected tangents are exactly opposite in float32; quads (a Mesh holds triangles).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from polarbump_gl.scene.mikk_groups import corner_groups, neighbours, weld_ids
+from polarbump_gl.vectors import any_perpendicular, unit_rows
+
+FLT_MIN = float(np.finfo(np.float32).tiny)  # the reference's "not zero" threshold
+
+
+@dataclass
+class CornerTangents:
+    """Per corner (F, 3): tangent xyz (F, 3, 3), w, defined (the reference has a frame there),
+    and frame id (corners with equal ids have the same tangent; -1: the vertex's fallback)."""
+
+    tangent: np.ndarray
+    w: np.ndarray
+    defined: np.ndarray
+    frame: np.ndarray
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise dot of (3, G) component arrays (contiguous rows: fast elementwise NumPy)."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def face_derivatives(p: list, t: list):
+    """Unit dP/du per triangle as (3, G), its UV orientation and the "group with any" flag (no
+    usable UV area, or a zero dP/du or dP/dv). p: three (3, G) corner positions; t: three (2, G) UVs."""
+    d1, d2 = p[1] - p[0], p[2] - p[0]
+    t21, t31 = t[1] - t[0], t[2] - t[0]
+    area = t21[0] * t31[1] - t21[1] * t31[0]
+    os_ = t31[1] * d1 - t21[1] * d2  # area * dP/du
+    ot = t21[0] * d2 - t31[0] * d1  # area * dP/dv
+    len_s, len_t = np.sqrt(_dot(os_, os_)), np.sqrt(_dot(ot, ot))
+    orient = area > 0.0
+    abs_area = np.abs(area)
+    ok = abs_area > FLT_MIN
+    safe = np.where(ok, abs_area, 1.0)
+    good = ok & (len_s > FLT_MIN * safe) & (len_t > FLT_MIN * safe)
+    scale = np.where(len_s > FLT_MIN, np.where(orient, 1.0, -1.0) / np.where(len_s > 0, len_s, 1.0), 1.0)
+    return os_ * scale, orient, ~good
+
+
+def _corner_contribution(p: list, n: list, vos: np.ndarray, k: int) -> np.ndarray:
+    """(3, G) corner k's share: dP/du projected onto the tangent plane of its normal and
+    normalised, times the angle between its two edges projected onto that plane (a zero
+    projected edge gives cos 0, 90 degrees, as the reference)."""
+    nk = n[k]
+    a, b = p[k - 1] - p[k], p[(k + 1) % 3] - p[k]
+    na, nb = _dot(nk, a), _dot(nk, b)
+    aa = np.maximum(_dot(a, a) - na * na, 0.0)
+    bb = np.maximum(_dot(b, b) - nb * nb, 0.0)
+    den = np.sqrt(aa * bb)
+    cos = np.where(den > 0.0, (_dot(a, b) - na * nb) / np.where(den > 0.0, den, 1.0), 0.0)
+    angle = np.arccos(np.clip(cos, -1.0, 1.0))
+    tk = vos - _dot(nk, vos) * nk
+    length = np.sqrt(_dot(tk, tk))
+    return tk * np.where(length > 0.0, angle / np.where(length > 0.0, length, 1.0), 0.0)
+
+
+def _not_degenerate(p: list) -> np.ndarray:
+    """(F,) no two corners at one position (compared as float32, as the reference sees them)."""
+    q = [c.astype(np.float32) for c in p]
+    same = [np.all(q[i] == q[j], axis=0) for i, j in ((0, 1), (0, 2), (1, 2))]
+    return ~(same[0] | same[1] | same[2])
+
+
+def corner_tangents(positions, normals, uvs, indices) -> CornerTangents:
+    """MikkTSpace tangents for every corner of `indices` (F, 3); normals are used unit length."""
+    positions = np.asarray(positions, np.float64)
+    nrm = unit_rows(np.asarray(normals, np.float64), 0.0)[0]
+    uvs = np.asarray(uvs, np.float64)
+    indices = np.asarray(indices, np.int64).reshape(-1, 3)
+    nf = len(indices)
+    wid = weld_ids(positions, nrm, uvs)
+    pt, nt, ut = (np.ascontiguousarray(a.T) for a in (positions, nrm, uvs))
+    cols = [np.ascontiguousarray(indices[:, k]) for k in range(3)]
+    p = [np.take(pt, c, axis=1) for c in cols]  # np.take: several times faster than pt[:, c]
+    good_face = _not_degenerate(p)
+    all_good = bool(good_face.all())
+    gf = np.arange(nf) if all_good else np.flatnonzero(good_face)
+    if not all_good:
+        cols, p = [c[gf] for c in cols], [q[:, gf] for q in p]
+    w = np.column_stack([np.take(wid, c) for c in cols])
+    n = [np.take(nt, c, axis=1) for c in cols]
+    vos, orient, any_ = face_derivatives(p, [np.take(ut, c, axis=1) for c in cols])
+    group = corner_groups(w, neighbours(w), any_, orient)
+
+    n_corner = len(group)
+    g2 = group.reshape(-1, 3)
+    gs = np.concatenate([g2[:, k] for k in range(3)])
+    use = gs >= 0
+    if any_.any():
+        use &= ~np.tile(any_, 3)
+    contrib = np.concatenate([_corner_contribution(p, n, vos, k) for k in range(3)], axis=1)
+    acc = np.empty((3, n_corner))
+    for c in range(3):
+        acc[c] = np.bincount(gs[use], weights=contrib[c][use], minlength=n_corner)
+    length = np.sqrt(_dot(acc, acc))
+    nonzero = length > 0.0
+    unit = acc / np.where(nonzero, length, 1.0)
+    grouped = group >= 0
+    gsafe = np.where(grouped, group, 0)
+    defined_g = grouped & nonzero[gsafe]
+    w_g = np.where(grouped, np.where(orient[gsafe // 3], 1.0, -1.0), -1.0)
+    frame_g = np.where(grouped, group, -1)
+
+    tangent = np.empty((3 * nf, 3))
+    w_out, defined, frame = np.full(3 * nf, -1.0), np.zeros(3 * nf, bool), np.full(3 * nf, -1, np.int64)
+    gc = (3 * gf[:, None] + np.arange(3)).reshape(-1)
+    tangent[gc] = np.take(unit, gsafe, axis=1).T
+    w_out[gc], defined[gc], frame[gc] = w_g, defined_g, frame_g
+    bad = np.flatnonzero(~good_face)
+    if len(bad):
+        _copy_to_degenerate(bad, indices, wid, gc, w.reshape(-1), (tangent, w_out, defined, frame))
+    undefined = np.flatnonzero(~defined)
+    if len(undefined):  # the reference's (1, 0, 0) or (0, 0, 0): the shader's fallback axis instead
+        tangent[undefined] = any_perpendicular(nrm[indices.reshape(-1)[undefined]])
+    return CornerTangents(tangent.reshape(nf, 3, 3), w_out.reshape(nf, 3), defined.reshape(nf, 3), frame.reshape(nf, 3))
+
+
+def _copy_to_degenerate(bad, indices, wid, good_corners, good_wid, arrays) -> None:
+    """Each corner of a degenerate triangle takes the frame of the first good corner (in face
+    order) with its welded vertex; none: the reference's default, left as it is."""
+    dst = (3 * bad[:, None] + np.arange(3)).reshape(-1)
+    want = wid[indices[bad].reshape(-1)]
+    hit = np.isin(good_wid, want)
+    cand_w, cand_c = good_wid[hit], good_corners[hit]  # good corners ascend: the first is the lowest
+    if len(cand_w) == 0:
+        return
+    order = np.argsort(cand_w, kind="stable")
+    cand_w, cand_c = cand_w[order], cand_c[order]
+    at = np.searchsorted(cand_w, want)
+    found = cand_w[np.minimum(at, len(cand_w) - 1)] == want
+    src = cand_c[np.minimum(at, len(cand_c) - 1)]
+    for arr in arrays:
+        arr[dst[found]] = arr[src[found]]

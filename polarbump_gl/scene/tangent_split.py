@@ -1,0 +1,85 @@
+"""The mesh every consumer draws: vertices split where MikkTSpace gives one vertex's corners
+different frames, so that one tangent per vertex is exact.
+
+Scene.__post_init__ passes its mesh through split_for_tangents, so the renderer, the float64
+reference and every method read the same split mesh and the same per-vertex tangents. A mesh
+with supplied tangents, or whose corners agree at every vertex (most meshes), is returned
+as it is. Split copies are appended after the original vertices; the faces keep their order.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from polarbump_gl.rows import row_groups
+from polarbump_gl.scene.mesh import Mesh
+from polarbump_gl.scene.mikktspace import CornerTangents, corner_tangents
+from polarbump_gl.vectors import any_perpendicular, unit_rows
+
+TANGENTS = "tangents"  # Mesh.derived key of the generated per-vertex tangents (geometry/tangents.py)
+_SPLIT = "tangent_split"
+
+
+def mesh_corner_tangents(mesh: Mesh) -> CornerTangents:
+    """MikkTSpace per corner of the mesh (computed once per Mesh)."""
+    return mesh.derived("corner_tangents", lambda m: corner_tangents(m.positions, m.normals, m.uvs, m.indices))
+
+
+def split_for_tangents(mesh: Mesh) -> Mesh:
+    """The mesh, or a copy with vertices split where its corners' MikkTSpace frames differ;
+    either way its per-vertex generated tangents are cached with it (Mesh.derived)."""
+    if mesh.tangents is not None:
+        return mesh
+    return mesh.derived(_SPLIT, _split)
+
+
+def _split(mesh: Mesh) -> Mesh:
+    ct = mesh_corner_tangents(mesh)
+    vtx = mesh.indices.reshape(-1)
+    frame = ct.frame.reshape(-1)
+    nv = len(mesh.positions)
+    rep = np.full(nv, -2, np.int64)
+    rep[vtx] = frame
+    differ = frame != rep[vtx]
+    if not differ.any():
+        mesh.derived(TANGENTS, lambda m: _vertex_tangents(m, ct))
+        return mesh
+    bad_vertex = np.zeros(nv, bool)
+    bad_vertex[vtx[differ]] = True
+    sub = np.flatnonzero(bad_vertex[vtx])  # every corner of a vertex that splits
+    grp, first = row_groups(np.column_stack([vtx[sub], frame[sub]]))
+    first_corner = sub[first]
+    gv = vtx[first_corner]
+    order = np.lexsort((first_corner, gv))
+    keeps = np.r_[True, gv[order][1:] != gv[order][:-1]]  # the vertex's first frame keeps its index
+    new_id = np.empty(len(first), np.int64)
+    new_id[order[keeps]] = gv[order[keeps]]
+    extra = order[~keeps]
+    extra = extra[np.argsort(first_corner[extra], kind="stable")]  # appended in corner order
+    new_id[extra] = nv + np.arange(len(extra))
+    idx = vtx.copy()
+    idx[sub] = new_id[grp]
+    src = np.concatenate([np.arange(nv), gv[extra]])
+    fm = None if mesh.face_materials is None else mesh.face_materials
+    out = Mesh(mesh.positions[src], mesh.normals[src], mesh.uvs[src], idx.reshape(-1, 3), None, mesh.name, fm)
+    out.derived("corner_tangents", lambda m: ct)  # the same corners, the same frames
+    out.derived(TANGENTS, lambda m: _vertex_tangents(m, ct))
+    out.derived(_SPLIT, lambda m: m)
+    return out
+
+
+def _vertex_tangents(mesh: Mesh, ct: CornerTangents) -> np.ndarray:
+    """(V, 4) per vertex: its corners' frame (all equal on a split mesh; a vertex that would
+    need a split gets one of its corners'); an unused vertex the fallback, w = +1."""
+    out = np.empty((len(mesh.positions), 4))
+    out[:, :3] = any_perpendicular(unit_rows(mesh.normals, 0.0)[0])
+    out[:, 3] = 1.0
+    vtx = mesh.indices.reshape(-1)
+    out[vtx, :3] = ct.tangent.reshape(-1, 3)
+    out[vtx, 3] = ct.w.reshape(-1)
+    return out
+
+
+def vertex_tangents(mesh: Mesh) -> np.ndarray:
+    """(V, 4) generated per-vertex tangents of `mesh` (exact where split_for_tangents left it)."""
+    return mesh.derived(TANGENTS, lambda m: _vertex_tangents(m, mesh_corner_tangents(m)))
