@@ -10,8 +10,9 @@ import numpy as np
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.gltf import read_gltf
 from polarbump_gl.formats.sources import MaterialSource, MeshFile
-from polarbump_gl.geometry.tangents import compute_tangents
+from polarbump_gl.geometry.tangents import tangents_for
 from polarbump_gl.scene.mesh import Mesh, merge
+from polarbump_gl.scene.tangent_split import split_for_tangents
 
 log = logging.getLogger("polarbump_gl")
 
@@ -54,6 +55,11 @@ def _gltf_part(prim, mat, path: Path, where: str) -> Mesh:
     return Mesh(pos, nrm, uv, idx, tan, str(path))
 
 
+def _with_generated_tangents(m: Mesh) -> Mesh:
+    s = split_for_tangents(m)
+    return Mesh(s.positions, s.normals, s.uvs, s.indices, tangents_for(s), s.name)
+
+
 def load_gltf(p: Path) -> MeshFile:
     prims = read_gltf(p)
     if not prims:
@@ -68,11 +74,9 @@ def load_gltf(p: Path) -> MeshFile:
     parts.sort(key=lambda kp: kp[0])  # stable: one run of faces per material
     meshes = [m for _, m in parts]
     if any(m.tangents is not None for m in meshes) and not all(m.tangents is not None for m in meshes):
-        # merge() keeps tangents only when every part has them: generate the missing ones
-        meshes = [
-            m if m.tangents is not None else Mesh(m.positions, m.normals, m.uvs, m.indices, compute_tangents(m), m.name)
-            for m in meshes
-        ]
+        # merge() keeps tangents only when every part has them: generate the missing ones, on
+        # each part split where its corners' MikkTSpace frames differ
+        meshes = [m if m.tangents is not None else _with_generated_tangents(m) for m in meshes]
     if len(gl_mats) > 1:
         for (k, _), m in zip(parts, meshes):
             m.face_materials = np.full(len(m.indices), k, np.int64)
