@@ -2,6 +2,7 @@
 
     python -m tests.make_mikk_goldens            # every mesh in tests/mikk_meshes.py
     python -m tests.make_mikk_goldens NAME ...   # only those
+    python -m tests.make_mikk_goldens --extract-barrel barrel.glb   # re-extract the Barrel's geometry
 
 Needs pymikktspace 0.3.0 (it wraps the unmodified mikktspace.c; CONTRIBUTING.md says how to
 build it). The reference is given each corner unindexed (it welds by value itself) and
@@ -11,10 +12,11 @@ writes one tangent per corner: xyz and the sign w, float32 as it computes them.
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 import numpy as np
 
-from tests.mikk_meshes import GOLDEN_DIR, MESHES, corner_inputs, inputs_crc
+from tests.mikk_meshes import BARREL, GOLDEN_DIR, MESHES, corner_inputs, extract_mesh, inputs_crc
 
 
 def reference_tangents(mesh) -> np.ndarray:
@@ -30,6 +32,9 @@ def reference_tangents(mesh) -> np.ndarray:
 
 def main(names: list[str]) -> None:
     GOLDEN_DIR.mkdir(parents=True, exist_ok=True)
+    if names[:1] == ["--extract-barrel"]:
+        extract_mesh(Path(names[1]), BARREL)
+        names = ["third-party-barrel"]
     for name in names or list(MESHES):
         mesh = MESHES[name]()
         tan = reference_tangents(mesh)

@@ -14,7 +14,6 @@ from polarbump_gl.formats.loader import load_mesh_file
 from polarbump_gl.scene.mesh import Mesh, smooth_normals
 
 GOLDEN_DIR = Path(__file__).parent / "goldens" / "mikktspace"
-THIRD_PARTY = Path(__file__).resolve().parents[1] / "assets" / "third_party"
 
 
 def _grid(nx: int, ny: int, size=(2.0, 2.0)):
@@ -94,9 +93,22 @@ def warped_grid() -> Mesh:
     return Mesh(pos, smooth_normals(pos, faces), uvs, faces, None, "warped-grid")
 
 
-def _file_mesh(path: Path) -> Mesh:
+BARREL = GOLDEN_DIR / "barrel_mesh.npz"  # third-party geometry, see SOURCE.md beside it
+
+
+def extract_mesh(path: Path, out: Path) -> None:
+    """Keep a file's triangles (as our loader reads them: node transforms applied, v up) and its
+    own TANGENT, float32 as the file stores them."""
     m = load_mesh_file(path).mesh
-    return Mesh(m.positions, m.normals, m.uvs, m.indices, None, m.name)  # its own TANGENT dropped
+    f32 = {k: getattr(m, k).astype(np.float32) for k in ("positions", "normals", "uvs", "tangents")}
+    np.savez_compressed(out, indices=m.indices.astype(np.int32), **f32)
+
+
+def barrel(with_file_tangents: bool = False) -> Mesh:
+    """The Barrel (webgltf sample models, CC BY 4.0): Blender's glTF exporter baked its TANGENT."""
+    d = np.load(BARREL)
+    tan = d["tangents"] if with_file_tangents else None
+    return Mesh(d["positions"], d["normals"], d["uvs"], d["indices"], tan, "barrel")
 
 
 MESHES = {
@@ -111,6 +123,7 @@ MESHES = {
     "smooth-cube": smooth_cube,
     "degenerate-uvs": degenerate_uvs,
     "warped-grid": warped_grid,
+    "third-party-barrel": barrel,
 }
 
 
