@@ -40,9 +40,10 @@ def neighbours(w: np.ndarray) -> np.ndarray:
     a, b = w.reshape(-1), np.roll(w, -1, axis=1).reshape(-1)
     n, m = (int(w.max()) + 1 if len(w) else 1), len(a)
     key = np.minimum(a, b) * n + np.maximum(a, b)
-    if n * n * max(m, 1) < 2**62:  # edge number packed below the key: np.sort, ties in edge order
-        packed = np.sort(key * m + np.arange(m))
-        order, ks = packed % m, packed // m
+    bits = max(1, (m - 1).bit_length())
+    if n * n < 2 ** (62 - bits):  # edge number packed below the key: np.sort, ties in edge order
+        packed = np.sort((key << bits) | np.arange(m))
+        order, ks = packed & ((1 << bits) - 1), packed >> bits
     else:
         order = np.argsort(key, kind="stable")  # ties in edge order, i.e. face order, as the reference
         ks = key[order]

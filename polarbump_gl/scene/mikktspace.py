@@ -46,14 +46,15 @@ def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-def face_derivatives(p: list, t: list):
+def face_derivatives(e: list, t: list):
     """Unit dP/du per triangle as (3, G), its UV orientation and the "group with any" flag (no
-    usable UV area, or a zero dP/du or dP/dv). p: three (3, G) corner positions; t: three (2, G) UVs."""
-    d1, d2 = p[1] - p[0], p[2] - p[0]
+    usable UV area, or a zero dP/du or dP/dv). e: the edges p1 - p0, p2 - p1, p0 - p2 as
+    (3, G); t: the three corners' UVs as (2, G)."""
     t21, t31 = t[1] - t[0], t[2] - t[0]
     area = t21[0] * t31[1] - t21[1] * t31[0]
-    os_ = t31[1] * d1 - t21[1] * d2  # area * dP/du
-    ot = t21[0] * d2 - t31[0] * d1  # area * dP/dv
+    os_ = t31[1] * e[0] + t21[1] * e[2]  # area * dP/du (p2 - p0 = -e[2])
+    ot = t21[0] * e[2] + t31[0] * e[0]
+    ot *= -1.0  # area * dP/dv
     len_s, len_t = np.sqrt(_dot(os_, os_)), np.sqrt(_dot(ot, ot))
     orient = area > 0.0
     abs_area = np.abs(area)
@@ -64,28 +65,36 @@ def face_derivatives(p: list, t: list):
     return os_ * scale, orient, ~good
 
 
-def _corner_contribution(p: list, n: list, vos: np.ndarray, k: int) -> np.ndarray:
-    """(3, G) corner k's share: dP/du projected onto the tangent plane of its normal and
+def _corner_contribution(e: list, ee: list, nk: np.ndarray, vos: np.ndarray, k: int) -> np.ndarray:
+    """(3, G) corner k's share: dP/du projected onto the tangent plane of its normal nk and
     normalised, times the angle between its two edges projected onto that plane (a zero
-    projected edge gives cos 0, 90 degrees, as the reference)."""
-    nk = n[k]
-    a, b = p[k - 1] - p[k], p[(k + 1) % 3] - p[k]
-    na, nb = _dot(nk, a), _dot(nk, b)
-    aa = np.maximum(_dot(a, a) - na * na, 0.0)
-    bb = np.maximum(_dot(b, b) - nb * nb, 0.0)
+    projected edge gives cos 0, 90 degrees, as the reference). Corner k's edges are
+    -e[k - 1] and e[k]; ee holds the edges' squared lengths."""
+    na, nb = -_dot(nk, e[k - 1]), _dot(nk, e[k])
+    aa = np.maximum(ee[k - 1] - na * na, 0.0)
+    bb = np.maximum(ee[k] - nb * nb, 0.0)
     den = np.sqrt(aa * bb)
-    cos = np.where(den > 0.0, (_dot(a, b) - na * nb) / np.where(den > 0.0, den, 1.0), 0.0)
+    cos = np.where(den > 0.0, (-_dot(e[k - 1], e[k]) - na * nb) / np.where(den > 0.0, den, 1.0), 0.0)
     angle = np.arccos(np.clip(cos, -1.0, 1.0))
     tk = vos - _dot(nk, vos) * nk
     length = np.sqrt(_dot(tk, tk))
     return tk * np.where(length > 0.0, angle / np.where(length > 0.0, length, 1.0), 0.0)
 
 
-def _not_degenerate(p: list) -> np.ndarray:
-    """(F,) no two corners at one position (compared as float32, as the reference sees them)."""
-    q = [c.astype(np.float32) for c in p]
-    same = [np.all(q[i] == q[j], axis=0) for i, j in ((0, 1), (0, 2), (1, 2))]
-    return ~(same[0] | same[1] | same[2])
+def _accumulate(group, any_, contrib) -> tuple[np.ndarray, np.ndarray]:
+    """(3, N) the summed contributions per group id and (N,) whether the sum is non-zero."""
+    n_corner = len(group)
+    gs = np.concatenate([group[k::3] for k in range(3)])  # contributions come corner by corner
+    use = gs >= 0
+    if any_.any():
+        use &= ~np.tile(any_, 3)
+    full = bool(use.all())
+    acc = np.empty((3, n_corner))
+    for c in range(3):
+        wts = np.concatenate([q[c] for q in contrib])
+        acc[c] = np.bincount(gs if full else gs[use], weights=wts if full else wts[use], minlength=n_corner)
+    length = np.sqrt(_dot(acc, acc))
+    return acc / np.where(length > 0.0, length, 1.0), length > 0.0
 
 
 def corner_tangents(positions, normals, uvs, indices) -> CornerTangents:
@@ -99,47 +108,56 @@ def corner_tangents(positions, normals, uvs, indices) -> CornerTangents:
     pt, nt, ut = (np.ascontiguousarray(a.T) for a in (positions, nrm, uvs))
     cols = [np.ascontiguousarray(indices[:, k]) for k in range(3)]
     p = [np.take(pt, c, axis=1) for c in cols]  # np.take: several times faster than pt[:, c]
-    good_face = _not_degenerate(p)
+    good_face = _same_position_free(p, pt, cols)
     all_good = bool(good_face.all())
     gf = np.arange(nf) if all_good else np.flatnonzero(good_face)
     if not all_good:
         cols, p = [c[gf] for c in cols], [q[:, gf] for q in p]
+    e = [p[1] - p[0], p[2] - p[1], p[0] - p[2]]
+    del p
+    ee = [_dot(q, q) for q in e]
     w = np.column_stack([np.take(wid, c) for c in cols])
-    n = [np.take(nt, c, axis=1) for c in cols]
-    vos, orient, any_ = face_derivatives(p, [np.take(ut, c, axis=1) for c in cols])
+    vos, orient, any_ = face_derivatives(e, [np.take(ut, c, axis=1) for c in cols])
     group = corner_groups(w, neighbours(w), any_, orient)
+    contrib = [_corner_contribution(e, ee, np.take(nt, cols[k], axis=1), vos, k) for k in range(3)]
+    del e, ee
+    unit, nonzero = _accumulate(group, any_, contrib)
+    del contrib
 
-    n_corner = len(group)
-    g2 = group.reshape(-1, 3)
-    gs = np.concatenate([g2[:, k] for k in range(3)])
-    use = gs >= 0
-    if any_.any():
-        use &= ~np.tile(any_, 3)
-    contrib = np.concatenate([_corner_contribution(p, n, vos, k) for k in range(3)], axis=1)
-    acc = np.empty((3, n_corner))
-    for c in range(3):
-        acc[c] = np.bincount(gs[use], weights=contrib[c][use], minlength=n_corner)
-    length = np.sqrt(_dot(acc, acc))
-    nonzero = length > 0.0
-    unit = acc / np.where(nonzero, length, 1.0)
     grouped = group >= 0
     gsafe = np.where(grouped, group, 0)
     defined_g = grouped & nonzero[gsafe]
     w_g = np.where(grouped, np.where(orient[gsafe // 3], 1.0, -1.0), -1.0)
     frame_g = np.where(grouped, group, -1)
-
-    tangent = np.empty((3 * nf, 3))
-    w_out, defined, frame = np.full(3 * nf, -1.0), np.zeros(3 * nf, bool), np.full(3 * nf, -1, np.int64)
-    gc = (3 * gf[:, None] + np.arange(3)).reshape(-1)
-    tangent[gc] = np.take(unit, gsafe, axis=1).T
-    w_out[gc], defined[gc], frame[gc] = w_g, defined_g, frame_g
-    bad = np.flatnonzero(~good_face)
-    if len(bad):
+    if all_good:
+        tangent = np.take(unit, gsafe, axis=1).T.copy()
+        w_out, defined, frame = w_g, defined_g, frame_g
+    else:
+        tangent = np.empty((3 * nf, 3))
+        w_out, defined, frame = np.full(3 * nf, -1.0), np.zeros(3 * nf, bool), np.full(3 * nf, -1, np.int64)
+        gc = (3 * gf[:, None] + np.arange(3)).reshape(-1)
+        tangent[gc] = np.take(unit, gsafe, axis=1).T
+        w_out[gc], defined[gc], frame[gc] = w_g, defined_g, frame_g
+        bad = np.flatnonzero(~good_face)
         _copy_to_degenerate(bad, indices, wid, gc, w.reshape(-1), (tangent, w_out, defined, frame))
     undefined = np.flatnonzero(~defined)
     if len(undefined):  # the reference's (1, 0, 0) or (0, 0, 0): the shader's fallback axis instead
         tangent[undefined] = any_perpendicular(nrm[indices.reshape(-1)[undefined]])
     return CornerTangents(tangent.reshape(nf, 3, 3), w_out.reshape(nf, 3), defined.reshape(nf, 3), frame.reshape(nf, 3))
+
+
+def _same_position_free(p: list, pt: np.ndarray, cols: list) -> np.ndarray:
+    """(F,) no two corners at one position, compared as float32 (what the reference sees). Only
+    faces with two corners within float32 rounding of each other are compared exactly."""
+    out = np.ones(len(cols[0]), bool)
+    scale = max(float(np.abs(pt).max()), 1e-300) if pt.size else 1.0
+    for i, j in ((0, 1), (0, 2), (1, 2)):
+        near = np.flatnonzero(np.abs(p[i] - p[j]).max(axis=0) <= scale * 2.0**-22)
+        if len(near):
+            a = pt[:, cols[i][near]].astype(np.float32)
+            b = pt[:, cols[j][near]].astype(np.float32)
+            out[near[np.all(a == b, axis=0)]] = False
+    return out
 
 
 def _copy_to_degenerate(bad, indices, wid, good_corners, good_wid, arrays) -> None:
