@@ -129,11 +129,13 @@ def test_world_space_methods_equal_tbn(measured, scene_name):
 
 
 def test_tbn_vertex_error_is_the_interpolated_halfway_vector(measured):
-    """tbn-vertex matches its own per-vertex mirror, and differs from tbn where H turns fast
-    across a triangle: near the eye-facing pole of sphere-pole, tens of levels at p99.9."""
+    """tbn-vertex matches its own per-vertex mirror, and stays within a level of tbn on these
+    small frames, the eye-facing pole of sphere-pole included: with MikkTSpace tangents each pole
+    corner keeps its own cell's frame. (With the pole vertices welded across whole UV tiles, as
+    tangents.py did before issue 18, their frames cancelled and p99.9 there was 37 levels.)"""
     m = measured("sphere-pole", "tbn-vertex")
     assert m["implementation"]["all"]["p99_9_levels"] <= 0.5  # float32 rounding, as above
-    assert m["method"]["all"]["p99_9_levels"] > 10.0
+    assert m["method"]["all"]["p99_9_levels"] < 1.0  # measured 0.14 (160x120)
     assert measured("plane", "tbn-vertex")["method"]["all"]["p99_9_levels"] < 1.0  # flat: H barely turns
 
 
