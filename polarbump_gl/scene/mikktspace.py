@@ -108,13 +108,13 @@ def corner_tangents(positions, normals, uvs, indices) -> CornerTangents:
     pt, nt, ut = (np.ascontiguousarray(a.T) for a in (positions, nrm, uvs))
     cols = [np.ascontiguousarray(indices[:, k]) for k in range(3)]
     p = [np.take(pt, c, axis=1) for c in cols]  # np.take: several times faster than pt[:, c]
-    good_face = _same_position_free(p, pt, cols)
+    e = [p[1] - p[0], p[2] - p[1], p[0] - p[2]]
+    del p
+    good_face = _same_position_free(e, pt, cols)
     all_good = bool(good_face.all())
     gf = np.arange(nf) if all_good else np.flatnonzero(good_face)
     if not all_good:
-        cols, p = [c[gf] for c in cols], [q[:, gf] for q in p]
-    e = [p[1] - p[0], p[2] - p[1], p[0] - p[2]]
-    del p
+        cols, e = [c[gf] for c in cols], [q[:, gf] for q in e]
     ee = [_dot(q, q) for q in e]
     w = np.column_stack([np.take(wid, c) for c in cols])
     vos, orient, any_ = face_derivatives(e, [np.take(ut, c, axis=1) for c in cols])
@@ -146,13 +146,13 @@ def corner_tangents(positions, normals, uvs, indices) -> CornerTangents:
     return CornerTangents(tangent.reshape(nf, 3, 3), w_out.reshape(nf, 3), defined.reshape(nf, 3), frame.reshape(nf, 3))
 
 
-def _same_position_free(p: list, pt: np.ndarray, cols: list) -> np.ndarray:
+def _same_position_free(e: list, pt: np.ndarray, cols: list) -> np.ndarray:
     """(F,) no two corners at one position, compared as float32 (what the reference sees). Only
-    faces with two corners within float32 rounding of each other are compared exactly."""
+    faces with an edge e (p1 - p0, p2 - p1, p0 - p2) within float32 rounding are compared."""
     out = np.ones(len(cols[0]), bool)
-    scale = max(float(np.abs(pt).max()), 1e-300) if pt.size else 1.0
-    for i, j in ((0, 1), (0, 2), (1, 2)):
-        near = np.flatnonzero(np.abs(p[i] - p[j]).max(axis=0) <= scale * 2.0**-22)
+    tiny = max(float(np.abs(pt).max()), 1e-300) * 2.0**-22 if pt.size else 0.0
+    for k, (i, j) in enumerate(((0, 1), (1, 2), (2, 0))):
+        near = np.flatnonzero((np.abs(e[k][0]) <= tiny) & (np.abs(e[k][1]) <= tiny) & (np.abs(e[k][2]) <= tiny))
         if len(near):
             a = pt[:, cols[i][near]].astype(np.float32)
             b = pt[:, cols[j][near]].astype(np.float32)
