@@ -93,6 +93,17 @@ def warped_grid() -> Mesh:
     return Mesh(pos, smooth_normals(pos, faces), uvs, faces, None, "warped-grid")
 
 
+def non_manifold() -> Mesh:
+    """Four triangles on one edge (a fin), two of them wound the other way, and a zero-UV-area
+    triangle between a fin and a plain face: the reference's pairing order and its rule for
+    "group with any" triangles."""
+    pos = [[0, 0, 0], [0, 1, 0], [1, 0.5, 0], [-1, 0.5, 0], [0, 0.5, 1], [0, 0.5, -1], [1, -0.5, 0], [0.5, -1, 0.5]]
+    uvs = [[0, 0], [0, 1], [1, 0.5], [-1, 0.5], [0.5, 0.5], [0.3, 0.7], [1, -0.5], [1, -0.5]]
+    faces = [[0, 1, 2], [1, 0, 3], [0, 1, 4], [1, 0, 5], [0, 2, 6], [0, 6, 7]]
+    pos = np.array(pos, float)
+    return Mesh(pos, smooth_normals(pos, np.array(faces)), uvs, faces, None, "non-manifold")
+
+
 BARREL = GOLDEN_DIR / "barrel_mesh.npz"  # third-party geometry, see SOURCE.md beside it
 
 
@@ -123,6 +134,7 @@ MESHES = {
     "smooth-cube": smooth_cube,
     "degenerate-uvs": degenerate_uvs,
     "warped-grid": warped_grid,
+    "non-manifold": non_manifold,
     "third-party-barrel": barrel,
 }
 

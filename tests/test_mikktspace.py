@@ -19,7 +19,7 @@ from tests.mikk_meshes import GOLDEN_DIR, MESHES, barrel, inputs_crc
 
 MAX_DEG = 0.01  # the bound; float32 against float64 differ by <= 0.0015 degrees here
 # corners where the reference has no frame (it returns its untouched default): only these
-UNDEFINED = {"degenerate-uvs": 21}
+UNDEFINED = {"degenerate-uvs": 21, "non-manifold": 1}
 
 
 def _golden(name: str, mesh: Mesh) -> np.ndarray:

@@ -37,7 +37,7 @@ def weld_ids(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray) -> np.
 def neighbours(w: np.ndarray) -> np.ndarray:
     """(G*3,) the triangle across edge e (corners e -> e+1) of each triangle, -1 if none.
     w: (G, 3) welded ids of the good triangles."""
-    a, b = w.reshape(-1), np.roll(w, -1, axis=1).reshape(-1)
+    a, b = w.reshape(-1), w[:, [1, 2, 0]].reshape(-1)
     n, m = (int(w.max()) + 1 if len(w) else 1), len(a)
     key = np.minimum(a, b) * n + np.maximum(a, b)
     bits = max(1, (m - 1).bit_length())
@@ -47,16 +47,19 @@ def neighbours(w: np.ndarray) -> np.ndarray:
     else:
         order = np.argsort(key, kind="stable")  # ties in edge order, i.e. face order, as the reference
         ks = key[order]
-    start = np.r_[True, ks[1:] != ks[:-1]] if len(ks) else np.zeros(0, bool)
-    run = np.cumsum(start) - 1
-    size = np.bincount(run)[run]
+    same = ks[1:] == ks[:-1]  # same[i]: sorted edges i and i + 1 share their ends
+    before = np.r_[False, same[:-1]] if len(same) else same
+    after = np.r_[same[1:], False] if len(same) else same
     nb = np.full(len(a), -1, np.int64)
-    first = np.flatnonzero(start & (size == 2))
+    first = np.flatnonzero(same & ~before & ~after)  # runs of exactly two edges
     e1, e2 = order[first], order[first + 1]
     opposite = a[e1] == b[e2]
     nb[e1[opposite]], nb[e2[opposite]] = e2[opposite] // 3, e1[opposite] // 3
-    for s in np.flatnonzero(start & (size > 2)):  # non-manifold edges: the reference's pairing, in order
-        edges = order[s : s + size[s]]
+    for s in np.flatnonzero(same & ~before & after):  # non-manifold edges: the reference's pairing, in order
+        end = s + 1
+        while end < len(same) and same[end]:
+            end += 1
+        edges = order[s : end + 1]
         for k, ea in enumerate(edges):
             if nb[ea] != -1:
                 continue
