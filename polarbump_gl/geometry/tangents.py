@@ -8,11 +8,8 @@ T points along +u, B = w * cross(N, T) points along +v, w = -1 on mirrored UV is
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
-from polarbump_gl.progress import Stage
 from polarbump_gl.scene.mesh import Mesh, scatter_add
 from polarbump_gl.scene.tangent_split import vertex_tangents
 
@@ -41,9 +38,4 @@ def uv_orientation(mesh: Mesh) -> np.ndarray:
 def tangents_for(mesh: Mesh) -> np.ndarray:
     """Supplied tangents when the mesh has them, generated ones otherwise (computed once per
     mesh: the reference, tbn's buffer and polar-twist's twist all ask for them)."""
-    if mesh.tangents is not None:
-        return mesh.tangents
-    if "tangents" in mesh.__dict__.get("_derived", {}):
-        return vertex_tangents(mesh)
-    with Stage(f"tangents for {Path(mesh.name).name}"):
-        return vertex_tangents(mesh)
+    return mesh.tangents if mesh.tangents is not None else vertex_tangents(mesh)

@@ -9,8 +9,11 @@ as it is. Split copies are appended after the original vertices; the faces keep 
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
+from polarbump_gl.progress import Stage
 from polarbump_gl.rows import row_groups
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.mikktspace import CornerTangents, corner_tangents
@@ -34,7 +37,8 @@ def split_for_tangents(mesh: Mesh) -> Mesh:
 
 
 def _split(mesh: Mesh) -> Mesh:
-    ct = mesh_corner_tangents(mesh)
+    with Stage(f"tangents for {Path(mesh.name).name}"):  # a line on a terminal only if it is slow
+        ct = mesh_corner_tangents(mesh)
     vtx = mesh.indices.reshape(-1)
     frame = ct.frame.reshape(-1)
     nv = len(mesh.positions)
