@@ -105,12 +105,14 @@ def corner_groups(w: np.ndarray, nb: np.ndarray, any_: np.ndarray, orient: np.nd
     """(G*3,) group id per corner: the lowest corner index of the group (its seed in the
     reference's face-order loop), -1 for a corner no group reached. any_, orient: (G,) bool."""
     lead, trail = fan_links(w, nb)
-    face = np.arange(len(lead)) // 3
-    good = ~any_[face]
+    if not any_.any() and (orient.all() or not orient.any()):  # the common case: every link counts
+        return _components(lead, trail, (lead >= 0, trail >= 0))
+    good = np.repeat(~any_, 3)
+    corner_orient = np.repeat(orient, 3)
 
     def usable(link: np.ndarray) -> np.ndarray:
-        t = np.where(link >= 0, link // 3, 0)
-        return (link >= 0) & good & ~any_[t] & (orient[t] == orient[face])
+        t = np.where(link >= 0, link, 0)
+        return (link >= 0) & good & good[t] & (corner_orient[t] == corner_orient)
 
     lab = _components(lead, trail, (usable(lead), usable(trail)))
     group = np.where(good, lab, -1)

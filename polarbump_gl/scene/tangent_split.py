@@ -76,11 +76,14 @@ def _vertex_tangents(mesh: Mesh, ct: CornerTangents) -> np.ndarray:
     """(V, 4) per vertex: its corners' frame (all equal on a split mesh; a vertex that would
     need a split gets one of its corners'); an unused vertex the fallback, w = +1."""
     out = np.empty((len(mesh.positions), 4))
-    out[:, :3] = any_perpendicular(unit_rows(mesh.normals, 0.0)[0])
-    out[:, 3] = 1.0
     vtx = mesh.indices.reshape(-1)
     out[vtx, :3] = ct.tangent.reshape(-1, 3)
     out[vtx, 3] = ct.w.reshape(-1)
+    unused = np.ones(len(out), bool)
+    unused[vtx] = False
+    if unused.any():
+        out[unused, :3] = any_perpendicular(unit_rows(mesh.normals[unused], 0.0)[0])
+        out[unused, 3] = 1.0
     return out
 
 
