@@ -30,13 +30,15 @@ def mesh_corner_tangents(mesh: Mesh) -> CornerTangents:
 
 def split_for_tangents(mesh: Mesh) -> Mesh:
     """The mesh, or a copy with vertices split where its corners' MikkTSpace frames differ;
-    either way its per-vertex generated tangents are cached with it (Mesh.derived)."""
+    either way its per-vertex generated tangents are cached with it (Mesh.derived). The cache
+    holds None for "the mesh itself": a mesh referring to itself would be a reference cycle,
+    and the renderer frees a mesh's GL objects when its last reference goes."""
     if mesh.tangents is not None:
         return mesh
-    return mesh.derived(_SPLIT, _split)
+    return mesh.derived(_SPLIT, _split) or mesh
 
 
-def _split(mesh: Mesh) -> Mesh:
+def _split(mesh: Mesh) -> Mesh | None:
     with Stage(f"tangents for {Path(mesh.name).name}"):  # a line on a terminal only if it is slow
         ct = mesh_corner_tangents(mesh)
     vtx = mesh.indices.reshape(-1)
@@ -47,7 +49,7 @@ def _split(mesh: Mesh) -> Mesh:
     differ = frame != rep[vtx]
     if not differ.any():
         mesh.derived(TANGENTS, lambda m: _vertex_tangents(m, ct))
-        return mesh
+        return None
     bad_vertex = np.zeros(nv, bool)
     bad_vertex[vtx[differ]] = True
     sub = np.flatnonzero(bad_vertex[vtx])  # every corner of a vertex that splits
@@ -64,11 +66,12 @@ def _split(mesh: Mesh) -> Mesh:
     idx = vtx.copy()
     idx[sub] = new_id[grp]
     src = np.concatenate([np.arange(nv), gv[extra]])
-    fm = None if mesh.face_materials is None else mesh.face_materials
-    out = Mesh(mesh.positions[src], mesh.normals[src], mesh.uvs[src], idx.reshape(-1, 3), None, mesh.name, fm)
+    out = Mesh(
+        mesh.positions[src], mesh.normals[src], mesh.uvs[src], idx.reshape(-1, 3), None, mesh.name, mesh.face_materials
+    )
     out.derived("corner_tangents", lambda m: ct)  # the same corners, the same frames
     out.derived(TANGENTS, lambda m: _vertex_tangents(m, ct))
-    out.derived(_SPLIT, lambda m: m)
+    out.derived(_SPLIT, lambda m: None)  # already split: itself
     return out
 
 
