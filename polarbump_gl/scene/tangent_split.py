@@ -78,12 +78,12 @@ def _split(mesh: Mesh) -> Mesh | None:
 def _vertex_tangents(mesh: Mesh, ct: CornerTangents) -> np.ndarray:
     """(V, 4) per vertex: its corners' frame (all equal on a split mesh; a vertex that would
     need a split gets one of its corners'); an unused vertex the fallback, w = +1."""
-    out = np.empty((len(mesh.positions), 4))
     vtx = mesh.indices.reshape(-1)
-    out[vtx, :3] = ct.tangent.reshape(-1, 3)
-    out[vtx, 3] = ct.w.reshape(-1)
-    unused = np.ones(len(out), bool)
-    unused[vtx] = False
+    corner = np.full(len(mesh.positions), -1, np.int64)
+    corner[vtx] = np.arange(len(vtx))  # one corner per vertex: a gather, cheaper than scattering all
+    flat = np.column_stack([ct.tangent.reshape(-1, 3), ct.w.reshape(-1)])
+    unused = corner < 0
+    out = np.take(flat, np.where(unused, 0, corner), axis=0)
     if unused.any():
         out[unused, :3] = any_perpendicular(unit_rows(mesh.normals[unused], 0.0)[0])
         out[unused, 3] = 1.0
