@@ -320,3 +320,14 @@ def test_unsupported_mode_and_sparse(tmp_path):
 
 def test_missing_file(tmp_path):
     expect_error(tmp_path / "nope.glb", "no such file")
+
+
+def test_an_untextured_gltf_keeps_its_uvs_for_a_map_given_on_the_command_line(tmp_path):
+    """A GLB with no texture still carries TEXCOORD_0: --normal-map reads it (it was zeroed)."""
+    from polarbump_gl.builtin.primitives import plane
+    from polarbump_gl.formats.gltf_write import write_glb
+    from polarbump_gl.formats.loader import load_mesh_file
+
+    mesh = plane(n=4, uv_repeat=(3.0, 2.0))
+    loaded = load_mesh_file(write_glb(tmp_path / "p.glb", [(mesh, 0)], [{}])).mesh
+    assert np.abs(loaded.uvs - mesh.uvs).max() < 1e-6  # the file stores float32 UVs

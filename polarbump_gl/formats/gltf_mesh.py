@@ -11,8 +11,9 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.formats.gltf import read_gltf
 from polarbump_gl.formats.gltf_texture import in_our_uvs
 from polarbump_gl.formats.sources import MaterialSource, MeshFile
-from polarbump_gl.geometry.tangents import compute_tangents
+from polarbump_gl.geometry.tangents import tangents_for
 from polarbump_gl.scene.mesh import Mesh, merge
+from polarbump_gl.scene.tangent_split import split_for_tangents
 from polarbump_gl.vectors import unit_rows
 
 log = logging.getLogger("polarbump_gl")
@@ -37,7 +38,9 @@ def _uv_sets(prim, mat, path: Path, where: str) -> tuple[np.ndarray, np.ndarray,
     tangent frame follows them), else the base colour's; base_uvs the base colour's where they
     differ (another TEXCOORD set or another transform), else None."""
     if mat.normal_image is None and mat.base_color_image is None:
-        return np.zeros((len(prim.positions), 2)), np.eye(3), None  # untextured: nothing follows the UVs
+        # untextured: TEXCOORD_0 as it is, for a map given on the command line (--normal-map)
+        uv = prim.texcoords[0] if prim.texcoords else np.zeros((len(prim.positions), 2))
+        return uv, np.eye(3), None
     own = (mat.normal_texcoord, mat.normal_transform) if mat.normal_image is not None else None
     base = (mat.base_color_texcoord, mat.base_color_transform) if mat.base_color_image is not None else None
     first = own if own is not None else base
@@ -87,6 +90,11 @@ def _gltf_part(prim, mat, path: Path, where: str) -> Mesh:
     return Mesh(pos, nrm, uv, idx, tan, str(path), base_uvs=base_uv)
 
 
+def _with_generated_tangents(m: Mesh) -> Mesh:
+    s = split_for_tangents(m)
+    return Mesh(s.positions, s.normals, s.uvs, s.indices, tangents_for(s), s.name, base_uvs=s.base_uvs)
+
+
 def load_gltf(p: Path) -> MeshFile:
     prims = read_gltf(p)
     if not prims:
@@ -101,13 +109,9 @@ def load_gltf(p: Path) -> MeshFile:
     parts.sort(key=lambda kp: kp[0])  # stable: one run of faces per material
     meshes = [m for _, m in parts]
     if any(m.tangents is not None for m in meshes) and not all(m.tangents is not None for m in meshes):
-        # merge() keeps tangents only when every part has them: generate the missing ones
-        meshes = [
-            m
-            if m.tangents is not None
-            else Mesh(m.positions, m.normals, m.uvs, m.indices, compute_tangents(m), m.name, base_uvs=m.base_uvs)
-            for m in meshes
-        ]
+        # merge() keeps tangents only when every part has them: generate the missing ones, on
+        # each part split where its corners' MikkTSpace frames differ
+        meshes = [m if m.tangents is not None else _with_generated_tangents(m) for m in meshes]
     if len(gl_mats) > 1:
         for (k, _), m in zip(parts, meshes):
             m.face_materials = np.full(len(m.indices), k, np.int64)
