@@ -13,7 +13,7 @@ from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.heightmap import height_to_normal
 from polarbump_gl.formats.loader import parse_texture_statement, scene_from_file
-from polarbump_gl.formats.textures import srgb_to_linear
+from polarbump_gl.formats.textures import SRGB_DECODE_TOLERANCE, base_color_linear, srgb_to_linear
 from polarbump_gl.lab import validation
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.camera import Camera
@@ -278,11 +278,14 @@ def test_mtl_maps_paths_and_missing_texture(renderer, tmp_path, caplog):
     # map_Bump: strength 255/4 per texel times -bm 0.5 on a slope of 4/255 per texel = 0.5
     np.testing.assert_allclose(b.normal_map[4, 40], np.array([-0.5, 0, 1]) / np.sqrt(1.25), atol=1e-7)
     np.testing.assert_allclose(b.normal_map[4, 20], np.array([0.5, 0, 1]) / np.sqrt(1.25), atol=1e-7)
-    np.testing.assert_allclose(b.base_color_map[0, 0], srgb_to_linear(np.array([1.0, 128 / 255, 0.0])), atol=1e-7)
+    assert b.base_color_map.dtype == np.uint8  # 8-bit, no Kd: kept sRGB-encoded for the GPU to decode
+    np.testing.assert_allclose(base_color_linear(b)[0, 0], srgb_to_linear(np.array([1.0, 128 / 255, 0.0])), atol=1e-7)
     scene = lit(scene, eye=(0, 0, 7.0))
     frame = renderer.render(scene, "tbn", (192, 64), filter="bilinear")
     ref = reference.render(renderer, scene, "tbn", (192, 64))
-    assert np.abs(frame.color - ref.color)[frame.mask].max() < 1e-4  # float32 vs float64; measured ~1e-6
+    # b's base colour is an sRGB texture: the GPU's decode is within SRGB_DECODE_TOLERANCE of the
+    # formula (tests/test_textures_gpu.py); float32 against float64 alone is ~1e-6
+    assert np.abs(frame.color - ref.color)[frame.mask].max() < SRGB_DECODE_TOLERANCE
     col_c = frame.color[32, 124].astype(float)  # the centre of quad c (x = 2.2): flat, N = +Z
     np.testing.assert_allclose(col_c, diffuse(scene, np.array([0, 0, 1.0]), c), atol=F32)
 

@@ -18,7 +18,7 @@ from polarbump_gl.formats.files import NAME_MAX, json_depth
 from polarbump_gl.formats.gltf import read_gltf, write_glb
 from polarbump_gl.formats.loader import load_mesh_file, parse_texture_statement, scene_from_file
 from polarbump_gl.formats.obj import write_obj
-from polarbump_gl.formats.textures import MAX_IMAGE_PIXELS, load_image
+from polarbump_gl.formats.textures import MAX_IMAGE_PIXELS, base_color_linear, load_image
 
 pytestmark = pytest.mark.gl
 
@@ -155,7 +155,7 @@ def test_grey_base_colour_maps_are_grey(tmp_path, mode):
     (tmp_path / "c.png").write_bytes(_png(arr, mode))
     s = scene_from_file(textured_obj(tmp_path, "newmtl mat\nmap_Kd c.png\n"))
     # sRGB 188/255 decodes to 0.5029 linear; float32 storage: 1e-6
-    np.testing.assert_allclose(s.material.base_color_map, 0.502886, atol=1e-6)
+    np.testing.assert_allclose(base_color_linear(s.material), 0.502886, atol=1e-6)
     assert s.material.base_color_map.shape == (4, 4, 3)
 
 

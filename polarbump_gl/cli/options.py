@@ -218,6 +218,12 @@ def build_render_parser(subcommands: dict[str, str] | None = None) -> argparse.A
         help="background colour, sRGB 0..1 (default 0.12,0.12,0.14)",
     )
     o.add_argument(
+        "--time",
+        action="store_true",
+        help="print each method's steady frame time (a warm-up frame is drawn first); "
+        "without it the printed time is the first frame's, compile and upload included",
+    )
+    o.add_argument(
         "--turntable",
         type=int,
         metavar="N",

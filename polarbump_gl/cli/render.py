@@ -28,12 +28,15 @@ def run_render(args) -> int:
     guard_inputs(pngs + [f for f in floats if f], [args.mesh, args.normal_map, args.height_map])
     renderer = make_renderer(args)
     frames, srgb = {}, {}  # the 8-bit pixels written, reused for the difference
+    steady = getattr(args, "time", False)
+    what = "steady frame (draw + finish)" if steady else "first frame (compile, upload, draw)"
     for m, png, npy in zip(methods, pngs, floats):
-        renderer.render(scene, m, args.size, args.filter)  # warm-up: compiles and uploads
+        if steady:  # a warm-up frame compiles and uploads, so the timed one is a steady one
+            renderer.render(scene, m, args.size, args.filter)
         frame = renderer.render(scene, m, args.size, args.filter)
         frames[m.name] = frame
         srgb[m.name] = save_frame(frame, png, npy, args.background)
-        print(f"{m.name:<12} {frame.seconds * 1e3:8.2f} ms  {args.size[0]}x{args.size[1]}  -> {png}")
+        print(f"{m.name:<12} {frame.seconds * 1e3:8.2f} ms  {what}  {args.size[0]}x{args.size[1]}  -> {png}")
     if not any(f.mask.any() for f in frames.values()):
         log.warning(
             "no pixel of %s is in view: the frames are background only (check --eye, --target, --fov)", scene.name

@@ -30,6 +30,13 @@ def to_srgb8(color: np.ndarray, mask: np.ndarray, background=(0.12, 0.12, 0.14))
     NaN counts as 0 and +-Inf as 1 or 0, as np.nan_to_num then the clip would give. float32
     frames are worked in float32 (every step is exact there: the clip, the power-of-two scale
     to a cell and the comparison with float32 edges), float64 in float64."""
+    out = encode_srgb8(color)
+    out[~mask] = np.clip(np.rint(np.asarray(background, dtype=np.float64) * 255.0), 0, 255)
+    return out
+
+
+def encode_srgb8(color: np.ndarray) -> np.ndarray:
+    """Linear float -> uint8 sRGB levels, exactly rint(srgb(c) * 255) of the clipped value."""
     linear = np.asarray(color)
     if linear.dtype != np.float32:
         linear = linear.astype(np.float64, copy=False)
@@ -40,14 +47,18 @@ def to_srgb8(color: np.ndarray, mask: np.ndarray, background=(0.12, 0.12, 0.14))
     level = _CELL_LEVEL[cell]
     edges = _NEXT_EDGE32 if c.dtype == np.float32 else _NEXT_EDGE
     out = level + (c >= edges[level])
-    out = out.astype(np.uint8, copy=False)
-    out[~mask] = np.clip(np.rint(np.asarray(background, dtype=np.float64) * 255.0), 0, 255)
-    return out
+    return out.astype(np.uint8, copy=False)
+
+
+# zlib level of the frames written: measured on the default run's three PNGs and a textured
+# 800x600 frame (docs/jobs.md), level 2 writes within 1 % of Pillow's default 6 on rendered
+# frames (11 % more on a busy texture) in 0.55x its time; 9 saves 4 % in 5x the time.
+PNG_LEVEL = 2
 
 
 def save_png(path, pixels: np.ndarray) -> Path:
     """Write an 8-bit PNG atomically (files.write_atomic: never over an input file)."""
-    return write_atomic(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG"))
+    return write_atomic(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG", compress_level=PNG_LEVEL))
 
 
 def save_frame(frame, png, npy=None, background=(0.12, 0.12, 0.14)) -> np.ndarray:

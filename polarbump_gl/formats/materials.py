@@ -11,7 +11,15 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_from_texels, height_to_normal, load_height
 from polarbump_gl.formats.mtl import BUMP_KINDS
 from polarbump_gl.formats.sources import MaterialSource
-from polarbump_gl.formats.textures import as_rgb, decode_normal_map, image_to_array, load_image, srgb_to_linear
+from polarbump_gl.formats.textures import (
+    SRGB8_LINEAR,
+    as_rgb,
+    decode_normal_map,
+    image_to_array,
+    load_image,
+    load_texels8,
+    srgb_to_linear,
+)
 from polarbump_gl.scene.material import Material
 
 log = logging.getLogger("polarbump_gl")
@@ -81,6 +89,19 @@ def _decode_bump(src: MaterialSource, owner: str, strength: float, normal_y: str
     )
 
 
+def _base_color_map(src: MaterialSource, label) -> np.ndarray:
+    """An 8-bit map with no factor stays sRGB-encoded uint8, for the GPU to decode (an sRGB
+    texture); with a factor (glTF's baseColorFactor, an MTL's Kd) or more bits, float32 linear."""
+    factor = np.asarray(src.base_color if src.base_color is not None else (1.0, 1.0, 1.0))
+    texels = load_texels8(src.base_color_map, label)
+    if texels is None:
+        return (srgb_to_linear(as_rgb(_texels(src.base_color_map, label))) * factor).astype(np.float32)
+    rgb = as_rgb(texels)
+    if np.all(factor == 1.0):
+        return np.ascontiguousarray(rgb)
+    return (SRGB8_LINEAR[rgb] * factor).astype(np.float32)  # a table: no power per texel
+
+
 def material_from(
     src: MaterialSource,
     owner: str,
@@ -116,9 +137,7 @@ def material_from(
             if isinstance(src.base_color_map, (str, Path))
             else f"{owner} (material {src.name!r}, embedded base colour)"
         )
-        factor = np.asarray(src.base_color if src.base_color is not None else (1.0, 1.0, 1.0))  # glTF's factor
-        base = srgb_to_linear(as_rgb(_texels(src.base_color_map, label))) * factor
-        mat.base_color_map = base.astype(np.float32)
+        mat.base_color_map = _base_color_map(src, label)
     for key in ("kd", "ks", "shininess"):
         if getattr(src, key) is not None:
             setattr(mat, key, getattr(src, key))

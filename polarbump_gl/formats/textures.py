@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, UnidentifiedImageError
 
+from polarbump_gl.bands import for_bands
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import read_input
 from polarbump_gl.formats.png16 import png_header, read_png16, read_png_fast
@@ -109,6 +110,38 @@ def load_image(path) -> np.ndarray:
         return image_bytes_to_array(read_input(path, "image file"), path)
 
 
+def _texels8(img: Image.Image) -> np.ndarray | None:
+    if img.mode == "P":
+        img = img.convert("RGBA" if "transparency" in img.info else "RGB")
+    if img.mode not in ("L", "LA", "RGB", "RGBA"):
+        return None
+    a = np.asarray(img)
+    return a[:, :, None] if a.ndim == 2 else a
+
+
+def load_texels8(source, label) -> np.ndarray | None:
+    """(H, W, C) uint8 stored texels of an 8-bit image (a path, or a PIL image from a glTF),
+    undecoded; None for any other depth (16-bit, float), which load_image reads."""
+    if not isinstance(source, (str, Path)):
+        return _texels8(source)
+    with Stage(f"reading {Path(source).name}"):
+        raw = read_input(source, "image file")
+        try:
+            head = png_header(raw)
+            if head is not None:
+                check_image_size(head[0], head[1], source)
+                if head[2] != 8:
+                    return None
+                px = read_png_fast(raw)
+                if px is not None:
+                    return px
+        except InputError:
+            raise
+        except _DECODE_ERRORS as err:
+            raise InputError(source, f"cannot decode image ({type(err).__name__}: {err})") from None
+        return _texels8(open_image(raw, label))
+
+
 def as_rgb(texels: np.ndarray) -> np.ndarray:
     """(H, W, 3) colour of any image: grey is repeated, alpha dropped (grey+alpha gives grey)."""
     c = texels.shape[2]
@@ -135,8 +168,11 @@ def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool
     out = np.empty(texels.shape[:2] + (3,), np.float32)
     rows = max(1, _DECODE_TEXELS // max(texels.shape[1], 1))
     with Stage(f"decoding normal map {Path(str(source)).name}"):  # a terminal line if over a second
-        for r in range(0, texels.shape[0], rows):  # in bands: the float64 temporaries stay small
-            out[r : r + rows] = _decode_band(texels[r : r + rows, :, :3], scale, y_up)
+
+        def work(start: int, stop: int) -> None:  # in bands: the float64 temporaries stay small
+            out[start:stop] = _decode_band(texels[start:stop, :, :3], scale, y_up)
+
+        for_bands(work, texels.shape[0], rows)  # on every core
     return out
 
 
@@ -170,6 +206,23 @@ def _decode_band(t: np.ndarray, scale: float, y_up: bool) -> np.ndarray:
 def srgb_to_linear(c: np.ndarray) -> np.ndarray:
     c = np.asarray(c, dtype=np.float64)
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+SRGB8_LINEAR = srgb_to_linear(np.arange(256) / 255.0)  # float64 linear value of each 8-bit level
+# How far a GPU's decode of an sRGB8 texel may be from the formula: llvmpipe's is a polynomial,
+# measured within 0.0012 (0.34 of an 8-bit output level; every level still encodes back to
+# itself); a hardware table is exact. Far inside the regression tests' 2/255 (metrics.TOLERANCE).
+SRGB_DECODE_TOLERANCE = 1.5e-3
+
+
+def base_color_linear(material) -> np.ndarray | None:
+    """A material's base-colour map as float64 linear RGB: an sRGB-encoded uint8 map decoded
+    with the exact formula (the GPU's decode of the same texels is within SRGB_DECODE_TOLERANCE
+    of it, tests/test_textures_gpu.py), a float map as it is."""
+    m = material.base_color_map
+    if m is None:
+        return None
+    return SRGB8_LINEAR[m] if m.dtype == np.uint8 else m.astype(np.float64)
 
 
 def linear_to_srgb(c: np.ndarray) -> np.ndarray:

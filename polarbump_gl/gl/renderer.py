@@ -16,6 +16,7 @@ import numpy as np
 
 from polarbump_gl.gl import shaders
 from polarbump_gl.gl.context import create_context
+from polarbump_gl.gl.mipmaps import build_float_mipmaps, build_srgb_mipmaps, srgb_texture
 from polarbump_gl.methods import attributes
 from polarbump_gl.methods.registry import Method, TextureInput, get_method
 from polarbump_gl.progress import Stage
@@ -169,16 +170,29 @@ class Renderer:
         while self._orphans:
             _release(self._orphans.pop())
 
-    def texture(self, array: np.ndarray, repeat: bool = True) -> moderngl.Texture:
-        """(H, W, C) float32, row 0 = top of the image; GL's row 0 is v = 0, the bottom."""
+    def texture(self, array: np.ndarray, repeat: bool = True, mipmaps: bool = True) -> moderngl.Texture:
+        """(H, W, C) float32, row 0 = top of the image (GL's row 0 is v = 0, the bottom), or
+        uint8 sRGB-encoded colour, which the GPU decodes. Its mipmaps are built on the CPU
+        (gl/mipmaps.py) the first time a draw filters with them."""
 
         def make():
             with Stage(f"uploading a {array.shape[1]}x{array.shape[0]} map"):
-                tex = upload_texture(self.ctx, array, repeat)
-                tex.build_mipmaps()  # on the GL side: faster than NumPy once its blit is compiled
+                if array.dtype == np.uint8:
+                    tex = srgb_texture(self.ctx, array)
+                else:
+                    tex = upload_texture(self.ctx, array, repeat)
+                tex.repeat_x = tex.repeat_y = repeat
                 return tex
 
-        return self.cached(array, "texture", make)
+        tex = self.cached(array, "texture", make)
+        if mipmaps and tex.extra != "mipmaps":
+            with Stage(f"mipmaps of a {array.shape[1]}x{array.shape[0]} map"):
+                if array.dtype == np.uint8:
+                    build_srgb_mipmaps(tex, array)
+                else:
+                    build_float_mipmaps(tex, array)
+            tex.extra = "mipmaps"
+        return tex
 
     def vertex_array(self, scene: Scene, method: Method, prog: moderngl.Program) -> moderngl.VertexArray:
         mesh = scene.mesh
@@ -270,7 +284,7 @@ class Renderer:
         unit = 0
         for name, v in values.items():
             if isinstance(v, TextureInput) and name in prog:
-                tex = self.texture(v.array, v.repeat)
+                tex = self.texture(v.array, v.repeat, mipmaps=v.filter == "trilinear")
                 tex.filter = FILTERS[v.filter]
                 tex.use(unit)
                 values[name] = unit

@@ -21,6 +21,7 @@ from dataclasses import dataclass, replace
 import moderngl
 import numpy as np
 
+from polarbump_gl.formats.textures import base_color_linear
 from polarbump_gl.gl.renderer import Frame, Renderer, check_size, read_attachment, set_uniforms
 from polarbump_gl.methods.attributes import ATTRIBUTES
 from polarbump_gl.methods.registry import Method, get_method
@@ -105,7 +106,7 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
     else:
         n_map = np.broadcast_to([0.0, 0.0, 1.0], n.shape)
     if mat.base_color_map is not None:
-        base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), s.uv)
+        base = shading.texture_bilinear(base_color_linear(mat), s.uv)
     else:
         base = np.broadcast_to(np.asarray(mat.base_color, dtype=np.float64), n.shape)
     shade_args = (base, mat.kd, mat.ks, mat.shininess, light.intensity, light.ambient)
