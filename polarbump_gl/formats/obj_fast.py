@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from polarbump_gl.formats.parallel_parse import parse_blocks
 from polarbump_gl.scene.mesh import angle_weighted_normals
 
 # Statements that carry no geometry, and those whose lines are read one by one here.
@@ -101,9 +102,10 @@ def _floats(data, starts, ends, lines, widths: tuple[int, ...]) -> np.ndarray | 
     at a time; None if the lines are ragged or hold something that is not a number (NumPy's
     parser stops there, which shows as a short count)."""
     out = None
-    for a in range(0, len(lines), _LINES):
+    blocks = range(0, len(lines), _LINES)
+    texts = [_runs_text(data, starts, ends, lines[a : a + _LINES]) for a in blocks]
+    for a, vals in zip(blocks, parse_blocks(_numbers, texts, np.float64)):
         part = lines[a : a + _LINES]
-        vals = _numbers(_runs_text(data, starts, ends, part), np.float64)
         w = next((w for w in widths if vals.size == len(part) * w), None)
         if w is None or (out is not None and w != out.shape[1]):
             return None
@@ -135,15 +137,17 @@ def _faces(data, starts, ends, lines, first: bytes):
     corners, per, (has_t, has_n) = layout
     width = corners * per
     vals = np.empty((len(lines), width), np.int32 if len(lines) * width < 2**31 else np.int64)
-    for a in range(0, len(lines), _LINES):
-        part = lines[a : a + _LINES]
-        text = _runs_text(data, starts, ends, part)
+    blocks, texts = range(0, len(lines), _LINES), []
+    for a in blocks:
+        text = _runs_text(data, starts, ends, lines[a : a + _LINES])
         # Every line must have the same layout. A 0 after each line marks its end (OBJ indices
         # are never 0), so each line's count of numbers is checked; the slash counts pin the layout.
-        n = len(part)
+        n = len(lines[a : a + _LINES])
         if text.count(b"/") != n * first.count(b"/") or text.count(b"//") != n * first.count(b"//"):
             return None
-        got = _numbers(text.replace(b"\n", b" 0\n"), np.int64)
+        texts.append(text.replace(b"\n", b" 0\n"))
+    for a, got in zip(blocks, parse_blocks(_numbers, texts, np.int64)):
+        n = len(lines[a : a + _LINES])
         if got.size != n * (width + 1):
             return None
         got = got.reshape(n, width + 1)
