@@ -1,6 +1,7 @@
 """The OBJ reader's numbers parsed in a worker process (formats/parallel_parse.py): the same bits
 as the serial parse, and every check still made on the blocks the worker parsed."""
 
+import multiprocessing
 import os
 
 import numpy as np
@@ -11,7 +12,7 @@ from polarbump_gl.formats import obj_fast, parallel_parse
 from polarbump_gl.lab.scaling_cases import grid
 
 needs_two = pytest.mark.skipif(
-    parallel_parse.workers() < 2 or "fork" not in parallel_parse.multiprocessing.get_all_start_methods(),
+    parallel_parse.workers() < 2 or "fork" not in multiprocessing.get_all_start_methods(),
     reason="the worker process runs only with two cores and fork",
 )
 

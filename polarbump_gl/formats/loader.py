@@ -18,7 +18,6 @@ from pathlib import Path
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import check_input
-from polarbump_gl.formats.gltf_mesh import load_gltf
 from polarbump_gl.formats.materials import looks_like_normal_map, material_from, override_normal_map
 from polarbump_gl.formats.mtl import parse_mtl, parse_texture_statement
 from polarbump_gl.formats.sources import MaterialSource, MeshFile, checked
@@ -52,7 +51,11 @@ def load_mesh_file(path) -> MeshFile:
         )
     check_input(p, "mesh file")
     with Stage(f"reading {p.name}"):  # a line on a terminal if it takes over a second
-        return checked(load_gltf(p) if p.suffix.lower() in (".glb", ".gltf") else load_trimesh(p), p)
+        if p.suffix.lower() in (".glb", ".gltf"):
+            from polarbump_gl.formats.gltf_mesh import load_gltf  # here: the OBJ/PLY path does not load it
+
+            return checked(load_gltf(p), p)
+        return checked(load_trimesh(p), p)
 
 
 def scene_from_file(

@@ -10,9 +10,7 @@ they save below PARALLEL_BYTES.
 
 from __future__ import annotations
 
-import multiprocessing
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
@@ -30,12 +28,12 @@ def parse_blocks(parse: Callable[[bytes, type], np.ndarray], texts: list[bytes],
     text is big and the machine has a second core. `parse` must be a module-level function
     (it is sent to the worker by name)."""
     total = sum(len(t) for t in texts)
-    if (
-        len(texts) < 2
-        or total < PARALLEL_BYTES
-        or workers() < 2
-        or "fork" not in multiprocessing.get_all_start_methods()
-    ):
+    if len(texts) < 2 or total < PARALLEL_BYTES or workers() < 2:
+        return _parse_all(parse, texts, dtype)
+    import multiprocessing  # here: a small file's reader does not load it
+    from concurrent.futures import ProcessPoolExecutor
+
+    if "fork" not in multiprocessing.get_all_start_methods():
         return _parse_all(parse, texts, dtype)
     # split where half the bytes lie, so both processes have the same work
     cut = int(np.searchsorted(np.cumsum([len(t) for t in texts]), total / 2)) + 1

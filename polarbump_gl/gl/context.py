@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 
 import moderngl
 
@@ -28,7 +27,12 @@ _LIBRARIES = {"egl": ("EGL", "libEGL.so.1"), "osmesa": ("OSMesa", "libOSMesa.so.
 def _library(backend: str):
     """The backend's shared library, loaded (ctypes.CDLL); OSError when it is not installed."""
     short, soname = _LIBRARIES[backend]
-    return ctypes.CDLL(ctypes.util.find_library(short) or soname)
+    try:  # the soname first: find_library runs ldconfig in a subprocess (8 ms, and its import)
+        return ctypes.CDLL(soname)
+    except OSError:
+        from ctypes.util import find_library
+
+        return ctypes.CDLL(find_library(short) or soname)
 
 
 def backend_missing(backend: str) -> str | None:

@@ -10,7 +10,6 @@ are software).
 from __future__ import annotations
 
 import ctypes
-import ctypes.util
 import os
 import re
 from contextlib import contextmanager
@@ -59,13 +58,27 @@ class EglDevice:
         return f"{name} ({kind}{', ' + self.drm_file if self.drm_file else ''})"
 
 
+def _load_egl(libegl: str | None):
+    """libEGL: the given name, else the soname, else what find_library finds (it runs ldconfig
+    in a subprocess, so only when the soname does not load)."""
+    try:
+        return ctypes.CDLL(libegl or "libEGL.so.1")
+    except OSError:
+        if libegl:
+            return None
+    from ctypes.util import find_library
+
+    try:
+        return ctypes.CDLL(find_library("EGL") or "libEGL.so.1")
+    except OSError:
+        return None
+
+
 def list_devices(libegl: str | None = None) -> list[EglDevice]:
     """Every EGL device, in eglQueryDevicesEXT order (the order glcontext's device_index counts).
     [] where libEGL or the device extensions are missing."""
-    name = libegl or ctypes.util.find_library("EGL") or "libEGL.so.1"
-    try:
-        egl = ctypes.CDLL(name)
-    except OSError:
+    egl = _load_egl(libegl)
+    if egl is None:
         return []
     egl.eglGetProcAddress.restype = ctypes.c_void_p
     egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
