@@ -13,6 +13,7 @@ from PIL import Image, UnidentifiedImageError
 from polarbump_gl.bands import for_bands
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import read_input
+from polarbump_gl.formats.jpeg import decode_jpeg
 from polarbump_gl.formats.png16 import png_header, read_png16, read_png_fast
 from polarbump_gl.progress import Stage
 
@@ -60,6 +61,9 @@ _DECODE_ERRORS = (UnidentifiedImageError, OSError, ValueError, SyntaxError, zlib
 def open_image(raw: bytes, source) -> Image.Image:
     """Decoded Pillow image of encoded bytes (PNG, JPEG, TIFF, ...), its size checked from the
     header against MAX_IMAGE_PIXELS before the pixels are decoded."""
+    fast = decode_jpeg(raw, lambda w, h: check_image_size(w, h, source))
+    if fast is not None:
+        return fast
     try:
         img = Image.open(io.BytesIO(raw))
         check_image_size(*img.size, source)

@@ -52,12 +52,18 @@ def _stages_table(result: dict) -> list[str]:
     cases = [n for n, s in result["stages"].items() if "error" not in s]
     names: list[str] = []
     for n in cases:
-        names += [k for k in result["stages"][n] if k not in names]
-    lines = ["| stage | " + " | ".join(cases) + " |", "| --- |" + " ---: |" * len(cases)]
+        names += [k for k in result["stages"][n]["wall"] if k not in names]
+    head = "| stage | " + " | ".join(f"{n} wall | {n} CPU" for n in cases) + " |"
+    lines = [head, "| --- |" + " ---: | ---: |" * len(cases)]
+
+    def cell(n, clock, k):
+        v = result["stages"][n][clock].get(k)
+        return "" if v is None else f"{v:.3f}"
+
     for k in names:
-        cells = [f"{result['stages'][n][k]:.3f}" if k in result["stages"][n] else "" for n in cases]
-        lines.append(f"| {k} | " + " | ".join(cells) + " |")
-    lines.append("| **sum** | " + " | ".join(f"{sum(result['stages'][n].values()):.3f}" for n in cases) + " |")
+        lines.append(f"| {k} | " + " | ".join(f"{cell(n, 'wall', k)} | {cell(n, 'cpu', k)}" for n in cases) + " |")
+    sums = [f"{sum(result['stages'][n][c].values()):.3f}" for n in cases for c in ("wall", "cpu")]
+    lines.append("| **sum** | " + " | ".join(sums) + " |")
     for n, s in result["stages"].items():
         if "error" in s:
             lines.append(f"\n{n}: {s['error']}")

@@ -2,7 +2,7 @@
 
     python -m polarbump_gl.lab.jobs_stages MESH METHOD WxH OUT.png [STARTED]
 
-prints one JSON line {stage: seconds}: start + imports (from STARTED, the parent's time.time()
+prints one JSON line {"wall": {stage: seconds}, "cpu": {stage: seconds}}: start + imports (from STARTED, the parent's time.time()
 just before it started this process, else from this module's first line), parse (the mesh file), materials (map decoding),
 context, tangents, textures (upload and mipmaps), first frame (vertex buffers, compile, draw,
 finish, read-back), PNG (sRGB encode, zlib, write). Each stage is what its code does alone, run in the
@@ -13,8 +13,10 @@ them) is left out.
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
+from contextlib import contextmanager
 
 _T0 = time.time()
 
@@ -25,47 +27,64 @@ from polarbump_gl.gl.renderer import Renderer  # noqa: E402
 from polarbump_gl.methods.registry import get_method  # noqa: E402
 
 
-def _timed(stages: dict, name: str, fn):
-    def wrapper(*args, **kwargs):
-        start = time.perf_counter()
-        try:
-            return fn(*args, **kwargs)
-        finally:
-            stages[name] = stages.get(name, 0.0) + time.perf_counter() - start
+def _cpu() -> float:
+    """CPU seconds of this process and of its finished children (the OBJ reader's worker)."""
+    t = os.times()
+    return t.user + t.system + t.children_user + t.children_system
 
-    return wrapper
+
+class _Stages:
+    """Wall and CPU seconds per stage; CPU time barely moves when other processes load the
+    machine, wall time does."""
+
+    def __init__(self):
+        self.wall: dict[str, float] = {}
+        self.cpu: dict[str, float] = {}
+
+    @contextmanager
+    def stage(self, name: str):
+        wall, cpu = time.perf_counter(), _cpu()
+        try:
+            yield
+        finally:
+            self.wall[name] = self.wall.get(name, 0.0) + time.perf_counter() - wall
+            self.cpu[name] = self.cpu.get(name, 0.0) + _cpu() - cpu
+
+    def wrap(self, name: str, fn):
+        def wrapper(*args, **kwargs):
+            with self.stage(name):
+                return fn(*args, **kwargs)
+
+        return wrapper
 
 
 def measure(mesh: str, method: str, size: tuple[int, int], out: str, started: float = _T0) -> dict:
-    stages = {"start + imports": time.time() - started}
+    st = _Stages()
+    st.wall["start + imports"], st.cpu["start + imports"] = time.time() - started, _cpu()
     # the loader's two steps, timed where scene_from_file calls them
-    loader.load_mesh_file = _timed(stages, "parse", loader.load_mesh_file)
-    loader.material_from = _timed(stages, "materials", loader.material_from)
-    start = time.perf_counter()
-    scene = loader.scene_from_file(mesh)
-    stages["scene (rest)"] = time.perf_counter() - start - stages["parse"] - stages["materials"]
+    loader.load_mesh_file = st.wrap("parse", loader.load_mesh_file)
+    loader.material_from = st.wrap("materials", loader.material_from)
+    with st.stage("scene (rest)"):
+        scene = loader.scene_from_file(mesh)
+    for clock in (st.wall, st.cpu):
+        clock["scene (rest)"] -= clock["parse"] + clock["materials"]
     m = get_method(method)
-    start = time.perf_counter()
-    renderer = Renderer()
-    stages["context"] = time.perf_counter() - start
+    with st.stage("context"):
+        renderer = Renderer()
     if "tangent" in m.attributes:
-        start = time.perf_counter()
-        tangents_for(scene.mesh)  # cached on the mesh: the frame below reuses it
-        stages["tangents"] = time.perf_counter() - start
-    start = time.perf_counter()
-    for mat in scene.materials:
-        for tex in (mat.normal_map, mat.base_color_map):
-            if tex is not None and (tex is mat.base_color_map or m.uses_normal_map):
-                renderer.texture(tex)  # cached: the frame below reuses it
-    renderer.ctx.finish()
-    stages["textures"] = time.perf_counter() - start
-    start = time.perf_counter()
-    frame = renderer.render(scene, m, size)
-    stages["first frame"] = time.perf_counter() - start
-    start = time.perf_counter()
-    save_frame(frame, out)
-    stages["PNG"] = time.perf_counter() - start
-    return stages
+        with st.stage("tangents"):
+            tangents_for(scene.mesh)  # cached on the mesh: the frame below reuses it
+    with st.stage("textures"):
+        for mat in scene.materials:
+            for tex in (mat.normal_map, mat.base_color_map):
+                if tex is not None and (tex is mat.base_color_map or m.uses_normal_map):
+                    renderer.texture(tex)  # cached: the frame below reuses it
+        renderer.ctx.finish()
+    with st.stage("first frame"):
+        frame = renderer.render(scene, m, size)
+    with st.stage("PNG"):
+        save_frame(frame, out)
+    return {"wall": st.wall, "cpu": st.cpu}
 
 
 def main(argv: list[str]) -> int:
