@@ -34,7 +34,7 @@ from polarbump_gl.cli.scene_args import scene_from_args
 from polarbump_gl.cli.turntable import turntable_camera
 from polarbump_gl.errors import InputError, PolarbumpError
 from polarbump_gl.formats.files import write_atomic
-from polarbump_gl.formats.image import to_srgb8
+from polarbump_gl.formats.image import PNG_LEVEL, to_srgb8
 from polarbump_gl.gl.context import describe
 from polarbump_gl.gl.renderer import Renderer
 
@@ -83,7 +83,7 @@ def describe_error(err: BaseException) -> str:
 
 def encode_png(pixels: np.ndarray) -> bytes:
     buf = io.BytesIO()
-    Image.fromarray(pixels).save(buf, format="PNG")  # the bytes formats.image.save_png writes
+    Image.fromarray(pixels).save(buf, format="PNG", compress_level=PNG_LEVEL)  # the bytes save_png writes
     return buf.getvalue()
 
 

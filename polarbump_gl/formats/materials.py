@@ -15,6 +15,7 @@ from polarbump_gl.formats.textures import (
     SRGB8_LINEAR,
     as_rgb,
     decode_normal_map,
+    decode_normal_map8,
     image_to_array,
     load_image,
     load_texels8,
@@ -89,6 +90,15 @@ def _decode_bump(src: MaterialSource, owner: str, strength: float, normal_y: str
     )
 
 
+def _normal_map(source, label, scale: float, y_up: bool) -> np.ndarray:
+    """An 8-bit map decoded from its stored bytes (per distinct texel when big), any other depth
+    from its linear data: the same normals either way."""
+    texels = load_texels8(source, label)
+    if texels is not None:
+        return decode_normal_map8(texels, label, scale, y_up)
+    return decode_normal_map(_texels(source, label), label, scale, y_up)
+
+
 def _base_color_map(src: MaterialSource, label) -> np.ndarray:
     """An 8-bit map with no factor stays sRGB-encoded uint8, for the GPU to decode (an sRGB
     texture); with a factor (glTF's baseColorFactor, an MTL's Kd) or more bits, float32 linear."""
@@ -123,9 +133,7 @@ def material_from(
             if isinstance(src.normal_map, (str, Path))
             else f"{owner} (material {src.name!r}, embedded normal map)"
         )
-        mat.normal_map = decode_normal_map(
-            _texels(src.normal_map, label), label, normal_scale * src.normal_scale, normal_y == "up"
-        )
+        mat.normal_map = _normal_map(src.normal_map, label, normal_scale * src.normal_scale, normal_y == "up")
     elif src.height_map is not None:
         strength = DEFAULT_STRENGTH if bump_strength is None else bump_strength
         mat.normal_map = _decode_bump(src, owner, strength, normal_y, bump_kind)

@@ -181,6 +181,39 @@ def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool
 
 
 _DECODE_TEXELS = 1 << 20  # texels per band of decode_normal_map
+DISTINCT_MIN_TEXELS = 1 << 20  # from this size an 8-bit map is decoded per distinct texel
+
+
+def decode_normal_map8(texels: np.ndarray, source, scale: float = 1.0, y_up: bool = True) -> np.ndarray:
+    """decode_normal_map of uint8 texels (as texels / 255), bit for bit, computed once per
+    distinct (r, g, b): a 4096^2 map holds far fewer distinct texels than texels, and the
+    float64 decode of each is what costs (1.0 s of CPU for 4096^2 in bands, measured; this
+    way a few hundred ms, most of it the gather of the result)."""
+    c = texels.shape[2]
+    h, w = texels.shape[:2]
+    if c < 3 or h * w < DISTINCT_MIN_TEXELS:
+        return decode_normal_map(texels / 255.0, source, scale, y_up)  # the error, or a small map
+    with Stage(f"decoding normal map {Path(str(source)).name}"):
+        rgb = texels[:, :, :3]
+        key = rgb[:, :, 0].astype(np.int32) << 16
+        key |= rgb[:, :, 1].astype(np.int32) << 8
+        key |= rgb[:, :, 2]
+        seen = np.zeros(1 << 24, bool)
+        seen[key] = True
+        values = np.flatnonzero(seen)
+        if len(values) > h * w // 4:  # hardly any texel repeats: no gain over the bands
+            return decode_normal_map(texels / 255.0, source, scale, y_up)
+        index = np.empty(1 << 24, np.int32)
+        index[values] = np.arange(len(values), dtype=np.int32)
+        distinct = np.stack([values >> 16, (values >> 8) & 255, values & 255], axis=1)[:, None, :] / 255.0
+        table = _decode_band(distinct, scale, y_up).astype(np.float32)[:, 0, :]  # the same per-texel steps
+        out = np.empty((h, w, 3), np.float32)
+
+        def work(start: int, stop: int) -> None:
+            np.take(table, index[key[start:stop]], axis=0, out=out[start:stop])
+
+        for_bands(work, h, max(1, _DECODE_TEXELS // w))
+    return out
 
 
 def _length(n: np.ndarray) -> np.ndarray:

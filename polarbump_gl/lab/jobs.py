@@ -100,6 +100,13 @@ def _run(cmd: list[str], timeout: float) -> float:
     return seconds
 
 
+def _child_json(cmd: list[str], timeout: float) -> dict:
+    proc = subprocess.run(cmd, env=_env(), capture_output=True, text=True, timeout=timeout, cwd=str(CHECKOUT_DIR))
+    if proc.returncode != 0:
+        return {"error": (proc.stderr.strip().splitlines() or ["failed"])[-1]}
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
 def stages(work: Path, big: bool, timeout: float) -> dict[str, dict]:
     """Each big job's stages (lab/jobs_stages.py), in a process of its own, once."""
     cases = {"tbn-800": (str(DEFAULT_MESH), "800x600")}
@@ -118,11 +125,7 @@ def stages(work: Path, big: bool, timeout: float) -> dict[str, dict]:
             str(work / f"stages_{name}.png"),
             repr(time.time()),  # the stages' clock starts before the interpreter does
         ]
-        proc = subprocess.run(cmd, env=_env(), capture_output=True, text=True, timeout=timeout, cwd=str(CHECKOUT_DIR))
-        if proc.returncode != 0:
-            out[name] = {"error": (proc.stderr.strip().splitlines() or ["failed"])[-1]}
-        else:
-            out[name] = json.loads(proc.stdout.strip().splitlines()[-1])
+        out[name] = _child_json(cmd, timeout)
     return out
 
 
@@ -166,6 +169,7 @@ def run(work: Path, rounds: int, peers: bool, big: bool, timeout: float, progres
         result["jobs"][n]["median"] = float(np.median(seconds[n]))
     result["goals"] = goals(result["jobs"])
     result["stages"] = stages(work, big, timeout)
+    result["mipmaps"] = _child_json([sys.executable, "-m", "polarbump_gl.lab.jobs_mipmaps"], timeout)
     out = work / "out"
     result["png_levels"] = png_levels([out / "default_tbn.png", out / "default_polar.png", out / "default_diff.png"])
     return result

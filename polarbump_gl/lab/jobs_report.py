@@ -82,6 +82,23 @@ def _png_table(result: dict) -> list[str]:
     return lines
 
 
+def _mipmap_table(result: dict) -> list[str]:
+    mm = result.get("mipmaps", {})
+    if "error" in mm or not mm:
+        return [f"(not measured: {mm.get('error', 'no figures')})"]
+    lines = [
+        "| map (float32 RGB) | glGenerateMipmap, first map (ms) | glGenerateMipmap, next map (ms) | "
+        "CPU pyramid + upload (ms) | largest level difference |",
+        "| --- | ---: | ---: | ---: | ---: |",
+    ]
+    for side, r in mm.items():
+        lines.append(
+            f"| {side}^2 | {r['gl_first_s'] * 1e3:.1f} | {r['gl_again_s'] * 1e3:.1f} | {r['cpu_s'] * 1e3:.1f} | "
+            f"{r['max_level_difference']:.2g} |"
+        )
+    return lines
+
+
 def write_report(result: dict, path: Path) -> None:
     parts = [INTRO, f"Machine: {machine_line(result)}; {result['rounds']} rounds.", "", "## Goals", ""]
     parts += _goals_table(result)
@@ -106,6 +123,18 @@ def write_report(result: dict, path: Path) -> None:
         "",
     ]
     parts += _png_table(result)
+    parts += [
+        "",
+        "## Mipmaps",
+        "",
+        "Measured in a fresh process (lab/jobs_mipmaps.py), the 256^2 map first: its first",
+        "glGenerateMipmap is the process's first, when llvmpipe compiles its blit shader. The",
+        "renderer builds the levels on the CPU (gl/mipmaps.py) and defines them with glTexImage2D;",
+        "the golden frames (tests/goldens) come out byte-identical that way, and",
+        "tests/test_textures_gpu.py holds the levels to glGenerateMipmap's.",
+        "",
+    ]
+    parts += _mipmap_table(result)
     parts += ["", "Goals: " + "; ".join(text for text, _, _ in GOALS.values()) + "."]
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(parts) + "\n")

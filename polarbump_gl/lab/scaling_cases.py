@@ -24,6 +24,7 @@ from polarbump_gl.formats.loader import load_mesh_file
 from polarbump_gl.formats.png16 import write_png16
 from polarbump_gl.formats.textures import decode_normal_map, load_image
 from polarbump_gl.geometry.tangents import compute_tangents, tangents_for
+from polarbump_gl.gl.mipmaps import build_float_mipmaps
 from polarbump_gl.gl.renderer import Renderer, interleaved, upload_texture, vertex_layout
 from polarbump_gl.methods.registry import get_method
 from polarbump_gl.scene.material import Material
@@ -198,9 +199,6 @@ def measure_mesh(path: Path, size=(1920, 1080), frames: int = 5, method: str = "
 
 def measure_map(path: Path) -> dict:
     renderer = Renderer()
-    warm = upload_texture(renderer.ctx, np.zeros((8, 8, 3), np.float32))
-    warm.build_mipmaps()  # llvmpipe compiles its mipmap blit once per process: not the map's cost
-    renderer.ctx.finish()
     tracemalloc.start()
     el = _clock()
     texels = load_image(path)
@@ -214,7 +212,7 @@ def measure_map(path: Path) -> dict:
     renderer.ctx.finish()
     res["upload_s"] = el()
     el = _clock()
-    tex.build_mipmaps()
+    build_float_mipmaps(tex, n)  # as the renderer builds them (gl/mipmaps.py: on the CPU)
     renderer.ctx.finish()
     res["mipmaps_s"] = el()
     res["map_bytes"] = int(n.nbytes)
