@@ -160,7 +160,7 @@ def run(work: Path, rounds: int, peers: bool, big: bool, timeout: float, progres
             seconds[name].append(_run(jobs[name], timeout))
         progress(f"round {r + 1}/{rounds}: " + ", ".join(f"{n} {seconds[n][-1]:.2f} s" for n in names))
     result = {
-        "machine": {"cpus": os.cpu_count(), "cpu": platform.processor() or platform.machine(), "load": os.getloadavg()},
+        "machine": {"cpus": os.cpu_count(), "cpu": _cpu_name(), "load": os.getloadavg()},
         "python": sys.version.split()[0],
         "rounds": rounds,
         "jobs": {n: {"cmd": _shown(jobs[n]), "seconds": seconds[n]} for n in names},
@@ -173,6 +173,16 @@ def run(work: Path, rounds: int, peers: bool, big: bool, timeout: float, progres
     out = work / "out"
     result["png_levels"] = png_levels([out / "default_tbn.png", out / "default_polar.png", out / "default_diff.png"])
     return result
+
+
+def _cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
 
 
 def _shown(cmd: list[str]) -> list[str]:

@@ -13,7 +13,8 @@ the figures are that run's, on the machine named below. Each job is a whole proc
 the interpreter's start to its exit, timed from outside; each round runs every job once in a
 rotated order, and a ratio is the median of the per-round ratios of two jobs run in the same
 round. PYTHONDONTWRITEBYTECODE is removed from the jobs' environment (with it set, every
-process compiles every module it imports, about 0.07 s each), and a first round, not counted,
+process compiles every module it imports, about 0.07 s per process), and a first round, not
+counted,
 writes the bytecode caches and warms the page cache.
 
 - **floor**: `python floor.py 800 600` (lab/jobs_scripts/floor.py): `import numpy, moderngl,
@@ -100,7 +101,15 @@ def _mipmap_table(result: dict) -> list[str]:
 
 
 def write_report(result: dict, path: Path) -> None:
-    parts = [INTRO, f"Machine: {machine_line(result)}; {result['rounds']} rounds.", "", "## Goals", ""]
+    parts = [INTRO, f"Machine: {machine_line(result)}; {result['rounds']} rounds.", ""]
+    parts += [
+        "On a loaded machine (other processes on the same cores: the load average above over the",
+        "number of CPUs) every job slows, and not all by the same factor: compare the paired ratios,",
+        "not seconds, and rerun the command on an idle machine for the seconds.",
+        "",
+        "## Goals",
+        "",
+    ]
     parts += _goals_table(result)
     parts += ["", "## Every job", ""] + _jobs_table(result)
     parts += [
@@ -108,8 +117,10 @@ def write_report(result: dict, path: Path) -> None:
         "## Where the time goes",
         "",
         "Each job's stages timed inside one process (lab/jobs_stages.py: the stages the render command",
-        "runs, in its order), in seconds. `imports` is from the interpreter's first line of our module",
-        "to the end of the imports; the interpreter's own start (about 0.02 s) is outside every stage.",
+        "runs, in its order), in seconds: wall clock, and CPU time (this process's threads and its",
+        "finished children: the OBJ reader's worker), which other load on the machine moves far less.",
+        "`start + imports` runs from just before the process is started to the end of its imports",
+        "(the interpreter's start, numpy, moderngl, Pillow, ours).",
         "",
     ]
     parts += _stages_table(result)
@@ -119,7 +130,8 @@ def write_report(result: dict, path: Path) -> None:
         "",
         "The default run's three PNGs (two frames and the difference heatmap) encoded at each zlib",
         "level by Pillow, the median of 5: `formats/image.py` writes level `PNG_LEVEL`, chosen from",
-        "this table (within about 1 % of level 6's bytes on rendered frames, in about half its time).",
+        "this table: within 1 % of level 6's bytes on rendered frames, in 0.5x to 0.7x its time in",
+        "the runs so far (9 saves 4 % in 2x to 5x the time).",
         "",
     ]
     parts += _png_table(result)
