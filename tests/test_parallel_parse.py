@@ -24,6 +24,7 @@ def _pid_and_numbers(text: bytes, dtype) -> np.ndarray:
 @needs_two
 def test_later_blocks_are_parsed_in_another_process(monkeypatch):
     monkeypatch.setattr(parallel_parse, "PARALLEL_BYTES", 0)
+    monkeypatch.setattr(parallel_parse, "REQUIRE_IDLE_CORE", False)  # whatever else runs here
     texts = [f"{i} {i + 1}\n".encode() for i in range(6)]
     got = parallel_parse.parse_blocks(_pid_and_numbers, texts, np.int64)
     pids = [int(g[0]) for g in got]
@@ -46,6 +47,7 @@ def _parse(data: bytes, monkeypatch, parallel: bool):
     with monkeypatch.context() as m:
         m.setattr(obj_fast, "_LINES", 16)  # many blocks, so the worker gets some of every kind
         m.setattr(parallel_parse, "PARALLEL_BYTES", 0 if parallel else 1 << 62)
+        m.setattr(parallel_parse, "REQUIRE_IDLE_CORE", False)
         return obj_fast.parse_obj(data)
 
 
@@ -74,6 +76,13 @@ def test_worker_blocks_are_checked_as_serial_ones_are(monkeypatch, tail):
     data = _obj(12, True, tail)
     assert _parse(data, monkeypatch, False) is None
     assert _parse(data, monkeypatch, True) is None
+
+
+def test_no_worker_while_every_core_is_busy(monkeypatch):
+    monkeypatch.setattr(parallel_parse, "PARALLEL_BYTES", 0)
+    monkeypatch.setattr(parallel_parse.os, "getloadavg", lambda: (float(parallel_parse.workers()), 0.0, 0.0))
+    got = parallel_parse.parse_blocks(_pid_and_numbers, [b"1 2\n", b"3 4\n"], np.int64)
+    assert [int(g[0]) for g in got] == [os.getpid()] * 2  # both here
 
 
 def test_bands_cover_every_row_once_and_raise_a_bands_error():
