@@ -48,9 +48,12 @@ def probes(tmp: Path) -> dict[str, list[list[str]]]:
     }
 
 
-# batch-bench's only run takes over half a minute (two engines, Ray included): its options are held
+# batch-bench's only run takes over half a minute (two engines, Ray included), jobs' minutes: their options are held
 # by reading the source instead; the preview needs a window: run under Xvfb below.
-SOURCE_ONLY = {"batch-bench": "polarbump_gl/cli/batch/bench.py"}
+SOURCE_ONLY = {
+    "batch-bench": "polarbump_gl/cli/batch/bench.py",
+    "jobs": "polarbump_gl/cli/jobs.py",  # whole processes, pyrender's among them: minutes
+}
 IN_A_WINDOW = {"preview"}
 
 
@@ -68,9 +71,10 @@ def test_every_option_reaches_the_run(command, tmp_path, capsys):
         assert code == 0 and unread == [], (argv, unread)
 
 
-def test_batch_bench_reads_every_option_it_lists():
-    source = (ROOT / SOURCE_ONLY["batch-bench"]).read_text()
-    parser, _ = parser_for("batch-bench")
+@pytest.mark.parametrize("command", list(SOURCE_ONLY))
+def test_a_source_only_command_reads_every_option_it_lists(command):
+    source = (ROOT / SOURCE_ONLY[command]).read_text()
+    parser, _ = parser_for(command)
     for dest, name in option_dests(parser).items():
         assert re.search(rf"\b\w+\.{dest}\b", source), name  # args.frames, a.frames
 

@@ -96,9 +96,14 @@ def png(path: Path) -> np.ndarray:
 
 
 def frame_line(out: str, method: str, path: str) -> None:
-    """render.py's line for one frame: the method, its time, the size and the PNG written."""
+    """render.py's line for one frame: the method, its time and what it timed (the first frame:
+    no --time), the size and the PNG written."""
     size = "x".join(map(str, SMALL))
-    assert re.search(rf"^{re.escape(method)}\s+\d+\.\d\d ms  {size}  -> {re.escape(path)}$", out, re.M), (method, out)
+    what = re.escape("first frame (compile, upload, draw)")
+    assert re.search(rf"^{re.escape(method)}\s+\d+\.\d\d ms  {what}  {size}  -> {re.escape(path)}$", out, re.M), (
+        method,
+        out,
+    )
 
 
 def diff_line(out: str, cwd: Path, method: str, ref: str, scene: str, diff_png: str) -> None:

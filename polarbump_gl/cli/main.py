@@ -31,6 +31,7 @@ SUBCOMMANDS = {
     "heightmap": ("polarbump_gl.cli.heightmap", "bake a height map into a tangent-space normal map"),
     "scaling": ("polarbump_gl.cli.scaling", "how each cost grows with the mesh and the map (docs/scaling.md)"),
     "isa": ("polarbump_gl.cli.isa", "every method's AMD GPU code from Mesa's RADV/ACO on a null device"),
+    "jobs": ("polarbump_gl.cli.jobs", "whole jobs as whole processes, beside pyrender and the floor (docs/jobs.md)"),
     "batch-bench": (
         "polarbump_gl.cli.batch.bench",
         "frames per second of batch, local and Ray engines (docs/batch.md)",

@@ -9,6 +9,7 @@ import numpy as np
 from polarbump_gl.cli.outputs import guard_inputs, output_path
 from polarbump_gl.cli.scene_args import make_renderer, scene_from_args
 from polarbump_gl.cli.turntable import render_turntable
+from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import heatmap, save_frame, save_png
 from polarbump_gl.methods.registry import parse_methods
 
@@ -19,6 +20,8 @@ def run_render(args) -> int:
     methods = parse_methods(args.method)
     scene = scene_from_args(args)
     if args.turntable is not None:
+        if getattr(args, "time", False):
+            raise InputError("--time", "does not apply with --turntable (its frames are written, not timed)")
         return render_turntable(args, scene, methods)
     many = len(methods) > 1
     pngs = [output_path(args.output, scene.name, m.name, many) for m in methods]
@@ -28,13 +31,16 @@ def run_render(args) -> int:
     guard_inputs(pngs + [f for f in floats if f], [args.mesh, args.normal_map, args.height_map])
     renderer = make_renderer(args)
     frames, srgb = {}, {}  # the 8-bit pixels written, reused for the difference
+    steady = getattr(args, "time", False)
+    what = "steady frame (draw + finish)" if steady else "first frame (compile, upload, draw)"
     for m, png, npy in zip(methods, pngs, floats):
-        renderer.render(scene, m, args.size, args.filter)  # warm-up: compiles and uploads
+        if steady:  # a warm-up frame compiles and uploads, so the timed one is a steady one
+            renderer.render(scene, m, args.size, args.filter)
         frame = renderer.render(scene, m, args.size, args.filter)
         frames[m.name] = frame
         srgb[m.name] = save_frame(frame, png, npy, args.background)
         also = f", {npy}" if npy else ""  # every path written is said
-        print(f"{m.name:<12} {frame.seconds * 1e3:8.2f} ms  {args.size[0]}x{args.size[1]}  -> {png}{also}")
+        print(f"{m.name:<12} {frame.seconds * 1e3:8.2f} ms  {what}  {args.size[0]}x{args.size[1]}  -> {png}{also}")
     if not any(f.mask.any() for f in frames.values()):
         log.warning(
             "no pixel of %s is in view: the frames are background only (check --eye, --target, --fov)", scene.name

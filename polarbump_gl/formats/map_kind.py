@@ -24,7 +24,8 @@ COLOUR_SHARE = 0.05  # a height map has at most this share of colour texels
 def _sample(texels: np.ndarray) -> np.ndarray:
     h, w = texels.shape[:2]
     step = max(1, int(np.ceil(np.sqrt(h * w / SAMPLE))))
-    return np.asarray(texels[::step, ::step], dtype=np.float64)
+    t = np.asarray(texels[::step, ::step], dtype=np.float64)
+    return t / 255.0 if texels.dtype == np.uint8 else t  # 8-bit texels as stored, before decoding
 
 
 def normal_share(texels: np.ndarray) -> float:

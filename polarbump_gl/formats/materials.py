@@ -12,7 +12,16 @@ from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_from_texels,
 from polarbump_gl.formats.map_kind import height_map_doubt, normal_map_doubt
 from polarbump_gl.formats.mtl import BUMP_KINDS
 from polarbump_gl.formats.sources import MaterialSource
-from polarbump_gl.formats.textures import as_rgb, decode_normal_map, image_to_array, load_image, srgb_to_linear
+from polarbump_gl.formats.textures import (
+    SRGB8_LINEAR,
+    as_rgb,
+    decode_normal_map,
+    decode_normal_map8,
+    image_to_array,
+    load_image,
+    load_texels8,
+    srgb_to_linear,
+)
 from polarbump_gl.scene.material import Material
 
 log = logging.getLogger("polarbump_gl")
@@ -82,6 +91,31 @@ def _decode_bump(src: MaterialSource, owner: str, strength: float, normal_y: str
     )
 
 
+def _normal_map(source, label, scale: float, y_up: bool) -> np.ndarray:
+    """An 8-bit map decoded from its stored bytes (per distinct texel when big), any other depth
+    from its linear data: the same normals either way."""
+    texels = load_texels8(source, label)
+    if texels is not None:
+        warn_if_doubtful(texels, label, "normal")
+        return decode_normal_map8(texels, label, scale, y_up)
+    texels = _texels(source, label)
+    warn_if_doubtful(texels, label, "normal")
+    return decode_normal_map(texels, label, scale, y_up)
+
+
+def _base_color_map(src: MaterialSource, label) -> np.ndarray:
+    """An 8-bit map with no factor stays sRGB-encoded uint8, for the GPU to decode (an sRGB
+    texture); with a factor (glTF's baseColorFactor, an MTL's Kd) or more bits, float32 linear."""
+    factor = np.asarray(src.base_color if src.base_color is not None else (1.0, 1.0, 1.0))
+    texels = load_texels8(src.base_color_map, label)
+    if texels is None:
+        return (srgb_to_linear(as_rgb(_texels(src.base_color_map, label))) * factor).astype(np.float32)
+    rgb = as_rgb(texels)
+    if np.all(factor == 1.0):
+        return np.ascontiguousarray(rgb)
+    return (SRGB8_LINEAR[rgb] * factor).astype(np.float32)  # a table: no power per texel
+
+
 def material_from(
     src: MaterialSource,
     owner: str,
@@ -103,9 +137,7 @@ def material_from(
             if isinstance(src.normal_map, (str, Path))
             else f"{owner} (material {src.name!r}, embedded normal map)"
         )
-        texels = _texels(src.normal_map, label)
-        warn_if_doubtful(texels, label, "normal")
-        mat.normal_map = decode_normal_map(texels, label, normal_scale * src.normal_scale, normal_y == "up")
+        mat.normal_map = _normal_map(src.normal_map, label, normal_scale * src.normal_scale, normal_y == "up")
     elif src.height_map is not None:
         strength = DEFAULT_STRENGTH if bump_strength is None else bump_strength
         mat.normal_map = _decode_bump(src, owner, strength, normal_y, bump_kind)
@@ -117,9 +149,7 @@ def material_from(
             if isinstance(src.base_color_map, (str, Path))
             else f"{owner} (material {src.name!r}, embedded base colour)"
         )
-        factor = np.asarray(src.base_color if src.base_color is not None else (1.0, 1.0, 1.0))  # glTF's factor
-        base = srgb_to_linear(as_rgb(_texels(src.base_color_map, label))) * factor
-        mat.base_color_map = base.astype(np.float32)
+        mat.base_color_map = _base_color_map(src, label)
     for key in ("kd", "ks", "shininess"):
         if getattr(src, key) is not None:
             setattr(mat, key, getattr(src, key))

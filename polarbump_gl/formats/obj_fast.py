@@ -28,6 +28,7 @@ import numpy as np
 
 from polarbump_gl.formats.obj_normals import flat_face_count, group_normals, smoothing_group
 from polarbump_gl.formats.obj_text import content_span
+from polarbump_gl.formats.parallel_parse import parse_blocks
 
 # Statements that carry no geometry, and those whose lines are read one by one here.
 _SKIPPED = {b"o", b"g", b"s", b"mtllib", b"usemtl"}
@@ -105,9 +106,10 @@ def _floats(data, starts, ends, lines, widths: tuple[int, ...]) -> np.ndarray | 
     at a time; None if the lines are ragged or hold something that is not a number (NumPy's
     parser stops there, which shows as a short count)."""
     out = None
-    for a in range(0, len(lines), _LINES):
+    blocks = range(0, len(lines), _LINES)
+    texts = [_runs_text(data, starts, ends, lines[a : a + _LINES]) for a in blocks]
+    for a, vals in zip(blocks, parse_blocks(_numbers, texts, np.float64)):
         part = lines[a : a + _LINES]
-        vals = _numbers(_runs_text(data, starts, ends, part), np.float64)
         w = next((w for w in widths if vals.size == len(part) * w), None)
         if w is None or (out is not None and w != out.shape[1]):
             return None
@@ -139,15 +141,17 @@ def _faces(data, starts, ends, lines, first: bytes):
     corners, per, (has_t, has_n) = layout
     width = corners * per
     vals = np.empty((len(lines), width), np.int32 if len(lines) * width < 2**31 else np.int64)
-    for a in range(0, len(lines), _LINES):
-        part = lines[a : a + _LINES]
-        text = _runs_text(data, starts, ends, part)
+    blocks, texts = range(0, len(lines), _LINES), []
+    for a in blocks:
+        text = _runs_text(data, starts, ends, lines[a : a + _LINES])
         # Every line must have the same layout. A 0 after each line marks its end (OBJ indices
         # are never 0), so each line's count of numbers is checked; the slash counts pin the layout.
-        n = len(part)
+        n = len(lines[a : a + _LINES])
         if text.count(b"/") != n * first.count(b"/") or text.count(b"//") != n * first.count(b"//"):
             return None
-        got = _numbers(text.replace(b"\n", b" 0\n"), np.int64)
+        texts.append(text.replace(b"\n", b" 0\n"))
+    for a, got in zip(blocks, parse_blocks(_numbers, texts, np.int64)):
+        n = len(lines[a : a + _LINES])
         if got.size != n * (width + 1):
             return None
         got = got.reshape(n, width + 1)
@@ -203,8 +207,9 @@ def _is_range(rows: np.ndarray) -> bool:
     return bool(rows[0] == 0 and np.all(np.diff(rows) == 1))
 
 
-def parse_obj(data, smooth_all: bool = False) -> ObjFile | None:
-    """data: bytes, or a read-only mmap of the file."""
+def _clean_text(data):
+    """The file's bytes as this reader parses them (the padding off, LF line ends, a final LF),
+    or None for a form it leaves to trimesh (line continuations, a lone CR)."""
     start, end = content_span(data)  # a BOM, trailing NULs (ZBrush) and blanks: not content
     if (start, end) != (0, len(data)):
         data = bytes(data[start:end]) + b"\n"
@@ -216,21 +221,12 @@ def parse_obj(data, smooth_all: bool = False) -> ObjFile | None:
             return None
     if data[-1:] != b"\n":
         data = bytes(data) + b"\n"
-    ends = _line_ends(data)
-    if len(data) < 2**31:
-        ends = ends.astype(np.int32)  # half the memory of the per-line arrays
-    starts = np.r_[np.zeros(1, ends.dtype), ends[:-1] + 1]
-    arr = np.frombuffer(data, np.uint8)
-    c0, c1, c2 = (arr[np.minimum(starts + k, len(arr) - 1)] for k in range(3))
-    del arr  # no view of an mmap may outlive the call
-    blank = (c1 == 32) | (c1 == 9)
-    kinds = {
-        b"v": (c0 == ord("v")) & blank,
-        b"vt": (c0 == ord("v")) & (c1 == ord("t")) & ((c2 == 32) | (c2 == 9)),
-        b"vn": (c0 == ord("v")) & (c1 == ord("n")) & ((c2 == 32) | (c2 == 9)),
-        b"f": (c0 == ord("f")) & blank,
-    }
-    other = ~(kinds[b"v"] | kinds[b"vt"] | kinds[b"vn"] | kinds[b"f"] | (c0 == 10) | (c0 == ord("#")))
+    return data
+
+
+def _directives(data, starts: np.ndarray, ends: np.ndarray, other: np.ndarray) -> tuple[list, ...] | None:
+    """mtllib, usemtl and s lines: (mtllibs, used materials, usemtl line numbers and names, s
+    line numbers and groups); None where a line is one this reader leaves to trimesh."""
     mtllibs, used, mat_lines, mat_names, s_lines, s_groups = [], [], [], [], [], []
     for i in np.flatnonzero(other).tolist():
         line = data[starts[i] : ends[i]]
@@ -250,6 +246,33 @@ def parse_obj(data, smooth_all: bool = False) -> ObjFile | None:
             mat_names.append(rest)
             if rest not in used:
                 used.append(rest)
+    return mtllibs, used, mat_lines, mat_names, s_lines, s_groups
+
+
+def parse_obj(data, smooth_all: bool = False) -> ObjFile | None:
+    """data: bytes, or a read-only mmap of the file."""
+    data = _clean_text(data)
+    if data is None:
+        return None
+    ends = _line_ends(data)
+    if len(data) < 2**31:
+        ends = ends.astype(np.int32)  # half the memory of the per-line arrays
+    starts = np.r_[np.zeros(1, ends.dtype), ends[:-1] + 1]
+    arr = np.frombuffer(data, np.uint8)
+    c0, c1, c2 = (arr[np.minimum(starts + k, len(arr) - 1)] for k in range(3))
+    del arr  # no view of an mmap may outlive the call
+    blank = (c1 == 32) | (c1 == 9)
+    kinds = {
+        b"v": (c0 == ord("v")) & blank,
+        b"vt": (c0 == ord("v")) & (c1 == ord("t")) & ((c2 == 32) | (c2 == 9)),
+        b"vn": (c0 == ord("v")) & (c1 == ord("n")) & ((c2 == 32) | (c2 == 9)),
+        b"f": (c0 == ord("f")) & blank,
+    }
+    other = ~(kinds[b"v"] | kinds[b"vt"] | kinds[b"vn"] | kinds[b"f"] | (c0 == 10) | (c0 == ord("#")))
+    found = _directives(data, starts, ends, other)
+    if found is None:
+        return None
+    mtllibs, used, mat_lines, mat_names, s_lines, s_groups = found
     lines = {k: np.flatnonzero(m).astype(ends.dtype) for k, m in kinds.items()}
     del c0, c1, c2, kinds, other
     if len(lines[b"f"]) == 0 or len(lines[b"v"]) == 0 or len(lines[b"vt"]) == 0:
@@ -273,11 +296,19 @@ def parse_obj(data, smooth_all: bool = False) -> ObjFile | None:
         or (fn is not None and (vn is None or fn.max() >= len(vn)))
     ):
         return None  # out-of-range indices: trimesh's path words the error
-    # the material of each face: the last usemtl line above it
+    # the material and the smoothing group of each face: the last usemtl and s lines above it
     mat_of = np.searchsorted(np.asarray(mat_lines, np.int64), fl, side="right") - 1
-    names = [None] + mat_names
     s_of = np.searchsorted(np.asarray(s_lines, np.int64), fl, side="right") - 1
     group_of = np.where(s_of >= 0, np.asarray([0] + s_groups, np.int64)[s_of + 1], 0) if not smooth_all else None
+    parts = _parts((v, vt, vn), (corners, fv, ft, fn), mat_of, [None] + mat_names, group_of)
+    return ObjFile(parts, mtllibs, used)
+
+
+def _parts(arrays: tuple, faces: tuple, mat_of: np.ndarray, names: list, group_of: np.ndarray | None) -> list[ObjPart]:
+    """One ObjPart per material: its faces' corners unmerged into vertices, with the file's
+    normals or, without vn, normals by smoothing group (group_of None: all smooth)."""
+    v, vt, vn = arrays
+    corners, fv, ft, fn = faces
     groups: dict[str | None, list[int]] = {}
     for m in np.unique(mat_of).tolist():
         groups.setdefault(names[m + 1], []).append(m)
@@ -296,4 +327,4 @@ def parse_obj(data, smooth_all: bool = False) -> ObjFile | None:
             pos, uv, nrm, new_faces = group_normals(pos, uv, new_faces, g)
             flat = flat_face_count(g)
         parts.append(ObjPart(name, pos, uv, nrm, new_faces.astype(np.int64, copy=False), inn is not None, flat))
-    return ObjFile(parts, mtllibs, used)
+    return parts

@@ -10,8 +10,10 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, UnidentifiedImageError
 
+from polarbump_gl.bands import for_bands
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import read_input
+from polarbump_gl.formats.jpeg import decode_jpeg
 from polarbump_gl.formats.png16 import png_header, read_png16, read_png_fast
 from polarbump_gl.progress import Stage
 
@@ -59,6 +61,9 @@ _DECODE_ERRORS = (UnidentifiedImageError, OSError, ValueError, SyntaxError, zlib
 def open_image(raw: bytes, source) -> Image.Image:
     """Decoded Pillow image of encoded bytes (PNG, JPEG, TIFF, ...), its size checked from the
     header against MAX_IMAGE_PIXELS before the pixels are decoded."""
+    fast = decode_jpeg(raw, lambda w, h: check_image_size(w, h, source))
+    if fast is not None:
+        return fast  # type: ignore[return-value]  # DecodedImage has the Image API its callers use
     try:
         img = Image.open(io.BytesIO(raw))
         check_image_size(*img.size, source)
@@ -109,6 +114,38 @@ def load_image(path) -> np.ndarray:
         return image_bytes_to_array(read_input(path, "image file"), path)
 
 
+def _texels8(img: Image.Image) -> np.ndarray | None:
+    if img.mode == "P":
+        img = img.convert("RGBA" if "transparency" in img.info else "RGB")
+    if img.mode not in ("L", "LA", "RGB", "RGBA"):
+        return None
+    a = np.asarray(img)
+    return a[:, :, None] if a.ndim == 2 else a
+
+
+def load_texels8(source, label) -> np.ndarray | None:
+    """(H, W, C) uint8 stored texels of an 8-bit image (a path, or a PIL image from a glTF),
+    undecoded; None for any other depth (16-bit, float), which load_image reads."""
+    if not isinstance(source, (str, Path)):
+        return _texels8(source)
+    with Stage(f"reading {Path(source).name}"):
+        raw = read_input(source, "image file")
+        try:
+            head = png_header(raw)
+            if head is not None:
+                check_image_size(head[0], head[1], source)
+                if head[2] != 8:
+                    return None
+                px = read_png_fast(raw)
+                if px is not None:
+                    return px
+        except InputError:
+            raise
+        except _DECODE_ERRORS as err:
+            raise InputError(source, f"cannot decode image ({type(err).__name__}: {err})") from None
+        return _texels8(open_image(raw, label))
+
+
 def as_rgb(texels: np.ndarray) -> np.ndarray:
     """(H, W, 3) colour of any image: grey is repeated, alpha dropped (grey+alpha gives grey)."""
     c = texels.shape[2]
@@ -135,12 +172,48 @@ def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool
     out = np.empty(texels.shape[:2] + (3,), np.float32)
     rows = max(1, _DECODE_TEXELS // max(texels.shape[1], 1))
     with Stage(f"decoding normal map {Path(str(source)).name}"):  # a terminal line if over a second
-        for r in range(0, texels.shape[0], rows):  # in bands: the float64 temporaries stay small
-            out[r : r + rows] = _decode_band(texels[r : r + rows, :, :3], scale, y_up)
+
+        def work(start: int, stop: int) -> None:  # in bands: the float64 temporaries stay small
+            out[start:stop] = _decode_band(texels[start:stop, :, :3], scale, y_up)
+
+        for_bands(work, texels.shape[0], rows)  # on every core
     return out
 
 
 _DECODE_TEXELS = 1 << 20  # texels per band of decode_normal_map
+DISTINCT_MIN_TEXELS = 1 << 20  # from this size an 8-bit map is decoded per distinct texel
+
+
+def decode_normal_map8(texels: np.ndarray, source, scale: float = 1.0, y_up: bool = True) -> np.ndarray:
+    """decode_normal_map of uint8 texels (as texels / 255), bit for bit, computed once per
+    distinct (r, g, b): a 4096^2 map holds far fewer distinct texels than texels, and the
+    float64 decode of each is what costs (1.0 s of CPU for 4096^2 in bands, measured; this
+    way a few hundred ms, most of it the gather of the result)."""
+    c = texels.shape[2]
+    h, w = texels.shape[:2]
+    if c < 3 or h * w < DISTINCT_MIN_TEXELS:
+        return decode_normal_map(texels / 255.0, source, scale, y_up)  # the error, or a small map
+    with Stage(f"decoding normal map {Path(str(source)).name}"):
+        rgb = texels[:, :, :3]
+        key = rgb[:, :, 0].astype(np.int32) << 16
+        key |= rgb[:, :, 1].astype(np.int32) << 8
+        key |= rgb[:, :, 2]
+        seen = np.zeros(1 << 24, bool)
+        seen[key] = True
+        values = np.flatnonzero(seen)
+        if len(values) > h * w // 4:  # hardly any texel repeats: no gain over the bands
+            return decode_normal_map(texels / 255.0, source, scale, y_up)
+        index = np.empty(1 << 24, np.int32)
+        index[values] = np.arange(len(values), dtype=np.int32)
+        distinct = np.stack([values >> 16, (values >> 8) & 255, values & 255], axis=1)[:, None, :] / 255.0
+        table = _decode_band(distinct, scale, y_up).astype(np.float32)[:, 0, :]  # the same per-texel steps
+        out = np.empty((h, w, 3), np.float32)
+
+        def work(start: int, stop: int) -> None:
+            np.take(table, index[key[start:stop]], axis=0, out=out[start:stop])
+
+        for_bands(work, h, max(1, _DECODE_TEXELS // w))
+    return out
 
 
 def _length(n: np.ndarray) -> np.ndarray:
@@ -170,6 +243,23 @@ def _decode_band(t: np.ndarray, scale: float, y_up: bool) -> np.ndarray:
 def srgb_to_linear(c: np.ndarray) -> np.ndarray:
     c = np.asarray(c, dtype=np.float64)
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+
+
+SRGB8_LINEAR = srgb_to_linear(np.arange(256) / 255.0)  # float64 linear value of each 8-bit level
+# How far a GPU's decode of an sRGB8 texel may be from the formula: llvmpipe's is a polynomial,
+# measured within 0.0012 (0.34 of an 8-bit output level; every level still encodes back to
+# itself); a hardware table is exact. Far inside the regression tests' 2/255 (metrics.TOLERANCE).
+SRGB_DECODE_TOLERANCE = 1.5e-3
+
+
+def base_color_linear(material) -> np.ndarray | None:
+    """A material's base-colour map as float64 linear RGB: an sRGB-encoded uint8 map decoded
+    with the exact formula (the GPU's decode of the same texels is within SRGB_DECODE_TOLERANCE
+    of it, tests/test_textures_gpu.py), a float map as it is."""
+    m = material.base_color_map
+    if m is None:
+        return None
+    return SRGB8_LINEAR[m] if m.dtype == np.uint8 else m.astype(np.float64)
 
 
 def linear_to_srgb(c: np.ndarray) -> np.ndarray:

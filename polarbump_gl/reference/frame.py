@@ -21,6 +21,7 @@ from dataclasses import dataclass, replace
 import moderngl
 import numpy as np
 
+from polarbump_gl.formats.textures import base_color_linear
 from polarbump_gl.gl.renderer import (
     FILTERS,
     Frame,
@@ -143,8 +144,9 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
         n_map = shading.sample_normal(mat.normal_map, s.uv)
     else:
         n_map = np.broadcast_to([0.0, 0.0, 1.0], n.shape)
-    if mat.base_color_map is not None:
-        base = shading.texture_bilinear(mat.base_color_map.astype(np.float64), s.base_uv)
+    linear = base_color_linear(mat)
+    if linear is not None:
+        base = shading.texture_bilinear(linear, s.base_uv)
     else:
         base = np.broadcast_to(np.asarray(mat.base_color, dtype=np.float64), n.shape)
     shade_args = (base, mat.kd, mat.ks, mat.shininess, light.intensity, light.ambient)

@@ -35,7 +35,7 @@ from polarbump_gl.cli.scene_args import scene_from_args
 from polarbump_gl.cli.turntable import render_frame
 from polarbump_gl.errors import InputError, PolarbumpError
 from polarbump_gl.formats.files import write_atomic
-from polarbump_gl.formats.image import to_srgb8
+from polarbump_gl.formats.image import PNG_LEVEL, to_srgb8
 from polarbump_gl.gl.context import describe
 from polarbump_gl.gl.renderer import Renderer
 
@@ -79,7 +79,7 @@ def check_reachable(address: str | None, timeout: float = 5.0) -> None:
 
 def encode_png(pixels: np.ndarray) -> bytes:
     buf = io.BytesIO()
-    Image.fromarray(pixels).save(buf, format="PNG")  # the bytes formats.image.save_png writes
+    Image.fromarray(pixels).save(buf, format="PNG", compress_level=PNG_LEVEL)  # the bytes save_png writes
     return buf.getvalue()
 
 
