@@ -57,8 +57,29 @@ def test_report_names_the_dominant_stage_and_the_goals(tmp_path):
     }
     write_report(data, tmp_path / "s.md")
     text = (tmp_path / "s.md").read_text()
-    assert "| **exponent** | | 1.00 | - | 1.00 | 1.00 | 0.00 | 0.00 | 1.00 | | | |" in text
+    row = next(line for line in text.splitlines() if line.startswith("| **exponent** |"))
+    cells = [c.strip() for c in row.strip("|").split("|")][2:-3]
+    assert "-0.00" not in row  # a constant stage's slope is 0 whatever the sign of its last bits
+    # the slopes of exact power laws, within the two printed decimals (the fit's last bits vary
+    # with BLAS and SIMD rounding, far below 0.005)
+    expected = [1.00, None, 1.00, 1.00, 0.00, 0.00, 1.00]
+    assert [None if c == "-" else float(c) for c in cells] == [
+        None if e is None else pytest.approx(e, abs=0.005) for e in expected
+    ]
     assert "3.50 s median (goal <= 3.0 s): **not met**; baseline 14.00 s. Stages at 1M" in text
     assert "tangents 2.00 s, parse/read 1.00 s" in text
     assert "Peak memory <= 4x the mesh's own arrays at 1M and 4M: worst 2.8x" in text
     assert "1.0x: **met**" in text  # the steady frame did not grow
+
+
+def test_a_constant_stage_prints_zero_without_a_sign():
+    from polarbump_gl.lab.scaling_report import _exp
+
+    assert [_exp(b) for b in (-1e-17, -0.004, 0.0, 1e-17, -0.006, None)] == [
+        "0.00",
+        "0.00",
+        "0.00",
+        "0.00",
+        "-0.01",
+        "-",
+    ]

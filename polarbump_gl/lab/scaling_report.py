@@ -40,7 +40,12 @@ def _mb(v) -> str:
 
 
 def _exp(b) -> str:
-    return "-" if b is None else f"{b:.2f}"
+    """Two decimals, and never "-0.00": a constant stage's fitted slope is 0 within the last bits
+    of the least-squares fit, whose sign depends on the machine's BLAS and SIMD rounding."""
+    if b is None:
+        return "-"
+    text = f"{b:.2f}"
+    return "0.00" if text == "-0.00" else text
 
 
 def mesh_section(rows: list[dict]) -> list[str]:
