@@ -185,10 +185,7 @@ def test_from_json_refuses_a_result_missing_a_key(quick, tmp_path, capsys):
     src.write_text(json.dumps(broken))
     assert cli_main(["bench", "--from-json", str(src), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err.strip()
-    assert (
-        err.startswith(f"render.py bench: error: {src}: not a bench result of this version (KeyError")
-        and "\n" not in err
-    )
+    assert err == f"render.py bench: error: {src}: meta.config: missing"
     assert not (tmp_path / "o").exists()  # refused before anything is written
 
 
@@ -199,3 +196,67 @@ def test_from_json_never_rewrites_its_own_input(quick, tmp_path, capsys):
     assert cli_main(["bench", "--from-json", str(src), "--out", str(tmp_path)]) == 2
     assert capsys.readouterr().err.strip() == f"render.py bench: error: {src}: refusing to overwrite an input file"
     assert src.read_bytes() == before
+
+
+class _Seen(dict):
+    """A JSON object that notes the key path of every key read from it (and from what it holds)."""
+
+    def __init__(self, data, path, log):
+        super().__init__(data)
+        self._path, self._log = path, log
+
+    def _wrap(self, key, value):
+        self._log.add(self._path + (key,))
+        return _seen(value, self._path + (key,), self._log)
+
+    def __getitem__(self, key):
+        return self._wrap(key, super().__getitem__(key))
+
+    def get(self, key, default=None):
+        return self._wrap(key, super().__getitem__(key)) if key in self else default
+
+    def items(self):
+        return [(k, self._wrap(k, v)) for k, v in super().items()]
+
+    def values(self):
+        return [v for _, v in self.items()]
+
+
+def _seen(value, path, log):
+    if isinstance(value, dict):
+        return _Seen(value, path, log)
+    if isinstance(value, list):
+        return [_seen(v, path + (i,), log) for i, v in enumerate(value)]
+    return value
+
+
+def test_every_key_the_readers_read_is_declared(quick, tmp_path, monkeypatch, capsys):
+    """The schema of --from-json holds every key that the tables, the summary, the CSV and the
+    --docs report read: the result is read through a recorder and each key path is looked up."""
+    from polarbump_gl.cli import bench as bench_cli
+    from polarbump_gl.formats.schema import declares
+    from polarbump_gl.lab.bench import report as bench_report
+    from polarbump_gl.lab.bench.result_schema import RESULT
+
+    log: set = set()
+    result = _seen(json.loads(json.dumps(tables.to_json(quick))), (), log)
+    result["analysis"] = analysis.analyse(result)
+    tables.markdown_tables(result), tables.csv_rows(result), bench_cli.summary(result)
+    monkeypatch.chdir(tmp_path)
+    bench_report.write(result, tmp_path / "benchmark.md", tmp_path / "img")
+    read = {p for p in log if p[0] != "analysis"}  # analysis is recomputed, never read from the file
+    assert ("meta", "wall_s") in read and ("meta", "config", "size") in read  # the recorder saw the report
+    missing = sorted({p[:1] + p[2:] if p[0] == "scenes" else p for p in read if not declares(RESULT, p)})
+    assert missing == [], missing
+
+
+def test_from_json_with_docs_refuses_a_result_without_wall_s(quick, tmp_path, monkeypatch, capsys):
+    """Issue 20, kind 3: a result lacking meta.wall_s (read only by --docs) was a KeyError traceback."""
+    broken = json.loads(json.dumps(tables.to_json(quick)))
+    del broken["meta"]["wall_s"]
+    src = tmp_path / "bench.json"
+    src.write_text(json.dumps(broken))
+    monkeypatch.chdir(tmp_path)
+    assert cli_main(["bench", "--from-json", str(src), "--docs", "--out", str(tmp_path / "o")]) == 2
+    assert capsys.readouterr().err.strip() == f"render.py bench: error: {src}: meta.wall_s: missing"
+    assert not (tmp_path / "o").exists() and not (tmp_path / "docs").exists()  # refused before writing

@@ -350,9 +350,13 @@ def test_missing_extra_is_one_line_and_exit_2(tmp_path):
     [
         ([{"frame": 1}], "exactly one action"),
         ([{"key": "2"}], '"frame" or "t"'),
-        ([{"frame": 1, "key": "F13"}], "unknown key"),
+        ([{"frame": 1, "key": "F13"}], "s.json: [0].key: expected one of 0, 1, 2"),
         ([{"frame": 5, "key": "2"}], "never drawn"),
-        ([{"frame": 0, "drag": [1]}], "2 numbers"),
+        ([{"frame": 0, "drag": [1]}], "s.json: [0].drag: expected 2 items, got 1"),
+        # a dict where a scalar belongs (issue 20's fuzz: it was "unhashable type: 'dict'")
+        ([{"frame": 0, "key": {"k": 1}}], "s.json: [0].key: expected one of 0, 1, 2"),
+        ([{"frame": {"a": 1}, "key": "2"}], "s.json: [0].frame: expected a whole number >= 0, got {'a': 1}"),
+        ([{"t": 0, "scroll": [1]}], "s.json: [0].scroll: expected a number >= -1000 and <= 1000, got [1]"),
         ({"frame": 0}, "JSON list"),
     ],
 )

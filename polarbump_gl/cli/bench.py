@@ -30,6 +30,7 @@ from polarbump_gl.formats.files import parse_json, read_input
 from polarbump_gl.gl.context import create_context
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.lab.bench import gpu_report, report
+from polarbump_gl.lab.bench.result_schema import check_result
 from polarbump_gl.lab.bench.run import (
     FULL_SCENES,
     Config,
@@ -148,6 +149,7 @@ def run(args) -> int:
     if args.from_json:
         # read as an input, so no output of this run may replace it (--out its own folder)
         result = parse_json(read_input(args.from_json, "bench result"), args.from_json, "bench result")
+        check_result(result, args.from_json)  # every key any table, summary or --docs reads
         try:  # derived figures follow the current analysis code; the tables are made once to check the file
             result["analysis"] = analyse(result)
             markdown_tables(result), summary(result)

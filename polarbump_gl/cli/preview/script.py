@@ -7,11 +7,10 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
 from polarbump_gl.cli import options
 from polarbump_gl.errors import ContextError, InputError
 from polarbump_gl.formats.files import parse_json, read_input
+from polarbump_gl.formats.schema import Enum, Int, ListOf, Num, Obj, Str, validate
 
 KEY_NAMES = {
     **{str(d): f"_{d}" for d in range(10)},
@@ -41,14 +40,24 @@ class Event:
     start: tuple[float, float] | None = None
 
 
-def _numbers(value, n, what, source):
-    if not (
-        isinstance(value, list)
-        and len(value) == n
-        and all(isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) for v in value)
-    ):
-        raise InputError(source, f"{what} must be a list of {n} numbers, got {value!r}")
-    return tuple(float(v) for v in value)
+_PAIR = ListOf(Num(-1e6, 1e6), 2)
+# Every key an event may hold, declared once (formats/schema.py); which combinations are allowed
+# (one of frame/t, one action) is checked below.
+EVENT = Obj(
+    {
+        "frame?": Int(0),
+        "t?": Num(0, 1e6),
+        "button?": Enum(("left", "right")),
+        "from?": _PAIR,
+        "key?": Enum(tuple(KEY_NAMES)),
+        "drag?": _PAIR,
+        "scroll?": Num(-1e3, 1e3),
+        "resize?": ListOf(Int(1), 2),  # options.size holds the upper limit
+        "screenshot?": Str(nonempty=True),
+    },
+    extra=False,
+)
+SCRIPT = ListOf(EVENT)
 
 
 def load_script(path: Path, frames: int | None = None) -> list[Event]:
@@ -60,47 +69,28 @@ def load_script(path: Path, frames: int | None = None) -> list[Event]:
         raise InputError(path, f"cannot read the script ({err})") from None
     if not isinstance(items, list):
         raise InputError(path, "a script is a JSON list of events")
+    validate(items, SCRIPT, path)
     events = []
     for i, e in enumerate(items):
         where = f"{path}: event {i}"
-        if not isinstance(e, dict):
-            raise InputError(where, f"expected an object, got {e!r}")
-        unknown = set(e) - {"frame", "t", "button", "from", *_ACTIONS}
-        if unknown:
-            raise InputError(where, f"unknown field(s) {sorted(unknown)}")
         if ("frame" in e) == ("t" in e):
             raise InputError(where, 'give exactly one of "frame" or "t"')
         frame, t = e.get("frame"), e.get("t")
-        if frame is not None and not (isinstance(frame, int) and not isinstance(frame, bool) and frame >= 0):
-            raise InputError(where, f'"frame" must be a whole number >= 0, got {frame!r}')
-        if t is not None and not (isinstance(t, (int, float)) and not isinstance(t, bool) and 0 <= t < 1e6):
-            raise InputError(where, f'"t" must be seconds >= 0, got {t!r}')
         if frames is not None and frame is not None and frame >= frames:
             raise InputError(where, f"frame {frame} is never drawn with --frames {frames}")
         acts = [a for a in _ACTIONS if a in e]
         if len(acts) != 1:
             raise InputError(where, f"give exactly one action of {', '.join(_ACTIONS)}")
         act, v = acts[0], e[acts[0]]
-        if act == "key" and v not in KEY_NAMES:
-            raise InputError(where, f"unknown key {v!r}; use one of {' '.join(KEY_NAMES)}")
         if act == "drag":
-            v = _numbers(v, 2, '"drag"', where)
-        if act == "scroll" and not (isinstance(v, (int, float)) and not isinstance(v, bool) and abs(v) < 1e3):
-            raise InputError(where, f'"scroll" must be a number of steps, got {v!r}')
+            v = tuple(float(x) for x in v)
         if act == "resize":
-            v = _numbers(v, 2, '"resize"', where)
-            v = options.size(f"{int(v[0])}x{int(v[1])}") if all(x == int(x) and x > 0 for x in v) else None
-            if v is None:
-                raise InputError(where, '"resize" must be two whole numbers > 0')
+            v = options.size(f"{int(v[0])}x{int(v[1])}")
         if act == "screenshot":
-            if not isinstance(v, str) or not v:
-                raise InputError(where, '"screenshot" must be a file name')
             v = Path(v)
-        button = e.get("button", "left")
-        if button not in ("left", "right"):
-            raise InputError(where, f'"button" must be "left" or "right", got {button!r}')
-        start = _numbers(e["from"], 2, '"from"', where) if "from" in e else None
-        events.append(Event(frame, None if t is None else float(t), act, v, button, start))
+        start = tuple(float(x) for x in e["from"]) if "from" in e else None
+        frame = None if frame is None else int(frame)
+        events.append(Event(frame, None if t is None else float(t), act, v, e.get("button", "left"), start))
     return events
 
 

@@ -8,10 +8,11 @@ holds a number that was not measured.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
+from polarbump_gl.formats.files import parse_json, read_input
 from polarbump_gl.lab.bench.analysis import LEVEL
+from polarbump_gl.lab.bench.result_schema import check_result
 from polarbump_gl.lab.bench.tables import _f
 from polarbump_gl.lab.timing import CPU_BOUND
 
@@ -150,10 +151,10 @@ def placeholder(reason: str | None = None) -> str:
 
 
 def load(path: Path = GPU_JSON) -> dict | None:
-    try:
-        return json.loads(Path(path).read_text())
-    except (OSError, ValueError):
+    """The committed GPU result, checked like any bench result; None when there is none."""
+    if not Path(path).is_file():
         return None
+    return check_result(parse_json(read_input(path, "bench result"), path, "bench result"), path)
 
 
 def section(result: dict | None, committed: Path | None = GPU_JSON) -> str:
