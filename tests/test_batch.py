@@ -151,7 +151,9 @@ def test_colliding_outputs_and_bad_lists(tmp_path, capsys):
     assert code == 2 and "not valid JSON" in err and len(err.strip().splitlines()) == 1
     bad.write_text(json.dumps({"items": {"scene": "plane"}}))
     code, _, err = run_cli(capsys, "batch", bad)
-    assert code == 2 and "expected a list of items" in err
+    assert (
+        code == 2 and err.strip() == f"render.py batch: error: {bad}: items: expected a list, got {{'scene': 'plane'}}"
+    )
 
 
 def test_resume_renders_cut_or_wrong_sized_frames_again(tmp_path, capsys):

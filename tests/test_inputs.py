@@ -85,7 +85,7 @@ def test_gltf_accessor_without_a_view_and_a_huge_count(tmp_path):
 def test_gltf_byte_length_of_inf(tmp_path):
     p = gltf_with(tmp_path, lambda d: d["buffers"][0].update(byteLength="INF"))
     p.write_text(p.read_text().replace('"INF"', "1e400"))  # JSON's way to say inf
-    with pytest.raises(InputError, match="buffer 0 byteLength must be an integer from 1 to .*, got inf"):
+    with pytest.raises(InputError, match=r"m.gltf: buffers\[0\].byteLength: expected a whole number >= 1, got inf$"):
         read_gltf(p)
 
 

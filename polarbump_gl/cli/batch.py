@@ -47,6 +47,7 @@ from polarbump_gl.cli.turntable import check_turntable, frame_path, turntable_ca
 from polarbump_gl.errors import InputError, PolarbumpError
 from polarbump_gl.formats.files import parse_json, read_input
 from polarbump_gl.formats.image import save_frame
+from polarbump_gl.formats.schema import ANY, BOOL, NULL, NUM, STR, ListOf, MapOf, Obj, OneOf, validate
 from polarbump_gl.gl.context import BACKENDS
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import parse_methods
@@ -112,19 +113,22 @@ def item_argv(options: dict, base: Path, out: Path) -> list[str]:
     return argv
 
 
+# A batch list, declared once (formats/schema.py). An item's keys are render options, declared by
+# the render parser (options.py), which refuses unknown ones for that item alone; their values are
+# scalars or lists of scalars (joined with commas), never objects.
+OPTION_VALUE = OneOf(STR, NUM, BOOL, NULL, ListOf(OneOf(STR, NUM)))
+ITEM = MapOf(OPTION_VALUE)
+LIST = OneOf(ListOf(ANY), Obj({"defaults?": ITEM, "items": ListOf(ANY)}, extra=False))
+
+
 def read_list(path: Path) -> tuple[dict, list]:
     doc = parse_json(read_input(path, "batch list"), path)  # a regular file, bounded in size and depth
+    if not isinstance(doc, (list, dict)):
+        raise InputError(path, 'expected a list of items or {"defaults": {...}, "items": [...]}')
+    validate(doc, LIST, path)
     if isinstance(doc, list):
         doc = {"items": doc}
-    if not isinstance(doc, dict) or not isinstance(doc.get("items"), list):
-        raise InputError(path, 'expected a list of items or {"defaults": {...}, "items": [...]}')
-    defaults = doc.get("defaults", {})
-    if not isinstance(defaults, dict):
-        raise InputError(path, '"defaults" must be an object')
-    unknown = set(doc) - {"defaults", "items"}
-    if unknown:
-        raise InputError(path, f"unknown top-level keys {sorted(unknown)}")
-    return defaults, doc["items"]
+    return doc.get("defaults", {}), doc["items"]
 
 
 def plan(list_path: Path, out: Path, resume: bool) -> tuple[list[Item], list[Task], int]:
@@ -137,6 +141,11 @@ def plan(list_path: Path, out: Path, resume: bool) -> tuple[list[Item], list[Tas
         label = f"item {k}"
         if not isinstance(options, dict):
             items.append(Item(k, label, error="an item must be a JSON object of options"))
+            continue
+        try:
+            validate(options, ITEM, list_path, ("items", k))  # a bad value fails this item alone
+        except InputError as err:
+            items.append(Item(k, label, error=str(err)))
             continue
         merged = {**defaults, **options}
         src = merged.get("mesh") or merged.get("scene") or "default scene"

@@ -16,6 +16,8 @@ from PIL import Image
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import check_input, check_name, parse_json, read_input
+from polarbump_gl.formats.gltf_schema import GLTF
+from polarbump_gl.formats.schema import validate
 from polarbump_gl.formats.textures import open_image
 
 log = logging.getLogger("polarbump_gl")
@@ -109,7 +111,7 @@ class Reader:
             self.fail(f"not a glTF/GLB file (no GLB magic and not valid JSON: {err.problem})")
         if not isinstance(doc, dict):
             self.fail("not a glTF file (top-level JSON is not an object)")
-        return doc
+        return validate(doc, GLTF, self.path)  # every key read below, declared in gltf_schema.py
 
     def _parse_glb(self, data: bytes) -> bytes:
         if len(data) < 12:

@@ -12,8 +12,11 @@ A declaration is built from a few nodes:
 Each reader declares every key that any of its code paths reads, once, beside the code that
 reads it; the checks a declaration cannot say (one of two keys, an index in range) stay in code.
 
-jsonschema (a well-kept library, but not a runtime dependency) was measured against this on
-the documents here: see docs/conventions.md "Reading JSON" for the figures and the choice.
+Why not jsonschema: every reader needs the check, so it would have to become a runtime
+dependency (the rule allows only moderngl, numpy, trimesh, Pillow), and it measured slower on
+the same declarations (scripts/measure_schema.py, 2 shared cores, indicative): a quick bench.json
+2-5 ms here against 47-91 ms, a small glTF 0.16-0.29 ms against 1.9-3.2 ms, plus 150 ms to
+import it; its messages would also need rewording into one line with the key path.
 """
 
 from __future__ import annotations
@@ -36,8 +39,8 @@ def _where(path: tuple) -> str:
 
 
 class SchemaError(Exception):
-    def __init__(self, path: tuple, problem: str):
-        self.path, self.problem = path, problem
+    def __init__(self, path: tuple, problem: str, wrong_kind: bool = False):
+        self.path, self.problem, self.wrong_kind = path, problem, wrong_kind
         super().__init__(f"{_where(path)}: {problem}")
 
 
@@ -48,7 +51,7 @@ class Spec:
         raise NotImplementedError
 
     def fail(self, value, path: tuple):
-        raise SchemaError(path, f"expected {self.what}, got {_show(value)}")
+        raise SchemaError(path, f"expected {self.what}, got {_show(value)}", wrong_kind=True)
 
 
 class _Any(Spec):
@@ -122,7 +125,7 @@ class OneOf(Spec):
                 s.check(value, path)
                 return
             except SchemaError as err:
-                if err.path != path:  # it was this kind, and a part of it is wrong: say which
+                if not (err.wrong_kind and err.path == path):  # it was this kind, and a part is wrong: say which
                     raise
         self.fail(value, path)
 
@@ -191,10 +194,11 @@ def Maybe(spec: Spec) -> Spec:  # noqa: N802 - a node, named like the others
     return OneOf(spec, NULL)
 
 
-def validate(doc, spec: Spec, source) -> object:
-    """`doc` when it matches `spec`; else an InputError `SOURCE: KEY.PATH: problem`."""
+def validate(doc, spec: Spec, source, at: tuple = ()) -> object:
+    """`doc` when it matches `spec`; else an InputError `SOURCE: KEY.PATH: problem` (the path
+    starting with `at` when `doc` is a part of the file)."""
     try:
-        spec.check(doc, ())
+        spec.check(doc, tuple(at))
     except SchemaError as err:
         raise InputError(source, f"{_where(err.path)}: {err.problem}") from None
     return doc
