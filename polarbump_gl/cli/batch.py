@@ -41,7 +41,7 @@ from pathlib import Path
 from polarbump_gl.cli.batch_ray import RayEngine, ray_engine
 from polarbump_gl.cli.batch_resume import frame_complete
 from polarbump_gl.cli.options import build_render_parser
-from polarbump_gl.cli.outputs import output_path
+from polarbump_gl.cli.outputs import output_folder, output_path
 from polarbump_gl.cli.scene_args import scene_from_args
 from polarbump_gl.cli.turntable import check_turntable, frame_path, turntable_camera
 from polarbump_gl.errors import InputError, PolarbumpError
@@ -348,6 +348,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args) -> int:
     if args.jobs < 1:
         raise InputError("--jobs", f"expected at least 1, got {args.jobs}")
+    output_folder(args.out, create=False)  # a file standing there is one line, before any item
     engine, how = None, f"with {args.jobs} job{'s' if args.jobs > 1 else ''}"
     if args.engine == "ray":
         engine, how = ray_engine(args), "on Ray"

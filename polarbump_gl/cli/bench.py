@@ -25,6 +25,7 @@ import sys
 from pathlib import Path
 
 from polarbump_gl.cli.options import size
+from polarbump_gl.cli.outputs import output_folder
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import parse_json, read_input
 from polarbump_gl.gl.context import create_context
@@ -144,6 +145,8 @@ def config_from_args(args) -> Config:
 
 
 def run(args) -> int:
+    for folder in (args.out, *([Path("docs"), Path("docs/img")] if args.docs else [])):
+        output_folder(folder, create=False)  # checked before the run, not after minutes of it
     if args.gpu_report:
         return gpu_report.run(config_from_args(args), args)
     if args.from_json:

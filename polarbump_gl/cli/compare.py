@@ -15,7 +15,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from polarbump_gl.cli.options import add_scene_args
-from polarbump_gl.cli.outputs import guard_inputs
+from polarbump_gl.cli.outputs import guard_inputs, output_folder
 from polarbump_gl.cli.scene_args import make_renderer, scene_from_args
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import save_json
@@ -58,6 +58,7 @@ def _row(name: str, kind: str, st: dict) -> str:
 def run(args) -> int:
     methods = parse_methods(args.method)
     scene = scene_from_args(args)
+    output_folder(args.output, create=False)
     guard_inputs([args.output / "compare.json"], [args.mesh, args.normal_map])
     renderer = make_renderer(args)
     if not reference.visibility_buffer(renderer, scene, args.size)[0].any():
@@ -78,7 +79,7 @@ def run(args) -> int:
     for name, r in results.items():
         for kind in ("implementation", "method"):
             print(_row(name, kind, r[kind]))
-    args.output.mkdir(parents=True, exist_ok=True)
+    output_folder(args.output)
     for (name, kind), (gl, ref) in frames.items():
         against = name if kind == "implementation" else "tbn"
         path = write_heatmap(

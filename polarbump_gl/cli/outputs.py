@@ -8,6 +8,11 @@
   _METHOD goes before the suffix. Missing folders on the way are created.
 Anything else (a file standing where a folder of the path should be, a name too long for the
 file system, an input file) is a one-line error before anything is rendered.
+
+Every subcommand's output folder (bench --out, compare -o, batch --out, preview --shots,
+validate --images) goes through the same rule, formats/files.py `output_folder` (in the core,
+so that lab/ can use it too); tests/test_inputs_outputs.py runs each against a file standing
+where its folder should be.
 """
 
 from __future__ import annotations
@@ -16,7 +21,9 @@ import os
 from pathlib import Path
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.files import check_name, is_input, resolved
+from polarbump_gl.formats.files import check_name, file_in_the_way, is_input, output_folder, resolved
+
+__all__ = ["guard_inputs", "is_folder", "output_folder", "output_path"]
 
 
 def is_folder(base: Path) -> bool:
@@ -42,8 +49,6 @@ def guard_inputs(outputs: list[Path], inputs: list[Path]) -> None:
             raise InputError(out, "refusing to overwrite an input file")
         if os.path.isdir(out):
             raise InputError(out, "is a folder; give a file name")
-        for parent in out.parents:
-            if os.path.lexists(parent):
-                if not os.path.isdir(parent):
-                    raise InputError(out, f"cannot write: {parent} is a file, not a folder")
-                break
+        blocker = file_in_the_way(out.parent)
+        if blocker is not None:
+            raise InputError(out, f"cannot write: {blocker} is a file, not a folder")

@@ -12,6 +12,7 @@ import argparse
 from pathlib import Path
 
 from polarbump_gl.cli.options import size
+from polarbump_gl.cli.outputs import output_folder
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.lab.validation import measure, table, write_images
 from polarbump_gl.methods.registry import parse_methods
@@ -24,6 +25,8 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.images:
+        output_folder(args.images, create=False)
     renderer = Renderer()
     methods = parse_methods(args.method)
     print(table(measure(renderer, methods, args.size)))

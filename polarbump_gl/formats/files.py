@@ -138,6 +138,34 @@ def _no_constant(name: str):
     raise ValueError(f"{name} is not a JSON number")
 
 
+def file_in_the_way(path) -> Path | None:
+    """The nearest existing part of `path` (itself or a folder above it) when it is not a folder:
+    what makes a folder there impossible to use or create. None when nothing is in the way."""
+    for part in (Path(path), *Path(path).parents):
+        if os.path.lexists(part):
+            return None if os.path.isdir(part) else part
+    return None
+
+
+def output_folder(path, create: bool = True) -> Path:
+    """The one rule for every folder outputs go into (bench --out, compare -o, batch --out,
+    preview --shots, validate --images, a folder -o): a name the OS allows, no file standing at
+    it or at a folder above it, created when missing. Anything else is a one-line InputError,
+    raised before anything is rendered (with create=False, to check before the work starts)."""
+    p = check_name(path)
+    blocker = file_in_the_way(p)
+    if blocker == p:
+        raise InputError(p, "is a file, not a folder; give a folder for the outputs")
+    if blocker is not None:
+        raise InputError(p, f"cannot write: {blocker} is a file, not a folder")
+    if create:
+        try:
+            p.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise InputError(p, f"cannot create the folder ({err.strerror or err})") from None
+    return p
+
+
 def write_atomic(path, write: Callable[[Path], None]) -> Path:
     """write(tmp) fills a temporary file next to `path`, which then replaces `path`.
 

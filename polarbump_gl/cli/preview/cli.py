@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.cli import options
-from polarbump_gl.cli.outputs import guard_inputs
+from polarbump_gl.cli.outputs import guard_inputs, output_folder
 from polarbump_gl.cli.preview.script import load_script
 from polarbump_gl.cli.preview.window import Preview, open_window
 from polarbump_gl.cli.scene_args import scene_from_args
@@ -48,6 +48,7 @@ def run(args) -> int:
     if args.frames is not None and args.frames < 1:
         raise InputError("--frames", "must be at least 1")
     events = load_script(args.script, args.frames) if args.script else []
+    output_folder(args.shots, create=False)  # where S and scripted screenshots go
     if args.screenshot:
         guard_inputs([args.screenshot], [args.mesh, args.normal_map])
     scene = scene_from_args(args)

@@ -18,6 +18,7 @@ from __future__ import annotations
 import json
 import time
 
+from polarbump_gl.formats.files import output_folder
 from polarbump_gl.gl import egl_devices
 from polarbump_gl.gl.context import create_context, describe
 from polarbump_gl.gl.renderer import Renderer
@@ -114,7 +115,7 @@ def _gpu_md(result: dict, out):
 
 def _write_partial(result: dict, out) -> None:
     """bench.json and gpu.md from the timer queries alone (no errors yet, so no 'within one level')."""
-    out.mkdir(parents=True, exist_ok=True)
+    output_folder(out)
     (out / "bench.json").write_text(json.dumps(result, indent=1) + "\n")
     _gpu_md(result, out)
 

@@ -11,7 +11,7 @@ import shutil
 import time
 from pathlib import Path
 
-from polarbump_gl.formats.files import write_atomic
+from polarbump_gl.formats.files import output_folder, write_atomic
 from polarbump_gl.lab.bench import frontier, gpu_tables
 from polarbump_gl.lab.bench import tables as bench
 from polarbump_gl.lab.bench.conclusions import conclusions
@@ -20,7 +20,7 @@ from polarbump_gl.lab.bench.sections import GPU_SECTION, machine_line, peer_sect
 
 def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -> list[Path]:
     """Write doc and its pictures (from out_dir, where bench.write_outputs put them)."""
-    img_dir.mkdir(parents=True, exist_ok=True)
+    output_folder(img_dir)
     written = []
     src_dir = out_dir
     scatter = img_dir / "bench_scatter.png"
@@ -114,7 +114,7 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         GPU_SECTION,
         "",
     ]
-    doc.parent.mkdir(parents=True, exist_ok=True)
+    output_folder(doc.parent)
     write_atomic(doc, lambda tmp: tmp.write_text("\n".join(parts)))
     written.insert(0, doc)
     return written

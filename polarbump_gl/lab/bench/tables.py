@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl.formats.files import write_atomic
+from polarbump_gl.formats.files import output_folder, write_atomic
 from polarbump_gl.formats.image import save_png
 from polarbump_gl.lab.bench import nir
 from polarbump_gl.lab.bench.run import LEVEL, to_json
@@ -300,7 +300,7 @@ def plot(result: dict, path: Path) -> bool:
 
 
 def write_outputs(result: dict, out: Path) -> dict[str, Path | None]:
-    out.mkdir(parents=True, exist_ok=True)
+    output_folder(out)
     paths = {"json": out / "bench.json", "csv": out / "bench.csv", "md": out / "bench.md", "png": out / "bench.png"}
     # atomic, and never over a file this run read (a --from-json result in the same folder)
     write_atomic(paths["json"], lambda tmp: tmp.write_text(json.dumps(to_json(result), indent=1) + "\n"))
