@@ -16,6 +16,7 @@ import numpy as np
 
 from polarbump_gl.gl import shaders
 from polarbump_gl.gl.context import create_context
+from polarbump_gl.gl.limits import Limits
 from polarbump_gl.methods import attributes
 from polarbump_gl.methods.registry import Method, TextureInput, get_method
 from polarbump_gl.progress import Stage
@@ -173,6 +174,8 @@ class Renderer:
         """(H, W, C) float32, row 0 = top of the image; GL's row 0 is v = 0, the bottom."""
 
         def make():
+            h, w = array.shape[:2]
+            self.limits().check_texture(w, h, array.shape[2], f"a {w}x{h} map")  # before allocating
             with Stage(f"uploading a {array.shape[1]}x{array.shape[0]} map"):
                 tex = upload_texture(self.ctx, array, repeat)
                 tex.build_mipmaps()  # on the GL side: faster than NumPy once its blit is compiled
@@ -197,9 +200,16 @@ class Renderer:
 
         return self.cached(mesh, ("vao", id(prog)), make)
 
+    def limits(self) -> Limits:
+        """The context's own limits (gl/limits.py), read once."""
+        if getattr(self, "_limits", None) is None:
+            self._limits = Limits(self.ctx)
+        return self._limits
+
     def target(self, size: tuple[int, int], attachments: int) -> moderngl.Framebuffer:
         key = (size, attachments)
         if key not in self._targets:
+            self.limits().check_target(size)  # what the context says it holds, before allocating
             colors = [self.ctx.texture(size, 4, dtype="f4") for _ in range(attachments)]
             depth = self.ctx.depth_renderbuffer(size)
             self._targets[key] = self.ctx.framebuffer(color_attachments=colors, depth_attachment=depth)
