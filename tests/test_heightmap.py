@@ -6,6 +6,7 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.errors import InputError
+from polarbump_gl.formats import heightmap
 from polarbump_gl.formats.heightmap import encode_normal_map, height_to_normal, load_height, save_normal_map
 from polarbump_gl.formats.png16 import read_png16
 
@@ -37,8 +38,12 @@ def test_matches_analytic_gradient():
     assert np.abs(n - normal_from(dx, dy)).max() <= tol
     # With the known sin(k)/k factor the match is exact up to float64 rounding (~1e-15).
     exact = normal_from(dx * np.sin(KX) / KX, dy * np.sin(KY) / KY)
-    np.testing.assert_allclose(n, exact, atol=1e-12)
-    np.testing.assert_allclose(np.linalg.norm(n, axis=-1), 1, atol=1e-12)  # float64 rounding
+    # The result is float32: rounding each component (|c| <= 1) to it errs by at most 2^-25, so
+    # 2^-24 covers that and the float64 arithmetic before it (~1e-15).
+    assert n.dtype == np.float32
+    np.testing.assert_allclose(n, exact, rtol=0, atol=2**-24)
+    # |n| of float32 components: sqrt(3) * 2^-25 at most, 1e-7 with a margin for the float32 sum
+    np.testing.assert_allclose(np.linalg.norm(n.astype(np.float64), axis=-1), 1, atol=1e-7)
 
 
 def test_orientation():
@@ -80,7 +85,7 @@ def test_16bit_round_trip_exact(tmp_path):
     p = tmp_path / "n16.png"
     save_normal_map(n, p, bits=16)
     q = read_png16(p)
-    expected = np.rint((n + 1) / 2 * 65535).astype(np.uint16)
+    expected = np.rint((n.astype(np.float64) + 1) / 2 * 65535).astype(np.uint16)  # the writer's float64
     assert q.dtype == np.uint16 and q.shape == (H, W, 3)
     np.testing.assert_array_equal(q, expected)
     # Decoding back loses at most half a step of 2/65535.
@@ -95,7 +100,7 @@ def test_8bit_encode(tmp_path):
     n = height_to_normal(wave()[0], S)
     im = encode_normal_map(n)
     assert im.mode == "RGB" and im.size == (W, H)
-    np.testing.assert_array_equal(np.asarray(im), np.rint((n + 1) / 2 * 255).astype(np.uint8))
+    np.testing.assert_array_equal(np.asarray(im), np.rint((n.astype(np.float64) + 1) / 2 * 255).astype(np.uint8))
     save_normal_map(n, tmp_path / "n8.png", bits=8)
     np.testing.assert_array_equal(np.asarray(Image.open(tmp_path / "n8.png")), np.asarray(im))
     with pytest.raises(InputError, match="save_normal_map"):
@@ -175,3 +180,29 @@ def test_load_height_errors(tmp_path):
     (tmp_path / "bad.png").write_bytes(b"definitely not an image")
     with pytest.raises(InputError, match="cannot decode"):
         load_height(tmp_path / "bad.png")
+
+
+def _whole_image_float64(h, strength, y_up=True):
+    """height_to_normal as it was before issue 20: whole-image float64 (kept here as the reference)."""
+    dx = (np.roll(h, -1, axis=1) - np.roll(h, 1, axis=1)) / 2.0
+    dy = (np.roll(h, 1, axis=0) - np.roll(h, -1, axis=0)) / 2.0
+    n = np.stack([-strength * dx, -strength * dy, np.ones_like(h)], axis=-1)
+    n /= np.abs(n).max(axis=-1, keepdims=True)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    if not y_up:
+        n[..., 1] *= -1.0
+    return n
+
+
+@pytest.mark.parametrize("band_texels", [1, 64, 100, 1 << 18])  # one row, several, a ragged last band, one band
+@pytest.mark.parametrize("strength, y_up", [(S, True), (10.0, False), (1e12, True)])
+def test_bands_equal_the_whole_image_float64(monkeypatch, band_texels, strength, y_up):
+    """The banded float32 form against the old whole-image float64 one: each band runs the same
+    float64 operations on the same rows, so the only difference is the final rounding to float32,
+    at most 2^-25 for components <= 1 (2^-24 allows a last-bit difference of the float64 steps)."""
+    monkeypatch.setattr(heightmap, "_BAND_TEXELS", band_texels)
+    rng = np.random.default_rng(7)
+    for h in (wave()[0], rng.random((37, 23)), rng.random((1, 5)), np.zeros((3, 1))):
+        new, old = height_to_normal(h, strength, y_up), _whole_image_float64(h, strength, y_up)
+        assert new.dtype == np.float32 and new.shape == old.shape
+        np.testing.assert_allclose(new, old, rtol=0, atol=2**-24)

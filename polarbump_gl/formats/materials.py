@@ -76,9 +76,7 @@ def _decode_bump(src: MaterialSource, owner: str, strength: float, normal_y: str
     texels = load_image(src.height_map)  # read once: sniffed, then used as whichever it is
     if bump_kind(texels, src, owner, kind or src.bump_kind) == "normal":
         return decode_normal_map(texels, src.height_map, src.bump_multiplier, normal_y == "up")
-    return height_to_normal(height_from_texels(texels, src.height_map), strength * src.bump_multiplier).astype(
-        np.float32
-    )
+    return height_to_normal(height_from_texels(texels, src.height_map), strength * src.bump_multiplier)  # float32
 
 
 def material_from(
@@ -139,5 +137,5 @@ def override_normal_map(
         return decode_normal_map(load_image(normal_map), normal_map, normal_scale, normal_y == "up")
     if height_map is not None:
         strength = DEFAULT_STRENGTH if bump_strength is None else bump_strength
-        return height_to_normal(load_height(height_map), strength).astype(np.float32)
+        return height_to_normal(load_height(height_map), strength)  # float32
     return None

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, UnidentifiedImageError
 
+from polarbump_gl import budget
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import read_input
 from polarbump_gl.formats.png16 import png_header, read_png16, read_png_fast
@@ -43,6 +44,18 @@ def image_to_array(img: Image.Image, source) -> np.ndarray:
     return a[:, :, None] if a.ndim == 2 else a
 
 
+_PNG_CHANNELS = {0: 1, 2: 3, 3: 4, 4: 2, 6: 4}  # by colour type; a palette counted as RGBA (at most)
+
+
+def check_decode_memory(w: int, h: int, channels: int, sample_bytes: int, source) -> None:
+    """The memory budget (budget.py) of decoding: the float64 result, 8 bytes a sample, plus the
+    decoder's own copies of the samples (measured at most 2 of them: tests/test_memory_budget.py)."""
+    bits = 8 * sample_bytes
+    budget.check(
+        f"decoding a {w}x{h} {bits}-bit {channels}-channel image", w * h * channels * (8 + 3 * sample_bytes), source
+    )
+
+
 def check_image_size(w: int, h: int, source) -> None:
     if w < 1 or h < 1:
         raise InputError(source, f"image is {w}x{h}: it holds no pixels")
@@ -62,6 +75,8 @@ def open_image(raw: bytes, source) -> Image.Image:
     try:
         img = Image.open(io.BytesIO(raw))
         check_image_size(*img.size, source)
+        wide = {"I": 4, "F": 4}.get(img.mode, 2 if img.mode.startswith("I;16") else 1)
+        check_decode_memory(*img.size, len(img.getbands()), wide, source)
         img.load()
         return img
     except InputError:
@@ -91,6 +106,7 @@ def image_bytes_to_array(raw: bytes, source) -> np.ndarray:
         head = png_header(raw)  # any PNG: its size is checked before a decoder allocates
         if head is not None:
             check_image_size(head[0], head[1], source)
+            check_decode_memory(head[0], head[1], _PNG_CHANNELS.get(head[3], 4), 2 if head[2] == 16 else 1, source)
             px = read_png_fast(raw)
             if px is None:
                 px = read_png16(raw)  # None unless a 16-bit PNG, which Pillow would truncate

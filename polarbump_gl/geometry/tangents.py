@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from polarbump_gl import budget
 from polarbump_gl.geometry.rows import row_groups
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.mesh import Mesh, scatter_add
@@ -62,10 +63,17 @@ def face_tangent_dirs(positions, uvs, indices, p=None):
 FACES_PER_STEP = 1 << 16  # faces per accumulation step: the (F, 3, 3) temporaries stay small
 
 
+def tangent_bytes(vertices: int, faces: int) -> int:
+    """compute_tangents' peak: per vertex the weld keys, groups and accumulators (measured 144 B
+    at 1M vertices), per face of one step its (F, 3, 3) temporaries (measured 270 B): upper bounds."""
+    return 200 * vertices + 320 * min(faces, FACES_PER_STEP)
+
+
 def compute_tangents(mesh: Mesh) -> np.ndarray:
     """(V, 4) float64 tangents: xyz unit and orthogonal to the vertex normal, w = +-1.
     Faces are accumulated FACES_PER_STEP at a time (linear time, bounded temporaries)."""
     pos, nrm = mesh.positions, mesh.normals
+    budget.check(f"tangents for {len(pos)} vertices", tangent_bytes(len(pos), len(mesh.indices)), mesh.name)
     group = weld_groups(mesh, uv_orientation(mesh))
     count = int(group.max()) + 1
     acc_t, acc_b = np.zeros((count, 3)), np.zeros((count, 3))

@@ -14,6 +14,7 @@ from pathlib import Path
 import moderngl
 import numpy as np
 
+from polarbump_gl import budget
 from polarbump_gl.gl import shaders
 from polarbump_gl.gl.context import create_context
 from polarbump_gl.gl.limits import Limits
@@ -176,6 +177,9 @@ class Renderer:
         def make():
             h, w = array.shape[:2]
             self.limits().check_texture(w, h, array.shape[2], f"a {w}x{h} map")  # before allocating
+            # the texture and its mipmaps (a third more), in host memory on llvmpipe, and one upload band
+            texels = w * h * array.shape[2]
+            budget.check(f"uploading a {w}x{h} map with mipmaps", texels * 4 * 4 / 3 + _UPLOAD_TEXELS * 16, "texture")
             with Stage(f"uploading a {array.shape[1]}x{array.shape[0]} map"):
                 tex = upload_texture(self.ctx, array, repeat)
                 tex.build_mipmaps()  # on the GL side: faster than NumPy once its blit is compiled
