@@ -111,13 +111,15 @@ def _install():
 def run_case(case: dict, root: Path) -> tuple[int | None, str, str, BaseException | None]:
     from polarbump_gl.cli.main import main as cli_main
 
-    prefix = ["heightmap"] if case.get("program") == "heightmap" else []
+    prefix = ["heightmap"] if case.get("program") == "heightmap" else []  # the others name their command
     out, err = io.StringIO(), io.StringIO()
     old_cwd = os.getcwd()
     old = signal.signal(signal.SIGALRM, _on_alarm)
     signal.setitimer(signal.ITIMER_REAL, HANG_SECONDS)
     code, exc = None, None
+    saved_env = {k: os.environ.get(k) for k in case.get("env", {})}  # e.g. POLARBUMP_MEMORY_BUDGET
     try:
+        os.environ.update(case.get("env", {}))
         os.chdir(root)
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             try:
@@ -130,6 +132,8 @@ def run_case(case: dict, root: Path) -> tuple[int | None, str, str, BaseExceptio
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, old)
         os.chdir(old_cwd)
+        for k, v in saved_env.items():
+            os.environ.pop(k, None) if v is None else os.environ.__setitem__(k, v)
     return code, out.getvalue(), err.getvalue(), exc
 
 

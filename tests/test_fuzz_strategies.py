@@ -404,5 +404,9 @@ ALL = {
     "options": option_cases(),
     "batch": batch_cases(),
 }
+# issue 20's kinds (GL limits, memory budget, output folders and JSON schemas), kept in their own module
+from tests.test_fuzz_limits import KINDS as LIMIT_KINDS  # noqa: E402 - registered after the base kinds
+
+ALL.update(LIMIT_KINDS)
 # In the long run only, a few cases each (a 40,000-vertex mesh takes seconds to load)
 LARGE = {"large": large_cases()}

@@ -53,3 +53,11 @@ def test_a_map_over_the_texture_limit_is_refused_before_its_upload(renderer, mon
     scene = scene.with_(material=dataclasses.replace(scene.material, normal_map=big))
     with pytest.raises(InputError, match=r"^a 40x24 map: 40x24 is over this GL context's GL_MAX_TEXTURE_SIZE \(32\)$"):
         renderer.render(scene, "tbn", (16, 16))
+
+
+def test_validate_at_a_size_too_small_for_its_quads_is_one_line(capsys):
+    """Found by the fuzz of output folders: a zero-size reduction traceback."""
+    code, _, err = run(capsys, "validate", "--method", "tbn", "--size", "32x24")
+    assert code == 2 and err.strip() == (
+        "render.py validate: error: --size: 32x24 leaves no interior pixel on the rot0 quad or dome; use a larger size"
+    )

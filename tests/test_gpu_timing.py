@@ -377,3 +377,17 @@ def test_the_device_call_the_script_and_the_budgets_agree():
     assert 'carry=[".gl", ".whl"]' in gpu_tables.DEVICE_CALL
     ignored = (ROOT / ".gitignore").read_text().split()
     assert "/.gl/" in ignored and "/.whl/" in ignored  # carried, never committed
+
+
+def test_every_key_the_gpu_section_reads_is_declared():
+    """The committed GPU result's schema holds every key gpu_tables.section reads (read through
+    the recorder of tests/test_bench.py)."""
+    from polarbump_gl.formats.schema import declares, validate
+    from polarbump_gl.lab.bench.result_schema import GPU_RESULT
+    from tests.test_bench import _seen
+
+    log: set = set()
+    result = validate(_gpu_result(), GPU_RESULT, "bench_gpu.json")
+    gpu_tables.section(_seen(result, (), log), None)
+    assert ("gpu", "runs", "1920x1080", "s", "results", "fetch", "cpu_bound") in log  # the recorder saw the tables
+    assert sorted(p for p in log if not declares(GPU_RESULT, p)) == []

@@ -214,6 +214,10 @@ class Renderer:
         key = (size, attachments)
         if key not in self._targets:
             self.limits().check_target(size)  # what the context says it holds, before allocating
+            # float RGBA attachments and depth (host memory on llvmpipe), the read-back bytes and
+            # their float32 array, and the Frame's colour and mask
+            frame_bytes = size[0] * size[1] * (16 * attachments + 4 + 32 + 13)
+            budget.check(f"a {size[0]}x{size[1]} frame", frame_bytes, f"frame size {size[0]}x{size[1]}")
             colors = [self.ctx.texture(size, 4, dtype="f4") for _ in range(attachments)]
             depth = self.ctx.depth_renderbuffer(size)
             self._targets[key] = self.ctx.framebuffer(color_attachments=colors, depth_attachment=depth)

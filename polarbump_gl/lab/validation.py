@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.builtin import primitives as assets
+from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import save_png, to_srgb8
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import METHODS
@@ -79,6 +80,11 @@ def measure(renderer, methods=None, size=(640, 170), interior: float = INTERIOR)
         for k, variant in enumerate(layout.variants):
             q = inside & (cell == k) & (kind == 0)
             d = inside & (cell == k) & (kind == 1)
+            if not (q.any() and d.any()):
+                raise InputError(
+                    "--size",
+                    f"{size[0]}x{size[1]} leaves no interior pixel on the {variant} quad or dome; use a larger size",
+                )
             out.append(
                 Figures(
                     m.name,

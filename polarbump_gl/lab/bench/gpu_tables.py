@@ -11,8 +11,9 @@ from __future__ import annotations
 from pathlib import Path
 
 from polarbump_gl.formats.files import parse_json, read_input
+from polarbump_gl.formats.schema import validate
 from polarbump_gl.lab.bench.analysis import LEVEL
-from polarbump_gl.lab.bench.result_schema import check_result
+from polarbump_gl.lab.bench.result_schema import GPU_RESULT
 from polarbump_gl.lab.bench.tables import _f
 from polarbump_gl.lab.timing import CPU_BOUND
 
@@ -154,7 +155,7 @@ def load(path: Path = GPU_JSON) -> dict | None:
     """The committed GPU result, checked like any bench result; None when there is none."""
     if not Path(path).is_file():
         return None
-    return check_result(parse_json(read_input(path, "bench result"), path, "bench result"), path)
+    return validate(parse_json(read_input(path, "bench result"), path, "bench result"), GPU_RESULT, path)
 
 
 def section(result: dict | None, committed: Path | None = GPU_JSON) -> str:

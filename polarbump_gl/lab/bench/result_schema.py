@@ -11,7 +11,7 @@ The "analysis" block is not declared: --from-json recomputes it (analysis.analys
 from __future__ import annotations
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.schema import ANY, BOOL, NUM, STR, Int, ListOf, MapOf, Maybe, Num, Obj, validate
+from polarbump_gl.formats.schema import ANY, BOOL, NULL, NUM, STR, Int, ListOf, MapOf, Maybe, Num, Obj, OneOf, validate
 
 _COUNT = Int(0)
 _MS = Num(0)
@@ -125,6 +125,27 @@ RESULT = Obj(
         "opcost?": COSTS,
         "opcost_latency?": COSTS,
         "gpu?": Maybe(GPU),
+    }
+)
+
+
+# The committed GPU result (docs/data/bench_gpu.json) as gpu_tables.section reads it: its own
+# timer-query figures, the machine line's keys (all optional there) and the errors beside them.
+GPU_RESULT = Obj(
+    {
+        "meta": Obj(
+            {
+                "machine": Obj(
+                    {
+                        k: OneOf(STR, NUM, BOOL, NULL)
+                        for k in (*(f"{k}?" for k in MACHINE.required), *(f"{k}?" for k in MACHINE.optional))
+                    }
+                ),
+                "config": Obj({"size": ListOf(Int(1), 2)}),
+            }
+        ),
+        "scenes": MapOf(Obj({"results": MapOf(Obj({"method": Obj({"p99": NUM}), "time": Obj({"median_ms": _MS})}))})),
+        "gpu": GPU,
     }
 )
 
