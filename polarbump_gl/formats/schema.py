@@ -31,6 +31,10 @@ def _show(value) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
 
 
+def _num(x: float) -> str:
+    return str(int(x)) if float(x).is_integer() and abs(x) < 1e16 else f"{x:g}"
+
+
 def _where(path: tuple) -> str:
     out = ""
     for part in path:
@@ -76,7 +80,7 @@ class Num(Spec):
     def __init__(self, lo: float = -math.inf, hi: float = math.inf):
         self.lo, self.hi = lo, hi
         kind = "a whole number" if self.integer else "a number"
-        bounds = [f">= {lo:g}"] * (lo > -math.inf) + [f"<= {hi:g}"] * (hi < math.inf)
+        bounds = [f">= {_num(lo)}"] * (lo > -math.inf) + [f"<= {_num(hi)}"] * (hi < math.inf)
         self.what = f"{kind} {' and '.join(bounds)}".strip()
 
     def check(self, value, path):
