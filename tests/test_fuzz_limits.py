@@ -64,9 +64,17 @@ def gl_limit_cases(draw) -> dict:
     """--size over a limit, in every command that renders, and maps at the texture limit's edge."""
     files = dict(plane_files())
     side = draw(st.sampled_from([(16384, 1), (16385, 1), (1, 16385), (8, 8), (16384, 2)]))
+    if draw(st.booleans()):  # a map at the texture limit's edge, either side of it
+        side = draw(st.sampled_from([(st.integers(16000, 16400), 1), (1, st.integers(16000, 16400))]))
+        side = tuple(draw(s) if not isinstance(s, int) else s for s in side)
     files["n.png"] = ramp_png(*side, 8, 3)
     files["m.mtl"] = b"newmtl mat\nKd 0.8 0.8 0.8\n" + draw(st.sampled_from([b"norm n.png\n", b"map_Bump n.png\n"]))
     size = draw(st.sampled_from(OVER_SIZES + ["64x48"]))
+    if draw(st.booleans()):  # 2 GiB and more as float RGBA, within 16384 a side: over llvmpipe's byte limit
+        a, b = 16384, draw(st.integers(8192, 16384))
+        size = f"{a}x{b}" if draw(st.booleans()) else f"{b}x{a}"
+    elif draw(st.integers(0, 3)) == 0:  # small frames that render
+        size = f"{draw(st.integers(1, 96))}x{draw(st.integers(1, 96))}"
     where = draw(st.sampled_from(["render", "render", "compare", "batch", "mesh"]))
     if where == "compare":
         return {"files": files, "argv": ["compare", "--method", "tbn", "--size", size, "-o", "cmp"]}

@@ -357,6 +357,8 @@ def test_missing_extra_is_one_line_and_exit_2(tmp_path):
         ([{"frame": 0, "key": {"k": 1}}], "s.json: [0].key: expected one of 0, 1, 2"),
         ([{"frame": {"a": 1}, "key": "2"}], "s.json: [0].frame: expected a whole number >= 0, got {'a': 1}"),
         ([{"t": 0, "scroll": [1]}], "s.json: [0].scroll: expected a number >= -1000 and <= 1000, got [1]"),
+        # found by the fuzz: a size past the option's limit was an ArgumentTypeError traceback
+        ([{"t": 0, "resize": [2**64, 48]}], "s.json: [0].resize[0]: expected a whole number >= 1 and <= 16384"),
         ({"frame": 0}, "JSON list"),
     ],
 )

@@ -52,7 +52,7 @@ EVENT = Obj(
         "key?": Enum(tuple(KEY_NAMES)),
         "drag?": _PAIR,
         "scroll?": Num(-1e3, 1e3),
-        "resize?": ListOf(Int(1), 2),  # options.size holds the upper limit
+        "resize?": ListOf(Int(1, options.MAX_SIZE), 2),
         "screenshot?": Str(nonempty=True),
     },
     extra=False,
