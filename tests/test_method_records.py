@@ -13,7 +13,7 @@ import pytest
 
 from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.gl import shaders
-from polarbump_gl.gl.renderer import method_defines, vertex_layout
+from polarbump_gl.gl.variant import method_defines, vertex_layout
 from polarbump_gl.methods.attributes import ATTRIBUTES
 from polarbump_gl.methods.registry import METHODS, Kernels, Method
 from polarbump_gl.scene.material import Material

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from polarbump_gl.gl.renderer import bytes_per_vertex
+from polarbump_gl.gl.variant import bytes_per_vertex
 from polarbump_gl.lab import validation
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.metrics import TOLERANCE

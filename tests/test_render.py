@@ -6,7 +6,7 @@ import pytest
 
 from polarbump_gl.builtin import scenes
 from polarbump_gl.formats.image import to_srgb8
-from polarbump_gl.gl.renderer import bytes_per_vertex, method_defines, vertex_layout
+from polarbump_gl.gl.variant import bytes_per_vertex, method_defines, vertex_layout
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.scene import Scene

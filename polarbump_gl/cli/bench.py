@@ -25,11 +25,13 @@ import sys
 from pathlib import Path
 
 from polarbump_gl.cli.options import size
+from polarbump_gl.cli.outputs import output_folder
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import parse_json, read_input
 from polarbump_gl.gl.context import create_context
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.lab.bench import gpu_report, report
+from polarbump_gl.lab.bench.result_schema import check_result
 from polarbump_gl.lab.bench.run import (
     FULL_SCENES,
     Config,
@@ -147,11 +149,14 @@ def run(args) -> int:
         raise InputError("--budget-s", "applies only with --gpu-report (the timer-query run)")
     if args.budget_s is None:
         args.budget_s = gpu_report.BUDGET_S
+    for folder in (args.out, *([Path("docs"), Path("docs/img")] if args.docs else [])):
+        output_folder(folder, create=False)  # checked before the run, not after minutes of it
     if args.gpu_report:
         return gpu_report.run(config_from_args(args), args)
     if args.from_json:
         # read as an input, so no output of this run may replace it (--out its own folder)
         result = parse_json(read_input(args.from_json, "bench result"), args.from_json, "bench result")
+        check_result(result, args.from_json)  # every key any table, summary or --docs reads
         try:  # derived figures follow the current analysis code; the tables are made once to check the file
             result["analysis"] = analyse(result)
             markdown_tables(result), summary(result)

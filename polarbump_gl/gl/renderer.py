@@ -16,14 +16,22 @@ from typing import Any, TypeVar
 import moderngl
 import numpy as np
 
+from polarbump_gl import budget
 from polarbump_gl.gl import shaders
 from polarbump_gl.gl.context import create_context
+from polarbump_gl.gl.limits import Limits
 from polarbump_gl.gl.mipmaps import build_float_mipmaps, build_srgb_mipmaps, srgb_texture
-from polarbump_gl.methods import attributes
+from polarbump_gl.gl.variant import (
+    interleaved,
+    material_runs,
+    material_uniforms,
+    method_defines,
+    reads_base_uv,
+    reads_uv,
+    vertex_layout,
+)
 from polarbump_gl.methods.registry import Method, TextureInput, get_method
 from polarbump_gl.progress import Stage
-from polarbump_gl.scene.material import Material
-from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.scene import Scene
 
 T = TypeVar("T")
@@ -54,81 +62,6 @@ class Frame:
         return out
 
 
-def _reads_base_map(material: Material | None) -> bool:
-    return material is not None and (material.base_color_map is not None or "ALPHA_MAP" in alpha_defines(material))
-
-
-def reads_base_uv(material: Material | None, mesh: Mesh | None) -> bool:
-    """The base colour (or MASK's alpha) reads the mesh's base_uvs (BASE_UV), not its uv."""
-    return mesh is not None and mesh.base_uvs is not None and _reads_base_map(material)
-
-
-def reads_uv(method: Method, material: Material | None = None, mesh: Mesh | None = None) -> bool:
-    return method.uses_normal_map or (_reads_base_map(material) and not reads_base_uv(material, mesh))
-
-
-def alpha_defines(material: Material | None) -> tuple[str, ...]:
-    """glTF alphaMode MASK's flags (chunks/alpha_mask_pars.glsl), for scene.frag and visibility.frag."""
-    if material is None or material.alpha_cutoff is None:
-        return ()
-    return ("ALPHA_MASK", "ALPHA_MAP") if material.alpha_map is not None else ("ALPHA_MASK",)
-
-
-def material_uniforms(material: Material, filter: str = "bilinear") -> dict[str, Any]:
-    """The alpha test's values (chunks/alpha_mask_pars.glsl)."""
-    values: dict[str, Any] = {}
-    if material.alpha_cutoff is not None:
-        values["u_alpha"], values["u_alpha_cutoff"] = material.alpha, material.alpha_cutoff
-        if material.alpha_map is not None:
-            values["u_alpha_map"] = TextureInput(material.alpha_map, filter)
-    return values
-
-
-def vertex_layout(
-    method: Method, material: Material | None = None, mesh: Mesh | None = None
-) -> tuple[str, tuple[str, ...]]:
-    """The buffer format and attribute names a method's program reads: nothing more."""
-    fmt, names = attributes.layout(method.attributes, reads_uv(method, material, mesh))
-    if reads_base_uv(material, mesh):
-        return f"{fmt} 2f", (*names, "in_uv_base")
-    return fmt, names
-
-
-def method_defines(
-    method: Method, material: Material, write_light_t: bool = False, scene: Scene | None = None
-) -> tuple[str, ...]:
-    """The #define flags of the variant that draws `method` with `material` (on `scene`'s mesh,
-    for a method with per-mesh flags; without a scene, its default variant)."""
-    defines = list(method.defines)
-    if scene is not None and method.scene_flags is not None:
-        defines += method.scene_flags(scene)
-    if not method.uses_normal_map:
-        defines.append("NO_NORMAL_MAP")
-    if material.base_color_map is not None:
-        defines.append("HAS_BASE_MAP")
-    defines += alpha_defines(material)
-    if scene is not None and reads_base_uv(material, scene.mesh):
-        defines.append("BASE_UV")
-    if getattr(material, "double_sided", False):
-        defines.append("DOUBLE_SIDED")
-    if write_light_t:
-        defines.append("WRITE_TANGENT_LIGHT")
-    return tuple(defines)
-
-
-def material_runs(scene: Scene) -> list[tuple[Material, int, int]]:
-    """(material, first face, face count) for each run of faces sharing a material."""
-    fm, n = scene.mesh.face_materials, len(scene.mesh.indices)
-    mats = scene.materials
-    if fm is None or len(mats) == 1:
-        return [(scene.material, 0, n)]
-    if fm.max() >= len(mats):
-        raise ValueError(f"mesh {scene.mesh.name} uses material {fm.max()}, scene has {len(mats)}")
-    starts = np.flatnonzero(np.r_[True, fm[1:] != fm[:-1]])
-    ends = np.r_[starts[1:], n]
-    return [(mats[fm[a]], int(a), int(b - a)) for a, b in zip(starts, ends)]
-
-
 def upload_texture(ctx: moderngl.Context, array: np.ndarray, repeat: bool = True) -> moderngl.Texture:
     """(H, W, C) float32, row 0 = top, as a float texture without mipmaps (GL's row 0 is the
     bottom): written in bands, so no flipped copy of the whole map is made."""
@@ -140,27 +73,6 @@ def upload_texture(ctx: moderngl.Context, array: np.ndarray, repeat: bool = True
         tex.write(np.ascontiguousarray(rows[::-1], dtype=np.float32), viewport=(0, h - top - len(rows), w, len(rows)))
     tex.repeat_x = tex.repeat_y = repeat
     return tex
-
-
-def interleaved(mesh: Mesh, names: tuple[str, ...], with_uv: bool = True, with_base_uv: bool = False) -> np.ndarray:
-    """(V, k) float32: position, normal, uv (when read), the attributes `names` and (with_base_uv)
-    the mesh's base_uvs last (vertex_layout's in_uv_base), per vertex in attributes.layout's order,
-    filled column block by column block into one float32 array (no float64 hstack of every column
-    first: half the peak memory)."""
-    cols = [mesh.positions, mesh.normals] + ([mesh.uvs] if with_uv else [])
-    cols += [attributes.ATTRIBUTES[n].compute(mesh) for n in names]
-    cols += [mesh.base_uvs] if with_base_uv and mesh.base_uvs is not None else []
-    out = np.empty((len(mesh.positions), sum(c.shape[1] for c in cols)), np.float32)
-    at = 0
-    for c in cols:
-        out[:, at : at + c.shape[1]] = c
-        at += c.shape[1]
-    return out
-
-
-def bytes_per_vertex(method: Method, material: Material | None = None) -> int:
-    fmt, _ = vertex_layout(method, material)
-    return sum(int(part[:-1]) * 4 for part in fmt.split())
 
 
 def check_size(size: Sequence[int]) -> tuple[int, int]:
@@ -221,6 +133,11 @@ class Renderer:
         (gl/mipmaps.py) the first time a draw filters with them."""
 
         def make() -> moderngl.Texture:
+            h, w = array.shape[:2]
+            self.limits().check_texture(w, h, array.shape[2], f"a {w}x{h} map")  # before allocating
+            # the texture and its mipmaps (a third more), in host memory on llvmpipe, and one upload band
+            texels = w * h * array.shape[2]
+            budget.check(f"uploading a {w}x{h} map with mipmaps", texels * 4 * 4 / 3 + _UPLOAD_TEXELS * 16, "texture")
             with Stage(f"uploading a {array.shape[1]}x{array.shape[0]} map"):
                 if array.dtype == np.uint8:
                     tex = srgb_texture(self.ctx, array)
@@ -256,9 +173,20 @@ class Renderer:
 
         return self.cached(mesh, ("vao", id(prog)), make)
 
+    def limits(self) -> Limits:
+        """The context's own limits (gl/limits.py), read once."""
+        if getattr(self, "_limits", None) is None:
+            self._limits = Limits(self.ctx)
+        return self._limits
+
     def target(self, size: tuple[int, int], attachments: int) -> moderngl.Framebuffer:
         key = (size, attachments)
         if key not in self._targets:
+            self.limits().check_target(size)  # what the context says it holds, before allocating
+            # float RGBA attachments and depth (host memory on llvmpipe), the read-back bytes and
+            # their float32 array, and the Frame's colour and mask
+            frame_bytes = size[0] * size[1] * (16 * attachments + 4 + 32 + 13)
+            budget.check(f"a {size[0]}x{size[1]} frame", frame_bytes, f"frame size {size[0]}x{size[1]}")
             colors = [self.ctx.texture(size, 4, dtype="f4") for _ in range(attachments)]
             depth = self.ctx.depth_renderbuffer(size)
             self._targets[key] = self.ctx.framebuffer(color_attachments=colors, depth_attachment=depth)

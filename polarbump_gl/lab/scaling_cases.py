@@ -25,7 +25,8 @@ from polarbump_gl.formats.png16 import write_png16
 from polarbump_gl.formats.textures import decode_normal_map, load_image
 from polarbump_gl.geometry.tangents import compute_tangents, tangents_for
 from polarbump_gl.gl.mipmaps import build_float_mipmaps
-from polarbump_gl.gl.renderer import Renderer, interleaved, upload_texture, vertex_layout
+from polarbump_gl.gl.renderer import Renderer, upload_texture
+from polarbump_gl.gl.variant import interleaved, vertex_layout
 from polarbump_gl.methods.registry import get_method
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.mesh import Mesh, angle_weighted_normals

@@ -23,7 +23,8 @@ from collections.abc import Callable
 import moderngl
 
 from polarbump_gl.gl.egl_devices import is_software_renderer
-from polarbump_gl.gl.renderer import Renderer, material_runs, method_defines
+from polarbump_gl.gl.renderer import Renderer
+from polarbump_gl.gl.variant import material_runs, method_defines
 from polarbump_gl.methods.registry import Method
 from polarbump_gl.scene.scene import Scene
 

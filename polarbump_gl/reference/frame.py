@@ -22,17 +22,8 @@ import moderngl
 import numpy as np
 
 from polarbump_gl.formats.textures import base_color_linear
-from polarbump_gl.gl.renderer import (
-    FILTERS,
-    Frame,
-    Renderer,
-    alpha_defines,
-    check_size,
-    material_runs,
-    material_uniforms,
-    read_attachment,
-    set_uniforms,
-)
+from polarbump_gl.gl.renderer import FILTERS, Frame, Renderer, check_size, read_attachment, set_uniforms
+from polarbump_gl.gl.variant import alpha_defines, material_runs, material_uniforms
 from polarbump_gl.methods.attributes import ATTRIBUTES
 from polarbump_gl.methods.registry import Method, get_method
 from polarbump_gl.mirror import shading

@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from polarbump_gl import budget
 from polarbump_gl.progress import Stage
 from polarbump_gl.rows import row_groups
 from polarbump_gl.scene.mesh import Mesh
@@ -38,7 +39,17 @@ def split_for_tangents(mesh: Mesh) -> Mesh:
     return mesh.derived(_SPLIT, _split) or mesh
 
 
+def tangent_bytes(vertices: int, faces: int) -> int:
+    """The peak of generating a mesh's tangents (corner frames, the split, the per-vertex gather):
+    473-476 B per face measured with tracemalloc on grids and spheres of 7k to 2M faces; an
+    upper bound with room for the vertex arrays a split copies."""
+    return 560 * faces + 64 * vertices
+
+
 def _split(mesh: Mesh) -> Mesh | None:
+    budget.check(
+        f"tangents for {len(mesh.indices)} faces", tangent_bytes(len(mesh.positions), len(mesh.indices)), mesh.name
+    )
     with Stage(f"tangents for {Path(mesh.name).name}"):  # a line on a terminal only if it is slow
         ct = mesh_corner_tangents(mesh)
     vtx = mesh.indices.reshape(-1)

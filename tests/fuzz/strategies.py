@@ -404,5 +404,9 @@ ALL = {
     "options": option_cases(),
     "batch": batch_cases(),
 }
+# the GL limits, memory budget, output folder and JSON schema kinds, kept in their own module
+from tests.fuzz import limits  # noqa: E402 - registered after the base kinds
+
+ALL.update(limits.KINDS)
 # In the long run only, a few cases each (a 40,000-vertex mesh takes seconds to load)
 LARGE = {"large": large_cases()}

@@ -34,6 +34,7 @@ from pathlib import Path
 
 from polarbump_gl.cli.batch.core import run_batch
 from polarbump_gl.cli.batch.engine_local import LocalEngine
+from polarbump_gl.cli.outputs import output_folder
 from polarbump_gl.errors import InputError
 from polarbump_gl.gl.context import BACKENDS
 
@@ -88,6 +89,7 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def run(args) -> int:
     if args.jobs < 1:
         raise InputError("--jobs", f"expected at least 1, got {args.jobs}")
+    output_folder(args.out, create=False)  # a file standing there is one line, before any item
     engine, how = (
         LocalEngine(args.jobs, args.backend, args.threads),
         f"with {args.jobs} job{'s' if args.jobs > 1 else ''}",

@@ -15,6 +15,7 @@ from polarbump_gl.cli.outputs import output_path
 from polarbump_gl.cli.turntable import check_turntable, frame_path
 from polarbump_gl.errors import InputError, PolarbumpError
 from polarbump_gl.formats.files import parse_json, read_input
+from polarbump_gl.formats.schema import ANY, BOOL, NULL, NUM, STR, ListOf, MapOf, Obj, OneOf, validate
 from polarbump_gl.methods.registry import parse_methods
 
 PATH_KEYS = ("mesh", "normal-map", "height-map")  # relative to the JSON file
@@ -76,19 +77,22 @@ def item_argv(options: dict, base: Path, out: Path) -> list[str]:
     return argv
 
 
+# A batch list, declared once (formats/schema.py). An item's keys are render options, declared by
+# the render parser (options.py), which refuses unknown ones for that item alone; their values are
+# scalars or lists of scalars (joined with commas), never objects.
+OPTION_VALUE = OneOf(STR, NUM, BOOL, NULL, ListOf(OneOf(STR, NUM)))
+ITEM = MapOf(OPTION_VALUE)
+LIST = OneOf(ListOf(ANY), Obj({"defaults?": ITEM, "items": ListOf(ANY)}, extra=False))
+
+
 def read_list(path: Path) -> tuple[dict, list]:
     doc = parse_json(read_input(path, "batch list"), path)  # a regular file, bounded in size and depth
+    if not isinstance(doc, (list, dict)):
+        raise InputError(path, 'expected a list of items or {"defaults": {...}, "items": [...]}')
+    validate(doc, LIST, path)
     if isinstance(doc, list):
         doc = {"items": doc}
-    if not isinstance(doc, dict) or not isinstance(doc.get("items"), list):
-        raise InputError(path, 'expected a list of items or {"defaults": {...}, "items": [...]}')
-    defaults = doc.get("defaults", {})
-    if not isinstance(defaults, dict):
-        raise InputError(path, '"defaults" must be an object')
-    unknown = set(doc) - {"defaults", "items"}
-    if unknown:
-        raise InputError(path, f"unknown top-level keys {sorted(unknown)}")
-    return defaults, doc["items"]
+    return doc.get("defaults", {}), doc["items"]
 
 
 def item_tasks(k: int, args, name: str, out: Path) -> list[Task]:
@@ -127,6 +131,11 @@ def plan(list_path: Path, out: Path, resume: bool) -> tuple[list[Item], list[Tas
         number = f"item {k + 1}"  # as the user counts, from 1
         if not isinstance(options, dict):
             items.append(Item(k, number, error="an item must be a JSON object of options"))
+            continue
+        try:
+            validate(options, ITEM, list_path, ("items", k))  # a bad value fails this item alone
+        except InputError as err:
+            items.append(Item(k, number, error=str(err)))
             continue
         merged = {**defaults, **options}
         src = merged.get("mesh") or merged.get("scene") or "default scene"

@@ -17,7 +17,8 @@ from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import to_srgb8
 from polarbump_gl.gl import egl_devices
-from polarbump_gl.gl.renderer import Renderer, bytes_per_vertex, method_defines
+from polarbump_gl.gl.renderer import Renderer
+from polarbump_gl.gl.variant import bytes_per_vertex, method_defines
 from polarbump_gl.lab import timing
 from polarbump_gl.lab.bench import nir, opcost, peers
 from polarbump_gl.lab.bench.analysis import LEVEL, analyse

@@ -13,7 +13,7 @@ import re
 from dataclasses import dataclass
 
 from polarbump_gl.gl import shaders
-from polarbump_gl.gl.renderer import method_defines, vertex_layout
+from polarbump_gl.gl.variant import method_defines, vertex_layout
 from polarbump_gl.methods.registry import METHODS, Method
 from polarbump_gl.scene.material import Material
 
