@@ -12,11 +12,11 @@ from PIL import Image
 
 from polarbump_gl.builtin import scenes
 from polarbump_gl.builtin.primitives import plane
-from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.cli.turntable import frame_path
 from polarbump_gl.formats.image import to_srgb8
 from polarbump_gl.formats.obj import write_obj
 from polarbump_gl.scene.camera import Camera
+from tests.cli_run import run_cli
 
 from .test_gltf import glb_bytes
 from .test_gltf import scene as gltf_scene
@@ -24,12 +24,6 @@ from .test_gltf import scene as gltf_scene
 pytestmark = pytest.mark.gl
 
 SMALL = ["--size", "48x36"]
-
-
-def run_cli(capsys, *argv):
-    code = cli_main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def png(path):

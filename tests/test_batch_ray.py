@@ -15,7 +15,7 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.cli.batch import engine_ray
-from polarbump_gl.cli.main import main as cli_main
+from tests.cli_run import run_cli
 
 pytestmark = pytest.mark.gl
 
@@ -32,12 +32,6 @@ def ray_module():
     import ray
 
     return ray
-
-
-def run_cli(capsys, *argv):
-    code = cli_main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def write_list(path, items, size="48x36"):

@@ -9,23 +9,14 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.builtin.primitives import plane
-from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.formats.obj import write_obj
 from polarbump_gl.gl import context
 from polarbump_gl.methods.registry import METHODS
+from tests.cli_run import run_cli
 
 pytestmark = pytest.mark.gl
 
 ROOT = Path(__file__).resolve().parent.parent
-
-
-def run_cli(capsys, *argv):
-    try:
-        code = cli_main([str(a) for a in argv])
-    except SystemExit as exit_:  # argparse's usage errors exit directly
-        code = exit_.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def _obj(tmp_path, name, body):

@@ -12,24 +12,15 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.builtin.primitives import plane
-from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import NAME_MAX, json_depth
 from polarbump_gl.formats.gltf import read_gltf, write_glb
 from polarbump_gl.formats.loader import load_mesh_file, parse_texture_statement, scene_from_file
 from polarbump_gl.formats.obj import write_obj
 from polarbump_gl.formats.textures import MAX_IMAGE_PIXELS, base_color_linear, load_image
+from tests.cli_run import run_cli
 
 pytestmark = pytest.mark.gl
-
-
-def run(capsys, *argv):
-    try:
-        code = cli_main([str(a) for a in argv])
-    except SystemExit as e:
-        code = e.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def one_line(code, err, *words):
@@ -101,12 +92,12 @@ def test_json_nested_100000_deep(capsys, tmp_path, what):
     if what == "gltf":
         p = tmp_path / "m.gltf"
         p.write_text('{"asset": {"version": "2.0"}, "x": ' + deep + "}")
-        code, _, err = run(capsys, "--mesh", p, "--size", "64x48")
+        code, _, err = run_cli(capsys, "--mesh", p, "--size", "64x48")
         one_line(code, err, "m.gltf", "nests 100001 levels deep; the limit is 64")
     else:
         p = tmp_path / "b.json"
         p.write_text(deep)
-        code, _, err = run(capsys, "batch", p, "--out", tmp_path / "o")
+        code, _, err = run_cli(capsys, "batch", p, "--out", tmp_path / "o")
         one_line(code, err, "b.json", "nests 100000 levels deep; the limit is 64")
 
 
@@ -131,7 +122,7 @@ def _png(arr, mode=None) -> bytes:
 
 def test_image_header_claiming_65535_squared(capsys, tmp_path):
     (tmp_path / "n.png").write_bytes(_png_claiming(65535, 65535))
-    code, _, err = run(capsys, "--scene", "torus", "--size", "64x48", "--normal-map", tmp_path / "n.png")
+    code, _, err = run_cli(capsys, "--scene", "torus", "--size", "64x48", "--normal-map", tmp_path / "n.png")
     one_line(code, err, "n.png", f"image is 65535x65535; the limit is {MAX_IMAGE_PIXELS} pixels")
     assert MAX_IMAGE_PIXELS == 8192 * 8192
 
@@ -178,7 +169,7 @@ def test_ply_without_faces(capsys, tmp_path):
         "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
         "element face 0\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n"
     )
-    code, _, err = run(capsys, "--mesh", p, "--size", "64x48")
+    code, _, err = run_cli(capsys, "--mesh", p, "--size", "64x48")
     one_line(code, err, "m.ply")
 
 
@@ -190,7 +181,7 @@ def test_mesh_whose_points_are_all_one_point(tmp_path):
 
 
 def test_a_path_with_undecodable_bytes_is_printed(capsys, tmp_path):
-    code, _, err = run(capsys, "--mesh", os.path.join(tmp_path, os.fsdecode(b"\xff\xfe.obj")), "--size", "64x48")
+    code, _, err = run_cli(capsys, "--mesh", os.path.join(tmp_path, os.fsdecode(b"\xff\xfe.obj")), "--size", "64x48")
     one_line(code, err, "\\xff\\xfe.obj", "no such file")
 
 
@@ -200,14 +191,14 @@ def test_names_longer_than_the_file_system_allows(capsys, tmp_path, caplog):
     scene = scene_from_file(obj)
     assert scene.material.base_color_map is None
     assert f"a file name in this path is {NAME_MAX + 14} bytes long; the limit is {NAME_MAX}" in caplog.text
-    code, _, err = run(capsys, "--scene", "torus", "--size", "64x48", "-o", tmp_path / f"{long}.png")
+    code, _, err = run_cli(capsys, "--scene", "torus", "--size", "64x48", "-o", tmp_path / f"{long}.png")
     one_line(code, err, "-o", "the limit is 255")
 
 
 def test_a_binary_file_given_as_obj(capsys, tmp_path):
     p = tmp_path / "m.obj"
     p.write_bytes(bytes(range(256)) * 4)
-    code, _, err = run(capsys, "--mesh", p, "--size", "64x48")
+    code, _, err = run_cli(capsys, "--mesh", p, "--size", "64x48")
     line = one_line(code, err, "m.obj", "holds binary data; an OBJ file is text")
     assert "chardet" not in line and "ModuleNotFoundError" not in line
 
@@ -224,7 +215,7 @@ def test_mtl_texture_name_with_two_spaces(tmp_path):
 def test_gltf_buffer_that_is_a_pipe_or_a_device(capsys, tmp_path, uri):
     os.mkfifo(tmp_path / "pipe.bin")
     p = gltf_with(tmp_path, lambda d: d["buffers"][0].update(uri=uri))
-    code, _, err = run(capsys, "--mesh", p, "--size", "64x48")
+    code, _, err = run_cli(capsys, "--mesh", p, "--size", "64x48")
     one_line(
         code,
         err,
@@ -247,7 +238,7 @@ def test_gltf_image_that_is_a_pipe(tmp_path):
 
 def test_batch_list_that_is_a_pipe(capsys, tmp_path):
     os.mkfifo(tmp_path / "b.json")
-    code, _, err = run(capsys, "batch", tmp_path / "b.json", "--out", tmp_path / "o")
+    code, _, err = run_cli(capsys, "batch", tmp_path / "b.json", "--out", tmp_path / "o")
     one_line(code, err, "b.json", "not a regular file")
 
 

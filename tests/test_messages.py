@@ -12,23 +12,14 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.builtin.primitives import ASSETS_DIR
-from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.formats.loader import MESH_SUFFIXES
 from polarbump_gl.methods.registry import METHODS
 from scripts.measure_map_kinds import photo_like
+from tests.cli_run import run_cli
 
 pytestmark = pytest.mark.gl
 
 TRIANGLE = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
-
-
-def run(capsys, *argv):
-    try:
-        code = cli_main([str(a) for a in argv])
-    except SystemExit as e:  # argparse's usage errors exit directly
-        code = e.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def error_line(code, err) -> str:
@@ -48,21 +39,21 @@ def error_line(code, err) -> str:
 )
 def test_obj_face_index_past_the_end_names_line_and_index_as_the_file_counts(capsys, tmp_path, face, problem):
     (tmp_path / "m.obj").write_text(TRIANGLE + face + "\n")
-    code, _, err = run(capsys, "--mesh", tmp_path / "m.obj", "--size", "16x16", "-o", tmp_path / "o.png")
+    code, _, err = run_cli(capsys, "--mesh", tmp_path / "m.obj", "--size", "16x16", "-o", tmp_path / "o.png")
     assert error_line(code, err) == f"render.py: error: {tmp_path / 'm.obj'}: {problem}"
 
 
 def test_a_folder_given_as_a_mesh_is_named_a_directory_whatever_its_suffix(capsys, tmp_path):
     for name in ("SOMEFOLDER", "looks.obj"):
         (tmp_path / name).mkdir()
-        code, _, err = run(capsys, "--mesh", tmp_path / name)
+        code, _, err = run_cli(capsys, "--mesh", tmp_path / name)
         assert error_line(code, err) == f"render.py: error: {tmp_path / name}: is a directory; give a mesh file"
 
 
 def test_a_device_given_as_a_mesh_is_named_a_character_device(capsys, tmp_path):
     os.symlink("/dev/zero", tmp_path / "z.obj")
     for path in ("/dev/zero", tmp_path / "z.obj"):
-        code, _, err = run(capsys, "--mesh", path)
+        code, _, err = run_cli(capsys, "--mesh", path)
         assert error_line(code, err) == (
             f"render.py: error: {path}: not a regular file (a character device); give a mesh file on disk"
         )
@@ -70,23 +61,23 @@ def test_a_device_given_as_a_mesh_is_named_a_character_device(capsys, tmp_path):
 
 def test_the_mesh_formats_help_lists_are_the_ones_the_error_lists(capsys, tmp_path):
     (tmp_path / "m.xyz").write_text("x")
-    code, _, err = run(capsys, "--mesh", tmp_path / "m.xyz")
+    code, _, err = run_cli(capsys, "--mesh", tmp_path / "m.xyz")
     listed = ", ".join(MESH_SUFFIXES)
     assert error_line(code, err).endswith(f"unsupported mesh format .xyz; use one of {listed}")
     assert set(MESH_SUFFIXES) == {".glb", ".gltf", ".obj", ".ply", ".off", ".stl"}
-    assert run(capsys, "--help")[0] == 0
-    code, out, _ = run(capsys, "--help")
+    assert run_cli(capsys, "--help")[0] == 0
+    code, out, _ = run_cli(capsys, "--help")
     assert f"mesh file: {listed};" in " ".join(out.split())
 
 
 def test_a_misspelt_subcommand_suggests_the_nearest(capsys):
-    code, _, err = run(capsys, "benchh")
+    code, _, err = run_cli(capsys, "benchh")
     line = error_line(code, err)
     assert line.startswith("render.py: error: unknown subcommand 'benchh'; did you mean bench? choose from compare,")
 
 
 def test_a_misspelt_method_suggests_the_nearest_and_the_choices_include_all(capsys):
-    code, _, err = run(capsys, "--method", "polr")
+    code, _, err = run_cli(capsys, "--method", "polr")
     line = error_line(code, err)
     assert line.startswith("render.py: error: --method: unknown method 'polr'; did you mean polar? choose from tbn,")
     assert line.endswith("choose from " + ", ".join([*METHODS, "all"]))
@@ -94,7 +85,7 @@ def test_a_misspelt_method_suggests_the_nearest_and_the_choices_include_all(caps
 
 # -- item 4: useful words on success ---------------------------------------------------------------
 def test_save_float_paths_are_printed(capsys, tmp_path):
-    code, out, _ = run(capsys, "--size", "24x16", "-o", f"{tmp_path}/o/", "--save-float", tmp_path / "f")
+    code, out, _ = run_cli(capsys, "--size", "24x16", "-o", f"{tmp_path}/o/", "--save-float", tmp_path / "f")
     assert code == 0
     for m in ("tbn", "polar"):
         npy = tmp_path / f"f_{m}.npy"
@@ -104,7 +95,7 @@ def test_save_float_paths_are_printed(capsys, tmp_path):
 
 
 def test_turntable_prints_its_float_paths(capsys, tmp_path):
-    code, out, _ = run(
+    code, out, _ = run_cli(
         capsys, "--size", "16x16", "--method", "tbn", "--turntable", "2", "-o", f"{tmp_path}/t/", "--save-float",
         f"{tmp_path}/t/",
     )  # fmt: skip
@@ -125,7 +116,7 @@ def _warnings(caplog) -> list[str]:
 
 def test_a_photograph_given_as_a_normal_map_is_warned_about(capsys, caplog, tmp_path):
     photo = _save(tmp_path / "photo.png", photo_like(np.random.default_rng(1), 64))
-    code, _, err = run(capsys, "--size", "16x16", "--method", "tbn", "-o", f"{tmp_path}/o/", "--normal-map", photo)
+    code, _, err = run_cli(capsys, "--size", "16x16", "--method", "tbn", "-o", f"{tmp_path}/o/", "--normal-map", photo)
     assert code == 0
     (warning,) = _warnings(caplog)
     assert warning.startswith(f"{photo}: given as a normal map, but only ")
@@ -134,7 +125,7 @@ def test_a_photograph_given_as_a_normal_map_is_warned_about(capsys, caplog, tmp_
 
 def test_a_colour_normal_map_given_as_a_height_map_is_warned_about(capsys, caplog, tmp_path):
     bumps = ASSETS_DIR / "bumps_normal.png"
-    code, _, err = run(capsys, "--size", "16x16", "--method", "tbn", "-o", f"{tmp_path}/o/", "--height-map", bumps)
+    code, _, err = run_cli(capsys, "--size", "16x16", "--method", "tbn", "-o", f"{tmp_path}/o/", "--height-map", bumps)
     assert code == 0
     assert _warnings(caplog) == [
         f"{bumps}: given as a height map, but 100% of its texels are coloured, where a height "
@@ -145,7 +136,7 @@ def test_a_colour_normal_map_given_as_a_height_map_is_warned_about(capsys, caplo
 def test_maps_that_are_what_they_are_passed_as_get_no_warning(capsys, caplog, tmp_path):
     grey = _save(tmp_path / "h.png", np.random.default_rng(2).uniform(size=(32, 32)))
     for option, path in (("--normal-map", ASSETS_DIR / "bumps_normal.png"), ("--height-map", grey)):
-        code, _, err = run(capsys, "--size", "16x16", "--method", "tbn", "-o", f"{tmp_path}/o/", option, path)
+        code, _, err = run_cli(capsys, "--size", "16x16", "--method", "tbn", "-o", f"{tmp_path}/o/", option, path)
         assert code == 0 and _warnings(caplog) == [], (option, caplog.text)
 
 
@@ -156,7 +147,7 @@ def test_dense_is_a_builtin_scene_and_the_benchmarks(capsys, tmp_path):
 
     dense = builtin_scene("dense")
     assert len(dense.mesh.indices) == len(bench_scene("dense").mesh.indices) == 201_600
-    code, out, _ = run(capsys, "--scene", "dense", "--size", "16x12", "--method", "tbn", "-o", f"{tmp_path}/")
+    code, out, _ = run_cli(capsys, "--scene", "dense", "--size", "16x12", "--method", "tbn", "-o", f"{tmp_path}/")
     assert code == 0 and out.rstrip().endswith(f"-> {tmp_path / 'dense_tbn.png'}")
 
 
@@ -180,7 +171,9 @@ def test_mtl_warnings_name_the_line(capsys, caplog, tmp_path):
 
     write_obj(tmp_path / "m.obj", [plane(2.0, 2)], "m.mtl", "mat")
     (tmp_path / "m.mtl").write_text("newmtl mat\nKd x y z\nnorm gone.png\n")
-    code, _, _ = run(capsys, "--mesh", tmp_path / "m.obj", "--size", "16x12", "--method", "tbn", "-o", f"{tmp_path}/")
+    code, _, _ = run_cli(
+        capsys, "--mesh", tmp_path / "m.obj", "--size", "16x12", "--method", "tbn", "-o", f"{tmp_path}/"
+    )
     assert code == 0
     mtl = tmp_path / "m.mtl"
     assert _warnings(caplog)[:2] == [
@@ -190,6 +183,6 @@ def test_mtl_warnings_name_the_line(capsys, caplog, tmp_path):
 
 
 def test_hard_cases_json_path_is_printed(capsys, tmp_path):
-    code, out, _ = run(capsys, "hard-cases", "--case", "3", "--json", tmp_path / "h.json")
+    code, out, _ = run_cli(capsys, "hard-cases", "--case", "3", "--json", tmp_path / "h.json")
     assert code == 0 and out.rstrip().endswith(f"wrote {tmp_path / 'h.json'}")
     assert "3" in json.loads((tmp_path / "h.json").read_text())

@@ -14,7 +14,7 @@ import pytest
 
 from polarbump_gl.builtin.primitives import ASSETS_DIR
 from polarbump_gl.cli.main import SUBCOMMANDS
-from polarbump_gl.cli.main import main as cli_main
+from tests.cli_run import run_cli
 from tests.options_probe import option_dests, parser_for, probe
 
 pytestmark = pytest.mark.gl
@@ -103,18 +103,10 @@ def test_preview_lists_no_option_it_cannot_honour():
     assert "--method" in names
 
 
-def run(capsys, *argv):
-    try:
-        code = cli_main([str(a) for a in argv])
-    except SystemExit as e:
-        code = e.code
-    return (code, *capsys.readouterr())
-
-
 def test_compare_filter_reaches_the_gl_side_and_is_reported(capsys, tmp_path):
     out = {}
     for f in ("bilinear", "nearest"):
-        code, stdout, _ = run(capsys, "compare", "--size", "48x36", "--filter", f, "-o", tmp_path / f)
+        code, stdout, _ = run_cli(capsys, "compare", "--size", "48x36", "--filter", f, "-o", tmp_path / f)
         assert code == 0
         out[f] = json.loads((tmp_path / f / "compare.json").read_text())
         against = "" if f == "bilinear" else " against the bilinear reference"
@@ -135,5 +127,5 @@ def test_compare_filter_reaches_the_gl_side_and_is_reported(capsys, tmp_path):
     ],
 )  # fmt: skip
 def test_an_option_that_does_not_apply_is_refused_in_one_line(capsys, argv, line):
-    code, _, err = run(capsys, *argv)
+    code, _, err = run_cli(capsys, *argv)
     assert code == 2 and err.strip() == line

@@ -10,25 +10,16 @@ from PIL import Image
 
 from polarbump_gl.builtin.primitives import bump_normals, encode_normals_8bit, plane, uv_sphere
 from polarbump_gl.cli.batch.plan import item_argv, item_parser
-from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.formats import obj_fast
 from polarbump_gl.formats.loader import load_mesh_file, scene_from_file
 from polarbump_gl.formats.obj import write_obj
 from polarbump_gl.formats.textures import decode_normal_map, load_image
+from tests.cli_run import run_cli
 
 pytestmark = pytest.mark.gl
 
 # float32-parsed coordinates compared after float64 maths: 1e-6 covers the rounding
 TOL = 1e-6
-
-
-def run(capsys, *argv):
-    try:
-        code = cli_main([str(a) for a in argv])
-    except SystemExit as e:
-        code = e.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def _png(path, pixels):
@@ -82,14 +73,14 @@ def test_trailing_nul_bom_crlf_and_blanks_are_padding_not_binary(capsys, tmp_pat
         monkeypatch.setattr("polarbump_gl.formats.trimesh_load.read_obj", lambda p, *a: None)
     clean, got = load_mesh_file(tmp_path / "clean.obj").mesh, load_mesh_file(noisy).mesh
     assert np.abs(clean.positions - got.positions).max() <= TOL and np.array_equal(clean.indices, got.indices)
-    code, _, err = run(capsys, "--mesh", noisy, "--size", "32x24", "-o", tmp_path / "out.png")
+    code, _, err = run_cli(capsys, "--mesh", noisy, "--size", "32x24", "-o", tmp_path / "out.png")
     assert code == 0 and "binary" not in err, err
 
 
 def test_a_nul_inside_the_text_is_binary_and_the_error_says_where(capsys, tmp_path):
     p = tmp_path / "m.obj"
     p.write_bytes(b"v 0 0 0\nv 1 0 0\n\0v 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n")
-    code, _, err = run(capsys, "--mesh", p, "--size", "32x24")
+    code, _, err = run_cli(capsys, "--mesh", p, "--size", "32x24")
     lines = [ln for ln in err.strip().splitlines() if ": warning: " not in ln]
     assert code == 2 and len(lines) == 1 and "Traceback" not in err
     assert lines[0].endswith("m.obj: holds binary data; an OBJ file is text (byte 0x00 at offset 16)"), lines[0]
@@ -151,7 +142,7 @@ def test_faces_in_no_group_stay_flat_beside_a_smooth_group(tmp_path):
 def test_smooth_normals_option_and_batch_key(capsys, tmp_path):
     _normal_mtl(tmp_path)
     path = _sphere_obj(tmp_path / "m.obj", s_lines=())
-    code, _, err = run(capsys, "--mesh", path, "--smooth-normals", "--size", "32x24", "-o", tmp_path / "o.png")
+    code, _, err = run_cli(capsys, "--mesh", path, "--smooth-normals", "--size", "32x24", "-o", tmp_path / "o.png")
     assert code == 0 and "smoothing group" not in err, err
     argv = item_argv({"mesh": "m.obj", "smooth-normals": True}, tmp_path, tmp_path)
     assert "--smooth-normals" in argv and item_parser().parse_args(argv).smooth_normals is True

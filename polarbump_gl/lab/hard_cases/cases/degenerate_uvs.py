@@ -42,8 +42,8 @@ def case8_degenerate_uvs(renderer) -> dict:
             "gl_finite": bool(np.isfinite(gl.color).all()),
             "impl_max_levels": stats_levels(gl, ref)["max"],
         }
-    # the mirror seam: the two islands share position, normal and UV there; the weld key's
-    # UV orientation keeps them apart, so each island keeps its own handedness
+    # the mirror seam: the two islands share position, normal and UV there; MikkTSpace groups a
+    # vertex's corners by UV orientation too, so each island keeps its own handedness
     mesh = meshes["mirrored islands"]
     t = compute_tangents(mesh)
     sc = builtin_scene("mirrored")
@@ -64,8 +64,8 @@ def _summary_8(r):
         f"{', '.join(meshes)}: finite, unit, orthogonal: {'yes' if ok else 'NO'} (max |len-1| "
         f"{fmt(max(r[k]['max_len_err'] for k in meshes))}, max |T.N| {fmt(max(r[k]['max_T.N'] for k in meshes))}); "
         f"GL tbn vs reference <= {fmt(max(r[k]['impl_max_levels'] for k in meshes), 3)} levels. Mirror seam: "
-        f"{w['vertices_with_other_islands_w']} vertices get the other island's w (the weld is split by UV "
-        f"orientation); polar-twist vs reference tbn there {fmt(w['polar_twist_vs_tbn_split_weld_max_levels'], 3)} levels"
+        f"{w['vertices_with_other_islands_w']} vertices get the other island's w (corners are grouped by "
+        f"UV orientation); polar-twist vs reference tbn there {fmt(w['polar_twist_vs_tbn_split_weld_max_levels'], 3)} levels"
     )
 
 
@@ -77,9 +77,10 @@ CASE = Case(
         "handedness; a seam's duplicated vertices get one-sided tangents"
     ),
     ours=(
-        "tangents.py: zero-area UV faces contribute "
-        "nothing; no tangent -> T = cross(B, N); neither -> the world axis least aligned with N; w from the bitangent; "
-        "seam duplicates welded modulo whole UV tiles, but never across a mirror (the weld key holds the UV orientation)"
+        "MikkTSpace's rules (scene/mikktspace.py): a face with no UV area joins its neighbours' group; a group whose "
+        "sum is zero -> the world axis least aligned with N; w from the UV orientation; corners are grouped only "
+        "across shared edges with equal position, normal and UV and the same orientation, so a seam's sides keep "
+        "their own tangents and a mirror's islands their own w (the vertex is split)"
     ),
     measure=case8_degenerate_uvs,
     summary=_summary_8,
