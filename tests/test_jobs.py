@@ -49,3 +49,14 @@ def test_page_from_json(tmp_path):
     assert "| 2 | 998 | 1.004 | 30.0 | 0.43 |" in text  # bytes and time against level 6 (994 bytes, 70 ms)
     assert "| 256^2 | 200.0 | 10.0 | 2.0 | 6e-08 |" in text
     assert "2 CPUs (test CPU)" in jobs_report.machine_line(_result())
+
+
+def test_a_jobs_json_missing_a_key_the_page_reads_is_one_line(tmp_path, capsys):
+    result = _result()
+    del result["stages"]["tbn-800"]["cpu"]
+    path = tmp_path / "r.json"
+    jobs.write_json(result, path)
+    assert main(["jobs", "--from-json", str(path), "--doc", str(tmp_path / "jobs.md")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"render.py jobs: error: {path}: stages.tbn-800") and err.count("\n") == 1
+    assert not (tmp_path / "jobs.md").exists()

@@ -10,13 +10,14 @@ pyrender's jobs need the `peers` extra (pip install -e ".[peers]"); without it t
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 from polarbump_gl.errors import InputError
+from polarbump_gl.formats.files import parse_json, read_input
+from polarbump_gl.formats.schema import validate
 from polarbump_gl.lab import jobs
 from polarbump_gl.lab.bench.peers import unavailable
-from polarbump_gl.lab.jobs_report import write_report
+from polarbump_gl.lab.jobs_report import RESULT, write_report
 
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:
@@ -34,7 +35,9 @@ def run(args) -> int:
     if args.from_json:
         if not args.doc:
             raise InputError("--from-json", "give --doc, the page to write")
-        write_report(json.loads(args.from_json.read_text()), args.doc)
+        result = parse_json(read_input(args.from_json, "jobs result"), args.from_json, "jobs result")
+        validate(result, RESULT, args.from_json)
+        write_report(result, args.doc)
         print(f"wrote {args.doc}")
         return 0
     if args.rounds < 1:

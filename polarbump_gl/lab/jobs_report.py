@@ -4,7 +4,34 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from polarbump_gl.formats.schema import BOOL, NULL, NUM, STR, Int, ListOf, MapOf, Obj, OneOf
 from polarbump_gl.lab.jobs import GOALS, machine_line
+
+# What the page reads of a jobs.json (render.py jobs --from-json checks it first, formats/schema.py)
+_CLOCKS = MapOf(NUM)
+RESULT = Obj(
+    {
+        "machine": Obj({"cpus": Int(1), "cpu": STR, "load": ListOf(NUM)}),
+        "python": STR,
+        "rounds": Int(1),
+        "jobs": MapOf(Obj({"cmd": ListOf(STR), "seconds": ListOf(NUM)})),
+        "goals": ListOf(
+            Obj(
+                {
+                    "goal": STR,
+                    "median_s": NUM,
+                    "met?": OneOf(BOOL, NULL),
+                    "pair?": STR,
+                    "pair_median_s?": NUM,
+                    "ratio?": NUM,
+                }
+            )
+        ),
+        "stages": MapOf(OneOf(Obj({"wall": _CLOCKS, "cpu": _CLOCKS}), Obj({"error": STR}))),
+        "mipmaps": MapOf(Obj({"error?": STR})),
+        "png_levels": ListOf(Obj({"level": Int(0, 9), "bytes": Int(0), "seconds": NUM})),
+    }
+)
 
 INTRO = """# Whole jobs: the render command as whole processes, beside pyrender and the floor
 
