@@ -8,7 +8,7 @@ import pytest
 
 from polarbump_gl.builtin.scenes import builtin_scene as build_scene
 from polarbump_gl.errors import InputError
-from tests.test_inputs import run
+from tests.cli_run import run_cli
 
 pytestmark = pytest.mark.gl
 
@@ -18,7 +18,7 @@ def test_a_size_within_the_documented_limit_but_over_llvmpipes_bytes(renderer, c
     traceback on llvmpipe, whose GL_MAX_* limits are all 16384: GL's proxy query answers for it."""
     if "llvmpipe" not in renderer.limits().renderer:
         pytest.skip("the byte limit is llvmpipe's; a GPU may hold this target")
-    code, _, err = run(capsys, "--size", "16384x8192", "-o", tmp_path / "big.png")
+    code, _, err = run_cli(capsys, "--size", "16384x8192", "-o", tmp_path / "big.png")
     assert code == 2 and "\n" not in err.strip()
     assert err.strip() == (
         f"render.py: error: frame size 16384x8192: this GL context ({renderer.limits().renderer}) cannot hold its "
@@ -57,7 +57,7 @@ def test_a_map_over_the_texture_limit_is_refused_before_its_upload(renderer, mon
 
 def test_validate_at_a_size_too_small_for_its_quads_is_one_line(capsys):
     """Found by the fuzz of output folders: a zero-size reduction traceback."""
-    code, _, err = run(capsys, "validate", "--method", "tbn", "--size", "32x24")
+    code, _, err = run_cli(capsys, "validate", "--method", "tbn", "--size", "32x24")
     assert code == 2 and err.strip() == (
         "render.py validate: error: --size: 32x24 leaves no interior pixel on the rot0 quad or dome; use a larger size"
     )

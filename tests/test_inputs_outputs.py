@@ -21,7 +21,8 @@ from polarbump_gl.formats.loader import scene_from_file
 from polarbump_gl.formats.obj import write_obj
 from polarbump_gl.gl import context
 from polarbump_gl.gl.renderer import Frame, Renderer
-from tests.test_inputs import no_temporaries, one_line, run
+from tests.cli_run import run_cli
+from tests.test_inputs import no_temporaries, one_line
 
 pytestmark = pytest.mark.gl
 ROOT = Path(__file__).resolve().parent.parent
@@ -36,7 +37,7 @@ def npy_frame(path):
 # -- -o: a folder, `.`, a name without a suffix ----------------------------------------------------
 def test_output_naming_an_existing_folder_writes_into_it(capsys, tmp_path):
     (tmp_path / "shots").mkdir()
-    code, out, _ = run(capsys, *TORUS, "-o", tmp_path / "shots", "--save-float", tmp_path / "shots")
+    code, out, _ = run_cli(capsys, *TORUS, "-o", tmp_path / "shots", "--save-float", tmp_path / "shots")
     assert code == 0 and f"-> {tmp_path / 'shots' / 'torus_tbn.png'}" in out
     f, covered = npy_frame(tmp_path / "shots" / "torus_tbn.npy")
     assert covered.sum() > 200 and np.isfinite(f[covered]).all()  # the torus covers ~930 of 3072 pixels
@@ -44,14 +45,14 @@ def test_output_naming_an_existing_folder_writes_into_it(capsys, tmp_path):
 
 def test_output_dot_and_trailing_slash(capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    assert run(capsys, *TORUS, "-o", ".")[0] == 0
+    assert run_cli(capsys, *TORUS, "-o", ".")[0] == 0
     assert Image.open(tmp_path / "torus_tbn.png").size == (64, 48)
-    assert run(capsys, *TORUS, "-o", "new/")[0] == 0  # a folder that does not exist yet
+    assert run_cli(capsys, *TORUS, "-o", "new/")[0] == 0  # a folder that does not exist yet
     assert Image.open(tmp_path / "new" / "torus_tbn.png").size == (64, 48)
 
 
 def test_output_without_a_suffix_gets_one(capsys, tmp_path):
-    code, _, _ = run(capsys, *TORUS, "-o", tmp_path / "frame", "--save-float", tmp_path / "err" / "frame")
+    code, _, _ = run_cli(capsys, *TORUS, "-o", tmp_path / "frame", "--save-float", tmp_path / "err" / "frame")
     assert code == 0
     assert Image.open(tmp_path / "frame.png").size == (64, 48)
     assert np.load(tmp_path / "err" / "frame.npy").shape == (48, 64, 3)
@@ -60,15 +61,15 @@ def test_output_without_a_suffix_gets_one(capsys, tmp_path):
 
 def test_output_through_a_file_and_empty(capsys, tmp_path):
     (tmp_path / "f.png").write_bytes(b"x")
-    code, _, err = run(capsys, *TORUS, "-o", tmp_path / "f.png" / "x.png")
+    code, _, err = run_cli(capsys, *TORUS, "-o", tmp_path / "f.png" / "x.png")
     one_line(code, err, "f.png is a file, not a folder")
-    code, _, err = run(capsys, *TORUS, "-o", "")
+    code, _, err = run_cli(capsys, *TORUS, "-o", "")
     one_line(code, err, "-o", "expected a file or folder name, got ''")
     assert (tmp_path / "f.png").read_bytes() == b"x"
 
 
 def test_temporary_looking_output_name(capsys, tmp_path):
-    code, _, _ = run(capsys, *TORUS, "-o", tmp_path / ".x.png.tmp.png")
+    code, _, _ = run_cli(capsys, *TORUS, "-o", tmp_path / ".x.png.tmp.png")
     assert code == 0 and [p.name for p in tmp_path.iterdir()] == [".x.png.tmp.png"]
 
 
@@ -78,7 +79,7 @@ def test_output_over_an_unused_mtl_texture_is_refused(capsys, tmp_path):
     Image.fromarray(np.full((2, 2, 3), (128, 128, 255), np.uint8)).save(tmp_path / "tex.png")
     Image.fromarray(np.full((2, 2, 3), (128, 128, 255), np.uint8)).save(tmp_path / "other.png")
     before = (tmp_path / "tex.png").read_bytes()
-    code, _, err = run(
+    code, _, err = run_cli(
         capsys,
         *("--mesh", tmp_path / "m.obj", "--method", "tbn", "--normal-map", tmp_path / "other.png"),
         *("-o", tmp_path / "tex.png"),
@@ -89,9 +90,9 @@ def test_output_over_an_unused_mtl_texture_is_refused(capsys, tmp_path):
 
 # -- numbers ------------------------------------------------------------------------------------------
 def test_negative_numbers_in_xyz_options(capsys, tmp_path):
-    code, _, err = run(capsys, *TORUS, "--eye", "-2,1,3", "--light-dir", "-1,1,1", "--save-float", tmp_path / "a")
+    code, _, err = run_cli(capsys, *TORUS, "--eye", "-2,1,3", "--light-dir", "-1,1,1", "--save-float", tmp_path / "a")
     assert code == 0, err
-    code, _, _ = run(capsys, *TORUS, "--eye=-2,1,3", "--light-dir=-1,1,1", "--save-float", tmp_path / "b")
+    code, _, _ = run_cli(capsys, *TORUS, "--eye=-2,1,3", "--light-dir=-1,1,1", "--save-float", tmp_path / "b")
     assert code == 0
     # the same camera and light either way: the same float32 frame
     np.testing.assert_array_equal(np.load(tmp_path / "a.npy"), np.load(tmp_path / "b.npy"))
@@ -99,7 +100,7 @@ def test_negative_numbers_in_xyz_options(capsys, tmp_path):
 
 @pytest.mark.parametrize("option", ["--ks", "--ambient", "--light-intensity"])
 def test_values_beyond_float32_are_refused(capsys, tmp_path, option):
-    code, _, err = run(capsys, *TORUS, option, "1e39", "-o", tmp_path / "x.png")
+    code, _, err = run_cli(capsys, *TORUS, option, "1e39", "-o", tmp_path / "x.png")
     one_line(code, err, option, "float32")
     assert list(tmp_path.iterdir()) == []
 
@@ -114,7 +115,7 @@ def test_a_non_finite_frame_is_never_written(tmp_path):
 
 
 def test_products_that_overflow_float32_fail_the_run(capsys, tmp_path):
-    code, _, err = run(capsys, *TORUS, "--ks", "3e38", "--light-intensity", "1e6", "-o", tmp_path / "x.png")
+    code, _, err = run_cli(capsys, *TORUS, "--ks", "3e38", "--light-intensity", "1e6", "-o", tmp_path / "x.png")
     one_line(code, err, "covered pixels came out NaN or Inf", "nothing written")
     assert list(tmp_path.iterdir()) == []
 
@@ -149,7 +150,7 @@ def test_a_huge_height_map_strength_still_gives_unit_normals():
 # -- batch ---------------------------------------------------------------------------------------------
 def _batch(capsys, tmp_path, items):
     (tmp_path / "b.json").write_text(json.dumps(items))
-    return run(capsys, "batch", tmp_path / "b.json", "--out", tmp_path / "o")
+    return run_cli(capsys, "batch", tmp_path / "b.json", "--out", tmp_path / "o")
 
 
 def test_batch_item_asking_for_help(capsys, tmp_path):
@@ -237,7 +238,7 @@ def test_egl_renderer_after_an_osmesa_renderer(renderer):
 
 
 def test_outputs_get_the_usual_file_mode(capsys, tmp_path):
-    assert run(capsys, *TORUS, "-o", tmp_path / "f.png")[0] == 0
+    assert run_cli(capsys, *TORUS, "-o", tmp_path / "f.png")[0] == 0
     umask = os.umask(0)
     os.umask(umask)
     assert (tmp_path / "f.png").stat().st_mode & 0o777 == 0o666 & ~umask  # not mkstemp's 0600

@@ -18,7 +18,8 @@ from polarbump_gl.geometry.tangents import compute_tangents
 from polarbump_gl.lab.scaling_cases import grid
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.tangent_split import tangent_bytes
-from tests.test_inputs import one_line, run, textured_obj
+from tests.cli_run import run_cli
+from tests.test_inputs import one_line, textured_obj
 
 W, H = 16000, 3000  # issue 20's map: 48 M texels, within the 8192x8192 pixel limit
 
@@ -58,7 +59,7 @@ def test_a_16bit_16000x3000_map_bump_over_the_budget_is_one_line(tmp_path, capsy
     obj = _bump_obj(tmp_path)
     assert (tmp_path / "h.png").stat().st_size < 1_000_000  # small on disk, 288 MB inflated
     monkeypatch.setenv(budget.ENV, "256M")
-    code, _, err = run(capsys, "--mesh", obj, "--method", "tbn", "--size", "64x48", "-o", tmp_path / "o.png")
+    code, _, err = run_cli(capsys, "--mesh", obj, "--method", "tbn", "--size", "64x48", "-o", tmp_path / "o.png")
     line = one_line(code, err)
     assert line == (
         f"render.py: error: {tmp_path / 'h.png'}: decoding a 16000x3000 16-bit 3-channel image needs about "
@@ -82,7 +83,7 @@ def test_a_16bit_16000x3000_map_bump_within_the_budget_renders(tmp_path, capsys,
     expect = np.array([-10 / (W - 1), 0.0, 1.0]) / np.hypot(10 / (W - 1), 1.0)
     assert np.abs(n[H // 2, 1 : W - 1] - expect).max() <= 10 / 65535 + 2**-24
     del n
-    code, out, err = run(capsys, "--mesh", obj, "--method", "tbn", "--size", "64x48", "-o", tmp_path / "o.png")
+    code, out, err = run_cli(capsys, "--mesh", obj, "--method", "tbn", "--size", "64x48", "-o", tmp_path / "o.png")
     assert code == 0, err
 
 
