@@ -122,6 +122,16 @@ def barrel(with_file_tangents: bool = False) -> Mesh:
     return Mesh(d["positions"], d["normals"], d["uvs"], d["indices"], tan, "barrel")
 
 
+MIRROR_TEST = Path(__file__).parent.parent / "assets/third_party/NormalTangentMirrorTest/NormalTangentMirrorTest.gltf"
+
+
+def mirror_test(with_file_tangents: bool = False) -> Mesh:
+    """Khronos' NormalTangentMirrorTest (CC BY 4.0, assets/third_party/): Blender's exporter baked
+    its TANGENT; its cells mirror the normal map in u and in v, so half its frames have w = -1."""
+    m = load_mesh_file(MIRROR_TEST).mesh
+    return Mesh(m.positions, m.normals, m.uvs, m.indices, m.tangents if with_file_tangents else None, "mirror-test")
+
+
 MESHES = {
     "builtin-default": lambda: load_mesh_file(scenes.DEFAULT_MESH).mesh,
     "builtin-sphere-pole": lambda: scenes._sphere().transformed(assets.rotation((1.0, 0.0, 0.0), 90.0)),
@@ -136,6 +146,7 @@ MESHES = {
     "warped-grid": warped_grid,
     "non-manifold": non_manifold,
     "third-party-barrel": barrel,
+    "third-party-mirror-test": mirror_test,
 }
 
 

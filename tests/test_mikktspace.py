@@ -15,7 +15,7 @@ from polarbump_gl.metrics import angular_error_deg
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.mikktspace import corner_tangents
 from polarbump_gl.scene.scene import Scene
-from tests.mikk_meshes import GOLDEN_DIR, MESHES, barrel, inputs_crc
+from tests.mikk_meshes import GOLDEN_DIR, MESHES, barrel, inputs_crc, mirror_test
 
 MAX_DEG = 0.01  # the issue's bound; float32 against float64 differ by <= 0.0015 degrees here
 # corners where the reference has no frame (it returns its untouched default): only these
@@ -124,14 +124,19 @@ def test_a_split_mesh_is_split_once_and_keeps_supplied_tangents_unsplit():
     assert Scene(with_t).mesh is with_t
 
 
-def test_the_barrels_own_baked_tangents_are_the_reference_and_ours():
-    """A third-party file with its own TANGENT (Blender's exporter, MikkTSpace): it agrees with
-    the reference to 0.0051 degrees (float32 baking), and so with ours; w exactly."""
-    mesh = barrel(with_file_tangents=True)
-    ref = _golden("third-party-barrel", mesh)
+# A third-party file's own TANGENT (Blender's glTF exporter, which runs MikkTSpace) agrees
+# with the reference to 0.0051 degrees on the Barrel and 0.0029 on the mirror test (float32
+# baking), and so with ours; w exactly, including the mirror test's 120 mirrored corners.
+FILE_TANGENTS = {"third-party-barrel": barrel, "third-party-mirror-test": mirror_test}
+
+
+@pytest.mark.parametrize("name", list(FILE_TANGENTS))
+def test_a_files_own_baked_tangents_are_the_reference_and_ours(name):
+    mesh = FILE_TANGENTS[name](with_file_tangents=True)
+    ref = _golden(name, mesh)
     baked = mesh.tangents[mesh.indices.reshape(-1)]
     ct = corner_tangents(mesh.positions, mesh.normals, mesh.uvs, mesh.indices)
     ours = ct.tangent.reshape(-1, 3)
     assert np.array_equal(baked[:, 3], ref[:, 3]) and np.array_equal(ct.w.reshape(-1), baked[:, 3])
-    assert angular_error_deg(baked[:, :3], ref[:, :3]).max() <= MAX_DEG  # measured 0.0051
-    assert angular_error_deg(ours, baked[:, :3]).max() <= MAX_DEG  # measured 0.0051
+    assert angular_error_deg(baked[:, :3], ref[:, :3]).max() <= MAX_DEG
+    assert angular_error_deg(ours, baked[:, :3]).max() <= MAX_DEG

@@ -20,6 +20,7 @@ ASSET_DIR = Path(__file__).resolve().parent.parent / "assets" / "third_party"
 ASSETS = {
     "TextureTransformTest": "TextureTransformTest/TextureTransformTest.gltf",
     "Barrel": "Barrel/barrel.glb",
+    "NormalTangentMirrorTest": "NormalTangentMirrorTest/NormalTangentMirrorTest.gltf",
 }
 ERRORS_FILE = GOLDEN_DIR / "third_party_errors.json"
 SIZE = (200, 150)
