@@ -186,3 +186,33 @@ def test_hard_cases_json_path_is_printed(capsys, tmp_path):
     code, out, _ = run_cli(capsys, "hard-cases", "--case", "3", "--json", tmp_path / "h.json")
     assert code == 0 and out.rstrip().endswith(f"wrote {tmp_path / 'h.json'}")
     assert "3" in json.loads((tmp_path / "h.json").read_text())
+
+
+def test_a_mesh_given_without_its_option_is_told_the_option(capsys):
+    code, _, err = run_cli(capsys, "my model.glb")
+    assert error_line(code, err).startswith(
+        "render.py: error: unknown subcommand 'my model.glb'; a mesh is given with --mesh "
+        "(render.py --mesh 'my model.glb'); choose from compare,"
+    )
+
+
+def test_a_reader_closing_the_pipe_ends_the_run_quietly(tmp_path):
+    """`render.py compare | head`: the reader goes away mid-output; the run stops with 141 (as
+    SIGPIPE would) and no traceback. The body writes far more than a pipe buffer, so the write
+    after the close fails inside it, whatever the timing."""
+    import subprocess
+    import sys
+
+    code = (
+        "from polarbump_gl.cli.entry import run_entry\n"
+        "def body(argv):\n"
+        "    for i in range(200000):\n"
+        "        print('line', i)\n"
+        "    return 0\n"
+        "raise SystemExit(run_entry('render.py', body))\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert p.stdout.read(10).startswith(b"line 0")
+    p.stdout.close()
+    err = p.stderr.read().decode()
+    assert p.wait(timeout=60) == 141 and err == "", err

@@ -1,10 +1,12 @@
 """The one place where an error becomes what the user sees: every entry point runs through
 run_entry, so a PolarbumpError (InputError, ContextError) is one line on stderr with exit code 2,
-never a traceback, and Ctrl-C is one line with exit code 130."""
+never a traceback, Ctrl-C is one line with exit code 130, and a reader that closes the pipe
+early (`render.py compare | head`) ends the run quietly with 141, as SIGPIPE would."""
 
 from __future__ import annotations
 
 import logging
+import os
 import sys
 import warnings
 from collections.abc import Callable, Sequence
@@ -46,3 +48,14 @@ def run_entry(prog: str, body: Callable[[list[str]], int], argv: Sequence[str] |
     except KeyboardInterrupt:
         _say(prog, "interrupted")
         return 130
+    except BrokenPipeError:
+        _quiet_stdout()
+        return 141
+
+
+def _quiet_stdout() -> None:
+    """stdout's reader has gone: point it at /dev/null so the interpreter's final flush does
+    not raise again (the recipe of Python's signal documentation)."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    os.close(devnull)

@@ -10,7 +10,9 @@ from __future__ import annotations
 import argparse
 import difflib
 import importlib
+import shlex
 import sys
+from pathlib import Path
 
 from polarbump_gl.cli import render
 from polarbump_gl.cli.entry import run_entry
@@ -40,8 +42,12 @@ SUBCOMMANDS = {
 
 
 def unknown_subcommand(word: str) -> str:
+    from polarbump_gl.formats.loader import MESH_SUFFIXES
+
     near = difflib.get_close_matches(word, SUBCOMMANDS, n=1)
     hint = f"did you mean {near[0]}? " if near else ""
+    if Path(word).suffix.lower() in MESH_SUFFIXES:  # `render.py model.glb`: the mesh needs its option
+        hint = f"a mesh is given with --mesh ({PROG} --mesh {shlex.quote(word)}); "
     return f"unknown subcommand {word!r}; {hint}choose from {', '.join(SUBCOMMANDS)}"
 
 
