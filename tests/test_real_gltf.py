@@ -5,6 +5,7 @@ extensions that change what is read. Each test failed on the tree before."""
 import io
 import json
 import logging
+import re
 import struct
 
 import numpy as np
@@ -297,3 +298,90 @@ def test_a_required_unsupported_extension_is_still_refused(tmp_path):
 
     with pytest.raises(InputError, match="requires unsupported extension KHR_draco_mesh_compression"):
         scene_from_file(_glb(tmp_path, "draco.glb", plane(2.0, 2), change))
+
+
+# -- samplers --------------------------------------------------------------------------------
+CLAMP, MIRRORED, REPEAT = 33071, 33648, 10497
+
+
+def _sampled(tmp_path, name, wrap, normal_too=True):
+    """A plane whose UVs run -0.5 .. 1.5 (half of it outside the image), base colour and normal
+    map both read through one sampler with wrapS = wrapT = `wrap` (None: no sampler)."""
+    p0 = plane(2.0, 4)
+    mesh = Mesh(p0.positions, p0.normals, p0.uvs * 2.0 - 0.5, p0.indices, None, "wide-uv")
+
+    def change(doc, binary):
+        tex = _add_image(doc, binary, BASE_PNG)
+        doc["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {"index": tex}
+        if wrap is not None:
+            doc["samplers"] = [{"wrapS": wrap, "wrapT": wrap}]
+            for t in doc["textures"] if normal_too else doc["textures"][tex : tex + 1]:
+                t["sampler"] = 0
+
+    return _glb(tmp_path, name, mesh, change)
+
+
+def test_clamp_to_edge_is_read_drawn_and_mirrored_by_the_reference(renderer, tmp_path):
+    """TextureTransformTest's sampler (CLAMP_TO_EDGE): beyond the unit square each map shows its
+    edge texels, in GL and in the float64 reference alike, and the frame differs from REPEAT's."""
+    scene = _view(scene_from_file(_sampled(tmp_path, "clamp.glb", CLAMP)))
+    assert scene.material.base_wrap == ("clamp", "clamp") and scene.material.normal_wrap == ("clamp", "clamp")
+    p = measure_pair(renderer, scene, "tbn", SIZE)
+    # as in tests/test_reference.py: 2/255 on 99.9 % of covered pixels
+    assert p.implementation["all"]["fraction_within_tolerance"] >= 0.999
+    clamped, _ = _frame(renderer, _sampled(tmp_path, "clamp2.glb", CLAMP))
+    repeated, _ = _frame(renderer, _sampled(tmp_path, "repeat.glb", REPEAT))
+    default, _ = _frame(renderer, _sampled(tmp_path, "none.glb", None))
+    assert np.array_equal(repeated, default)  # no sampler: REPEAT, as the spec says
+    assert np.abs(clamped - repeated).max() > 50
+
+
+def test_each_texture_keeps_its_own_sampler(tmp_path):
+    scene = scene_from_file(_sampled(tmp_path, "one.glb", CLAMP, normal_too=False))
+    assert scene.material.base_wrap == ("clamp", "clamp") and scene.material.normal_wrap == ("repeat", "repeat")
+
+
+def test_texture_transform_test_model_clamps_as_its_sampler_says():
+    """The model's one sampler is CLAMP_TO_EDGE; the textures that name it clamp, the others
+    (its marker images) repeat."""
+    path = third_party.ASSET_DIR / third_party.ASSETS["TextureTransformTest"]
+    doc = json.loads(path.read_text())
+    want = {
+        m["name"]: "clamp"
+        if "sampler" in doc["textures"][m["pbrMetallicRoughness"]["baseColorTexture"]["index"]]
+        else "repeat"
+        for m in doc["materials"]
+    }
+    got = {m.name: m.base_wrap for m in third_party.scene("TextureTransformTest").materials}
+    assert {k: (v, v) for k, v in want.items()} == got
+    assert sorted(set(want.values())) == ["clamp", "repeat"]
+
+
+def test_mirrored_repeat_is_drawn_as_repeat_with_one_warning(tmp_path, caplog):
+    with caplog.at_level(logging.WARNING, logger="polarbump_gl"):
+        scene = scene_from_file(_sampled(tmp_path, "mirror.glb", MIRRORED))
+    notes = [r.getMessage() for r in caplog.records if "MIRRORED_REPEAT" in r.getMessage()]
+    assert len(notes) == 1 and notes[0].endswith("sampler 0: MIRRORED_REPEAT is drawn as REPEAT (not supported here)")
+    assert scene.material.base_wrap == ("repeat", "repeat")
+
+
+@pytest.mark.parametrize(
+    "sampler, problem",
+    [(3, "normal texture sampler index 3 out of range (file has 1 samplers)"), ("x", "textures[0].sampler: expected")],
+)
+def test_a_bad_sampler_is_one_line_naming_it(tmp_path, sampler, problem):
+    def change(doc, _):
+        doc["samplers"] = [{"wrapS": CLAMP}]
+        doc["textures"][0]["sampler"] = sampler
+
+    with pytest.raises(InputError, match=re.escape(problem)):
+        scene_from_file(_glb(tmp_path, "bad.glb", plane(2.0, 2), change))
+
+
+def test_an_unknown_wrap_mode_is_refused_by_name(tmp_path):
+    def change(doc, _):
+        doc["samplers"] = [{"wrapS": 1234}]
+        doc["textures"][0]["sampler"] = 0
+
+    with pytest.raises(InputError, match=r"samplers\[0\]\.wrapS"):
+        scene_from_file(_glb(tmp_path, "wrap.glb", plane(2.0, 2), change))

@@ -18,7 +18,7 @@ from PIL import Image
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import check_input, check_name, parse_json, read_input
 from polarbump_gl.formats.gltf_schema import GLTF
-from polarbump_gl.formats.gltf_texture import alpha_mode, check_extensions, texture_transform
+from polarbump_gl.formats.gltf_texture import alpha_mode, check_extensions, sampler_wrap, texture_transform
 from polarbump_gl.formats.schema import validate
 from polarbump_gl.formats.textures import open_image
 
@@ -44,6 +44,9 @@ class GltfMaterial:
     base_color_transform: np.ndarray = field(default_factory=lambda: np.eye(3))
     normal_transform: np.ndarray = field(default_factory=lambda: np.eye(3))
     alpha_cutoff: float | None = None  # alphaMode MASK's cutoff; None: opaque
+    # each texture's sampler wrapS, wrapT as "repeat" or "clamp" (gltf_texture.sampler_wrap)
+    base_color_wrap: tuple[str, str] = ("repeat", "repeat")
+    normal_wrap: tuple[str, str] = ("repeat", "repeat")
 
 
 @dataclass
@@ -68,6 +71,7 @@ class Reader:
         self._buffers: dict[int, bytes] = {}
         self._images: dict[int, Image.Image | None] = {}
         self._materials: dict[int, GltfMaterial] = {}
+        self.warned_samplers: set[int] = set()
         self._accessors: dict[int, np.ndarray] = {}
         version = str(self.dict_(self.doc.get("asset", {}), "asset").get("version", ""))
         if not version.startswith("2"):
@@ -275,17 +279,19 @@ class Reader:
             self._images[index] = open_image(raw, f"{self.path} (image {index})")
         return self._images[index]
 
-    def texture_image(self, info: dict | None, what: str) -> tuple[Image.Image | None, int, np.ndarray]:
-        """(image, TEXCOORD set, KHR_texture_transform matrix) of a textureInfo."""
+    def texture_image(
+        self, info: dict | None, what: str
+    ) -> tuple[Image.Image | None, int, np.ndarray, tuple[str, str]]:
+        """(image, TEXCOORD set, KHR_texture_transform matrix, wrap modes) of a textureInfo."""
         if info is None:
-            return None, 0, np.eye(3)
+            return None, 0, np.eye(3), ("repeat", "repeat")
         info = self.dict_(info, f"{what}Texture")
         tex = self.item("textures", info.get("index"), f"{what} texture")
         if "source" not in tex:
             self.fail(f"texture {info['index']} has no image source (texture extensions are not supported)")
         matrix, override = texture_transform(self, info, what)
         tc = self.int_(info.get("texCoord", 0), f"{what}Texture texCoord", 0, 31) if override is None else override
-        return self.image(tex["source"]), tc, matrix
+        return self.image(tex["source"]), tc, matrix, sampler_wrap(self, tex, what)
 
     def material(self, index: int | None) -> GltfMaterial:
         if index is None:
@@ -299,9 +305,9 @@ class Reader:
             factor = np.array([self.float_(x, f"material {index} baseColorFactor") for x in raw])
             if factor.min() < 0 or factor.max() > 1e6:
                 self.fail(f"material {index}: baseColorFactor must be in 0 .. 1 (got {factor.tolist()})")
-            base, base_tc, base_m = self.texture_image(pbr.get("baseColorTexture"), "baseColor")
+            base, base_tc, base_m, base_wrap = self.texture_image(pbr.get("baseColorTexture"), "baseColor")
             normal_info = mat.get("normalTexture")
-            normal, normal_tc, normal_m = self.texture_image(normal_info, "normal")
+            normal, normal_tc, normal_m, normal_wrap = self.texture_image(normal_info, "normal")
             name = str(mat.get("name", f"material_{index}"))
             cutoff = alpha_mode(self, mat, index, name)
             scale = (
@@ -321,5 +327,7 @@ class Reader:
                 base_m,
                 normal_m,
                 cutoff,
+                base_wrap,
+                normal_wrap,
             )
         return self._materials[index]

@@ -121,6 +121,7 @@ def load_gltf(p: Path) -> MeshFile:
         src = MaterialSource(
             m.name, m.normal_image, m.normal_scale, None, 1.0, m.base_color_image, base, double_sided=m.double_sided
         )
+        src.normal_wrap, src.base_wrap = m.normal_wrap, m.base_color_wrap
         if m.alpha_cutoff is not None:
             src.alpha_cutoff, src.alpha = m.alpha_cutoff, float(m.base_color_factor[3])
             src.alpha_map = m.base_color_image  # its alpha channel, if it has one (materials.py)

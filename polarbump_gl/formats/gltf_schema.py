@@ -13,6 +13,7 @@ from polarbump_gl.formats.schema import ANY, BOOL, NUM, STR, Enum, Int, ListOf, 
 
 COMPONENT_TYPES = (5120, 5121, 5122, 5123, 5125, 5126)
 ACCESSOR_TYPES = ("SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4")  # MAT* refused by the reader in words
+WRAP_MODES = (33071, 33648, 10497)  # CLAMP_TO_EDGE, MIRRORED_REPEAT, REPEAT
 _INDEX = Int(0)
 _TEXTURE_INFO = {"index": _INDEX, "texCoord?": Int(0, 31)}
 
@@ -38,7 +39,8 @@ GLTF = Obj(
             )
         ),
         "images?": ListOf(Obj({"uri?": STR, "bufferView?": _INDEX})),
-        "textures?": ListOf(Obj({"source?": _INDEX})),
+        "textures?": ListOf(Obj({"source?": _INDEX, "sampler?": _INDEX})),
+        "samplers?": ListOf(Obj({"wrapS?": Enum(WRAP_MODES), "wrapT?": Enum(WRAP_MODES)})),
         "materials?": ListOf(
             Obj(
                 {

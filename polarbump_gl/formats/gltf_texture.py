@@ -100,6 +100,25 @@ def texture_transform(reader, info: dict, what: str) -> tuple[np.ndarray, int | 
     return matrix, None if tc is None else reader.int_(tc, f"{what}Texture {TEXTURE_TRANSFORM} texCoord", 0, 31)
 
 
+# A sampler's wrapS / wrapT as the renderer's wrap modes. MIRRORED_REPEAT has no equivalent in
+# moderngl's sampler state (repeat or clamp to edge only): it is drawn as REPEAT, with a warning.
+_WRAP = {10497: "repeat", 33071: "clamp", 33648: "repeat"}
+MIRRORED_REPEAT = 33648
+
+
+def sampler_wrap(reader, tex: dict, what: str) -> tuple[str, str]:
+    """(u, v) wrap modes of a texture's sampler; a texture without one repeats (the spec's default)."""
+    if "sampler" not in tex:
+        return ("repeat", "repeat")
+    index = tex["sampler"]
+    sampler = reader.item("samplers", index, f"{what} texture sampler")
+    codes = [sampler.get(key, 10497) for key in ("wrapS", "wrapT")]
+    if MIRRORED_REPEAT in codes and index not in reader.warned_samplers:
+        reader.warned_samplers.add(index)
+        log.warning("%s: sampler %d: MIRRORED_REPEAT is drawn as REPEAT (not supported here)", reader.path, index)
+    return (_WRAP[codes[0]], _WRAP[codes[1]])
+
+
 def alpha_mode(reader, mat: dict, index: int, name: str) -> float | None:
     """The alphaCutoff of a MASK material; None for OPAQUE, and for BLEND, which is drawn
     opaque (there is no sorting of transparent faces here), with a warning."""

@@ -126,10 +126,11 @@ def material_from(
     """The decoded Material. `normal_map`, when given, is an already decoded (H, W, 3) map that
     replaces the file's; the file's normal map is scaled by normal_scale times its own scale.
     `bump_kind` (auto, height, normal) says what every MTL bump map holds; None: the MTL's."""
-    mat = Material(name=src.name, double_sided=src.double_sided)
+    mat = Material(name=src.name, double_sided=src.double_sided, base_wrap=src.base_wrap)
     if normal_map is not None:
-        mat.normal_map = normal_map
+        mat.normal_map = normal_map  # the user's own map: repeated, whatever the file's sampler said
     elif src.normal_map is not None:
+        mat.normal_wrap = src.normal_wrap
         label = (
             src.normal_map
             if isinstance(src.normal_map, (str, Path))

@@ -34,6 +34,8 @@ class MaterialSource:
     alpha_cutoff: float | None = None  # glTF alphaMode MASK: discard below it; None: opaque
     alpha: float = 1.0  # glTF baseColorFactor's alpha
     alpha_map: object = None  # MASK: the base-colour image (a PIL image) whose alpha is read
+    normal_wrap: tuple[str, str] = ("repeat", "repeat")  # glTF sampler wrapS, wrapT (Material)
+    base_wrap: tuple[str, str] = ("repeat", "repeat")
 
 
 @dataclass

@@ -62,7 +62,7 @@ class Frame:
         return out
 
 
-def upload_texture(ctx: moderngl.Context, array: np.ndarray, repeat: bool = True) -> moderngl.Texture:
+def upload_texture(ctx: moderngl.Context, array: np.ndarray) -> moderngl.Texture:
     """(H, W, C) float32, row 0 = top, as a float texture without mipmaps (GL's row 0 is the
     bottom): written in bands, so no flipped copy of the whole map is made."""
     h, w, c = array.shape
@@ -71,8 +71,15 @@ def upload_texture(ctx: moderngl.Context, array: np.ndarray, repeat: bool = True
     for top in range(0, h, band):
         rows = array[top : top + band]
         tex.write(np.ascontiguousarray(rows[::-1], dtype=np.float32), viewport=(0, h - top - len(rows), w, len(rows)))
-    tex.repeat_x = tex.repeat_y = repeat
     return tex
+
+
+def bind_texture(tex: moderngl.Texture, value: TextureInput, unit: int) -> None:
+    """One texture unit as a draw reads it: the value's filter and wrap modes, set at every
+    bind, since one cached map may be read through two samplers."""
+    tex.filter = FILTERS[value.filter]
+    tex.repeat_x, tex.repeat_y = (mode == "repeat" for mode in value.wrap)
+    tex.use(unit)
 
 
 def check_size(size: Sequence[int]) -> tuple[int, int]:
@@ -127,7 +134,7 @@ class Renderer:
         while self._orphans:
             _release(self._orphans.pop())
 
-    def texture(self, array: np.ndarray, repeat: bool = True, mipmaps: bool = True) -> moderngl.Texture:
+    def texture(self, array: np.ndarray, mipmaps: bool = True) -> moderngl.Texture:
         """(H, W, C) float32, row 0 = top of the image (GL's row 0 is v = 0, the bottom), or
         uint8 sRGB-encoded colour, which the GPU decodes. Its mipmaps are built on the CPU
         (gl/mipmaps.py) the first time a draw filters with them."""
@@ -142,8 +149,7 @@ class Renderer:
                 if array.dtype == np.uint8:
                     tex = srgb_texture(self.ctx, array)
                 else:
-                    tex = upload_texture(self.ctx, array, repeat)
-                tex.repeat_x = tex.repeat_y = repeat
+                    tex = upload_texture(self.ctx, array)
                 return tex
 
         tex = self.cached(array, "texture", make)
@@ -253,10 +259,12 @@ class Renderer:
             "u_kd": mat.kd,
             "u_ks": mat.ks,
             "u_shininess": mat.shininess,
-            "u_normal_map": TextureInput(mat.normal_map if mat.normal_map is not None else _FLAT_MAP, filter),
+            "u_normal_map": TextureInput(
+                mat.normal_map if mat.normal_map is not None else _FLAT_MAP, filter, mat.normal_wrap
+            ),
         }
         if mat.base_color_map is not None:
-            values["u_base_map"] = TextureInput(mat.base_color_map, filter)
+            values["u_base_map"] = TextureInput(mat.base_color_map, filter, mat.base_wrap)
         else:
             values["u_base_color"] = mat.base_color
         values.update(material_uniforms(mat, filter))
@@ -265,9 +273,7 @@ class Renderer:
         unit = 0
         for name, v in values.items():
             if isinstance(v, TextureInput) and name in prog:
-                tex = self.texture(v.array, v.repeat, mipmaps=v.filter == "trilinear")
-                tex.filter = FILTERS[v.filter]
-                tex.use(unit)
+                bind_texture(self.texture(v.array, mipmaps=v.filter == "trilinear"), v, unit)
                 values[name] = unit
                 unit += 1
         set_uniforms(prog, values)

@@ -42,7 +42,7 @@ def material_uniforms(material: Material, filter: str = "bilinear") -> dict[str,
     if material.alpha_cutoff is not None:
         values["u_alpha"], values["u_alpha_cutoff"] = material.alpha, material.alpha_cutoff
         if material.alpha_map is not None:
-            values["u_alpha_map"] = TextureInput(material.alpha_map, filter)
+            values["u_alpha_map"] = TextureInput(material.alpha_map, filter, material.base_wrap)
     return values
 
 

@@ -31,7 +31,7 @@ class TextureInput:
 
     array: np.ndarray
     filter: str = "bilinear"
-    repeat: bool = True
+    wrap: tuple[str, str] = ("repeat", "repeat")  # (u, v): "repeat" or "clamp" (GL_CLAMP_TO_EDGE)
 
 
 @dataclass(frozen=True)
@@ -72,7 +72,7 @@ class Method:
 
 def _trig_table_uniform(size: int, filter: str) -> Callable[[Scene], Uniforms]:
     """polar-lut's table texture (trig_table.py); GL_LINEAR is TextureInput's "bilinear"."""
-    value = TextureInput(trig_table.table(size), "nearest" if filter == "nearest" else "bilinear", True)
+    value = TextureInput(trig_table.table(size), "nearest" if filter == "nearest" else "bilinear")
     return lambda scene: {"u_trig_table": value}
 
 

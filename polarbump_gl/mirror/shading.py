@@ -19,27 +19,35 @@ from polarbump_gl.vectors import any_perpendicular, dot, normalize, polar_sincos
 
 
 # -- normal_map_pars.glsl ---------------------------------------------------------------
-def texture_bilinear(texels: np.ndarray, uv: np.ndarray) -> np.ndarray:
-    """GL_LINEAR on level 0 with GL_REPEAT. texels: (H, W, C), row 0 = top of the image.
+def texture_bilinear(texels: np.ndarray, uv: np.ndarray, wrap: tuple[str, str] = ("repeat", "repeat")) -> np.ndarray:
+    """GL_LINEAR on level 0. texels: (H, W, C), row 0 = top of the image; wrap: (u, v), each
+    "repeat" (GL_REPEAT) or "clamp" (GL_CLAMP_TO_EDGE).
 
     GL's texel centres sit at ((i + 0.5) / W, (j + 0.5) / H) with j counted from v = 0,
-    the bottom row, which is the image's last row.
+    the bottom row, which is the image's last row. GL wraps each of the two texel indices on
+    its own: i and i + 1 modulo W, or each clamped to 0 .. W - 1.
     """
     h, w = texels.shape[:2]
     x = uv[..., 0] * w - 0.5
     y = uv[..., 1] * h - 0.5
     x0, y0 = np.floor(x), np.floor(y)
     fx, fy = (x - x0)[..., None], (y - y0)[..., None]
-    i0, j0 = x0.astype(np.int64) % w, y0.astype(np.int64) % h
-    i1, j1 = (i0 + 1) % w, (j0 + 1) % h
+    i0, i1 = _wrap_index(x0.astype(np.int64), w, wrap[0])
+    j0, j1 = _wrap_index(y0.astype(np.int64), h, wrap[1])
     flipped = texels[::-1]  # index by j from the bottom, as GL does
     t00, t10 = flipped[j0, i0], flipped[j0, i1]
     t01, t11 = flipped[j1, i0], flipped[j1, i1]
     return (t00 * (1 - fx) + t10 * fx) * (1 - fy) + (t01 * (1 - fx) + t11 * fx) * fy
 
 
-def sample_normal(texels: np.ndarray, uv: np.ndarray) -> np.ndarray:
-    n = texture_bilinear(texels.astype(np.float64), uv)
+def _wrap_index(i: np.ndarray, n: int, mode: str) -> tuple[np.ndarray, np.ndarray]:
+    if mode == "clamp":
+        return np.clip(i, 0, n - 1), np.clip(i + 1, 0, n - 1)
+    return i % n, (i + 1) % n
+
+
+def sample_normal(texels: np.ndarray, uv: np.ndarray, wrap: tuple[str, str] = ("repeat", "repeat")) -> np.ndarray:
+    n = texture_bilinear(texels.astype(np.float64), uv, wrap)
     len2 = dot(n, n)[..., None]
     return np.where(len2 > 1e-12, n / np.sqrt(np.where(len2 > 1e-12, len2, 1.0)), [0.0, 0.0, 1.0])
 
@@ -52,7 +60,7 @@ def alpha_masked(material, uv: np.ndarray) -> np.ndarray:
     colour's coordinates)."""
     a = np.full(len(uv), float(material.alpha))
     if material.alpha_map is not None:
-        a = a * texture_bilinear(material.alpha_map.astype(np.float64), uv)[:, 0]
+        a = a * texture_bilinear(material.alpha_map.astype(np.float64), uv, material.base_wrap)[:, 0]
     return a < material.alpha_cutoff
 
 

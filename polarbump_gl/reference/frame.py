@@ -22,7 +22,7 @@ import moderngl
 import numpy as np
 
 from polarbump_gl.formats.textures import base_color_linear
-from polarbump_gl.gl.renderer import FILTERS, Frame, Renderer, check_size, read_attachment, set_uniforms
+from polarbump_gl.gl.renderer import Frame, Renderer, bind_texture, check_size, read_attachment, set_uniforms
 from polarbump_gl.gl.variant import alpha_defines, material_runs, material_uniforms
 from polarbump_gl.methods.attributes import ATTRIBUTES
 from polarbump_gl.methods.registry import Method, get_method
@@ -86,7 +86,7 @@ def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarra
 
         vao, _ = renderer.cached(mesh, ("visibility", id(prog)), make)
         values = {"u_view_proj": view_proj, "u_first_triangle": first, **material_uniforms(mat, "bilinear")}
-        tex = renderer.texture(values["u_alpha_map"].array) if "u_alpha_map" in values else None
+        tex = renderer.texture(values["u_alpha_map"].array) if "u_alpha_map" in values else None  # bound below
         draws.append((prog, vao, values, tex, first, count))
     fbo = renderer.target(size, 1)
     fbo.use()
@@ -95,8 +95,7 @@ def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarra
     ctx.disable(moderngl.CULL_FACE)
     for prog, vao, values, tex, first, count in draws:
         if tex is not None:
-            tex.filter = FILTERS["bilinear"]
-            tex.use(0)
+            bind_texture(tex, values["u_alpha_map"], 0)
             values["u_alpha_map"] = 0
         set_uniforms(prog, values)
         vao.render(moderngl.TRIANGLES, vertices=3 * count, first=3 * first)
@@ -132,12 +131,12 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
     h = shading.halfway(l, shading.normalize(scene.camera.eye - s.position))
     ts = kernels.tangent_space(method, s, scene)
     if method.uses_normal_map and mat.normal_map is not None:
-        n_map = shading.sample_normal(mat.normal_map, s.uv)
+        n_map = shading.sample_normal(mat.normal_map, s.uv, mat.normal_wrap)
     else:
         n_map = np.broadcast_to([0.0, 0.0, 1.0], n.shape)
     linear = base_color_linear(mat)
     if linear is not None:
-        base = shading.texture_bilinear(linear, s.base_uv)
+        base = shading.texture_bilinear(linear, s.base_uv, mat.base_wrap)
     else:
         base = np.broadcast_to(np.asarray(mat.base_color, dtype=np.float64), n.shape)
     shade_args = (base, mat.kd, mat.ks, mat.shininess, light.intensity, light.ambient)

@@ -16,7 +16,9 @@ class Material:
     double_sided: back faces are shaded with N, T and B flipped (glTF doubleSided);
     otherwise a back face keeps the front's frame (nothing is culled either way).
     alpha_cutoff: glTF alphaMode MASK, a fragment whose alpha (alpha times alpha_map's texel,
-    read at the base colour's coordinates) is below it is discarded; None = opaque."""
+    read at the base colour's coordinates) is below it is discarded; None = opaque.
+    normal_wrap, base_wrap: each map's (u, v) wrap mode, "repeat" or "clamp" (GL_REPEAT,
+    GL_CLAMP_TO_EDGE; a glTF sampler's wrapS, wrapT); the alpha map follows base_wrap."""
 
     normal_map: np.ndarray | None = None
     kd: float = 0.8
@@ -29,3 +31,5 @@ class Material:
     alpha_cutoff: float | None = None
     alpha: float = 1.0
     alpha_map: np.ndarray | None = None  # (H, W, 1) float32 linear alpha, row 0 = top
+    normal_wrap: tuple[str, str] = ("repeat", "repeat")
+    base_wrap: tuple[str, str] = ("repeat", "repeat")
