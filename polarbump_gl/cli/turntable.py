@@ -10,6 +10,7 @@ from polarbump_gl.cli.outputs import guard_inputs, output_path
 from polarbump_gl.cli.scene_args import make_renderer
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import save_frame
+from polarbump_gl.formats.png_queue import PngQueue
 from polarbump_gl.progress import Progress
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.vectors import rotation
@@ -65,10 +66,11 @@ def render_turntable(args, scene, methods) -> int:
     renderer = make_renderer(args)
     progress = Progress(len(jobs), "frames")
     start = time.perf_counter()
-    for m, i, png, npy in jobs:
-        frame = render_frame(renderer, scene, m, args.size, args.filter, i, n)
-        save_frame(frame, png, npy, args.background)
-        progress.update()
+    with PngQueue() as queue:  # frame i's PNG written while frame i + 1 renders
+        for m, i, png, npy in jobs:
+            frame = render_frame(renderer, scene, m, args.size, args.filter, i, n)
+            save_frame(frame, png, npy, args.background, queue.put)
+            progress.update()
     for m in methods:
         first = [j[2] for j in jobs if j[0] is m]
         floats = [j[3] for j in jobs if j[0] is m and j[3]]

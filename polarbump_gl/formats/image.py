@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -61,16 +62,19 @@ def save_png(path, pixels: np.ndarray) -> Path:
     return write_atomic(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG", compress_level=PNG_LEVEL))
 
 
-def save_frame(frame, png, npy=None, background=(0.12, 0.12, 0.14)) -> np.ndarray:
+def save_frame(
+    frame, png, npy=None, background=(0.12, 0.12, 0.14), write_png: Callable[[Path, np.ndarray], object] | None = None
+) -> np.ndarray:
     """A rendered Frame as its 8-bit sRGB PNG and, when `npy` is given, its linear float32
     frame with NaN background: what render.py, turntables and batches write per frame.
-    Returns the PNG's pixels, for a caller that compares frames in 8-bit sRGB.
+    Returns the PNG's pixels, for a caller that compares frames in 8-bit sRGB. `write_png`
+    (path, pixels) writes the PNG: save_png by default, png_queue.PngQueue.put in the background.
 
     A frame whose covered pixels are not all finite is refused, not written: NaN or Inf there
     means a value (an option, a material's Kd/Ks/baseColorFactor) overflowed float32."""
     check_finite(frame, png)
     pixels = to_srgb8(frame.color, frame.mask, background)
-    save_png(png, pixels)
+    (write_png or save_png)(png, pixels)
     if npy is not None:
         save_npy(npy, frame.with_background(np.nan))
     return pixels
