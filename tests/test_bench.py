@@ -260,3 +260,18 @@ def test_from_json_with_docs_refuses_a_result_without_wall_s(quick, tmp_path, mo
     assert cli_main(["bench", "--from-json", str(src), "--docs", "--out", str(tmp_path / "o")]) == 2
     assert capsys.readouterr().err.strip() == f"render.py bench: error: {src}: meta.wall_s: missing"
     assert not (tmp_path / "o").exists() and not (tmp_path / "docs").exists()  # refused before writing
+
+
+def test_from_json_refuses_a_result_without_scenes(quick, tmp_path, monkeypatch, capsys):
+    """The long fuzz run found it: `scenes: {}` reached the --docs conclusions, which read a first
+    scene, and ended in a StopIteration traceback. The schema now asks for one scene at least."""
+    broken = json.loads(json.dumps(tables.to_json(quick)))
+    broken["scenes"] = {}
+    src = tmp_path / "bench.json"
+    src.write_text(json.dumps(broken))
+    monkeypatch.chdir(tmp_path)
+    assert cli_main(["bench", "--from-json", str(src), "--docs", "--out", str(tmp_path / "o")]) == 2
+    assert capsys.readouterr().err.strip() == (
+        f"render.py bench: error: {src}: scenes: expected at least 1 entry, got 0"
+    )
+    assert not (tmp_path / "o").exists() and not (tmp_path / "docs").exists()

@@ -154,12 +154,15 @@ class ListOf(Spec):
 class MapOf(Spec):
     what = "an object"
 
-    def __init__(self, value: Spec):
-        self.value = value
+    def __init__(self, value: Spec, least: int = 0):
+        self.value, self.least = value, least
 
     def check(self, value, path):
         if not isinstance(value, dict):
             self.fail(value, path)
+        if len(value) < self.least:
+            noun = "entry" if self.least == 1 else "entries"
+            raise SchemaError(path, f"expected at least {self.least} {noun}, got {len(value)}")
         for k, v in value.items():
             self.value.check(v, path + (k,))
 

@@ -121,7 +121,7 @@ RESULT = Obj(
     {
         "meta": META,
         "methods": MapOf(METHOD),
-        "scenes": MapOf(SCENE),
+        "scenes": MapOf(SCENE, least=1),  # every table and conclusion reads a first scene
         "opcost?": COSTS,
         "opcost_latency?": COSTS,
         "gpu?": Maybe(GPU),
