@@ -140,3 +140,28 @@ def test_a_files_own_baked_tangents_are_the_reference_and_ours(name):
     assert np.array_equal(baked[:, 3], ref[:, 3]) and np.array_equal(ct.w.reshape(-1), baked[:, 3])
     assert angular_error_deg(baked[:, :3], ref[:, :3]).max() <= MAX_DEG
     assert angular_error_deg(ours, baked[:, :3]).max() <= MAX_DEG
+
+
+def _largest_turn_deg(mesh: Mesh) -> tuple[float, float]:
+    """(largest angle between two corners' tangents within one triangle, the same over the
+    triangles with a mirrored corner), as the drawn mesh carries them."""
+    drawn = Scene(mesh).mesh
+    c = tangents_for(drawn)[drawn.indices]
+    d = c[:, :, :3] / np.linalg.norm(c[:, :, :3], axis=2, keepdims=True)
+    turn = np.max(
+        [np.degrees(np.arccos(np.clip(np.sum(d[:, a] * d[:, b], axis=1), -1, 1))) for a, b in ((0, 1), (1, 2), (0, 2))],
+        axis=0,
+    )
+    mirrored = (c[:, :, 3] < 0).any(axis=1)
+    return float(turn.max()), float(turn[mirrored].max()) if mirrored.any() else 0.0
+
+
+@pytest.mark.parametrize("name", list(FILE_TANGENTS))
+def test_the_real_assets_stay_inside_the_tangent_turn_limit(name):
+    """Hard case tangent-turn: polar-world's packed handedness breaks where a mirrored
+    triangle's tangents turn by more than 120 degrees. On the real assets the largest turn in
+    a triangle is 90.4 degrees (Barrel, no mirrored triangle) and 36.5 (mirror test, whose 40
+    mirrored triangles do not turn), with the file's tangents and with ours."""
+    for file_tangents in (True, False):
+        largest, mirrored = _largest_turn_deg(FILE_TANGENTS[name](with_file_tangents=file_tangents))
+        assert largest < 91.0 and mirrored < 1.0, (largest, mirrored)
