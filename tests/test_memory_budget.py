@@ -132,3 +132,30 @@ def test_the_budget_setting(monkeypatch):
     monkeypatch.setenv(budget.ENV, "1K")
     with pytest.raises(InputError, match=r"^height map: height-to-normal of a 64x64 map needs about 452.0 KiB"):
         height_to_normal(np.zeros((64, 64)))
+
+
+def test_reading_an_input_allocates_its_size_not_the_limit(tmp_path):
+    """docs/scaling.md showed a 2,148 MB traced peak loading a 10k-triangle GLB: read_input asked
+    read() for the 2 GiB limit plus one byte, and CPython allocates what read() is asked for.
+    Now the request is the file's own size plus one; the peak is the file once more, not 2 GiB."""
+    from polarbump_gl.formats.files import read_input
+
+    path = tmp_path / "small.bin"
+    path.write_bytes(b"x" * 100_000)
+    tracemalloc.start()
+    try:
+        data = read_input(path)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert data == b"x" * 100_000
+    assert peak < 1_000_000, peak  # the 100 kB file and its bytes object, with room for Python's own
+
+
+def test_an_input_over_the_limit_is_still_refused(tmp_path):
+    from polarbump_gl.formats.files import read_input
+
+    path = tmp_path / "big.bin"
+    path.write_bytes(b"x" * 1000)
+    with pytest.raises(InputError, match="is more than 999 bytes"):
+        read_input(path, limit=999)

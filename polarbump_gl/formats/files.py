@@ -112,7 +112,12 @@ def read_input(path, what: str = "file", limit: int = MAX_INPUT_BYTES) -> bytes:
     p = check_input(path, what)
     try:
         with open(p, "rb") as f:
-            data = f.read(limit + 1)
+            # read(n) allocates n bytes up front: ask for the file's own size (plus one, to see
+            # growth), not the 2 GiB limit, and read on only if it grew since
+            want = min(limit, os.fstat(f.fileno()).st_size) + 1
+            data = f.read(want)
+            if len(data) == want and want <= limit:
+                data += f.read(limit + 1 - want)
     except OSError as err:
         raise InputError(p, f"cannot read {what} ({err.strerror or err})") from None
     if len(data) > limit:
