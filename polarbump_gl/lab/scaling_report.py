@@ -132,12 +132,18 @@ def compare_section(data: dict) -> list[str]:
         big = [r for r in data["obj"] if r["size"] == list(dict.fromkeys(x["size"] for x in data["obj"]))[-1]]
         best = min(big, key=lambda r: r["s"])
         ours = next(r for r in big if "obj_fast" in r["reader"])
-        rank = "the fastest measured" if best is ours else f"{ours['s'] / best['s']:.2f}x the time of {best['reader']}"
+        if best is ours:
+            rank = "the fastest measured; the compiled readers would add a large dependency (open3d, pymeshlab) for no gain"
+        else:
+            rank = (
+                f"{ours['s'] / best['s']:.2f}x the time of {best['reader']}, which is faster at this size: kept all the "
+                "same for now, since a compiled reader is a large dependency (open3d, pymeshlab) and its time here is "
+                "the read alone, before its mesh is turned into ours (per-corner UVs and normals); see the smaller sizes"
+            )
         out += [
             f"Chosen: the NumPy reader (formats/obj_fast.py), no new dependency: at {ours['size']} triangles it reads "
-            f"{ours['mb'] / ours['s']:.0f} MB/s, {rank}; the compiled readers would add a large dependency "
-            "(open3d, pymeshlab) for no gain. trimesh keeps PLY, OFF, STL and every OBJ the fast reader declines "
-            "(see its docstring).",
+            f"{ours['mb'] / ours['s']:.0f} MB/s, {rank}. trimesh keeps PLY, OFF, STL and every OBJ the fast reader "
+            "declines (see its docstring).",
             "",
         ]
     if data.get("png"):
