@@ -97,7 +97,10 @@ def test_same_files_as_local_and_a_corrupt_mesh_reported(cluster, tmp_path, caps
     code, out, err = run_cli(capsys, "batch", lst, "--out", tmp_path / "ray", "--engine", "ray", "--workers", 2)
     assert local[0] == code == 1  # one item failed
     assert "6 frames written, 0 skipped" in out and "on Ray" in out  # 4 + 2 PNGs, each with its .npy for plane
-    assert "Ray: 2 workers" in err and "0 worker deaths, 0 frames retried" in err
+    # both workers start at once; with 7 small frames the first ready may take them all before
+    # the second answers, and the summary then says the second was still starting
+    assert re.search(r"Ray: (2 workers \(|1 worker \(.*\); 1 more still starting when the batch ended)", err), err
+    assert "0 worker deaths, 0 frames retried" in err
     assert "7/7 frames" in err  # the driver's progress: 4 + 1 (the corrupt mesh's, failed) + 2
     failed = [ln for ln in err.splitlines() if "failed:" in ln]
     assert failed == [ln for ln in local[2].splitlines() if "failed:" in ln]  # the same report, word for word
@@ -191,3 +194,13 @@ def test_driver_killed_then_resume(cluster, tmp_path, capsys):
             im.load()
             assert im.size == size
     assert np.asarray(Image.open(before[0])).shape == (120, 160, 3)
+
+
+def test_the_summary_says_when_a_worker_was_still_starting():
+    """A small batch can end before every worker asked for has answered ready(): the summary
+    names the workers that took frames and the ones still starting (the flake this replaced:
+    "Ray: 1 worker" after --workers 2, with nothing said)."""
+    both = engine_ray.Stats(workers=2, started=2, gl="gl").summary()
+    assert both.startswith("Ray: 2 workers (gl), ready ") and "still starting" not in both
+    late = engine_ray.Stats(workers=1, started=2, gl="gl").summary()
+    assert late.startswith("Ray: 1 worker (gl); 1 more still starting when the batch ended, ready ")

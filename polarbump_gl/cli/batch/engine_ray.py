@@ -127,7 +127,8 @@ class FrameWorker:
 
 @dataclass
 class Stats:
-    workers: int = 0
+    workers: int = 0  # the most that answered ready() at once
+    started: int = 0  # actors asked for
     startup_s: float = 0.0  # ray.init (connect or start a local cluster) + the first worker ready
     deaths: int = 0
     retried: int = 0
@@ -141,8 +142,11 @@ class Stats:
             self.startup_s = time.perf_counter() - start
 
     def summary(self) -> str:
+        # a small batch can end before every worker asked for has answered: say so
+        more = self.started - self.workers
+        late = f"; {more} more still starting when the batch ended" if more > 0 else ""
         return (
-            f"Ray: {self.workers} worker{'s' if self.workers > 1 else ''} ({self.gl}), "
+            f"Ray: {self.workers} worker{'s' if self.workers > 1 else ''} ({self.gl}){late}, "
             f"ready {self.startup_s:.1f} s after start; {self.deaths} worker deaths, {self.retried} frames retried"
         )
 
@@ -219,6 +223,7 @@ class RayEngine:
         resources = {"num_gpus": 1, "num_cpus": 1} if gpus else {"num_cpus": 1}  # a CPU for the PNG encoding
         actor_class = ray.remote(max_restarts=RESTARTS, max_task_retries=0, **resources)(FrameWorker)
         self.actors = [actor_class.remote(self.backend, self.threads) for _ in range(n)]
+        self.stats.started = n
         return {a.ready.remote(): i for i, a in enumerate(self.actors)}
 
     def _run(self, ray, start, tasks, arg_map, collect) -> None:
