@@ -23,6 +23,7 @@ import numpy as np
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import to_srgb8
 from polarbump_gl.formats.loader import scene_from_file
+from polarbump_gl.mirror.shading import texture_bilinear
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light
 from polarbump_gl.scene.mesh import Mesh
@@ -107,20 +108,13 @@ def check(path: Path) -> None:
     _rows(model_scene(path).mesh, path)
 
 
-def _to_pixel(scene: Scene, xy: np.ndarray) -> np.ndarray:
-    """Model xy on the panel plane (z = 0) -> (x, y) pixel coordinates, row 0 = top."""
+def _frame_uv(scene: Scene, xy: np.ndarray) -> np.ndarray:
+    """Model xy on the panel plane (z = 0) -> the frame's coordinates as a texture's: (0, 0) the
+    bottom-left corner, pixel centres where GL puts texel centres, so shading.texture_bilinear
+    reads the frame (row 0 = top) as it reads a map."""
     view_proj = scene.camera.view_projection(SIZE[0] / SIZE[1], scene.mesh.bounds)
     clip = np.column_stack([xy, np.zeros(len(xy)), np.ones(len(xy))]) @ view_proj.T
-    ndc = clip[:, :2] / clip[:, 3:]
-    return np.column_stack([(ndc[:, 0] + 1) / 2 * SIZE[0] - 0.5, (1 - ndc[:, 1]) / 2 * SIZE[1] - 0.5])
-
-
-def _bilinear(img: np.ndarray, xy: np.ndarray) -> np.ndarray:
-    x0, y0 = np.floor(xy[:, 0]).astype(int), np.floor(xy[:, 1]).astype(int)
-    fx, fy = (xy[:, 0] - x0)[:, None], (xy[:, 1] - y0)[:, None]
-    top = img[y0, x0] * (1 - fx) + img[y0, x0 + 1] * fx
-    bottom = img[y0 + 1, x0] * (1 - fx) + img[y0 + 1, x0 + 1] * fx
-    return top * (1 - fy) + bottom * fy
+    return (clip[:, :2] / clip[:, 3:] + 1.0) / 2.0
 
 
 def _offsets() -> np.ndarray:
@@ -135,9 +129,9 @@ def cell_errors(renderer, scene: Scene, method, path=CHECKOUT_COPY) -> np.ndarra
     img = to_srgb8(f.color, f.mask).astype(np.float64)
     d, out = _offsets(), []
     for g, row in _rows(scene.mesh, path):
-        ref = _bilinear(img, _to_pixel(scene, g + d))
+        ref = texture_bilinear(img, _frame_uv(scene, g + d))
         for c in row:
-            e = np.abs(_bilinear(img, _to_pixel(scene, c + d)) - ref).max(axis=1)
+            e = np.abs(texture_bilinear(img, _frame_uv(scene, c + d)) - ref).max(axis=1)
             out.append((e.mean(), e.max()))
     return np.array(out)
 
