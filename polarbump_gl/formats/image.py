@@ -63,7 +63,7 @@ def save_png(path, pixels: np.ndarray) -> Path:
 
 
 def save_frame(
-    frame, png, npy=None, background=(0.12, 0.12, 0.14), write_png: Callable[[Path, np.ndarray], object] | None = None
+    frame, png, npy=None, background=(0.12, 0.12, 0.14), write_png: Callable[[Path, np.ndarray], object] = save_png
 ) -> np.ndarray:
     """A rendered Frame as its 8-bit sRGB PNG and, when `npy` is given, its linear float32
     frame with NaN background: what render.py, turntables and batches write per frame.
@@ -74,7 +74,7 @@ def save_frame(
     means a value (an option, a material's Kd/Ks/baseColorFactor) overflowed float32."""
     check_finite(frame, png)
     pixels = to_srgb8(frame.color, frame.mask, background)
-    (write_png or save_png)(png, pixels)
+    write_png(png, pixels)
     if npy is not None:
         save_npy(npy, frame.with_background(np.nan))
     return pixels
