@@ -20,7 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from polarbump_gl.gl.renderer import Frame, Renderer
-from polarbump_gl.methods.registry import Method, get_method
+from polarbump_gl.methods.record import Method
+from polarbump_gl.methods.registry import get_method
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.scene import Scene
 

@@ -1,16 +1,16 @@
 #version 330 core
 // fragment(): Blinn-Phong with a tangent-space normal map. The method that takes L and H
 // into tangent space (or, under SHADE_IN_WORLD, the map's normal out to world space) is its
-// fragment hook: tangent_space(Fragment) and what goes with it (chunks/tangent_space_pars.glsl).
+// fragment hook: tangent_space(Fragment) and what goes with it, in its own GLSL (the include "method": gl/shaders.py).
 // Flags: NO_NORMAL_MAP, HAS_BASE_MAP (base-colour texture), BASE_UV (its own coordinates,
 // in_uv_base), WRITE_TANGENT_LIGHT (second output: L'' for the angular-error report),
-// ALPHA_MASK and ALPHA_MAP (glTF alphaMode MASK, chunks/alpha_mask_pars.glsl), DOUBLE_SIDED
+// ALPHA_MASK and ALPHA_MAP (glTF alphaMode MASK, chunks/alpha_mask.glsl), DOUBLE_SIDED
 // (glTF doubleSided: a back face is shaded with N, T and B negated; negating the whole vec4
 // tangent negates B = w cross(N, T) too).
 
-#include "chunks/normal_map_pars.glsl"
-#include "chunks/blinn_phong_pars.glsl"
-#include "chunks/alpha_mask_pars.glsl"
+#include "chunks/normal_map.glsl"
+#include "chunks/blinn_phong.glsl"
+#include "chunks/alpha_mask.glsl"
 
 in vec3 v_position;
 in vec3 v_normal;
@@ -19,7 +19,9 @@ in vec2 v_uv;
 in vec2 v_uv_base;  // the base colour's own coordinates (scene.vert)
 #endif
 
-#include "chunks/tangent_space_pars.glsl"
+#include "chunks/fragment.glsl"
+#define FRAGMENT_STAGE
+#include "method"
 
 uniform vec3 u_eye;
 uniform vec3 u_light_dir;       // unit, towards the light
@@ -73,7 +75,7 @@ void main() {
 #endif
     Surface s = Surface(base, u_kd, u_ks, u_shininess);
 #ifdef SHADE_IN_WORLD
-    // tbn's gate L''.z > 0 is exactly N.L > 0 (chunks/tbn_world_pars.glsl)
+    // the tangent-space gate L''.z > 0 is exactly N.L > 0 here (docs/method.md)
     vec3 c = blinn_phong_gated(normal_to_world(ts, n_map), l, h, dot(n, l) > 0.0, s, u_light_intensity, u_ambient);
 #else
     vec3 l_t, h_t;

@@ -1,7 +1,7 @@
 #version 330 core
 // vertex(): world-space varyings for scene.frag. Meshes arrive in world space, so there
 // is no model matrix. The method's own attributes, varyings and per-vertex work are its
-// vertex hook, method_vertex() (chunks/method_vertex_pars.glsl).
+// vertex hook, method_vertex(), in its own GLSL (its include "method": gl/shaders.py).
 
 in vec3 in_position;
 in vec3 in_normal;
@@ -21,7 +21,8 @@ in vec2 in_uv_base;
 out vec2 v_uv_base;
 #endif
 
-#include "chunks/method_vertex_pars.glsl"
+#define VERTEX_STAGE
+#include "method"
 
 void main() {
     v_position = in_position;

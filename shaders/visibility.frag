@@ -3,7 +3,7 @@
 
 // ALPHA_MASK: the frame's alpha test, so both cover the same pixels.
 
-#include "chunks/alpha_mask_pars.glsl"
+#include "chunks/alpha_mask.glsl"
 
 uniform int u_first_triangle;  // gl_PrimitiveID counts from 0 in each draw (one per material run)
 in vec3 v_bary;

@@ -8,7 +8,7 @@ uniform mat4 u_view_proj;
 invariant gl_Position;  // as in scene.vert, so both passes rasterise identically
 out vec3 v_bary;
 #ifdef ALPHA_MASK
-in vec2 in_uv;  // the corner's base-colour uv, for the alpha test (chunks/alpha_mask_pars.glsl)
+in vec2 in_uv;  // the corner's base-colour uv, for the alpha test (chunks/alpha_mask.glsl)
 out vec2 v_uv;
 #endif
 

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from polarbump_gl.mirror import shading
+from polarbump_gl.methods import shared_kernels as shading
 
 
 def _random_unit(rng, n):

@@ -30,7 +30,8 @@ from polarbump_gl.gl.variant import (
     reads_uv,
     vertex_layout,
 )
-from polarbump_gl.methods.registry import Method, TextureInput, get_method
+from polarbump_gl.methods.record import Method, TextureInput
+from polarbump_gl.methods.registry import get_method
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.scene import Scene
 

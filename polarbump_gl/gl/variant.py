@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from polarbump_gl.methods import attributes
-from polarbump_gl.methods.registry import Method, TextureInput
+from polarbump_gl.methods.record import Method, TextureInput
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.scene import Scene

@@ -23,7 +23,7 @@ import numpy as np
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import to_srgb8
 from polarbump_gl.formats.loader import scene_from_file
-from polarbump_gl.mirror.shading import texture_bilinear
+from polarbump_gl.reference.shading import texture_bilinear
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light
 from polarbump_gl.scene.mesh import Mesh

@@ -25,7 +25,7 @@ import moderngl
 from polarbump_gl.gl.egl_devices import is_software_renderer
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.gl.variant import material_runs, method_defines
-from polarbump_gl.methods.registry import Method
+from polarbump_gl.methods.record import Method
 from polarbump_gl.scene.scene import Scene
 
 TARGET_S = 0.005  # GPU time per sample

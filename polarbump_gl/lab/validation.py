@@ -23,8 +23,10 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.formats.image import save_png, to_srgb8
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import METHODS
-from polarbump_gl.mirror import shading
+from polarbump_gl.methods.shared_kernels import halfway
+from polarbump_gl.reference import shading
 from polarbump_gl.reference.frame import visible_surface
+from polarbump_gl.vectors import normalize
 
 INTERIOR = 0.8  # of the bump radius: the rim, where the quad's flat gate and the dome's differ, is left out
 # Pass mark, linear intensity (I_l = 1). What tbn leaves is bilinear interpolation of the float32
@@ -53,7 +55,7 @@ def analytic_shading(scene, position: np.ndarray, normal: np.ndarray) -> np.ndar
     """Blinn-Phong as blinn_phong_pars.glsl computes it, with the exact normal in world space."""
     mat, light = scene.materials[1], scene.light  # the plain material: same constants as the quads'
     l = np.broadcast_to(light.direction, normal.shape)
-    h = shading.halfway(l, shading.normalize(scene.camera.eye - position))
+    h = halfway(l, normalize(scene.camera.eye - position))
     base = np.broadcast_to(np.asarray(mat.base_color, dtype=np.float64), normal.shape)
     return shading.blinn_phong(normal, l, h, base, mat.kd, mat.ks, mat.shininess, light.intensity, light.ambient)
 

@@ -2,8 +2,8 @@
 
 Design (b), a visibility buffer. GL draws each triangle's id and its perspective-correct
 barycentrics (float32) into a float target; everything after that is float64 NumPy:
-attribute interpolation, tangent frames, normal-map sampling and shading (mirror/shading.py,
-which mirrors the GLSL function by function). Chosen over an own rasteriser because it
+attribute interpolation, tangent frames, normal-map sampling and shading (reference/shading.py and
+the methods' own kernels, which mirror the GLSL function by function). Chosen over an own rasteriser because it
 covers exactly the pixels the GL pass covers (same rasteriser, same fill rule, same
 gl_Position), so frame comparisons measure shading and never coverage, and because a
 NumPy rasteriser with a depth test is slow at 1920x1080. The price: the reference trusts
@@ -25,10 +25,12 @@ from polarbump_gl.formats.textures import base_color_linear
 from polarbump_gl.gl.renderer import Frame, Renderer, bind_texture, check_size, read_attachment, set_uniforms
 from polarbump_gl.gl.variant import alpha_defines, material_runs, material_uniforms
 from polarbump_gl.methods.attributes import ATTRIBUTES
-from polarbump_gl.methods.registry import Method, get_method
-from polarbump_gl.mirror import shading
-from polarbump_gl.reference import kernels
+from polarbump_gl.methods.record import Method
+from polarbump_gl.methods.registry import get_method
+from polarbump_gl.methods.shared_kernels import front_facing, halfway
+from polarbump_gl.reference import kernels, shading
 from polarbump_gl.scene.scene import Scene
+from polarbump_gl.vectors import dot, normalize
 
 
 @dataclass
@@ -59,7 +61,7 @@ class Surface:
 def visibility_buffer(renderer: Renderer, scene: Scene, size) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(mask (H, W), triangle id (H, W) int64, barycentrics (H, W, 3) float64), row 0 = top.
     A material with glTF alphaMode MASK is drawn with the frame's own alpha test
-    (chunks/alpha_mask_pars.glsl), so its discarded pixels show what lies behind, as they do
+    (chunks/alpha_mask.glsl), so its discarded pixels show what lies behind, as they do
     in the frame."""
     size = check_size(size)
     mesh = scene.mesh
@@ -119,7 +121,7 @@ def visible_surface(renderer: Renderer, scene: Scene, size, attribute_names: tup
     extra = {name: interp(ATTRIBUTES[name].compute(mesh)) for name in attribute_names}
     base = None if mesh.base_uvs is None else interp(mesh.base_uvs)
     return Surface(
-        mask, tri, bary, interp(mesh.positions), shading.normalize(interp(mesh.normals)), interp(mesh.uvs), extra, base
+        mask, tri, bary, interp(mesh.positions), normalize(interp(mesh.normals)), interp(mesh.uvs), extra, base
     )
 
 
@@ -128,7 +130,7 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
     mat, light = scene.material, scene.light
     n = s.normal
     l = np.broadcast_to(light.direction, n.shape)
-    h = shading.halfway(l, shading.normalize(scene.camera.eye - s.position))
+    h = halfway(l, normalize(scene.camera.eye - s.position))
     ts = kernels.tangent_space(method, s, scene)
     if method.uses_normal_map and mat.normal_map is not None:
         n_map = shading.sample_normal(mat.normal_map, s.uv, mat.normal_wrap)
@@ -142,7 +144,7 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
     shade_args = (base, mat.kd, mat.ks, mat.shininess, light.intensity, light.ambient)
     if method.shades_in_world:  # SHADE_IN_WORLD: the map's normal out, tbn's gate as N.L > 0
         n_world = kernels.normal_to_world(method, ts, n_map)
-        color = shading.blinn_phong_gated(n_world, l, h, shading.dot(n, l) > 0.0, *shade_args)
+        color = shading.blinn_phong_gated(n_world, l, h, dot(n, l) > 0.0, *shade_args)
         l_t = kernels.to_tangent(method, ts, l)
     else:
         l_t, h_t = kernels.light_to_tangent(method, ts, l, h)
@@ -196,7 +198,7 @@ def flip_back_faces(scene: Scene, s: Surface) -> Surface:
     triangle faces away from the eye. gl_FrontFacing is the sign of the triangle's winding
     in window space (CCW = front), which for a triangle in front of a perspective camera is
     the sign of dot(cross(p1 - p0, p2 - p0), eye - p)."""
-    sign = np.where(shading.front_facing(s, scene), 1.0, -1.0)[:, None]
+    sign = np.where(front_facing(s, scene), 1.0, -1.0)[:, None]
     attrs = dict(s.attributes)
     if "tangent" in attrs:
         attrs["tangent"] = attrs["tangent"] * sign

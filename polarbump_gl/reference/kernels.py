@@ -1,6 +1,6 @@
-"""The reference's dispatch: chunks/tangent_space_pars.glsl in float64, on the method's record.
+"""The reference's dispatch: each method's fragment hook in float64, on the method's record.
 
-Each function takes a Method or its name; the kernels come from the record (methods/registry.py).
+Each function takes a Method or its name; the kernels come from the record (methods/<name>/record.py).
 """
 
 from __future__ import annotations
@@ -9,7 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from polarbump_gl.methods.registry import Kernels, Method, get_method
+from polarbump_gl.methods.record import Kernels, Method
+from polarbump_gl.methods.registry import get_method
 from polarbump_gl.vectors import dot
 
 
@@ -29,7 +30,7 @@ def to_tangent(method: Method | str, ts: Any, v: np.ndarray) -> np.ndarray:
 
 
 def light_to_tangent(method: Method | str, ts: Any, l: np.ndarray, h: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(L'', H''); H'' = 0 where H = 0 (L = -V), as tangent_space_pars.glsl does."""
+    """(L'', H''); H'' = 0 where H = 0 (L = -V), as chunks/light_to_tangent.glsl does."""
     k = kernels_of(method)
     if k.light_to_tangent is not None:
         return k.light_to_tangent(ts)

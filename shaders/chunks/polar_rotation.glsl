@@ -2,7 +2,7 @@
 // takes world to a chart where A is +Y (polar_frame.py picks A least aligned with any vertex
 // normal), so the frame's singularity sits at N = +-A, away from every vertex. Within the
 // chart it is polar-stable: no asin, no atan2, no beta difference to wrap.
-#include "chunks/polar_stable_pars.glsl"
+#include "chunks/polar_stable.glsl"
 
 uniform mat3 u_polar_rotation;
 

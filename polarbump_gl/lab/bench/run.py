@@ -23,7 +23,8 @@ from polarbump_gl.lab import timing
 from polarbump_gl.lab.bench import nir, opcost, peers
 from polarbump_gl.lab.bench.analysis import LEVEL, analyse
 from polarbump_gl.lab.bench.peers import PyrenderPeer
-from polarbump_gl.methods.registry import METHODS, Method
+from polarbump_gl.methods.record import Method
+from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.metrics import measure_methods
 from polarbump_gl.progress import Progress
 from polarbump_gl.scene.scene import Scene

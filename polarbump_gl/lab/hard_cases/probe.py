@@ -22,8 +22,8 @@ void main() {  // one triangle covering the viewport
 }
 """
 _PROBE_CHUNKS = (
-    '#include "chunks/normal_map_pars.glsl"\n#include "chunks/blinn_phong_pars.glsl"\n'
-    '#include "chunks/tangent_space_pars.glsl"\n'
+    '#include "chunks/normal_map.glsl"\n#include "chunks/blinn_phong.glsl"\n'
+    '#include "chunks/fragment.glsl"\n#define FRAGMENT_STAGE\n#include "method"\n'
 )
 _VARYING = re.compile(r"^in (\w+ \w+;)", re.M)  # a fragment hook's varying: a global here, set per row
 _ZERO_FRAGMENT = "Fragment(n, 1.0, vec3(0.0), vec2(0.0))"  # a front face; no case's method reads position or uv
@@ -52,7 +52,7 @@ def probe(
     w = min(n, 4096)
     h = -(-n // w)
     text = "#version 330 core\n" + "".join(f"#define {d}\n" for d in m.defines)
-    chunks = shaders._INCLUDE.sub(lambda mt: shaders._expand(mt.group(1), ()), _PROBE_CHUNKS)
+    chunks = shaders.expand_includes(_PROBE_CHUNKS, m.defines, "probe")
     text += _VARYING.sub(r"\1", chunks) + _PROBE_SPACE.get(method, _PROBE_SPACE_N) + "\n" + helper + "\n"
     text += "".join(f"uniform sampler2D u_in{k};\n" for k in range(len(inputs)))
     text += "out vec4 f_out;\nvoid main() {\n    ivec2 p = ivec2(gl_FragCoord.xy);\n"

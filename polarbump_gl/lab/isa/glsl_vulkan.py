@@ -14,7 +14,8 @@ from dataclasses import dataclass
 
 from polarbump_gl.gl import shaders
 from polarbump_gl.gl.variant import method_defines, vertex_layout
-from polarbump_gl.methods.registry import METHODS, Method
+from polarbump_gl.methods.record import Method
+from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.scene.material import Material
 
 VERSION = "#version 450"

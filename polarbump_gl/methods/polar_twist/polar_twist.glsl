@@ -11,7 +11,19 @@
 // interpolated twist to follow it. The rasteriser interpolates (cos, sin) as a 2-vector,
 // renormalised here: no +-pi wrap. Corners a half turn apart would cancel (only at a UV
 // singularity, e.g. a UV sphere's pole): then gamma = 0.
-#include "chunks/polar_safe_pars.glsl"
+#if defined(VERTEX_STAGE)
+// (cos, sin) of the twist in two charts, and w (geometry/polar_frame.py)
+in vec4 in_twist;
+in float in_handedness;
+out vec4 v_twist;
+out float v_handedness;
+void method_vertex() {
+    v_twist = in_twist;
+    v_handedness = in_handedness;
+}
+
+#elif defined(FRAGMENT_STAGE)
+#include "chunks/polar_rotation.glsl"
 
 uniform mat3 u_polar_rotation2;
 
@@ -30,3 +42,22 @@ vec3 twist_to_uv(vec3 p, vec2 twist, float w) {
     vec2 cs = len2 > 1e-12 ? twist * inversesqrt(len2) : vec2(1.0, 0.0);
     return vec3(cs.x * p.x + cs.y * p.y, w * (cs.x * p.y - cs.y * p.x), p.z);
 }
+struct TangentSpace { PolarChart chart; float w; };
+in vec4 v_twist;       // (cos, sin) of the twist in two charts
+in float v_handedness; // and w
+TangentSpace tangent_space(Fragment f) {
+    vec3 n = f.n;
+    vec4 twists = v_twist;
+    float w = v_handedness;
+#ifdef DOUBLE_SIDED
+    // a back face is shaded with N, T, B negated; in the polar frame of -N, T_p flips and
+    // B_p stays, so gamma -> -gamma; w -> -w keeps B = w cross(N, T)
+    if (!gl_FrontFacing) { twists.yw = -twists.yw; w = -w; }
+#endif
+    return TangentSpace(polar_twist_chart(n, twists), w);
+}
+vec3 to_tangent(TangentSpace ts, vec3 v) {
+    return twist_to_uv(polar_stable_to_tangent(ts.chart.rotation * v, ts.chart.sc_n), ts.chart.twist, ts.w);
+}
+#include "chunks/light_to_tangent.glsl"
+#endif

@@ -1,10 +1,6 @@
-"""float64 mirror of the methods that shade in world space or light per vertex:
-tbn_world_pars.glsl, tbn_vertex_pars.glsl, polar_world_pars.glsl and their part of
-method_vertex_pars.glsl, function by function with the same names (see shading.py).
-
-Per-vertex stages are evaluated on the mesh's vertices in float64 and interpolated with the
-pixel's barycentrics, as GL interpolates the varyings.
-"""
+"""float64 mirror of polar_world.glsl, function by function with the same names; its vertex
+stage (chunks/polar_twists.glsl) is shared_kernels.polar_world_vertex, evaluated on the mesh's
+vertices in float64 and interpolated with the pixel's barycentrics, as GL interpolates the varyings."""
 
 from __future__ import annotations
 
@@ -13,73 +9,14 @@ from typing import Any
 import numpy as np
 
 from polarbump_gl.geometry.polar_frame import PolarAxis, packed_twist, polar_axis
-from polarbump_gl.geometry.tangents import tangents_for
-from polarbump_gl.mirror.shading import front_facing, halfway, tbn_frame
+from polarbump_gl.methods.shared_kernels import (
+    front_facing,
+    interpolate,
+    polar_frame,
+    polar_world_one_chart,
+    polar_world_vertex,
+)
 from polarbump_gl.vectors import dot, normalize
-
-# polar-world draws one chart when every vertex normal is this far from +-A: the same
-# guarantee two charts give every fragment ((N.A)^2 + (N.A2)^2 <= 1 puts one axis 45 degrees away).
-ONE_CHART_MIN_DEG = 45.0
-
-
-def _interp(s: Any, per_vertex: np.ndarray, corners: np.ndarray) -> np.ndarray:
-    return np.einsum("pk,pkc->pc", s.bary, per_vertex[corners])
-
-
-def _face_sign(s: Any, scene: Any) -> np.ndarray:
-    """(P, 1) +1, or -1 on back faces of a DOUBLE_SIDED material (scene.frag's `face`)."""
-    if not scene.material.double_sided:
-        return np.ones((len(s.triangle), 1))
-    return np.where(front_facing(s, scene), 1.0, -1.0)[:, None]
-
-
-# -- tbn_world_pars.glsl ------------------------------------------------------------------
-def tbn_to_world(tbn: np.ndarray, n_map: np.ndarray) -> np.ndarray:
-    with np.errstate(invalid="ignore"):
-        return normalize(np.einsum("...ij,...j->...i", tbn, n_map))
-
-
-# -- tbn_vertex_pars.glsl -----------------------------------------------------------------
-def tbn_light_at_vertex(
-    n: np.ndarray, tangent: np.ndarray, l: np.ndarray, h: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    tbn = tbn_frame(n, tangent)
-    return np.einsum("...ij,...i->...j", tbn, l), np.einsum("...ij,...i->...j", tbn, h)
-
-
-def renormalize_or_zero(v: np.ndarray) -> np.ndarray:
-    len2 = dot(v, v)[..., None]
-    return np.where(len2 > 1e-12, v / np.sqrt(np.where(len2 > 1e-12, len2, 1.0)), 0.0)
-
-
-def tbn_vertex_space(s: Any, scene: Any) -> tuple[np.ndarray, np.ndarray]:
-    """method_vertex() of METHOD_TBN_VERTEX per vertex, interpolated, face-flipped."""
-    mesh = scene.mesh
-    l = np.broadcast_to(np.asarray(scene.light.direction, dtype=np.float64), mesh.positions.shape)
-    h = halfway(l, normalize(scene.camera.eye - mesh.positions))
-    l_t, h_t = tbn_light_at_vertex(normalize(mesh.normals), tangents_for(mesh), l, h)
-    corners, sign = mesh.indices[s.triangle], _face_sign(s, scene)
-    return sign * _interp(s, l_t, corners), sign * _interp(s, h_t, corners)
-
-
-def tbn_vertex_light_to_tangent(ts: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    return normalize(ts[0]), renormalize_or_zero(ts[1])
-
-
-# -- polar_world_pars.glsl ----------------------------------------------------------------
-def polar_world_one_chart(axes: PolarAxis) -> bool:
-    return axes.min_angle_deg >= ONE_CHART_MIN_DEG
-
-
-def polar_world_vertex(t: np.ndarray, n: np.ndarray, frame: np.ndarray) -> np.ndarray:
-    """Two charts: (V, 2) stored twists, (V, 3) unit normals -> (V, 4) twist varyings;
-    frame: columns A, A2, A3."""
-    p, q, r = (n @ frame).T
-    k2 = p * p * q * q + r * r
-    ok = k2 > 1e-24
-    k = np.where(ok, 1.0 / np.sqrt(np.where(ok, k2, 1.0)), 0.0)
-    dc, ds = np.where(ok, -p * q * k, 1.0), np.where(ok, -r * k, 0.0)
-    return np.column_stack([t, t[:, 0] * dc - t[:, 1] * ds, t[:, 0] * ds + t[:, 1] * dc])
 
 
 def polar_world_handedness(twists: np.ndarray) -> np.ndarray:
@@ -134,8 +71,8 @@ def polar_world_to_tangent(
 
 
 def polar_world_space(s: Any, scene: Any) -> tuple[np.ndarray, ...]:
-    """(N, chart axis, A.N, chart twist, w) per pixel: method_vertex() of METHOD_POLAR_WORLD on
-    the float32 values GL is given, interpolated, then tangent_space()'s decode, flip and chart."""
+    """(N, chart axis, A.N, chart twist, w) per pixel: the vertex hook on the float32 values GL
+    is given, interpolated, then tangent_space()'s decode, flip and chart."""
     mesh = scene.mesh
     axes = polar_axis(mesh)
     one = polar_world_one_chart(axes)
@@ -143,9 +80,8 @@ def polar_world_space(s: Any, scene: Any) -> tuple[np.ndarray, ...]:
     if one:
         per_vertex = stored
     else:
-        frame = np.column_stack([axes.axis, axes.axis2, np.cross(axes.axis, axes.axis2)])
-        per_vertex = polar_world_vertex(stored, normalize(mesh.normals), frame)
-    twists = _interp(s, per_vertex, mesh.indices[s.triangle])
+        per_vertex = polar_world_vertex(stored, normalize(mesh.normals), polar_frame(axes))
+    twists = interpolate(s, per_vertex, mesh.indices[s.triangle])
     w = polar_world_handedness(twists)
     if scene.material.double_sided:
         back = ~front_facing(s, scene)

@@ -9,41 +9,21 @@
 // With C = cross(A, N), D = cross(N, C) = A - (A.N) N (|D| = |C|, |C|^2 = 1 - (A.N)^2) and the
 // interpolated, unnormalised t = (c, s), one inversesqrt normalises frame and twist at once:
 //   n_world = ((x t.x - w y t.y) C + (x t.y + w y t.x) D) / (|C| |t|) + z N.
-// The vertex stores chart A's twist as (cos g, sin g), two floats, its length carrying the
-// handedness: 1 for w = +1, MIRROR_SCALE for w = -1. POLAR_ONE_CHART (a mesh whose vertex normals
-// all stay 45 degrees from +-A): chart A only, and scene.vert passes the pair through. Otherwise
-// two charts, A and A2 perpendicular to it, as polar-twist: a fragment uses the chart whose axis
-// is farther from N, and scene.vert derives chart A2's twist (polar_world_vertex).
-// Interpolation shortens a 2-vector only by the spread of its corners' angles: at most
-// cos(60 deg) * 3 = 1.5 for corners up to 120 degrees apart, so |t|^2 > 2.25 decodes w exactly
-// except where a UV frame turns by more than that within a triangle (a UV singularity, where no
-// tangent frame is meaningful).
-const float MIRROR_SCALE = 3.0;
-
-uniform vec3 u_polar_axis;
+#if defined(VERTEX_STAGE)
+#include "chunks/polar_twists.glsl"
+// (cos, sin) of the twist on chart A, its length carrying the handedness w
+in vec2 in_packed_twist;
+out PolarTwists v_polar_twist;  // chart A, and under two charts chart A2 too
+void method_vertex() {
 #ifdef POLAR_ONE_CHART
-#define PolarTwists vec2  // (cos, sin) on chart A: the varying carries nothing else
+    v_polar_twist = in_packed_twist;
 #else
-#define PolarTwists vec4  // xy on chart A, zw on chart A2
-uniform vec3 u_polar_axis2;
+    v_polar_twist = polar_world_vertex(in_packed_twist, normalize(in_normal));
 #endif
-
-// scene.vert, two charts: chart A2's twist is chart A's turned by the angle d between the two
-// polar frames at N. With A3 = cross(A, A2) and (p, q, r) = (A.N, A2.N, A3.N):
-// T_p . T_p2 = -p q / k,  N . cross(T_p2, T_p) = -r / k,  k = sqrt(p^2 q^2 + r^2)
-// (docs/method.md). u_polar_frame holds A, A2, A3 as columns, so N * u_polar_frame = (p, q, r).
-// The rotation is linear, so chart A2's pair keeps chart A's length: only chart A's is decoded.
-#ifndef POLAR_ONE_CHART
-uniform mat3 u_polar_frame;
-
-vec4 polar_world_vertex(vec2 t, vec3 n) {
-    vec3 pqr = n * u_polar_frame;
-    float k2 = pqr.x * pqr.x * pqr.y * pqr.y + pqr.z * pqr.z;
-    vec2 d = k2 > 1e-24 ? vec2(-pqr.x * pqr.y, -pqr.z) * inversesqrt(k2) : vec2(1.0, 0.0);
-    return vec4(t, t.x * d.x - t.y * d.y, t.x * d.y + t.y * d.x);
 }
-#endif
 
+#elif defined(FRAGMENT_STAGE)
+#include "chunks/polar_twists.glsl"
 // DOUBLE_SIDED back faces: in the polar frame of -N, T_p flips and B_p stays, so g -> -g
 // (as polar-twist); w -> -w keeps B = w cross(N, T).
 PolarTwists polar_world_back_face(PolarTwists twists) {
@@ -92,3 +72,17 @@ vec3 polar_world_to_tangent(vec3 n, PolarWorldChart ch, float w, vec3 v) {
     vec2 t = ch.twist;
     return vec3(t.x * p.x + t.y * p.y, w * (t.x * p.y - t.y * p.x), dot(n, v));
 }
+in PolarTwists v_polar_twist;  // chart A, and under two charts chart A2 too
+struct TangentSpace { vec3 n; PolarWorldChart chart; float w; };
+TangentSpace tangent_space(Fragment f) {
+    vec3 n = f.n;
+    PolarTwists twists = v_polar_twist;
+    float w = polar_world_handedness(twists);
+#ifdef DOUBLE_SIDED
+    if (!gl_FrontFacing) { twists = polar_world_back_face(twists); w = -w; }
+#endif
+    return TangentSpace(n, polar_world_chart(n, twists), w);
+}
+vec3 normal_to_world(TangentSpace ts, vec3 n_map) { return polar_world_to_world(ts.n, ts.chart, ts.w, n_map); }
+vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_world_to_tangent(ts.n, ts.chart, ts.w, v); }
+#endif

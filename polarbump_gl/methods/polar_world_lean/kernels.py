@@ -1,7 +1,7 @@
-"""float64 mirror of polar_world_lean_pars.glsl, function by function with the same names.
+"""float64 mirror of polar_world_lean.glsl, function by function with the same names.
 
-polar-world-lean is polar-world rearranged (the same frame, twist, charts and handedness), so its
-vertex stage and chart choice come from shading_world.py and only the folded transforms are new.
+polar-world-lean is polar-world rearranged (the same frame, twist, charts and handedness): its
+vertex stage is shared_kernels.polar_world_vertex (chunks/polar_twists.glsl), and the rest is here.
 """
 
 from __future__ import annotations
@@ -11,9 +11,10 @@ from typing import Any
 import numpy as np
 
 from polarbump_gl.geometry.polar_frame import PolarAxis, packed_twist, polar_axis
-from polarbump_gl.mirror.shading import front_facing
-from polarbump_gl.mirror.shading_world import (
-    _interp,
+from polarbump_gl.methods.shared_kernels import (
+    front_facing,
+    interpolate,
+    polar_frame,
     polar_world_one_chart,
     polar_world_vertex,
 )
@@ -71,10 +72,10 @@ def polar_world_lean_space(s: Any, scene: Any) -> tuple[np.ndarray, ...]:
     mesh = scene.mesh
     axes = polar_axis(mesh)
     one = polar_world_one_chart(axes)
-    frame = None if one else np.column_stack([axes.axis, axes.axis2, np.cross(axes.axis, axes.axis2)])
+    frame = None if one else polar_frame(axes)
     stored = packed_twist(mesh).astype(np.float32).astype(np.float64)  # what the buffer holds
     per_vertex = stored if frame is None else polar_world_vertex(stored, normalize(mesh.normals), frame)
-    twists = _interp(s, per_vertex, mesh.indices[s.triangle])
+    twists = interpolate(s, per_vertex, mesh.indices[s.triangle])
     axis, axis_n, twist = polar_lean_chart(s.normal, twists, axes, one)
     w = polar_lean_handedness(twist)
     if scene.material.double_sided:

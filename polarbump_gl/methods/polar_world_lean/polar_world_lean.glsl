@@ -1,4 +1,4 @@
-// polar-world-lean: polar-world (chunks/polar_world_pars.glsl: the same vertex data, vertex stage,
+// polar-world-lean: polar-world (chunks/polar_twists.glsl: the same vertex data, vertex stage,
 // charts and handedness) with the fragment maths rearranged for fewer GPU instructions, found
 // against ACO's statistics (`render.py isa`, docs/benchmark.md's GPU-code section):
 // - the frame normalisation folded into the two map coefficients, and D = A - (A.N) N folded
@@ -15,8 +15,21 @@
 // (method error p99.9 8.8 levels on the default scene when tried).
 // - chart A2 chosen by A + s (A2 - A), s = 0 or 1, with A2 - A a uniform: one multiply-add per
 //   component instead of a move and a select. s = 1 gives A2 to within a float32 rounding of A2 - A.
-// Needs polar_world_pars.glsl (included before this chunk).
+#if defined(VERTEX_STAGE)
+#include "chunks/polar_twists.glsl"
+// (cos, sin) of the twist on chart A, its length carrying the handedness w (as polar-world)
+in vec2 in_packed_twist;
+out PolarTwists v_polar_twist;  // chart A, and under two charts chart A2 too
+void method_vertex() {
+#ifdef POLAR_ONE_CHART
+    v_polar_twist = in_packed_twist;
+#else
+    v_polar_twist = polar_world_vertex(in_packed_twist, normalize(in_normal));
+#endif
+}
 
+#elif defined(FRAGMENT_STAGE)
+#include "chunks/polar_twists.glsl"
 #ifndef POLAR_ONE_CHART
 uniform vec3 u_polar_axis_delta;  // A2 - A
 #endif
@@ -59,3 +72,17 @@ vec3 polar_lean_to_tangent(vec3 n, PolarLeanChart ch, float w, vec3 v) {
     vec2 t = ch.twist;
     return vec3(t.x * p.x + t.y * p.y, w * (t.x * p.y - t.y * p.x), dot(n, v));
 }
+in PolarTwists v_polar_twist;
+struct TangentSpace { vec3 n; PolarLeanChart chart; float w; };
+TangentSpace tangent_space(Fragment f) {
+    vec3 n = f.n;
+    PolarLeanChart chart = polar_lean_chart(n, v_polar_twist);
+    float w = polar_lean_handedness(chart);
+#ifdef DOUBLE_SIDED
+    if (!gl_FrontFacing) { chart.twist.y = -chart.twist.y; w = -w; }  // the back face's flip on the chart's pair
+#endif
+    return TangentSpace(n, chart, w);
+}
+vec3 normal_to_world(TangentSpace ts, vec3 n_map) { return polar_lean_to_world(ts.n, ts.chart, ts.w, n_map); }
+vec3 to_tangent(TangentSpace ts, vec3 v) { return polar_lean_to_tangent(ts.n, ts.chart, ts.w, v); }
+#endif

@@ -7,8 +7,11 @@
 //   b = cross(dp/dy, n) dv/dx + cross(n, dp/dx) dv/dy = J cross(n, P_u)   (along grad v)
 // with J = det d(u,v)/d(x,y); its sign carries mirrored UVs. The frame then goes through
 // tbn_frame like an attribute tangent: T re-orthogonalised, B = w cross(N, T), w from b.
-// Needs tbn_pars.glsl.
+#if defined(VERTEX_STAGE)
+void method_vertex() {}
 
+#elif defined(FRAGMENT_STAGE)
+#include "chunks/tbn_frame.glsl"
 mat3 cotangent_frame(vec3 n, vec3 p, vec2 uv) {
     vec3 dp_dx = dFdx(p);
     vec3 dp_dy = dFdy(p);
@@ -24,3 +27,10 @@ mat3 cotangent_frame(vec3 n, vec3 p, vec2 uv) {
     float m = max(dot(t, t), dot(b, b));
     return tbn_frame(n, vec4(t * (m > 0.0 ? inversesqrt(m) : 0.0), w));
 }
+struct TangentSpace { mat3 tbn; };
+TangentSpace tangent_space(Fragment f) {
+    return TangentSpace(cotangent_frame(f.n, f.position, f.uv));
+}
+vec3 to_tangent(TangentSpace ts, vec3 v) { return tbn_to_tangent(ts.tbn, v); }
+#include "chunks/light_to_tangent.glsl"
+#endif

@@ -8,11 +8,11 @@ from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import ALL_METHODS, SIZE, levels
 from polarbump_gl.metrics import error_stats
-from polarbump_gl.mirror import shading
 from polarbump_gl.reference import frame as reference
-from polarbump_gl.reference import kernels
+from polarbump_gl.reference import kernels, shading
 from polarbump_gl.scene.light import Light
 from polarbump_gl.scene.material import Material
+from polarbump_gl.vectors import dot
 
 
 def case5_horizon(renderer) -> dict:
@@ -30,7 +30,7 @@ def case5_horizon(renderer) -> dict:
         out["plane"][label] = row
     sc = builtin_scene("sphere-equator").with_(light=Light(np.array([1.0, 0.0, 0.0])))
     s = reference.visible_surface(renderer, sc, SIZE, ("tangent", "twist", "handedness"))
-    n_dot_l = shading.dot(s.normal, sc.light.direction)
+    n_dot_l = dot(s.normal, sc.light.direction)
     ambient_only = sc.light.ambient * base
     for m in ALL_METHODS:
         gl = renderer.render(sc, m, SIZE, "bilinear")
@@ -46,7 +46,7 @@ def case5_horizon(renderer) -> dict:
     ts = kernels.tangent_space("tbn", s, sc)
     l_t = kernels.to_tangent("tbn", ts, np.broadcast_to(sc.light.direction, s.normal.shape))
     n_map = shading.sample_normal(sc.material.normal_map, s.uv)
-    ungated = np.maximum(shading.dot(n_map, l_t), 0.0) * sc.material.kd * base.max()
+    ungated = np.maximum(dot(n_map, l_t), 0.0) * sc.material.kd * base.max()
     beyond = n_dot_l < 0
     out["without_gate"] = {
         "pixels_lit_beyond_horizon": int(np.sum(beyond & (ungated > 1 / 255))),

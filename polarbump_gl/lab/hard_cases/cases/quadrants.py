@@ -7,7 +7,7 @@ import numpy as np
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import exact_polar, rotation_matrix, unit
 from polarbump_gl.lab.hard_cases.probe import probe_to_tangent
-from polarbump_gl.mirror import shading
+from polarbump_gl.methods import shared_kernels as shading
 
 
 def case2_quadrants(renderer) -> dict:

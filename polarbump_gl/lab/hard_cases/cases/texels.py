@@ -14,7 +14,7 @@ from polarbump_gl.formats.textures import decode_normal_map, load_image
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import SIZE, levels
 from polarbump_gl.metrics import pixel_error
-from polarbump_gl.mirror import shading
+from polarbump_gl.reference import shading
 from polarbump_gl.scene.light import Light
 from polarbump_gl.scene.material import Material
 

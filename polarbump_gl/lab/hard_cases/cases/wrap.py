@@ -7,7 +7,8 @@ import numpy as np
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import exact_polar
 from polarbump_gl.lab.hard_cases.probe import probe_to_tangent
-from polarbump_gl.mirror import shading
+from polarbump_gl.methods import shared_kernels as shading
+from polarbump_gl.methods.polar_vertex.kernels import polar_angles_to_tangent
 
 
 def case3_wrap(renderer) -> dict:
@@ -40,7 +41,7 @@ def case3_wrap(renderer) -> dict:
     unwrapped = av.copy()
     unwrapped[:, 1] = av[:, 1] + 2 * np.pi  # beta_L taken on the other branch: d in (-0.6, 0)
     out["numpy_wrapped_vs_unwrapped"] = float(
-        np.abs(shading.polar_to_tangent(v, an) - shading.polar_angles_to_tangent(unwrapped, an)).max()
+        np.abs(shading.polar_to_tangent(v, an) - polar_angles_to_tangent(unwrapped, an)).max()
     )
     return out
 

@@ -1,0 +1,1 @@
+"""The fetch floor: record.py, kernels.py, fetch.glsl."""

@@ -1,0 +1,1 @@
+"""The flat floor: record.py, kernels.py, flat.glsl."""

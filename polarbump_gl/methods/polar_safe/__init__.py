@@ -1,0 +1,1 @@
+"""The polar-safe method: record.py, kernels.py, polar_safe.glsl."""

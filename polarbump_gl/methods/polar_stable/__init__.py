@@ -1,0 +1,1 @@
+"""The polar-stable method: record.py, kernels.py, polar_stable.glsl."""

@@ -1,0 +1,1 @@
+"""The polar-twist method: record.py, kernels.py, polar_twist.glsl."""

@@ -1,0 +1,1 @@
+"""The polar-vertex method: record.py, kernels.py, polar_vertex.glsl."""

@@ -1,0 +1,1 @@
+"""The polar-world method: record.py, kernels.py, polar_world.glsl."""

@@ -1,0 +1,1 @@
+"""The polar-world-lean method: record.py, kernels.py, polar_world_lean.glsl."""

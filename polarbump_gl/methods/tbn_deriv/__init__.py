@@ -1,0 +1,1 @@
+"""The tbn-deriv method: record.py, kernels.py, tbn_deriv.glsl."""

@@ -1,0 +1,1 @@
+"""The tbn-vertex method: record.py, kernels.py, tbn_vertex.glsl."""

@@ -1,0 +1,1 @@
+"""The tbn-world method: record.py, kernels.py, tbn_world.glsl."""
