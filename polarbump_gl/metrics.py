@@ -26,6 +26,8 @@ from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.scene import Scene
 
 TOLERANCE = 2 / 255  # the regression tests' bound, in linear units
+# the method error's yardstick: every method against reference tbn (the paper's eq. 1 on the mesh's tangents)
+ERROR_BASELINE = "tbn"
 
 
 def silhouette(mask: np.ndarray) -> np.ndarray:
@@ -137,7 +139,7 @@ def measure_pair(
     difference."""
     m = get_method(method) if isinstance(method, str) else method
     if ref_tbn is None:
-        ref_tbn = reference.render(renderer, scene, "tbn", size)
+        ref_tbn = reference.render(renderer, scene, ERROR_BASELINE, size)
     gl = renderer.render(scene, m, size, gl_filter, write_light_t=True)
     ref: Frame | None = ref_tbn
     note = ""

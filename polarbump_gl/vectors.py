@@ -46,7 +46,7 @@ def rotation(axis, degrees: float) -> np.ndarray:
 
 def any_perpendicular(n: np.ndarray) -> np.ndarray:
     """A unit vector perpendicular to unit n: the axis least aligned with n, made orthogonal.
-    The same fallback tbn_pars.glsl takes per fragment; ties go to x, then y, as argmin does."""
+    The same fallback chunks/tbn_frame.glsl takes per fragment; ties go to x, then y, as argmin does."""
     a = np.eye(3)[np.argmin(np.abs(n), axis=-1)]
     return normalize(a - n * dot(n, a)[..., None])
 

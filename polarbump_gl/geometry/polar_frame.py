@@ -233,7 +233,7 @@ def _polar_axis(mesh: Mesh) -> PolarAxis:
 
 
 def polar_axes_of(n: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """T and B of the polar frame at unit normals n (chart space), as polar_stable_pars.glsl
+    """T and B of the polar frame at unit normals n (chart space), as chunks/polar_stable.glsl
     implies them: T = (cos b, 0, -sin b), B = (-sin a sin b, cos a, -sin a cos b)."""
     sa, cos_a, sb, cb = polar_sincos(n).T
     t = np.column_stack([cb, np.zeros_like(cb), -sb])
@@ -270,7 +270,7 @@ def vertex_handedness(mesh: Mesh) -> np.ndarray:
     return tangents_for(mesh)[:, 3:4]
 
 
-MIRROR_SCALE = 3.0  # polar_world_pars.glsl: the length of the stored twist is w's code
+MIRROR_SCALE = 3.0  # chunks/polar_twists.glsl: the length of the stored twist is w's code
 
 
 def packed_twist(mesh: Mesh) -> np.ndarray:

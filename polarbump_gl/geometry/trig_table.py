@@ -1,4 +1,4 @@
-"""The sine/cosine table of the polar-lut variants (shaders/chunks/polar_lut_pars.glsl).
+"""The sine/cosine table of the polar-lut variants (polarbump_gl/methods/polar_lut/polar_lut.glsl).
 
 One row of N texels, RG = (sin, cos) of theta_i = -2pi + 4pi (i + 0.5) / N: the range
 [-2pi, 2pi) of d = beta_v - beta_n, as docs/method.md records the tables. The GLSL maps

@@ -30,14 +30,14 @@ def reads_uv(method: Method, material: Material | None = None, mesh: Mesh | None
 
 
 def alpha_defines(material: Material | None) -> tuple[str, ...]:
-    """glTF alphaMode MASK's flags (chunks/alpha_mask_pars.glsl), for scene.frag and visibility.frag."""
+    """glTF alphaMode MASK's flags (chunks/alpha_mask.glsl), for scene.frag and visibility.frag."""
     if material is None or material.alpha_cutoff is None:
         return ()
     return ("ALPHA_MASK", "ALPHA_MAP") if material.alpha_map is not None else ("ALPHA_MASK",)
 
 
 def material_uniforms(material: Material, filter: str = "bilinear") -> dict[str, Any]:
-    """The alpha test's values (chunks/alpha_mask_pars.glsl)."""
+    """The alpha test's values (chunks/alpha_mask.glsl)."""
     values: dict[str, Any] = {}
     if material.alpha_cutoff is not None:
         values["u_alpha"], values["u_alpha_cutoff"] = material.alpha, material.alpha_cutoff

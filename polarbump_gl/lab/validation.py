@@ -52,7 +52,7 @@ class Figures:
 
 
 def analytic_shading(scene, position: np.ndarray, normal: np.ndarray) -> np.ndarray:
-    """Blinn-Phong as blinn_phong_pars.glsl computes it, with the exact normal in world space."""
+    """Blinn-Phong as chunks/blinn_phong.glsl computes it, with the exact normal in world space."""
     mat, light = scene.materials[1], scene.light  # the plain material: same constants as the quads'
     l = np.broadcast_to(light.direction, normal.shape)
     h = halfway(l, normalize(scene.camera.eye - position))

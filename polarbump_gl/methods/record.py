@@ -31,6 +31,7 @@ TAGS: dict[str, str] = {
     "polar-family": "built on the paper's polar frame (eq. 5)",
     "tbn-family": "built on a T, B, N matrix",
     "vertex-lit": "L and H (or their angles) computed per vertex and interpolated",
+    "table": "sine and cosine read from a table texture (the paper's proposed speed-up)",
 }
 
 

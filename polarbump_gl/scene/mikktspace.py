@@ -12,7 +12,7 @@ T points along +u, B = w * cross(N, T) points along +v, w = -1 on mirrored UV is
    corner welded to it.
 Where the reference has no frame (a corner no group reached, a group whose sum is zero) it
 returns (1, 0, 0) or (0, 0, 0): `defined` is False there, and T is the axis least aligned
-with N made orthogonal to it (what tbn_pars.glsl falls back to), w the reference's (-1 for
+with N made orthogonal to it (what chunks/tbn_frame.glsl falls back to), w the reference's (-1 for
 an ungrouped corner).
 Not reproduced: the 180-degree angular threshold splits a group only where two of its
 projected tangents are exactly opposite in float32; quads (a Mesh holds triangles).

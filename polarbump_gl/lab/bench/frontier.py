@@ -8,9 +8,15 @@ from __future__ import annotations
 
 from polarbump_gl.lab.bench import opcost
 from polarbump_gl.lab.bench.run import LEVEL
+from polarbump_gl.methods.registry import METHODS, tagged
+from polarbump_gl.metrics import ERROR_BASELINE
 
-BASELINES = ("tbn", "tbn-world", "tbn-vertex")
-WORLD_POLAR = ("polar-world", "polar-world-lean")
+# The methods this section compares, chosen by their records' tags (methods/record.py TAGS).
+BASELINES = tuple(m.name for m in METHODS.values() if m.reads_tangents)  # what engines ship
+WORLD_POLAR = tuple(m.name for m in tagged("world-space", "polar-family"))  # built to beat them
+WORLD_BASE = next(m.name for m in tagged("world-space", "tbn-family") if m.reads_tangents)
+VERTEX_BASE = next((m.name for m in tagged("vertex-lit") if m.reads_tangents), None)
+ERROR_BASE = ERROR_BASELINE
 
 
 def _ms(r: dict) -> float:
@@ -42,8 +48,8 @@ def _table(result: dict, have: list[str]) -> str:
     res_all, methods = result["scenes"], result["methods"]
     best = fastest_within_level(result)
     lines = [
-        "| scene | fastest within 1 level of tbn | "
-        + " | ".join(f"{n} ms (× tbn)" for n in have)
+        f"| scene | fastest within 1 level of {ERROR_BASE} | "
+        + " | ".join(f"{n} ms (× {ERROR_BASE})" for n in have)
         + " | "
         + " | ".join(f"{n} p99" for n in have)
         + " |",
@@ -62,7 +68,7 @@ def _table(result: dict, have: list[str]) -> str:
     lines.append(
         "Bytes per vertex: "
         + ", ".join(f"`{n}` {methods[n]['bytes_per_vertex']}" for n in have)
-        + ". Method error p99 in 8-bit levels against reference `tbn`; medians from the same interleaved run."
+        + f". Method error p99 in 8-bit levels against reference `{ERROR_BASE}`; medians from the same interleaved run."
     )
     return "\n".join(lines)
 
@@ -70,20 +76,20 @@ def _table(result: dict, have: list[str]) -> str:
 def _verdict(result: dict, pw: str) -> str:
     """Whether world-space polar variant `pw` is within a level and faster than `tbn-world`."""
     res_all, methods = result["scenes"], result["methods"]
-    ratios = {sn: _ms(s["results"][pw]) / _ms(s["results"]["tbn-world"]) for sn, s in res_all.items()}
+    ratios = {sn: _ms(s["results"][pw]) / _ms(s["results"][WORLD_BASE]) for sn, s in res_all.items()}
     within = all(s["results"][pw]["method"]["p99"] <= LEVEL for s in res_all.values())
     wins = [sn for sn, x in ratios.items() if x < 1.0]
     verdict = (
-        f"`{pw}` is within one level of `tbn` on every scene here and faster than `tbn-world` on all of them"
+        f"`{pw}` is within one level of `{ERROR_BASE}` on every scene here and faster than `{WORLD_BASE}` on all of them"
         if within and len(wins) == len(ratios)
-        else f"`{pw}` is {'within' if within else 'not within'} one level of `tbn` on every scene here, and "
-        f"faster than `tbn-world` on {len(wins)} of {len(ratios)} scenes"
+        else f"`{pw}` is {'within' if within else 'not within'} one level of `{ERROR_BASE}` on every scene here, and "
+        f"faster than `{WORLD_BASE}` on {len(wins)} of {len(ratios)} scenes"
     )
     sentence = (
-        f"{verdict} (median ratio to `tbn-world`: "
+        f"{verdict} (median ratio to `{WORLD_BASE}`: "
         + ", ".join(f"{sn} {x:.2f}" for sn, x in ratios.items())
         + f"), with {methods[pw]['bytes_per_vertex']} bytes per vertex against "
-        f"{methods['tbn-world']['bytes_per_vertex']}."
+        f"{methods[WORLD_BASE]['bytes_per_vertex']}."
     )
     return sentence
 
@@ -91,12 +97,12 @@ def _verdict(result: dict, pw: str) -> str:
 def _nir_clause(result: dict, pw: str) -> str:
     """Mesa's op counts of `pw` against `tbn-world`, fragment and vertex shader."""
     sentence = ""
-    fp, ft = _ops(result, pw), _ops(result, "tbn-world")
-    vp, vt = _ops(result, pw, "vertex"), _ops(result, "tbn-world", "vertex")
+    fp, ft = _ops(result, pw), _ops(result, WORLD_BASE)
+    vp, vt = _ops(result, pw, "vertex"), _ops(result, WORLD_BASE, "vertex")
     if fp and ft:
         sentence += (
             f" Mesa's NIR: its fragment shader has {fp['alu']} ALU ops, {fp['frsq_fsqrt']} rsq/sqrt and "
-            f"{fp['fsin_fcos']} sin/cos ({fp['asin']} asin, {fp['atan']} atan2) against `tbn-world`'s "
+            f"{fp['fsin_fcos']} sin/cos ({fp['asin']} asin, {fp['atan']} atan2) against `{WORLD_BASE}`'s "
             f"{ft['alu']}, {ft['frsq_fsqrt']} and {ft['fsin_fcos']}"
         )
         if vp and vt:
@@ -113,27 +119,27 @@ def _priced_clause(result: dict, pw: str) -> str:
     """The op counts priced at this machine's per-op costs, against the measured difference."""
     res_all = result["scenes"]
     sentence = ""
-    mp, mt = _model_ns(result, pw), _model_ns(result, "tbn-world")
+    mp, mt = _model_ns(result, pw), _model_ns(result, WORLD_BASE)
     if mp is not None and mt is not None:
         measured = {
-            sn: (_ms(s["results"][pw]) - _ms(s["results"]["tbn-world"])) * 1e6 / s["covered_pixels"]
+            sn: (_ms(s["results"][pw]) - _ms(s["results"][WORLD_BASE])) * 1e6 / s["covered_pixels"]
             for sn, s in res_all.items()
             if s.get("covered_pixels")
         }
         spread = {
             sn: 100.0
-            * (s["results"]["tbn-world"]["time"]["max_ms"] - s["results"]["tbn-world"]["time"]["min_ms"])
-            / _ms(s["results"]["tbn-world"])
+            * (s["results"][WORLD_BASE]["time"]["max_ms"] - s["results"][WORLD_BASE]["time"]["min_ms"])
+            / _ms(s["results"][WORLD_BASE])
             for sn, s in res_all.items()
         }
-        frame_ns = {sn: _ms(s["results"]["tbn-world"]) * 1e6 / s["covered_pixels"] for sn, s in res_all.items()}
+        frame_ns = {sn: _ms(s["results"][WORLD_BASE]) * 1e6 / s["covered_pixels"] for sn, s in res_all.items()}
         sentence += (
             f" Priced at this machine's per-op costs (throughput) the fragment difference is {mp - mt:+.2f} ns "
             "per pixel, "
             + ", ".join(f"{sn} {100.0 * (mp - mt) / frame_ns[sn]:+.2f}%" for sn in frame_ns)
-            + " of `tbn-world`'s frame time per covered pixel; measured: "
+            + f" of `{WORLD_BASE}`'s frame time per covered pixel; measured: "
             + ", ".join(f"{sn} {x:+.1f} ns" for sn, x in measured.items())
-            + " per covered pixel, while `tbn-world`'s own frames spread by "
+            + f" per covered pixel, while `{WORLD_BASE}`'s own frames spread by "
             + ", ".join(f"{sn} {x:.0f}%" for sn, x in spread.items())
             + " (max - min over the median) in this run."
         )
@@ -143,18 +149,18 @@ def _priced_clause(result: dict, pw: str) -> str:
 def _gpu_clause(result: dict, pw: str) -> str:
     """What the op counts predict for a GPU."""
     methods = result["methods"]
-    fp, ft = _ops(result, pw), _ops(result, "tbn-world")
-    vp, vt = _ops(result, pw, "vertex"), _ops(result, "tbn-world", "vertex")
+    fp, ft = _ops(result, pw), _ops(result, WORLD_BASE)
+    vp, vt = _ops(result, pw, "vertex"), _ops(result, WORLD_BASE, "vertex")
     sentence = ""
     if fp and ft and vp and vt:
         sentence += (
             f" What the counts predict for a GPU, where rsq runs on the special-function units and ALU ops "
             f"issue at the fma rate: per fragment {ft['alu'] - fp['alu']} ALU ops and "
             f"{ft['frsq_fsqrt'] - fp['frsq_fsqrt']} rsq fewer for `{pw}` "
-            f"({100.0 * (ft['alu'] - fp['alu']) / ft['alu']:.0f}% of `tbn-world`'s fragment ALU), against "
+            f"({100.0 * (ft['alu'] - fp['alu']) / ft['alu']:.0f}% of `{WORLD_BASE}`'s fragment ALU), against "
             f"{vp['alu'] - vt['alu']} ALU ops and {vp['frsq_fsqrt'] - vt['frsq_fsqrt']} rsq more per vertex, "
             "which a GPU spreads over far fewer vertices than pixels, and "
-            f"{methods['tbn-world']['bytes_per_vertex'] - methods[pw]['bytes_per_vertex']} bytes less to fetch "
+            f"{methods[WORLD_BASE]['bytes_per_vertex'] - methods[pw]['bytes_per_vertex']} bytes less to fetch "
             "per vertex: a small win where the fragment ALU is the bottleneck, none where the normal-map "
             "fetch or bandwidth is."
         )
@@ -163,9 +169,9 @@ def _gpu_clause(result: dict, pw: str) -> str:
 
 def _tbn_vertex_note(res_all: dict) -> str:
     """`tbn-vertex`'s method error, and why it is on the frontier by its p99."""
-    tv = {sn: s["results"]["tbn-vertex"] for sn, s in res_all.items()}
+    tv = {sn: s["results"][VERTEX_BASE] for sn, s in res_all.items()}
     return (
-        "`tbn-vertex` moves the frame and both products to the vertex shader; its method error p99 "
+        f"`{VERTEX_BASE}` moves the frame and both products to the vertex shader; its method error p99 "
         + ", ".join(f"{sn} {r['method']['p99']:.2f}" for sn, r in tv.items())
         + ", max "
         + ", ".join(f"{sn} {r['method']['max']:.1f}" for sn, r in tv.items())
@@ -180,13 +186,13 @@ def _tbn_vertex_note(res_all: dict) -> str:
 def section(result: dict) -> str:
     res_all, methods = result["scenes"], result["methods"]
     have = [n for n in BASELINES + WORLD_POLAR if n in methods]
-    if "tbn-world" not in have:
-        return "This run has no `tbn-world`; run the bench with it to fill this section."
+    if WORLD_BASE not in have:
+        return f"This run has no `{WORLD_BASE}`; run the bench with it to fill this section."
     text = [_table(result, have)]
     for pw in (n for n in WORLD_POLAR if n in methods):
         text.append(
             _verdict(result, pw) + _nir_clause(result, pw) + _priced_clause(result, pw) + _gpu_clause(result, pw)
         )
-    if "tbn-vertex" in methods:
+    if VERTEX_BASE is not None and VERTEX_BASE in methods:
         text.append(_tbn_vertex_note(res_all))
     return "\n\n".join(text)

@@ -7,14 +7,20 @@ from __future__ import annotations
 import numpy as np
 
 from polarbump_gl.gl.renderer import Frame
-from polarbump_gl.metrics import error_stats, measure_methods
+from polarbump_gl.methods.registry import tagged
+from polarbump_gl.metrics import ERROR_BASELINE, error_stats, measure_methods
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.reference import kernels
 from polarbump_gl.scene.scene import Scene
 
 SIZE = (160, 120)
-POLAR_FAMILY = ("polar", "polar-stable", "polar-safe", "polar-twist")
-ALL_METHODS = ("tbn",) + POLAR_FAMILY
+# The methods the hard cases study, by their records' tags (methods/record.py TAGS): the polar
+# methods in tangent space with per-fragment trig (neither table nor per-vertex angles), and
+# the error baseline they are measured against.
+POLAR_FAMILY = tuple(
+    m.name for m in tagged("tangent-space", "polar-family") if not (m.has("table") or m.has("vertex-lit"))
+)
+ALL_METHODS = (ERROR_BASELINE,) + POLAR_FAMILY
 
 
 def unit(v):

@@ -64,11 +64,39 @@ def _located(text: str, locations: dict[str, int], stage: str) -> str:
     return _DECL.sub(put, text)
 
 
+def _stage_only(text: str, stage: str) -> str:
+    """`text` without the other stage's hook of the method's GLSL (the `#if defined(VERTEX_STAGE)`
+    ... `#elif defined(FRAGMENT_STAGE)` ... `#endif` block), so that its interface declarations
+    are not taken for this stage's."""
+    out, depth, skip_at = [], 0, None
+    for line in text.splitlines(keepends=True):
+        s = line.strip()
+        if s.startswith("#if"):
+            depth += 1
+            if s == "#if defined(VERTEX_STAGE)" and stage != "VERTEX_STAGE":
+                skip_at = depth
+                out.append(line)
+                continue
+        elif s == "#elif defined(FRAGMENT_STAGE)" and depth == skip_at:
+            skip_at = None
+        elif s == "#elif defined(FRAGMENT_STAGE)" and stage != "FRAGMENT_STAGE":
+            skip_at = depth
+            out.append(line)
+            continue
+        elif s.startswith("#endif"):
+            if depth == skip_at:
+                skip_at = None
+            depth -= 1
+        if skip_at is None:
+            out.append(line)
+    return "".join(out)
+
+
 def sources(variant: Variant, vert: str = "scene.vert", frag: str = "scene.frag") -> tuple[str, str, tuple]:
     """(vertex source, fragment source, vertex attributes ((location, components, offset), ...), stride)."""
     defines = tuple(sorted(set(variant.defines())))  # the renderer's program key sorts them too
-    v_text = _retarget(shaders.source(vert, defines), vert)
-    f_text = _retarget(shaders.source(frag, defines), frag)
+    v_text = _stage_only(_retarget(shaders.source(vert, defines), vert), "VERTEX_STAGE")
+    f_text = _stage_only(_retarget(shaders.source(frag, defines), frag), "FRAGMENT_STAGE")
     fmt, names = vertex_layout(variant.method, Material())
     comps = [int(part[:-1]) for part in fmt.split()]
     attr_loc = {n: i for i, n in enumerate(names)}

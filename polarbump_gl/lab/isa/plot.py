@@ -6,6 +6,10 @@ from pathlib import Path
 
 from polarbump_gl.formats.files import write_atomic
 from polarbump_gl.lab.isa.report import FLOORS, LEVEL, NAMES, busiest, fronts, methods_of, worst_p99
+from polarbump_gl.methods.registry import tagged
+from polarbump_gl.metrics import ERROR_BASELINE
+
+TBN_FAMILY = {m.name for m in tagged("tbn-family")}  # drawn red, the others blue (floors grey)
 
 
 def plot(isa: dict, bench: dict, drawn: dict, path: Path) -> bool:
@@ -31,7 +35,7 @@ def plot(isa: dict, bench: dict, drawn: dict, path: Path) -> bool:
                 continue
             pts[m] = (busiest(isa, fam, drawn, m)["busy_cycles"], max(e, floor))
             on = m in front[fam]
-            color = "tab:red" if m.startswith("tbn") else ("tab:gray" if m in FLOORS else "tab:blue")
+            color = "tab:red" if m in TBN_FAMILY else ("tab:gray" if m in FLOORS else "tab:blue")
             ax.plot(*pts[m], "o", color=color, ms=7 if on else 4, mec="black" if on else color)
             ax.annotate(m, pts[m], fontsize=6, xytext=(3, 3), textcoords="offset points")
         xy = sorted(pts[m] for m in front[fam])
@@ -41,7 +45,7 @@ def plot(isa: dict, bench: dict, drawn: dict, path: Path) -> bool:
         ax.axhline(LEVEL, color="tab:green", lw=0.8, ls=":", label="1/255 (one 8-bit level)")
         ax.set_yscale("log")
         ax.set_xlabel("fragment busy cycles per wave (ACO estimate)")
-        ax.set_ylabel("method error p99 vs tbn, worst scene, levels")
+        ax.set_ylabel(f"method error p99 vs {ERROR_BASELINE}, worst scene, levels")
         ax.set_title(f"{fam} ({NAMES.get(fam, '?')})", fontsize=10)
         ax.grid(True, which="both", alpha=0.25)
         ax.legend(fontsize=7, loc="best")

@@ -8,10 +8,27 @@ charts), which the bench side computes from its scenes.
 from __future__ import annotations
 
 from polarbump_gl.lab.isa import table
+from polarbump_gl.methods.registry import METHODS, tagged
 
 LEVEL = 1.0  # one 8-bit level: the bar for "within the reference", as the bench's analysis
-FLOORS = ("flat", "fetch")
-BASE = "tbn-world"
+# The methods the sentences compare, chosen by their records' tags (methods/record.py TAGS).
+FLOORS = tuple(m.name for m in tagged("floor"))
+BASE = next(m.name for m in tagged("world-space", "tbn-family") if m.reads_tangents)  # the engines' method
+EQ1 = next(m.name for m in tagged("paper", "tbn-family"))
+EQ5 = next(m.name for m in tagged("paper", "polar-family"))
+STABLE = next(  # the first rewrite of eq. 5 that keeps its implied frame, per fragment, without a table
+    m.name
+    for m in tagged("tangent-space", "implied-frame", "polar-family")
+    if not (m.has("paper") or m.has("table") or m.has("vertex-lit") or m.uniforms)
+)
+# the frame estimate's rows: the paper's two, what engines ship, and the world-space polar methods
+ESTIMATED = (
+    EQ1,
+    BASE,
+    *(m.name for m in tagged("vertex-lit") if m.reads_tangents),
+    EQ5,
+    *(m.name for m in tagged("world-space", "polar-family")),
+)
 NAMES = {"gfx1100": "RDNA3", "navi21": "RDNA2", "navi10": "RDNA1", "vega10": "GCN5", "polaris10": "GCN4"}
 
 WHAT = (
@@ -97,7 +114,7 @@ def fronts(isa: dict, bench: dict, drawn: dict) -> dict[str, list[str]]:
 
 def correct_polar(isa: dict, bench: dict | None, drawn: dict) -> list[str]:
     """Polar methods within one level of tbn on every benchmark scene (all polar ones without a bench result)."""
-    polar = [m for m in methods_of(isa) if m.startswith("polar")]
+    polar = [m for m in methods_of(isa) if m in METHODS and METHODS[m].has("polar-family")]
     return [m for m in polar if bench is None or (worst_p99(bench, m) is not None and worst_p99(bench, m) <= LEVEL)]
 
 
@@ -128,9 +145,7 @@ def _f(x: float, d: int = 2) -> str:
 
 def claim(isa: dict, bench: dict | None, drawn: dict) -> list[str]:
     """The paper's eq. 5 against eq. 1, and the best correct polar variant against tbn-world, per family."""
-    lines = [
-        "| family | polar / tbn | polar-stable / tbn | best correct polar | its / tbn-world | VGPRs: it, tbn-world |"
-    ]
+    lines = [f"| family | {EQ5} / {EQ1} | {STABLE} / {EQ1} | best correct polar | its / {BASE} | VGPRs: it, {BASE} |"]
     lines.append("| --- | ---: | ---: | --- | ---: | ---: |")
     ratios, best_ratios = [], []
     good = correct_polar(isa, bench, drawn)
@@ -139,7 +154,7 @@ def claim(isa: dict, bench: dict | None, drawn: dict) -> list[str]:
         def cyc(m: str, fam: str = fam) -> int:
             return busiest(isa, fam, drawn, m)["busy_cycles"]
 
-        r = cyc("polar") / cyc("tbn")
+        r = cyc(EQ5) / cyc(EQ1)
         ratios.append(r)
         best = min(good, key=cyc) if good else None
         if best:
@@ -147,14 +162,14 @@ def claim(isa: dict, bench: dict | None, drawn: dict) -> list[str]:
             best_ratios.append((fam, best, br))
             vg = f"{busiest(isa, fam, drawn, best)['presched_vgprs']}, {busiest(isa, fam, drawn, BASE)['presched_vgprs']}"
         lines.append(
-            f"| {fam} ({NAMES.get(fam, '?')}) | {_f(r)} | {_f(cyc('polar-stable') / cyc('tbn'))} | "
+            f"| {fam} ({NAMES.get(fam, '?')}) | {_f(r)} | {_f(cyc(STABLE) / cyc(EQ1))} | "
             + (f"`{best}` | {_f(br)} | {vg} |" if best else "– | – | – |")
         )
     verdict = "costs more than" if min(ratios) > 1 else "costs less than" if max(ratios) < 1 else "is mixed against"
     text = [
         "",
-        f"On this code the paper's eq. 5 (`polar`, asin/atan2 and native sin/cos per fragment) {verdict} eq. 1 "
-        f"(`tbn`): {_f(min(ratios))}–{_f(max(ratios))}× its fragment busy cycles. The paper's speed-up does not "
+        f"On this code the paper's eq. 5 (`{EQ5}`, asin/atan2 and native sin/cos per fragment) {verdict} eq. 1 "
+        f"(`{EQ1}`): {_f(min(ratios))}–{_f(max(ratios))}× its fragment busy cycles. The paper's speed-up does not "
         "come from the equations it counts."
         if min(ratios) > 1
         else "",
@@ -162,7 +177,7 @@ def claim(isa: dict, bench: dict | None, drawn: dict) -> list[str]:
     if best_ratios:
         wins = [f for f, _, br in best_ratios if br < 1]
         text.append(
-            "The cheapest polar method within one level of `tbn` on every benchmark scene costs "
+            f"The cheapest polar method within one level of `{EQ1}` on every benchmark scene costs "
             + ", ".join(f"{f} {_f(br)}×" for f, _, br in best_ratios)
             + f" `{BASE}`'s fragment busy cycles: "
             + (
@@ -246,7 +261,7 @@ def section(isa: dict, bench: dict | None, drawn: dict, plot_name: str | None, s
         parts += [
             "### A frame from the figures",
             "",
-            *frame_estimate(isa, bench, drawn, ("tbn", BASE, "tbn-vertex", "polar", "polar-world", "polar-world-lean")),
+            *frame_estimate(isa, bench, drawn, ESTIMATED),
             "",
         ]
     parts += [MODEL_WRONG]

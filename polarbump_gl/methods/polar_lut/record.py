@@ -29,7 +29,7 @@ def _lut(n: int, f: str, order: int) -> Method:
         (),
         f"eq. 5 with sin/cos from a {n}-entry table, {f} filtering",
         Kernels(space, to_tangent),
-        tags=frozenset({"tangent-space", "implied-frame", "polar-family"}),
+        tags=frozenset({"tangent-space", "implied-frame", "polar-family", "table"}),
         order=order,
         uniforms=_trig_table_uniform(n, f),
     )

@@ -8,11 +8,15 @@ from polarbump_gl.builtin import primitives as assets
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import SIZE, stats_levels
 from polarbump_gl.lab.hard_cases.scenes import make_scene
+from polarbump_gl.methods.registry import tagged
+from polarbump_gl.metrics import ERROR_BASELINE
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.mesh import Mesh
 
 TURNS_DEG = (60, 100, 130, 160)
-METHODS = ("polar-twist", "polar-world", "polar-world-lean")
+# the polar methods turned onto the UV frame, against the error baseline (record tags)
+METHODS = tuple(m.name for m in tagged("uv-frame", "polar-family"))
+BASE = ERROR_BASELINE
 
 
 def turned_plane(turn_deg: float, w: float) -> Mesh:
@@ -36,8 +40,8 @@ def tangent_turn(renderer) -> dict:
     for w in (1.0, -1.0):
         for turn in TURNS_DEG:
             sc = make_scene(turned_plane(turn, w), (0.5, -0.4, 3.2), (0.35, 0.45, 1.0), name="tangent-turn")
-            ref = reference.render(renderer, sc, "tbn", SIZE)
-            row = {"tbn": stats_levels(renderer.render(sc, "tbn", SIZE, "bilinear"), ref)}
+            ref = reference.render(renderer, sc, BASE, SIZE)
+            row = {BASE: stats_levels(renderer.render(sc, BASE, SIZE, "bilinear"), ref)}
             for m in METHODS:
                 row[m] = stats_levels(renderer.render(sc, m, SIZE, "bilinear"), ref)
             out[f"w{int(w):+d} turn {turn}"] = row
@@ -48,7 +52,7 @@ def _summary(r):
     parts = []
     for key, row in r.items():
         worst = max(METHODS, key=lambda m: row[m]["p99_9"])
-        parts.append(f"{key}: {worst} p99.9 {fmt(row[worst]['p99_9'], 2)} (tbn {fmt(row['tbn']['p99_9'], 2)})")
+        parts.append(f"{key}: {worst} p99.9 {fmt(row[worst]['p99_9'], 2)} ({BASE} {fmt(row[BASE]['p99_9'], 2)})")
     return "method error vs tbn, worst polar method per case: " + "; ".join(parts) + " levels"
 
 
