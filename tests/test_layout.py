@@ -159,12 +159,20 @@ def test_the_function_check_counts_def_to_last_line():
 
 
 def test_every_subpackage_is_in_the_wheel():
-    """pyproject.toml lists the packages by hand (the data folders are mapped in beside them)."""
-    import tomllib
+    """setup.py finds the packages (find_packages), which sees only folders with an __init__.py:
+    a folder of modules without one would be left out of the wheel."""
+    missing = sorted(
+        str(d.relative_to(ROOT.parent))
+        for d in {p.parent for p in ROOT.rglob("*.py")}
+        if not (d / "__init__.py").is_file() and "__pycache__" not in d.parts
+    )
+    assert missing == sorted(NOT_PACKAGES)
 
-    listed = set(tomllib.loads((ROOT.parent / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
-    found = {module_name(p.parent / "__init__.py") for p in ROOT.rglob("__init__.py")}
-    assert found - listed == set()
+
+# folders of .py files that are not packages, and why
+NOT_PACKAGES = {
+    "polarbump_gl/lab/jobs_scripts": "scripts lab/jobs.py runs as files from the checkout (not in the wheel)"
+}
 
 
 def test_subpackages_are_layered():
@@ -181,3 +189,143 @@ def test_subpackages_are_layered():
         list(TopologicalSorter(layer).static_order())
     except CycleError as err:
         raise AssertionError(f"subpackage cycle: {' -> '.join(err.args[1])}") from None
+
+
+METHODS_PKG = "polarbump_gl.methods"
+
+
+def method_folder(module: str) -> str | None:
+    """The method folder a module belongs to (polarbump_gl.methods.NAME...), or None."""
+    parts = module.split(".")
+    if len(parts) >= 3 and parts[:2] == ["polarbump_gl", "methods"] and (ROOT / "methods" / parts[2]).is_dir():
+        return parts[2]
+    return None
+
+
+def test_method_folders_are_self_contained():
+    """A method folder imports the shared core (methods/record.py, shared_kernels.py,
+    attributes.py, geometry, scene, vectors), never another method's folder, nor what sits above
+    the methods (gl, reference, formats, cli, lab)."""
+    above = ("polarbump_gl.gl", "polarbump_gl.reference", "polarbump_gl.formats", CLI, LAB)
+    bad = {}
+    for m, deps in graph().items():
+        own = method_folder(m)
+        if own is None:
+            continue
+        wrong = sorted(d for d in deps if method_folder(d) not in (None, own) or any(_inside(d, a) for a in above))
+        if wrong:
+            bad[m] = wrong
+    assert bad == {}
+    assert {method_folder(m) for m in graph()} - {None} == {
+        p.parent.name for p in (ROOT / "methods").glob("*/record.py")
+    }  # every folder with a record is seen by this check
+
+
+# Where a method's name may be written: its own folder, the tests, and the CLI's default
+# --method values. The lab and the CLI choose methods by their records' tags (methods/record.py
+# TAGS; methods.registry.tagged), so a new method reaches them without an edit there.
+DEFAULT_METHOD_OPTIONS = ("default",)  # add_argument(..., default="tbn,polar")
+# Modules of lab/ and cli/ that still name methods, and why (issue 26: to move to tags).
+NAMES_PENDING: dict[str, str] = {
+    "polarbump_gl.lab.bench.analysis": "the bench's analysis sentences name tbn, polar and fetch",
+    "polarbump_gl.lab.bench.conclusions": "the bench page's conclusions: prose about named methods (55 places)",
+    "polarbump_gl.lab.bench.gpu_report": "the GPU report's ratios to tbn",
+    "polarbump_gl.lab.bench.gpu_tables": "the GPU tables' floors and tbn ratio",
+    "polarbump_gl.lab.bench.report": "the bench report's tbn ratio and floors",
+    "polarbump_gl.lab.bench.result_schema": "the result schema's tbn ratio key",
+    "polarbump_gl.lab.bench.run": "the bench's default methods and its tbn/fetch references",
+    "polarbump_gl.lab.bench.sections": "the bench page's sections name the methods they discuss",
+    "polarbump_gl.lab.bench.tables": "the bench tables' groups and floors",
+    "polarbump_gl.lab.hard_cases.cases.degenerate_h": "a hard case comparing named polar methods",
+    "polarbump_gl.lab.hard_cases.cases.degenerate_uvs": "a hard case comparing tbn and polar-twist",
+    "polarbump_gl.lab.hard_cases.cases.horizon": "a hard case on tbn's horizon gate",
+    "polarbump_gl.lab.hard_cases.cases.method_table": "the hard cases' method table",
+    "polarbump_gl.lab.hard_cases.cases.near_y": "a hard case comparing polar and polar-stable",
+    "polarbump_gl.lab.hard_cases.cases.pole": "a hard case comparing the polar methods at the pole",
+    "polarbump_gl.lab.hard_cases.cases.quadrants": "a hard case comparing polar and polar-stable",
+    "polarbump_gl.lab.hard_cases.cases.seam": "a hard case comparing the polar methods on a seam",
+    "polarbump_gl.lab.hard_cases.cases.texels": "a hard case against tbn",
+    "polarbump_gl.lab.hard_cases.cases.twist_wrap": "a hard case on polar-twist",
+    "polarbump_gl.lab.hard_cases.cases.unit_normals": "a hard case comparing named polar methods",
+    "polarbump_gl.lab.hard_cases.cases.wrap": "a hard case comparing polar and polar-stable",
+    "polarbump_gl.lab.hard_cases.doc": "the hard cases page's note on polar-safe",
+    "polarbump_gl.lab.hard_cases.probe": "the GL probe's per-method varyings (tbn, polar-twist)",
+    "polarbump_gl.lab.isa.report": "the ISA page's fixed prose about polar-world-lean against tbn-world",
+    "polarbump_gl.lab.jobs": "the whole-job cases render tbn",
+    "polarbump_gl.lab.scaling": "the scaling cases render tbn and polar",
+    "polarbump_gl.lab.scaling_cases": "the scaling cases render tbn",
+    "polarbump_gl.lab.scaling_report": "the scaling page names tbn",
+    "polarbump_gl.lab.timing": "the timer's tbn reference",
+}
+
+
+def _named_methods(path: Path, names: set[str]) -> list[str]:
+    """Method names written in a module's code (not its docstrings or comments): a string equal
+    to a name, a comma list holding one, a name in `backticks` (the reports' prose) or a
+    hyphenated name anywhere in a string. The CLI's default --method values are allowed."""
+    tree = ast.parse(path.read_text())
+    module = module_name(path) if path.is_relative_to(ROOT) else path.stem
+    docstrings = {
+        id(n.body[0].value)
+        for n in ast.walk(tree)
+        if isinstance(n, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef))
+        and n.body
+        and isinstance(n.body[0], ast.Expr)
+        and isinstance(n.body[0].value, ast.Constant)
+    }
+    allowed = {
+        id(k.value)
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Call)
+        for k in n.keywords
+        if k.arg in DEFAULT_METHOD_OPTIONS and _inside(module, CLI)
+    } | {  # DEFAULT_METHOD = "polar": a command's default, named as one
+        id(n.value)
+        for n in tree.body
+        if isinstance(n, ast.Assign)
+        and _inside(module, CLI)
+        and all(isinstance(x, ast.Name) and x.id.startswith("DEFAULT") for x in n.targets)
+    }
+    hyphenated = {n for n in names if "-" in n}
+    found = []
+    for n in ast.walk(tree):
+        if not (isinstance(n, ast.Constant) and isinstance(n.value, str)) or id(n) in docstrings | allowed:
+            continue
+        s = n.value
+        items = {x.strip() for x in s.split(",")}
+        hits = (items & names) | {m for m in names if f"`{m}`" in s} | {m for m in hyphenated if m in s}
+        found += [f"{module}:{n.lineno}: {m}" for m in sorted(hits)]
+    return found
+
+
+def _modules_naming_methods() -> dict[str, list[str]]:
+    from polarbump_gl.methods.registry import METHODS
+
+    names = set(METHODS)
+    out: dict[str, list[str]] = {}
+    for p in sorted((ROOT / "lab").rglob("*.py")) + sorted((ROOT / "cli").rglob("*.py")):
+        hits = _named_methods(p, names)
+        if hits:
+            out[module_name(p)] = hits
+    return out
+
+
+def test_no_method_name_in_lab_or_cli():
+    """Outside polarbump_gl/methods/ the lab and the CLI name no method (the host shaders neither:
+    tests/test_method_records.py), but for the CLI's default --method values."""
+    named = _modules_naming_methods()
+    assert {m: h for m, h in named.items() if m not in NAMES_PENDING} == {}
+    assert sorted(m for m in NAMES_PENDING if m not in named) == []  # a module fixed leaves the list
+
+
+def test_the_name_check_sees_names(tmp_path):
+    """Not vacuous: each form it looks for is found, and a docstring or a default is not."""
+    src = (
+        '"""tbn in a docstring."""\n'
+        'A = "tbn"\nB = "tbn,polar"\nC = f"faster than `tbn-world`"\nD = "x polar-world-lean y"\n'
+        'E = "flat shading"\n'
+    )
+    f = tmp_path / "m.py"
+    f.write_text(src)
+    got = [h.split(": ")[1] for h in _named_methods(f, {"tbn", "polar", "tbn-world", "polar-world-lean", "flat"})]
+    assert sorted(got) == ["polar", "polar-world-lean", "tbn", "tbn", "tbn-world"]

@@ -44,6 +44,7 @@ from polarbump_gl.lab.bench.run import (
 )
 from polarbump_gl.lab.bench.tables import markdown_tables, write_outputs
 from polarbump_gl.methods.registry import parse_methods
+from polarbump_gl.metrics import ERROR_BASELINE
 
 
 # -- the report --------------------------------------------------------------------------
@@ -191,7 +192,7 @@ def summary(result: dict) -> str:
         fast = sorted(res, key=lambda n: res[n]["time"]["median_ms"])
         peer = f", pyrender {s['peer']['median_ms']:.2f} ms" if s.get("peer") else ""
         lines.append(
-            f"{sname}: tbn {res['tbn']['time']['median_ms']:.2f} ms{peer}; fastest {fast[0]} "
+            f"{sname}: {ERROR_BASELINE} {res[ERROR_BASELINE]['time']['median_ms']:.2f} ms{peer}; fastest {fast[0]} "
             f"{res[fast[0]]['time']['median_ms']:.2f} ms; slowest {fast[-1]} "
             f"{res[fast[-1]]['time']['median_ms']:.2f} ms"
         )

@@ -24,7 +24,7 @@ from polarbump_gl.formats.files import save_json
 from polarbump_gl.formats.image import heatmap, save_png
 from polarbump_gl.gl.renderer import Frame
 from polarbump_gl.methods.registry import parse_methods
-from polarbump_gl.metrics import TOLERANCE, compare_scene, pixel_error
+from polarbump_gl.metrics import ERROR_BASELINE, TOLERANCE, compare_scene, pixel_error
 from polarbump_gl.reference import frame as reference
 
 
@@ -84,7 +84,7 @@ def run(args) -> int:
             print(_row(name, kind, r[kind]))
     output_folder(args.output)
     for (name, kind), (gl, ref) in frames.items():
-        against = name if kind == "implementation" else "tbn"
+        against = name if kind == "implementation" else ERROR_BASELINE
         path = write_heatmap(
             args.output / f"{scene.name}_{name}_{kind}.png", gl, ref, f"{kind}: GL {name} - reference {against}"
         )

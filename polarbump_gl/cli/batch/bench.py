@@ -36,18 +36,18 @@ from polarbump_gl.gl.context import describe
 from polarbump_gl.gl.renderer import Renderer
 
 CONFIGS = (("local", 1), ("local", 2), ("ray", 1), ("ray", 2))
-METHOD = "polar"
+DEFAULT_METHOD = "polar"  # the batch benchmark's one method
 BIG = (1920, 1080)  # the per-frame costs at a size a GPU user renders
 
 
 def frame_costs(renderer: Renderer, size: tuple[int, int], samples: int, folder: Path) -> dict:
     """Median seconds per frame of each stage, and the PNG's size in bytes."""
     scene = scene_from_args(build_render_parser().parse_args([]))
-    renderer.render(scene, METHOD, size)  # warm-up: compile, upload
+    renderer.render(scene, DEFAULT_METHOD, size)  # warm-up: compile, upload
     times: dict[str, list] = {"render_s": [], "srgb_s": [], "png_s": [], "write_s": [], "png_bytes": []}
     for i in range(samples):
         t0 = time.perf_counter()
-        frame = renderer.render(scene, METHOD, size)
+        frame = renderer.render(scene, DEFAULT_METHOD, size)
         t1 = time.perf_counter()
         pixels = to_srgb8(frame.color, frame.mask)
         t2 = time.perf_counter()
@@ -105,7 +105,9 @@ def measure(frames: int, size_: tuple[int, int], rounds: int, samples: int) -> d
     folder = Path(tempfile.mkdtemp(prefix="batch_bench_"))
     lst = folder / "list.json"
     lst.write_text(
-        json.dumps({"defaults": {"size": f"{size_[0]}x{size_[1]}", "method": METHOD}, "items": [{"turntable": frames}]})
+        json.dumps(
+            {"defaults": {"size": f"{size_[0]}x{size_[1]}", "method": DEFAULT_METHOD}, "items": [{"turntable": frames}]}
+        )
     )
     t0 = time.perf_counter()
     ray.init(num_cpus=os.cpu_count(), log_to_driver=False, logging_level="WARNING", include_dashboard=False)
@@ -173,7 +175,7 @@ def cluster_estimate(res: dict, gpus: int, render_s: float, link_bytes_s: float)
 def report(res: dict) -> str:
     t, f = res["table"], res["frames"]
     lines = [
-        f"{f} frames of {res['size'][0]}x{res['size'][1]}, method {METHOD}, default scene; {res['cpus']} CPUs, {res['gl']}.",
+        f"{f} frames of {res['size'][0]}x{res['size'][1]}, method {DEFAULT_METHOD}, default scene; {res['cpus']} CPUs, {res['gl']}.",
         f"Medians over {res['rounds']} interleaved rounds; 1-minute load average during the run: "
         f"{min(res['load_avg_1min']):.2f} to {max(res['load_avg_1min']):.2f} (the machine is shared).",
         "",

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from polarbump_gl.metrics import ERROR_BASELINE
+
 ORBIT_DEG_PER_PX = 0.4  # left-drag: degrees of orbit per pixel
 LIGHT_DEG_PER_PX = 0.4  # right-drag: degrees the light turns per pixel
 LIGHT_DEG_PER_KEY = 5.0  # one arrow-key press
@@ -12,7 +14,7 @@ ZOOM_PER_STEP = 0.9  # one wheel step up multiplies the eye distance by this
 ZOOM_RANGE = (0.05, 20.0)  # eye distance limits, as multiples of the starting distance
 SCALE_STEP = 2.0**0.25  # one + / - press multiplies the normal scale by this
 SCALE_STEPS = (-8, 8)  # at most 4x smaller or larger than the starting scale
-DIFF_REFERENCE = "tbn"
+DIFF_REFERENCE = ERROR_BASELINE  # the diff view's reference method
 TITLE_EVERY_S = 0.25
 
 
