@@ -13,7 +13,7 @@ from tests.options_probe import parser_for
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = [ROOT / "README.md", ROOT / "CONTRIBUTING.md", *sorted((ROOT / "docs").glob("*.md"))]
 SUFFIX = re.compile(r"\.(py|md|json|png|glsl|obj|mtl|glb|gltf|sh|toml|npy|csv|ply|jpg|bin|frag|vert)$")
-PLACEHOLDER = re.compile(r"[A-Z]{2,}")  # FILE.png, DIR/..., SCENE_METHOD.png, NAME_pars.glsl
+PLACEHOLDER = re.compile(r"[A-Z]{2,}")  # FILE.png, DIR/..., SCENE_METHOD.png, NAME.glsl
 SEARCHED = ("polarbump_gl", "shaders", "tests", "scripts", "docs", "assets", ".ci")
 # Files the text says a command writes (they exist after it runs, not in the checkout), and the
 # wheel's package-data folders (they exist in an installed wheel only).
