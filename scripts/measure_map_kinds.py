@@ -1,4 +1,4 @@
-"""How often the map-kind warnings (polarbump_gl/formats/map_kind.py) are wrong, and how often right.
+"""How often the map-kind warnings (polarbump_gl/formats/maps/kind.py) are wrong, and how often right.
 
 python scripts/measure_map_kinds.py [--normal FILE ...] [--height FILE ...] [--photo FILE ...]
 
@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.builtin.primitives import ASSETS_DIR, bump_normals, hemisphere_normals
-from polarbump_gl.formats.heightmap import height_to_normal
-from polarbump_gl.formats.map_kind import height_map_doubt, normal_map_doubt
-from polarbump_gl.formats.textures import load_image
+from polarbump_gl.formats.maps.decode import load_image
+from polarbump_gl.formats.maps.height import height_to_normal
+from polarbump_gl.formats.maps.kind import height_map_doubt, normal_map_doubt
 
 KINDS = ("normal", "height", "photo")
 

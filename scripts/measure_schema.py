@@ -11,8 +11,8 @@ import time
 import jsonschema
 
 from polarbump_gl.formats import schema as S
-from polarbump_gl.formats.gltf_schema import GLTF
-from polarbump_gl.lab.bench.result_schema import RESULT
+from polarbump_gl.formats.gltf.schema import GLTF
+from polarbump_gl.lab.speed_error.result_schema import RESULT
 
 
 def _obj(spec):

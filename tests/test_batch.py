@@ -13,8 +13,8 @@ from PIL import Image
 from polarbump_gl.builtin import scenes
 from polarbump_gl.builtin.primitives import plane
 from polarbump_gl.cli.turntable import frame_path
-from polarbump_gl.formats.image import to_srgb8
-from polarbump_gl.formats.obj import write_obj
+from polarbump_gl.formats.obj.writer import write_obj
+from polarbump_gl.formats.output.frame import to_srgb8
 from polarbump_gl.scene.camera import Camera
 from tests.cli_run import run_cli
 
@@ -215,7 +215,7 @@ def test_captured_warnings_and_the_scene_cache():
     from polarbump_gl.cli.batch.core import SceneCache, captured_warnings
 
     with captured_warnings() as said:
-        logging.getLogger("polarbump_gl.formats.mtl").warning("m.obj: texture %s not found", "a.png")
+        logging.getLogger("polarbump_gl.formats.obj.mtl").warning("m.obj: texture %s not found", "a.png")
         warnings.warn("truncated file", UserWarning, stacklevel=1)
         warnings.warn("overflow", RuntimeWarning, stacklevel=1)
     assert said == ["m.obj: texture a.png not found", "truncated file"]

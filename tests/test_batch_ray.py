@@ -74,7 +74,7 @@ def test_engine_options_checked_in_one_line(tmp_path, capsys):
 
 
 def test_cluster_bound_from_the_measured_costs():
-    from polarbump_gl.cli.batch.bench import cluster_estimate
+    from polarbump_gl.cli.batch.throughput import cluster_estimate
 
     costs = {"encode_s": 0.5, "write_s": 0.001, "ray_s": 0.003, "png_bytes": 250_000}
     est = cluster_estimate({"costs": {"big": costs}}, gpus=16, render_s=0.0, link_bytes_s=1.25e9)

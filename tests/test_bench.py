@@ -15,8 +15,8 @@ import pytest
 
 from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.geometry import trig_table
-from polarbump_gl.lab.bench import analysis, nir, tables
-from polarbump_gl.lab.bench import run as bench
+from polarbump_gl.lab.speed_error import analysis, nir, tables
+from polarbump_gl.lab.speed_error import run as bench
 from polarbump_gl.methods.registry import METHODS
 
 pytestmark = pytest.mark.gl
@@ -140,7 +140,7 @@ def test_bad_scene_is_one_line_exit_2(capsys):
 
 
 def test_report_is_written_from_the_result(quick, tmp_path):
-    from polarbump_gl.lab.bench import report as bench_report
+    from polarbump_gl.lab.speed_error import report as bench_report
 
     doc = tmp_path / "benchmark.md"
     bench_report.write(quick, doc, tmp_path / "img")
@@ -152,7 +152,7 @@ def test_report_is_written_from_the_result(quick, tmp_path):
 
 def test_report_sentences_follow_the_figures():
     """The conclusions are chosen from the measurements, not written in advance."""
-    from polarbump_gl.lab.bench import conclusions, sections
+    from polarbump_gl.lab.speed_error import conclusions, sections
 
     def scene(flat, fetch, tbn):
         return {
@@ -235,8 +235,8 @@ def test_every_key_the_readers_read_is_declared(quick, tmp_path, monkeypatch, ca
     --docs report read: the result is read through a recorder and each key path is looked up."""
     from polarbump_gl.cli import bench as bench_cli
     from polarbump_gl.formats.schema import declares
-    from polarbump_gl.lab.bench import report as bench_report
-    from polarbump_gl.lab.bench.result_schema import RESULT
+    from polarbump_gl.lab.speed_error import report as bench_report
+    from polarbump_gl.lab.speed_error.result_schema import RESULT
 
     log: set = set()
     result = _seen(json.loads(json.dumps(tables.to_json(quick))), (), log)

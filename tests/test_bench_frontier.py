@@ -1,6 +1,6 @@
 """The benchmark report's frontier section reads its verdicts off the figures it is given."""
 
-from polarbump_gl.lab.bench import frontier
+from polarbump_gl.lab.speed_error import frontier
 
 
 def _r(ms: float, p99: float, tbn_ms: float) -> dict:

@@ -9,7 +9,7 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.builtin.primitives import plane
-from polarbump_gl.formats.obj import write_obj
+from polarbump_gl.formats.obj.writer import write_obj
 from polarbump_gl.gl import context
 from polarbump_gl.methods.registry import METHODS
 from tests.cli_run import run_cli

@@ -10,7 +10,7 @@ from PIL import Image
 
 from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.cli.main import main as cli_main
-from polarbump_gl.lab.bench.run import bench_errors
+from polarbump_gl.lab.speed_error.run import bench_errors
 from polarbump_gl.metrics import error_stats, measure_methods, measure_pair, pixel_error, silhouette
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.mesh import Mesh

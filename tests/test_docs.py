@@ -76,7 +76,7 @@ def test_the_path_check_catches_a_missing_path(tmp_path):
         "docs/method.md",
     ]
     assert not resolves("polarbump_gl/opcost.py", doc, names) and not resolves("reference.py", doc, names)
-    assert resolves("polarbump_gl/lab/bench/opcost.py", doc, names) and resolves("scene.frag", doc, names)
+    assert resolves("polarbump_gl/lab/speed_error/opcost.py", doc, names) and resolves("scene.frag", doc, names)
     assert resolves("tests/test_docs.py::test_the_path_check_catches_a_missing_path", doc, names)
     assert not resolves("tests/test_docs.py::test_gone", doc, names)
 
@@ -107,8 +107,8 @@ def test_generated_files_name_a_real_command(path):
 
 
 def test_the_bench_report_writes_paths_that_exist():
-    """docs/benchmark.md's fixed text comes from lab/bench/report.py: it must cite real files too."""
-    source = (ROOT / "polarbump_gl/lab/bench/report.py").read_text()
+    """docs/benchmark.md's fixed text comes from lab/speed_error/report.py: it must cite real files too."""
+    source = (ROOT / "polarbump_gl/lab/speed_error/report.py").read_text()
     names = names_in_checkout()
     missing = [p for p in cited(source) if not resolves(p, ROOT / "docs/benchmark.md", names)]
     assert missing == []

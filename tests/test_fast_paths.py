@@ -13,13 +13,13 @@ import io
 import numpy as np
 import pytest
 
-import polarbump_gl.formats.obj_fast as obj_fast
-import polarbump_gl.formats.png16 as png16
-import polarbump_gl.formats.textures as textures
-from polarbump_gl import rows
+import polarbump_gl.formats.maps.decode as map_decode
+import polarbump_gl.formats.maps.png16 as png16
+import polarbump_gl.formats.obj.reader as obj_reader
+from polarbump_gl import equal_rows
 from polarbump_gl.builtin import primitives
-from polarbump_gl.formats.image import _SRGB8_EDGES, to_srgb8
 from polarbump_gl.formats.loader import load_mesh_file
+from polarbump_gl.formats.output.frame import _SRGB8_EDGES, to_srgb8
 from polarbump_gl.geometry import polar_frame
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.mesh import Mesh, angle_weighted_normals, smooth_normals
@@ -110,8 +110,8 @@ def test_row_groups_partition_equals_np_unique_even_on_hash_collisions(monkeypat
     _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
     for collide in (False, True):
         if collide:  # every row hashes alike: the exact fallback must give the same partition
-            monkeypatch.setattr(rows, "_hash", lambda k: np.zeros(len(k), np.uint64))
-        group, firsts = rows.row_groups(keys)
+            monkeypatch.setattr(equal_rows, "_hash", lambda k: np.zeros(len(k), np.uint64))
+        group, firsts = equal_rows.row_groups(keys)
         assert np.array_equal(group[first[inverse.reshape(-1)]], group)  # same classes ...
         assert len(firsts) == len(first) and np.array_equal(np.sort(firsts), np.sort(first))  # ... same count
 
@@ -121,8 +121,8 @@ def test_row_ids_partition_equals_np_unique_even_on_hash_collisions(monkeypatch)
     inverse = np.unique(keys, axis=0, return_inverse=True)[1].reshape(-1)
     for collide in (False, True):
         if collide:  # every row hashes alike: the fallback must give the same partition
-            monkeypatch.setattr(rows, "_hash", lambda k: np.zeros(len(k), np.uint64))
-        ids = rows.row_ids(keys)
+            monkeypatch.setattr(equal_rows, "_hash", lambda k: np.zeros(len(k), np.uint64))
+        ids = equal_rows.row_ids(keys)
         pairs = np.unique(np.column_stack([ids, inverse]), axis=0)
         assert len(pairs) == ids.max() + 1 == inverse.max() + 1  # a bijection between the classes
 
@@ -152,7 +152,7 @@ def test_polar_axis_on_many_normals_is_coarse_then_exact():
 
 # -- OBJ -----------------------------------------------------------------------------------------
 def _wavy_grid(n):
-    from polarbump_gl.lab.scaling_cases import grid
+    from polarbump_gl.lab.scaling.cases import grid
 
     return grid(n)
 
@@ -164,9 +164,9 @@ def _corners(mesh):
 
 def _load_both(path, monkeypatch):
     fast = load_mesh_file(path)
-    assert obj_fast.read_obj(path) is not None  # the fast path really ran
+    assert obj_reader.read_obj(path) is not None  # the fast path really ran
     with monkeypatch.context() as m:
-        m.setattr("polarbump_gl.formats.trimesh_load.read_obj", lambda p, *a: None)  # trimesh's path
+        m.setattr("polarbump_gl.formats.obj_ply_off_stl.read_obj", lambda p, *a: None)  # trimesh's path
         slow = load_mesh_file(path)
     return fast, slow
 
@@ -260,7 +260,7 @@ def test_fast_obj_matches_trimesh_with_materials_and_noise_lines(tmp_path, monke
     ],
 )
 def test_odd_obj_files_are_left_to_trimesh(text):
-    assert obj_fast.parse_obj(text.encode()) is None
+    assert obj_reader.parse_obj(text.encode()) is None
 
 
 # -- maps ------------------------------------------------------------------------------------
@@ -269,14 +269,14 @@ def test_decode_in_bands_is_the_whole_image_formula_bit_for_bit(monkeypatch):
     t[0, :4] = 0.5  # mid-grey: not a normal
     for scale, y_up in ((1.0, True), (0.0, False), (2.5, True)):
         n = 2.0 * t - 1.0
-        ok = np.linalg.norm(n, axis=2, keepdims=True) >= textures.NOT_A_NORMAL
+        ok = np.linalg.norm(n, axis=2, keepdims=True) >= map_decode.NOT_A_NORMAL
         n[:, :, :2] *= scale
         n[:, :, 1] *= 1.0 if y_up else -1.0
         length = np.linalg.norm(n, axis=2, keepdims=True)
         ok &= length > 1e-6
-        expected = np.where(ok, n / np.where(ok, length, 1.0), textures.FLAT_NORMAL).astype(np.float32)
-        monkeypatch.setattr(textures, "_DECODE_TEXELS", 128)  # bands of 2 rows
-        assert np.array_equal(textures.decode_normal_map(t, "t", scale, y_up), expected)
+        expected = np.where(ok, n / np.where(ok, length, 1.0), map_decode.FLAT_NORMAL).astype(np.float32)
+        monkeypatch.setattr(map_decode, "_DECODE_TEXELS", 128)  # bands of 2 rows
+        assert np.array_equal(map_decode.decode_normal_map(t, "t", scale, y_up), expected)
 
 
 def test_row_filters_match_the_general_unfilter(tmp_path):
@@ -305,7 +305,7 @@ def test_pyspng_gives_what_the_previous_decoders_give(tmp_path, monkeypatch, cha
         expected = np.asarray(Image.open(p)).reshape(px.shape)
     got = png16.read_png_fast(p)
     assert got is not None and got.dtype == expected.dtype and np.array_equal(got, expected)
-    assert np.array_equal(textures.load_image(p), expected / float(2**bits - 1))
+    assert np.array_equal(map_decode.load_image(p), expected / float(2**bits - 1))
 
 
 def test_srgb8_table_matches_the_binary_search():
@@ -347,7 +347,7 @@ def test_files_left_to_trimesh_get_its_normals_without_its_python_loop(tmp_path)
     trimesh = pytest.importorskip("trimesh")
     text = _grid_obj(6, faces="vt") + "f 1/1 2/2 8/8 7/7\n"  # a quad among triangles: trimesh's path
     p = _write(tmp_path, "mixed.obj", "s 1\n" + text)
-    assert obj_fast.read_obj(p) is None
+    assert obj_reader.read_obj(p) is None
     mesh = load_mesh_file(p).mesh
     tm = trimesh.load(p, process=False)
     expected = np.asarray(tm.vertex_normals)[np.asarray(tm.faces).reshape(-1)]

@@ -8,7 +8,7 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.gltf import read_gltf
+from polarbump_gl.formats.gltf.reader import read_gltf
 
 # float32 storage of exact small values, then float64 maths: 1e-6 covers rounding.
 TOL = 1e-6
@@ -325,7 +325,7 @@ def test_missing_file(tmp_path):
 def test_an_untextured_gltf_keeps_its_uvs_for_a_map_given_on_the_command_line(tmp_path):
     """A GLB with no texture still carries TEXCOORD_0: --normal-map reads it (it was zeroed)."""
     from polarbump_gl.builtin.primitives import plane
-    from polarbump_gl.formats.gltf_write import write_glb
+    from polarbump_gl.formats.gltf.writer import write_glb
     from polarbump_gl.formats.loader import load_mesh_file
 
     mesh = plane(n=4, uv_repeat=(3.0, 2.0))

@@ -25,8 +25,8 @@ from polarbump_gl.gl.context import create_context, describe
 from polarbump_gl.gl.egl_devices import EglDevice, choose, is_software_renderer, requested
 from polarbump_gl.gl.renderer import read_attachment
 from polarbump_gl.lab import timing
-from polarbump_gl.lab.bench import gpu_report, gpu_tables, report
-from polarbump_gl.lab.bench import run as bench
+from polarbump_gl.lab.speed_error import gpu_report, gpu_tables, report
+from polarbump_gl.lab.speed_error import run as bench
 from polarbump_gl.methods.registry import METHODS
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -383,7 +383,7 @@ def test_every_key_the_gpu_section_reads_is_declared():
     """The committed GPU result's schema holds every key gpu_tables.section reads (read through
     the recorder of tests/test_bench.py)."""
     from polarbump_gl.formats.schema import declares, validate
-    from polarbump_gl.lab.bench.result_schema import GPU_RESULT
+    from polarbump_gl.lab.speed_error.result_schema import GPU_RESULT
     from tests.test_bench import _seen
 
     log: set = set()

@@ -6,9 +6,9 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats import heightmap
-from polarbump_gl.formats.heightmap import encode_normal_map, height_to_normal, load_height, save_normal_map
-from polarbump_gl.formats.png16 import read_png16
+from polarbump_gl.formats.maps import height
+from polarbump_gl.formats.maps.height import encode_normal_map, height_to_normal, load_height, save_normal_map
+from polarbump_gl.formats.maps.png16 import read_png16
 
 H, W, A, S = 32, 64, 0.5, 3.0
 KX, KY = 2 * np.pi / W, 2 * np.pi / H
@@ -200,7 +200,7 @@ def test_bands_equal_the_whole_image_float64(monkeypatch, band_texels, strength,
     """The banded float32 form against the old whole-image float64 one: each band runs the same
     float64 operations on the same rows, so the only difference is the final rounding to float32,
     at most 2^-25 for components <= 1 (2^-24 allows a last-bit difference of the float64 steps)."""
-    monkeypatch.setattr(heightmap, "_BAND_TEXELS", band_texels)
+    monkeypatch.setattr(height, "_BAND_TEXELS", band_texels)
     rng = np.random.default_rng(7)
     for h in (wave()[0], rng.random((37, 23)), rng.random((1, 5)), np.zeros((3, 1))):
         new, old = height_to_normal(h, strength, y_up), _whole_image_float64(h, strength, y_up)

@@ -14,10 +14,10 @@ from PIL import Image
 from polarbump_gl.builtin.primitives import plane
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import NAME_MAX, json_depth
-from polarbump_gl.formats.gltf import read_gltf, write_glb
+from polarbump_gl.formats.gltf.reader import read_gltf, write_glb
 from polarbump_gl.formats.loader import load_mesh_file, parse_texture_statement, scene_from_file
-from polarbump_gl.formats.obj import write_obj
-from polarbump_gl.formats.textures import MAX_IMAGE_PIXELS, base_color_linear, load_image
+from polarbump_gl.formats.maps.decode import MAX_IMAGE_PIXELS, base_color_linear, load_image
+from polarbump_gl.formats.obj.writer import write_obj
 from tests.cli_run import run_cli
 
 pytestmark = pytest.mark.gl
@@ -128,7 +128,7 @@ def test_image_header_claiming_65535_squared(capsys, tmp_path):
 
 
 def test_sixteen_bit_png_size_is_checked_before_decoding(tmp_path):
-    from polarbump_gl.formats.png16 import write_png16
+    from polarbump_gl.formats.maps.png16 import write_png16
 
     write_png16(tmp_path / "h.png", np.zeros((2, 2, 3), np.uint16))
     b = bytearray((tmp_path / "h.png").read_bytes())

@@ -15,10 +15,10 @@ from PIL import Image
 
 from polarbump_gl.builtin.primitives import plane
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.heightmap import height_to_normal
-from polarbump_gl.formats.image import save_frame
 from polarbump_gl.formats.loader import scene_from_file
-from polarbump_gl.formats.obj import write_obj
+from polarbump_gl.formats.maps.height import height_to_normal
+from polarbump_gl.formats.obj.writer import write_obj
+from polarbump_gl.formats.output.frame import save_frame
 from polarbump_gl.gl import context
 from polarbump_gl.gl.renderer import Frame, Renderer
 from tests.cli_run import run_cli

@@ -1,10 +1,11 @@
-"""The whole-job page (lab/jobs.py, lab/jobs_report.py) from made-up figures: the paired ratios,
+"""The whole-job page (lab/jobs/run.py, lab/jobs/report.py) from made-up figures: the paired ratios,
 the goals met or not, and the tables the page shows."""
 
 import pytest
 
 from polarbump_gl.cli.main import main
-from polarbump_gl.lab import jobs, jobs_report
+from polarbump_gl.lab.jobs import report as jobs_report
+from polarbump_gl.lab.jobs import run as jobs
 
 
 def _result():

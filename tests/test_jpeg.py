@@ -1,4 +1,4 @@
-"""JPEG maps decoded by simplejpeg (formats/jpeg.py): the pixels Pillow decodes, the size checked
+"""JPEG maps decoded by simplejpeg (formats/maps/jpeg.py): the pixels Pillow decodes, the size checked
 before decoding, and what simplejpeg does not take left to Pillow."""
 
 import io
@@ -8,8 +8,8 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats import textures
-from polarbump_gl.formats.jpeg import DecodedImage
+from polarbump_gl.formats.maps import decode
+from polarbump_gl.formats.maps.jpeg import DecodedImage
 
 pytest.importorskip("simplejpeg")
 
@@ -27,28 +27,26 @@ def _jpeg(mode: str, subsampling: int = 2, size=(67, 45)) -> bytes:
 @pytest.mark.parametrize("mode,subsampling", [("RGB", 2), ("RGB", 0), ("L", 0)])
 def test_simplejpeg_gives_pillows_pixels(mode, subsampling):
     raw = _jpeg(mode, subsampling)
-    fast = textures.open_image(raw, "m.jpg")
+    fast = decode.open_image(raw, "m.jpg")
     assert isinstance(fast, DecodedImage) and fast.mode == mode and fast.size == (67, 45)
     pillow = np.asarray(Image.open(io.BytesIO(raw)))
     np.testing.assert_array_equal(np.asarray(fast), pillow)  # the same libjpeg-turbo, the same settings
     # and what the materials read from it: linear data and 8-bit texels
     np.testing.assert_array_equal(
-        textures.image_to_array(fast, "m.jpg"), textures.image_to_array(Image.open(io.BytesIO(raw)), "m.jpg")
+        decode.image_to_array(fast, "m.jpg"), decode.image_to_array(Image.open(io.BytesIO(raw)), "m.jpg")
     )
-    np.testing.assert_array_equal(
-        textures.load_texels8(fast, "m.jpg")[..., 0], pillow if mode == "L" else pillow[..., 0]
-    )
+    np.testing.assert_array_equal(decode.load_texels8(fast, "m.jpg")[..., 0], pillow if mode == "L" else pillow[..., 0])
 
 
 def test_jpeg_size_is_checked_before_decoding(monkeypatch):
-    monkeypatch.setattr(textures, "MAX_IMAGE_PIXELS", 67 * 45 - 1)
+    monkeypatch.setattr(decode, "MAX_IMAGE_PIXELS", 67 * 45 - 1)
     with pytest.raises(InputError, match="image is 67x45; the limit is"):
-        textures.open_image(_jpeg("RGB"), "m.jpg")
+        decode.open_image(_jpeg("RGB"), "m.jpg")
 
 
 def test_cmyk_jpeg_is_left_to_pillow():
     buf = io.BytesIO()
     Image.new("CMYK", (8, 8), (10, 20, 30, 0)).save(buf, format="JPEG")
-    img = textures.open_image(buf.getvalue(), "c.jpg")
+    img = decode.open_image(buf.getvalue(), "c.jpg")
     assert isinstance(img, Image.Image) and img.mode == "CMYK"
-    assert textures.image_to_array(img, "c.jpg").shape == (8, 8, 3)  # converted to RGB, as before
+    assert decode.image_to_array(img, "c.jpg").shape == (8, 8, 3)  # converted to RGB, as before

@@ -5,7 +5,7 @@ photo-like images). docs/conventions.md gives the rates, third-party maps and ph
 import numpy as np
 import pytest
 
-from polarbump_gl.formats.map_kind import COLOUR_SHARE, NORMAL_SHARE, colour_share, normal_share
+from polarbump_gl.formats.maps.kind import COLOUR_SHARE, NORMAL_SHARE, colour_share, normal_share
 from scripts.measure_map_kinds import generated, rates, verdicts
 
 

@@ -11,11 +11,11 @@ import pytest
 
 from polarbump_gl import budget
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.heightmap import height_from_texels, height_to_normal
-from polarbump_gl.formats.png16 import write_png16
-from polarbump_gl.formats.textures import image_bytes_to_array
+from polarbump_gl.formats.maps.decode import image_bytes_to_array
+from polarbump_gl.formats.maps.height import height_from_texels, height_to_normal
+from polarbump_gl.formats.maps.png16 import write_png16
 from polarbump_gl.geometry.tangents import compute_tangents
-from polarbump_gl.lab.scaling_cases import grid
+from polarbump_gl.lab.scaling.cases import grid
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.tangent_split import tangent_bytes
 from tests.cli_run import run_cli

@@ -143,7 +143,7 @@ def test_maps_that_are_what_they_are_passed_as_get_no_warning(capsys, caplog, tm
 # -- docs items checked in code: the dense scene, the preview's help at 320x240 -------------------------
 def test_dense_is_a_builtin_scene_and_the_benchmarks(capsys, tmp_path):
     from polarbump_gl.builtin.scenes import builtin_scene
-    from polarbump_gl.lab.bench.run import bench_scene
+    from polarbump_gl.lab.speed_error.run import bench_scene
 
     dense = builtin_scene("dense")
     assert len(dense.mesh.indices) == len(bench_scene("dense").mesh.indices) == 201_600
@@ -167,7 +167,7 @@ def test_the_preview_help_fits_a_320x240_window():
 
 def test_mtl_warnings_name_the_line(capsys, caplog, tmp_path):
     from polarbump_gl.builtin.primitives import plane
-    from polarbump_gl.formats.obj import write_obj
+    from polarbump_gl.formats.obj.writer import write_obj
 
     write_obj(tmp_path / "m.obj", [plane(2.0, 2)], "m.mtl", "mat")
     (tmp_path / "m.mtl").write_text("newmtl mat\nKd x y z\nnorm gone.png\n")

@@ -1,5 +1,5 @@
 """The sphere-pole frame drawn with generated tangents against the same frame drawn with the
-reference MikkTSpace's tangents written into a GLB as TANGENT (formats/gltf_write.py)."""
+reference MikkTSpace's tangents written into a GLB as TANGENT (formats/gltf/writer.py)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from polarbump_gl.builtin import scenes
-from polarbump_gl.formats.gltf_write import write_glb
+from polarbump_gl.formats.gltf.writer import write_glb
 from polarbump_gl.formats.loader import load_mesh_file
 from polarbump_gl.metrics import displayable
 from polarbump_gl.scene.mesh import Mesh

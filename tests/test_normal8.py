@@ -1,11 +1,11 @@
-"""8-bit normal maps decoded once per distinct texel (formats/textures.decode_normal_map8): the
+"""8-bit normal maps decoded once per distinct texel (formats/decode.decode_normal_map8): the
 normals decode_normal_map gives for texels / 255, bit for bit, on every path."""
 
 import numpy as np
 import pytest
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats import textures
+from polarbump_gl.formats.maps import decode
 
 
 def _map(h=64, w=48, levels=40) -> np.ndarray:
@@ -19,16 +19,16 @@ def _map(h=64, w=48, levels=40) -> np.ndarray:
 @pytest.mark.parametrize("scale,y_up", [(1.0, True), (0.0, False), (2.5, True)])
 def test_distinct_texel_decode_is_the_band_decode_bit_for_bit(monkeypatch, scale, y_up):
     t = _map()
-    expected = textures.decode_normal_map(t / 255.0, "t", scale, y_up)
-    monkeypatch.setattr(textures, "DISTINCT_MIN_TEXELS", 1)  # the distinct path even for a small map
-    monkeypatch.setattr(textures, "_DECODE_TEXELS", 96)  # gathered in bands of 2 rows, on every core
-    got = textures.decode_normal_map8(t, "t", scale, y_up)
+    expected = decode.decode_normal_map(t / 255.0, "t", scale, y_up)
+    monkeypatch.setattr(decode, "DISTINCT_MIN_TEXELS", 1)  # the distinct path even for a small map
+    monkeypatch.setattr(decode, "_DECODE_TEXELS", 96)  # gathered in bands of 2 rows, on every core
+    got = decode.decode_normal_map8(t, "t", scale, y_up)
     assert got.dtype == np.float32 and np.array_equal(got, expected)
 
 
 def test_a_map_without_repeats_and_a_grey_one_take_the_band_path(monkeypatch):
-    monkeypatch.setattr(textures, "DISTINCT_MIN_TEXELS", 1)
+    monkeypatch.setattr(decode, "DISTINCT_MIN_TEXELS", 1)
     t = np.random.default_rng(2).integers(0, 256, (40, 40, 3)).astype(np.uint8)  # ~every texel distinct
-    assert np.array_equal(textures.decode_normal_map8(t, "t"), textures.decode_normal_map(t / 255.0, "t"))
+    assert np.array_equal(decode.decode_normal_map8(t, "t"), decode.decode_normal_map(t / 255.0, "t"))
     with pytest.raises(InputError, match="a normal map needs RGB channels, this image has 1"):
-        textures.decode_normal_map8(t[:, :, :1], "g.png")
+        decode.decode_normal_map8(t[:, :, :1], "g.png")

@@ -51,7 +51,7 @@ def probes(tmp: Path) -> dict[str, list[list[str]]]:
 # batch-bench's only run takes over half a minute (two engines, Ray included), jobs' minutes: their options are held
 # by reading the source instead; the preview needs a window: run under Xvfb below.
 SOURCE_ONLY = {
-    "batch-bench": "polarbump_gl/cli/batch/bench.py",
+    "batch-bench": "polarbump_gl/cli/batch/throughput.py",
     "jobs": "polarbump_gl/cli/jobs.py",  # whole processes, pyrender's among them: minutes
 }
 IN_A_WINDOW = {"preview"}

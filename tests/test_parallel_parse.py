@@ -1,4 +1,4 @@
-"""The OBJ reader's numbers parsed in a worker process (formats/parallel_parse.py): the same bits
+"""The OBJ reader's numbers parsed in a worker process (formats/obj/parallel_numbers.py): the same bits
 as the serial parse, and every check still made on the blocks the worker parsed."""
 
 import multiprocessing
@@ -7,12 +7,12 @@ import os
 import numpy as np
 import pytest
 
-from polarbump_gl.bands import for_bands
-from polarbump_gl.formats import obj_fast, parallel_parse
-from polarbump_gl.lab.scaling_cases import grid
+from polarbump_gl.formats.obj import parallel_numbers, reader
+from polarbump_gl.lab.scaling.cases import grid
+from polarbump_gl.parallel_rows import for_bands
 
 needs_two = pytest.mark.skipif(
-    parallel_parse.workers() < 2 or "fork" not in multiprocessing.get_all_start_methods(),
+    parallel_numbers.workers() < 2 or "fork" not in multiprocessing.get_all_start_methods(),
     reason="the worker process runs only with two cores and fork",
 )
 
@@ -23,10 +23,10 @@ def _pid_and_numbers(text: bytes, dtype) -> np.ndarray:
 
 @needs_two
 def test_later_blocks_are_parsed_in_another_process(monkeypatch):
-    monkeypatch.setattr(parallel_parse, "PARALLEL_BYTES", 0)
-    monkeypatch.setattr(parallel_parse, "REQUIRE_IDLE_CORE", False)  # whatever else runs here
+    monkeypatch.setattr(parallel_numbers, "PARALLEL_BYTES", 0)
+    monkeypatch.setattr(parallel_numbers, "REQUIRE_IDLE_CORE", False)  # whatever else runs here
     texts = [f"{i} {i + 1}\n".encode() for i in range(6)]
-    got = parallel_parse.parse_blocks(_pid_and_numbers, texts, np.int64)
+    got = parallel_numbers.parse_blocks(_pid_and_numbers, texts, np.int64)
     pids = [int(g[0]) for g in got]
     assert pids[0] == os.getpid() and pids[-1] != os.getpid()  # the first half here, the rest there
     assert [g[1:].tolist() for g in got] == [[i, i + 1] for i in range(6)]  # in order
@@ -45,10 +45,10 @@ def _obj(n: int, normals: bool, tail: str = "") -> bytes:
 
 def _parse(data: bytes, monkeypatch, parallel: bool):
     with monkeypatch.context() as m:
-        m.setattr(obj_fast, "_LINES", 16)  # many blocks, so the worker gets some of every kind
-        m.setattr(parallel_parse, "PARALLEL_BYTES", 0 if parallel else 1 << 62)
-        m.setattr(parallel_parse, "REQUIRE_IDLE_CORE", False)
-        return obj_fast.parse_obj(data)
+        m.setattr(reader, "_LINES", 16)  # many blocks, so the worker gets some of every kind
+        m.setattr(parallel_numbers, "PARALLEL_BYTES", 0 if parallel else 1 << 62)
+        m.setattr(parallel_numbers, "REQUIRE_IDLE_CORE", False)
+        return reader.parse_obj(data)
 
 
 @needs_two
@@ -79,9 +79,9 @@ def test_worker_blocks_are_checked_as_serial_ones_are(monkeypatch, tail):
 
 
 def test_no_worker_while_every_core_is_busy(monkeypatch):
-    monkeypatch.setattr(parallel_parse, "PARALLEL_BYTES", 0)
-    monkeypatch.setattr(parallel_parse.os, "getloadavg", lambda: (float(parallel_parse.workers()), 0.0, 0.0))
-    got = parallel_parse.parse_blocks(_pid_and_numbers, [b"1 2\n", b"3 4\n"], np.int64)
+    monkeypatch.setattr(parallel_numbers, "PARALLEL_BYTES", 0)
+    monkeypatch.setattr(parallel_numbers.os, "getloadavg", lambda: (float(parallel_numbers.workers()), 0.0, 0.0))
+    got = parallel_numbers.parse_blocks(_pid_and_numbers, [b"1 2\n", b"3 4\n"], np.int64)
     assert [int(g[0]) for g in got] == [os.getpid()] * 2  # both here
 
 

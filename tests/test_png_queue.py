@@ -1,4 +1,4 @@
-"""PngQueue (formats/png_queue.py): PNGs written on a background thread keep their order and
+"""PngQueue (formats/output/png_queue.py): PNGs written on a background thread keep their order and
 their pixels, a failed write reaches the caller as its one-line error, and at most `depth`
 writes wait."""
 
@@ -9,8 +9,8 @@ import pytest
 from PIL import Image
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats import png_queue
-from polarbump_gl.formats.png_queue import PngQueue
+from polarbump_gl.formats.output import png_queue
+from polarbump_gl.formats.output.png_queue import PngQueue
 from tests.cli_run import run_cli
 
 

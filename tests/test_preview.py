@@ -21,8 +21,8 @@ from PIL import Image
 from polarbump_gl.builtin.primitives import ASSETS_DIR
 from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.cli.preview import controls
-from polarbump_gl.formats.image import heatmap, to_srgb8
-from polarbump_gl.formats.textures import decode_normal_map, load_image
+from polarbump_gl.formats.maps.decode import decode_normal_map, load_image
+from polarbump_gl.formats.output.frame import heatmap, to_srgb8
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.scene import orbit
 from polarbump_gl.scene.light import Light

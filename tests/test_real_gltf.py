@@ -14,9 +14,9 @@ from PIL import Image
 
 from polarbump_gl.builtin.primitives import bump_normals, encode_normals_8bit, plane
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.gltf import write_glb
-from polarbump_gl.formats.image import to_srgb8
+from polarbump_gl.formats.gltf.reader import write_glb
 from polarbump_gl.formats.loader import scene_from_file
+from polarbump_gl.formats.output.frame import to_srgb8
 from polarbump_gl.geometry.tangents import compute_tangents
 from polarbump_gl.metrics import measure_pair
 from polarbump_gl.reference.frame import visibility_buffer
@@ -33,7 +33,7 @@ SIZE = (96, 96)
 def transform_matrix(*args):
     """gltf_texture.transform_matrix, imported late: on a tree without it, only the tests
     that use it fail (each test here is a regression test that failed there)."""
-    from polarbump_gl.formats.gltf_texture import transform_matrix
+    from polarbump_gl.formats.gltf.texture_transform import transform_matrix
 
     return transform_matrix(*args)
 

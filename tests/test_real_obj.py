@@ -10,10 +10,10 @@ from PIL import Image
 
 from polarbump_gl.builtin.primitives import bump_normals, encode_normals_8bit, plane, uv_sphere
 from polarbump_gl.cli.batch.plan import item_argv, item_parser
-from polarbump_gl.formats import obj_fast
 from polarbump_gl.formats.loader import load_mesh_file, scene_from_file
-from polarbump_gl.formats.obj import write_obj
-from polarbump_gl.formats.textures import decode_normal_map, load_image
+from polarbump_gl.formats.maps.decode import decode_normal_map, load_image
+from polarbump_gl.formats.obj import reader as obj_reader
+from polarbump_gl.formats.obj.writer import write_obj
 from tests.cli_run import run_cli
 
 pytestmark = pytest.mark.gl
@@ -68,9 +68,9 @@ def test_trailing_nul_bom_crlf_and_blanks_are_padding_not_binary(capsys, tmp_pat
     noisy = tmp_path / "zbrush.obj"
     noisy.write_bytes(b"\xef\xbb\xbf" + raw.replace(b"\n", b" \t\r\n") + b"\0\0")
     if fast:
-        assert obj_fast.read_obj(noisy) is not None  # the fast reader takes it
+        assert obj_reader.read_obj(noisy) is not None  # the fast reader takes it
     else:
-        monkeypatch.setattr("polarbump_gl.formats.trimesh_load.read_obj", lambda p, *a: None)
+        monkeypatch.setattr("polarbump_gl.formats.obj_ply_off_stl.read_obj", lambda p, *a: None)
     clean, got = load_mesh_file(tmp_path / "clean.obj").mesh, load_mesh_file(noisy).mesh
     assert np.abs(clean.positions - got.positions).max() <= TOL and np.array_equal(clean.indices, got.indices)
     code, _, err = run_cli(capsys, "--mesh", noisy, "--size", "32x24", "-o", tmp_path / "out.png")

@@ -32,8 +32,8 @@ def test_frames_drawn_and_the_time_printed(tmp_path, capsys, monkeypatch, timed)
 
 
 def test_png_is_written_at_the_chosen_level(tmp_path, monkeypatch):
-    """save_png passes PNG_LEVEL to Pillow: the level is chosen in formats/image.py (docs/jobs.md)."""
-    from polarbump_gl.formats import image
+    """save_png passes PNG_LEVEL to Pillow: the level is chosen in formats/output/frame.py (docs/jobs.md)."""
+    from polarbump_gl.formats.output import frame
 
     seen = {}
     real = Image.Image.save
@@ -43,5 +43,5 @@ def test_png_is_written_at_the_chosen_level(tmp_path, monkeypatch):
         return real(self, fp, format=format, **params)
 
     monkeypatch.setattr(Image.Image, "save", spy)
-    image.save_png(tmp_path / "a.png", np.zeros((4, 4, 3), np.uint8))
-    assert seen == {"compress_level": image.PNG_LEVEL} and image.PNG_LEVEL == 2
+    frame.save_png(tmp_path / "a.png", np.zeros((4, 4, 3), np.uint8))
+    assert seen == {"compress_level": frame.PNG_LEVEL} and frame.PNG_LEVEL == 2

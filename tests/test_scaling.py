@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from polarbump_gl.formats.loader import load_mesh_file
-from polarbump_gl.lab.scaling_cases import grid, make_meshes, side_for
-from polarbump_gl.lab.scaling_report import dominant, exponent, write_report
+from polarbump_gl.lab.scaling.cases import grid, make_meshes, side_for
+from polarbump_gl.lab.scaling.report import dominant, exponent, write_report
 
 
 def test_exponent_is_the_log_log_slope():
@@ -73,7 +73,7 @@ def test_report_names_the_dominant_stage_and_the_goals(tmp_path):
 
 
 def test_a_constant_stage_prints_zero_without_a_sign():
-    from polarbump_gl.lab.scaling_report import _exp
+    from polarbump_gl.lab.scaling.report import _exp
 
     assert [_exp(b) for b in (-1e-17, -0.004, 0.0, 1e-17, -0.006, None)] == [
         "0.00",

@@ -9,8 +9,8 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl.formats.image import to_srgb8
 from polarbump_gl.formats.loader import scene_from_file
+from polarbump_gl.formats.output.frame import to_srgb8
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.metrics import measure_methods
 

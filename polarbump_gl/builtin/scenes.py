@@ -10,7 +10,7 @@ import numpy as np
 from polarbump_gl.builtin import primitives
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.loader import scene_from_file
-from polarbump_gl.formats.textures import decode_normal_map, load_image
+from polarbump_gl.formats.maps.decode import decode_normal_map, load_image
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light
 from polarbump_gl.scene.material import Material

@@ -3,7 +3,7 @@
     python render.py bench              # full run: 1920x1080, four scenes, into out/bench/
     python render.py bench --quick      # 320x240, two scenes, in well under a minute
     python render.py bench --docs       # full run, and docs/benchmark.md + docs/img/bench_*
-    python render.py bench --gpu-report # a GPU machine's run (.ci/gpu-report.sh, lab/bench/gpu_report.py)
+    python render.py bench --gpu-report # a GPU machine's run (.ci/gpu-report.sh, lab/speed_error/gpu_report.py)
 
 Per scene and variant (every method in the registry, so new ones are measured too):
 - errors against the float64 reference, first: implementation (GL X vs reference X) and
@@ -30,9 +30,9 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import parse_json, read_input
 from polarbump_gl.gl.context import create_context
 from polarbump_gl.gl.renderer import Renderer
-from polarbump_gl.lab.bench import gpu_report, report
-from polarbump_gl.lab.bench.result_schema import check_result
-from polarbump_gl.lab.bench.run import (
+from polarbump_gl.lab.speed_error import gpu_report, report
+from polarbump_gl.lab.speed_error.result_schema import check_result
+from polarbump_gl.lab.speed_error.run import (
     FULL_SCENES,
     Config,
     analyse,
@@ -42,7 +42,7 @@ from polarbump_gl.lab.bench.run import (
     run_bench,
     to_json,
 )
-from polarbump_gl.lab.bench.tables import markdown_tables, write_outputs
+from polarbump_gl.lab.speed_error.tables import markdown_tables, write_outputs
 from polarbump_gl.methods.registry import parse_methods
 
 
@@ -61,7 +61,7 @@ def add_gpu_report_arguments(p: argparse.ArgumentParser) -> None:
         "--gpu-report",
         action="store_true",
         help="the GPU machine's run: every method, timer queries at --gpu-sizes, no NIR counts, "
-        "probes or peer; writes the report pages under --out (see polarbump_gl/lab/bench/gpu_report.py)",
+        "probes or peer; writes the report pages under --out (see polarbump_gl/lab/speed_error/gpu_report.py)",
     )
     p.add_argument(
         "--gpu-sizes",

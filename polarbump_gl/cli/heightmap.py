@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 
 from polarbump_gl.cli.options import finite
-from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_to_normal, load_height, save_normal_map
+from polarbump_gl.formats.maps.height import DEFAULT_STRENGTH, height_to_normal, load_height, save_normal_map
 from polarbump_gl.formats.materials import warn_if_doubtful
 
 

@@ -18,8 +18,8 @@ from pathlib import Path
 
 from polarbump_gl.errors import InputError, PolarbumpError
 from polarbump_gl.formats.files import write_atomic
-from polarbump_gl.lab.bench import isa_section
 from polarbump_gl.lab.isa import glsl_vulkan, measure, spirv, table, vulkan
+from polarbump_gl.lab.speed_error import isa_section
 from polarbump_gl.methods.registry import parse_methods
 
 

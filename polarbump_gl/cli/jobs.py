@@ -15,9 +15,9 @@ from pathlib import Path
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import parse_json, read_input
 from polarbump_gl.formats.schema import validate
-from polarbump_gl.lab import jobs
-from polarbump_gl.lab.bench.peers import unavailable
-from polarbump_gl.lab.jobs_report import RESULT, write_report
+from polarbump_gl.lab.jobs import run as jobs_run
+from polarbump_gl.lab.jobs.report import RESULT, write_report
+from polarbump_gl.lab.speed_error.peers import unavailable
 
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:
@@ -27,7 +27,7 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--rounds", type=int, default=5, help="counted rounds of every job (default 5)")
     ap.add_argument("--no-big", action="store_true", help="leave out the 1M-triangle OBJ and the 4096^2 glTF")
     ap.add_argument("--no-peers", action="store_true", help="leave out pyrender's jobs")
-    ap.add_argument("--work", type=Path, default=jobs.default_work(), help="generated inputs (kept) and outputs")
+    ap.add_argument("--work", type=Path, default=jobs_run.default_work(), help="generated inputs (kept) and outputs")
     ap.add_argument("--timeout", type=float, default=300.0, help="seconds per job")
 
 
@@ -46,12 +46,12 @@ def run(args) -> int:
     if peers and (why := unavailable()) is not None:
         print(f"pyrender left out: {why}")
         peers = False
-    result = jobs.run(args.work, args.rounds, peers, not args.no_big, args.timeout)
+    result = jobs_run.run(args.work, args.rounds, peers, not args.no_big, args.timeout)
     for g in result["goals"]:
         ratio = f", ratio {g['ratio']:.2f} to {g['pair']}" if "ratio" in g else ""
         print(f"{g['goal']}: {g['median_s']:.2f} s{ratio}, met: {g.get('met')}")
     if args.json:
-        jobs.write_json(result, args.json)
+        jobs_run.write_json(result, args.json)
         print(f"wrote {args.json}")
     if args.doc:
         write_report(result, args.doc)

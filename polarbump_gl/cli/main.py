@@ -35,7 +35,7 @@ SUBCOMMANDS = {
     "isa": ("polarbump_gl.cli.isa", "every method's AMD GPU code from Mesa's RADV/ACO on a null device"),
     "jobs": ("polarbump_gl.cli.jobs", "whole jobs as whole processes, beside pyrender and the floor (docs/jobs.md)"),
     "batch-bench": (
-        "polarbump_gl.cli.batch.bench",
+        "polarbump_gl.cli.batch.throughput",
         "frames per second of batch, local and Ray engines (docs/batch.md)",
     ),
 }

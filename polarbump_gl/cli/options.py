@@ -16,7 +16,7 @@ from polarbump_gl.builtin.scenes import BUILTIN
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import check_name
 from polarbump_gl.formats.loader import mesh_formats
-from polarbump_gl.formats.mtl import BUMP_KINDS
+from polarbump_gl.formats.obj.mtl import BUMP_KINDS
 from polarbump_gl.gl.context import BACKENDS
 from polarbump_gl.gl.renderer import FILTERS, MAX_SIZE
 from polarbump_gl.methods.registry import METHODS

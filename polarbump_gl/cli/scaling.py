@@ -5,7 +5,7 @@
     python render.py scaling goals --baseline DIR --json out/goals.json
     python render.py scaling report out/*.json -o docs/scaling.md
 
-lab/scaling.py measures (each case in a child process of its own); this is its command line.
+lab/scaling/run.py measures (each case in a child process of its own); this is its command line.
 """
 
 from __future__ import annotations
@@ -14,13 +14,17 @@ import argparse
 import os
 import tempfile
 
-from polarbump_gl.lab import scaling
+from polarbump_gl.lab.scaling import run as scaling_run
 
 
 def add_arguments(ap: argparse.ArgumentParser) -> None:
     sub = ap.add_subparsers(dest="cmd", required=True)
     work = os.path.join(tempfile.gettempdir(), "polarbump_scaling")
-    for name, fn in (("run", scaling.cmd_run), ("compare", scaling.cmd_compare), ("goals", scaling.cmd_goals)):
+    for name, fn in (
+        ("run", scaling_run.cmd_run),
+        ("compare", scaling_run.cmd_compare),
+        ("goals", scaling_run.cmd_goals),
+    ):
         p = sub.add_parser(name)
         p.add_argument("--work", default=work, help="where the generated meshes and maps are kept (reused)")
         p.add_argument("--json", required=True)
@@ -38,7 +42,7 @@ def add_arguments(ap: argparse.ArgumentParser) -> None:
     p = sub.add_parser("report")
     p.add_argument("inputs", nargs="+")
     p.add_argument("-o", "--output", default="docs/scaling.md")
-    p.set_defaults(fn=scaling.cmd_report)
+    p.set_defaults(fn=scaling_run.cmd_report)
 
 
 def run(args: argparse.Namespace) -> int:

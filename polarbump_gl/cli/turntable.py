@@ -9,8 +9,8 @@ from pathlib import Path
 from polarbump_gl.cli.outputs import guard_inputs, output_path
 from polarbump_gl.cli.scene_args import make_renderer
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.image import save_frame
-from polarbump_gl.formats.png_queue import PngQueue
+from polarbump_gl.formats.output.frame import save_frame
+from polarbump_gl.formats.output.png_queue import PngQueue
 from polarbump_gl.progress import Progress
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.vectors import rotation

@@ -1,10 +1,10 @@
 """Loading meshes and their materials from files.
 
-glTF/GLB goes through our own reader (gltf.py, gltf_mesh.py), which keeps TANGENT,
-normalTexture.scale and texCoord, doubleSided, node transforms and every primitive. OBJ, PLY,
-OFF and STL go through trimesh (trimesh_load.py); for OBJ the MTL is parsed by mtl.py (norm,
+glTF/GLB goes through our own reader (gltf/reader.py, gltf/mesh.py), which keeps TANGENT,
+normalTexture.scale and texCoord, doubleSided, node transforms and every primitive. OBJ goes through our
+reader (obj/reader.py, trimesh where it declines), PLY, OFF and STL through trimesh (obj_ply_off_stl.py); the MTL is parsed by obj/mtl.py (norm,
 map_normal, map_Bump/bump with -bm, map_Kd, Kd/Ks/Ns), and without vn the normals follow the
-smoothing groups (obj_normals.py), paths relative to the MTL file. Several materials
+smoothing groups (obj/smoothing_groups.py), paths relative to the MTL file. Several materials
 in one file become Mesh.face_materials plus Scene.extra_materials. See docs/conventions.md.
 
 Every parser hands its MeshFile to sources.checked, the one place that checks the mesh
@@ -20,9 +20,9 @@ from pathlib import Path
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import check_input
 from polarbump_gl.formats.materials import looks_like_normal_map, material_from, override_normal_map
-from polarbump_gl.formats.mtl import parse_mtl, parse_texture_statement
+from polarbump_gl.formats.obj.mtl import parse_mtl, parse_texture_statement
+from polarbump_gl.formats.obj_ply_off_stl import load_trimesh
 from polarbump_gl.formats.sources import MaterialSource, MeshFile, checked
-from polarbump_gl.formats.trimesh_load import load_trimesh
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.scene import Scene
 
@@ -58,7 +58,7 @@ def load_mesh_file(path: str | os.PathLike[str], smooth_normals: bool = False) -
         raise InputError(p, f"unsupported mesh format {p.suffix or '(no suffix)'}; use one of {mesh_formats()}")
     with Stage(f"reading {p.name}"):  # a line on a terminal if it takes over a second
         if p.suffix.lower() in (".glb", ".gltf"):
-            from polarbump_gl.formats.gltf_mesh import load_gltf  # here: the OBJ/PLY path does not load it
+            from polarbump_gl.formats.gltf.mesh import load_gltf  # here: the OBJ/PLY path does not load it
 
             return checked(load_gltf(p), p)
         return checked(load_trimesh(p, smooth_normals), p)

@@ -8,11 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.heightmap import DEFAULT_STRENGTH, height_from_texels, height_to_normal, load_height
-from polarbump_gl.formats.map_kind import height_map_doubt, normal_map_doubt
-from polarbump_gl.formats.mtl import BUMP_KINDS
-from polarbump_gl.formats.sources import MaterialSource
-from polarbump_gl.formats.textures import (
+from polarbump_gl.formats.maps.decode import (
     SRGB8_LINEAR,
     as_rgb,
     decode_normal_map,
@@ -22,6 +18,10 @@ from polarbump_gl.formats.textures import (
     load_texels8,
     srgb_to_linear,
 )
+from polarbump_gl.formats.maps.height import DEFAULT_STRENGTH, height_from_texels, height_to_normal, load_height
+from polarbump_gl.formats.maps.kind import height_map_doubt, normal_map_doubt
+from polarbump_gl.formats.obj.mtl import BUMP_KINDS
+from polarbump_gl.formats.sources import MaterialSource
 from polarbump_gl.scene.material import Material
 
 log = logging.getLogger("polarbump_gl")

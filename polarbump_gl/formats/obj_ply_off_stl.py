@@ -1,6 +1,7 @@
-"""OBJ, PLY, OFF and STL through trimesh: the file is read here (bounded, a regular file only)
+"""OBJ through our reader (obj/reader.py) and, where it declines a file, trimesh; PLY, OFF and STL
+through trimesh: the file is read here (bounded, a regular file only)
 and handed over as bytes, with a resolver that gives trimesh the MTL libraries and nothing
-else (our own MTL reader, mtl.py, decodes the textures)."""
+else (our own MTL reader, obj/mtl.py, decodes the textures)."""
 
 from __future__ import annotations
 
@@ -12,11 +13,11 @@ import numpy as np
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import MAX_INPUT_BYTES, is_regular, read_input
-from polarbump_gl.formats.mtl import obj_materials, obj_statements
-from polarbump_gl.formats.obj_fast import read_obj
-from polarbump_gl.formats.obj_index import bad_face_index
-from polarbump_gl.formats.obj_normals import flat_face_count, group_normals, smoothing_group
-from polarbump_gl.formats.obj_text import obj_content
+from polarbump_gl.formats.obj.face_index import bad_face_index
+from polarbump_gl.formats.obj.mtl import obj_materials, obj_statements
+from polarbump_gl.formats.obj.reader import read_obj
+from polarbump_gl.formats.obj.smoothing_groups import flat_face_count, group_normals, smoothing_group
+from polarbump_gl.formats.obj.text import obj_content
 from polarbump_gl.formats.sources import MaterialSource, MeshFile
 from polarbump_gl.scene.mesh import Mesh, angle_weighted_normals, merge
 

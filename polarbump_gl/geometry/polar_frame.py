@@ -37,8 +37,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from polarbump_gl.equal_rows import row_groups
 from polarbump_gl.geometry.tangents import tangents_for
-from polarbump_gl.rows import row_groups
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.vectors import polar_sincos
 

@@ -20,9 +20,9 @@ import ctypes
 import moderngl
 import numpy as np
 
-from polarbump_gl.bands import for_bands
-from polarbump_gl.formats.image import encode_srgb8
-from polarbump_gl.formats.textures import srgb_to_linear
+from polarbump_gl.formats.maps.decode import srgb_to_linear
+from polarbump_gl.formats.output.frame import encode_srgb8
+from polarbump_gl.parallel_rows import for_bands
 
 GL_TEXTURE_2D, GL_UNPACK_ALIGNMENT = 0x0DE1, 0x0CF5
 GL_FLOAT, GL_UNSIGNED_BYTE = 0x1406, 0x1401
@@ -65,7 +65,7 @@ def halve(a: np.ndarray, decode=None) -> np.ndarray:
     """The next mipmap level of (H, W, C) float32: each side halved (rounded down, at least 1).
     `decode`, when given, maps a band of `a` to float32 first (sRGB texels to linear), so the
     decoded level 0 is never held whole. An even height is worked in bands of row pairs, on
-    every core (bands.py); each output texel is the same sum either way."""
+    every core (parallel_rows.py); each output texel is the same sum either way."""
     h, w = a.shape[:2]
     decode = decode or (lambda x: x)
     if h % 2 or h * w < 4 * _BAND_TEXELS:

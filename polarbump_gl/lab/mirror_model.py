@@ -21,8 +21,8 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.image import to_srgb8
 from polarbump_gl.formats.loader import scene_from_file
+from polarbump_gl.formats.output.frame import to_srgb8
 from polarbump_gl.mirror.shading import texture_bilinear
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light

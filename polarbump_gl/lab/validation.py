@@ -20,7 +20,7 @@ import numpy as np
 
 from polarbump_gl.builtin import primitives
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.image import save_png, to_srgb8
+from polarbump_gl.formats.output.frame import save_png, to_srgb8
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.mirror import shading

@@ -21,7 +21,7 @@ from dataclasses import dataclass, replace
 import moderngl
 import numpy as np
 
-from polarbump_gl.formats.textures import base_color_linear
+from polarbump_gl.formats.maps.decode import base_color_linear
 from polarbump_gl.gl.renderer import Frame, Renderer, bind_texture, check_size, read_attachment, set_uniforms
 from polarbump_gl.gl.variant import alpha_defines, material_runs, material_uniforms
 from polarbump_gl.methods.attributes import ATTRIBUTES

@@ -12,7 +12,7 @@ class Material:
     """normal_map: (H, W, 3) float32 unit tangent-space normals, row 0 = top of the image,
     or None for a flat surface. base_color is linear RGB; base_color_map, when given,
     replaces it: (H, W, 3) float32 linear RGB, or (H, W, 3) uint8 sRGB-encoded texels, which
-    the GPU decodes (an sRGB texture; the reference: formats/textures.base_color_linear).
+    the GPU decodes (an sRGB texture; the reference: formats/maps/decode.base_color_linear).
     double_sided: back faces are shaded with N, T and B flipped (glTF doubleSided);
     otherwise a back face keeps the front's frame (nothing is culled either way).
     alpha_cutoff: glTF alphaMode MASK, a fragment whose alpha (alpha times alpha_map's texel,

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.rows import row_ids
+from polarbump_gl.equal_rows import row_ids
 
 
 def _f32_bits(a: np.ndarray) -> np.ndarray:

@@ -14,8 +14,8 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl import budget
+from polarbump_gl.equal_rows import row_groups
 from polarbump_gl.progress import Stage
-from polarbump_gl.rows import row_groups
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.mikktspace import CornerTangents, corner_tangents
 from polarbump_gl.vectors import any_perpendicular, unit_rows

@@ -46,7 +46,7 @@ def plane_files() -> dict:
     from pathlib import Path
 
     from polarbump_gl.builtin.primitives import plane
-    from polarbump_gl.formats.obj import write_obj
+    from polarbump_gl.formats.obj.writer import write_obj
 
     with tempfile.TemporaryDirectory() as tmp:
         write_obj(Path(tmp) / "m.obj", [plane(2.0, 2)], "m.mtl", "mat")

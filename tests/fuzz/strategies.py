@@ -35,8 +35,8 @@ def base_files() -> dict:
     from pathlib import Path
 
     from polarbump_gl.builtin.primitives import plane
-    from polarbump_gl.formats.gltf import write_glb
-    from polarbump_gl.formats.obj import write_obj
+    from polarbump_gl.formats.gltf.reader import write_glb
+    from polarbump_gl.formats.obj.writer import write_obj
 
     mesh = plane(2.0, 2)
     out = {}

@@ -14,7 +14,7 @@ from polarbump_gl.cli.batch.core import Result, SceneCache, captured_warnings, d
 from polarbump_gl.cli.batch.plan import Task
 from polarbump_gl.cli.scene_args import scene_from_args
 from polarbump_gl.cli.turntable import render_frame
-from polarbump_gl.formats.image import save_frame
+from polarbump_gl.formats.output.frame import save_frame
 from polarbump_gl.gl.renderer import Renderer
 
 # one per process: the pool's workers, or this process with --jobs 1

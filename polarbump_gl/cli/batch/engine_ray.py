@@ -35,7 +35,7 @@ from polarbump_gl.cli.scene_args import scene_from_args
 from polarbump_gl.cli.turntable import render_frame
 from polarbump_gl.errors import InputError, PolarbumpError
 from polarbump_gl.formats.files import write_atomic
-from polarbump_gl.formats.image import PNG_LEVEL, to_srgb8
+from polarbump_gl.formats.output.frame import PNG_LEVEL, to_srgb8
 from polarbump_gl.gl.context import describe
 from polarbump_gl.gl.renderer import Renderer
 

@@ -31,7 +31,7 @@ from polarbump_gl.cli.batch.engine_ray import RayEngine, encode_png, import_ray
 from polarbump_gl.cli.options import build_render_parser, size
 from polarbump_gl.cli.scene_args import scene_from_args
 from polarbump_gl.formats.files import write_atomic
-from polarbump_gl.formats.image import to_srgb8
+from polarbump_gl.formats.output.frame import to_srgb8
 from polarbump_gl.gl.context import describe
 from polarbump_gl.gl.renderer import Renderer
 

@@ -24,7 +24,7 @@ from polarbump_gl.cli.preview.controls import (
 from polarbump_gl.cli.preview.overlay import diff_colors, fitted_picture, help_rows
 from polarbump_gl.cli.preview.script import Event, replay
 from polarbump_gl.errors import ContextError, PolarbumpError
-from polarbump_gl.formats.image import save_png
+from polarbump_gl.formats.output.frame import save_png
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.scene import orbit

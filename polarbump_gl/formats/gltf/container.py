@@ -1,5 +1,5 @@
 """glTF 2.0 / GLB data: the container, buffers, views, accessors, images and materials,
-every stated size checked against what the file holds (see gltf.py)."""
+every stated size checked against what the file holds (see reader.py)."""
 
 from __future__ import annotations
 
@@ -17,10 +17,10 @@ from PIL import Image
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import check_input, check_name, parse_json, read_input
-from polarbump_gl.formats.gltf_schema import GLTF
-from polarbump_gl.formats.gltf_texture import alpha_mode, check_extensions, sampler_wrap, texture_transform
+from polarbump_gl.formats.gltf.schema import GLTF
+from polarbump_gl.formats.gltf.texture_transform import alpha_mode, check_extensions, sampler_wrap, texture_transform
+from polarbump_gl.formats.maps.decode import open_image
 from polarbump_gl.formats.schema import validate
-from polarbump_gl.formats.textures import open_image
 
 log = logging.getLogger("polarbump_gl")
 
@@ -40,11 +40,11 @@ class GltfMaterial:
     normal_scale: float
     normal_texcoord: int
     double_sided: bool
-    # KHR_texture_transform of each texture, 3x3 in glTF UV space (gltf_texture.py)
+    # KHR_texture_transform of each texture, 3x3 in glTF UV space (texture_transform.py)
     base_color_transform: np.ndarray = field(default_factory=lambda: np.eye(3))
     normal_transform: np.ndarray = field(default_factory=lambda: np.eye(3))
     alpha_cutoff: float | None = None  # alphaMode MASK's cutoff; None: opaque
-    # each texture's sampler wrapS, wrapT as "repeat" or "clamp" (gltf_texture.sampler_wrap)
+    # each texture's sampler wrapS, wrapT as "repeat" or "clamp" (texture_transform.sampler_wrap)
     base_color_wrap: tuple[str, str] = ("repeat", "repeat")
     normal_wrap: tuple[str, str] = ("repeat", "repeat")
 
@@ -117,7 +117,7 @@ class Reader:
             self.fail(f"not a glTF/GLB file (no GLB magic and not valid JSON: {err.problem})")
         if not isinstance(doc, dict):
             self.fail("not a glTF file (top-level JSON is not an object)")
-        validate(doc, GLTF, self.path)  # every key read below, declared in gltf_schema.py
+        validate(doc, GLTF, self.path)  # every key read below, declared in schema.py
         return doc
 
     def _parse_glb(self, data: bytes) -> bytes:

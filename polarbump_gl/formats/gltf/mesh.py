@@ -1,4 +1,4 @@
-"""glTF/GLB primitives (gltf.py reads them) as one Mesh with one material per glTF material."""
+"""glTF/GLB primitives (reader.py reads them) as one Mesh with one material per glTF material."""
 
 from __future__ import annotations
 
@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.gltf import read_gltf
-from polarbump_gl.formats.gltf_texture import in_our_uvs
+from polarbump_gl.formats.gltf.reader import read_gltf
+from polarbump_gl.formats.gltf.texture_transform import in_our_uvs
 from polarbump_gl.formats.sources import MaterialSource, MeshFile
 from polarbump_gl.geometry.tangents import tangents_for
 from polarbump_gl.scene.mesh import Mesh, merge
@@ -20,7 +20,7 @@ log = logging.getLogger("polarbump_gl")
 
 
 def _texcoords(prim, tex_coord: int, matrix: np.ndarray, mat, path: Path, where: str) -> np.ndarray:
-    """TEXCOORD_<tex_coord> (our convention, gltf.py) under a KHR_texture_transform `matrix`
+    """TEXCOORD_<tex_coord> (our convention, reader.py) under a KHR_texture_transform `matrix`
     (glTF UV space)."""
     if tex_coord >= len(prim.texcoords):
         raise InputError(

@@ -15,7 +15,7 @@ Every size the file states is checked against what the file holds before anythin
 allocated: a buffer's byteLength against the file, a view against its buffer, an accessor's
 count x stride against its view; an accessor without a bufferView (all zeros) has at most
 MAX_ZERO_COUNT elements; the node graph at most MAX_NODE_DEPTH levels and MAX_NODE_VISITS
-node instances; images at most textures.MAX_IMAGE_PIXELS pixels. Every failure is an
+node instances; images at most maps/decode.MAX_IMAGE_PIXELS pixels. Every failure is an
 InputError naming the file and the problem.
 """
 
@@ -26,8 +26,8 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.gltf_data import GltfMaterial, GltfPrimitive, Reader
-from polarbump_gl.formats.gltf_write import write_glb
+from polarbump_gl.formats.gltf.container import GltfMaterial, GltfPrimitive, Reader
+from polarbump_gl.formats.gltf.writer import write_glb
 from polarbump_gl.vectors import unit_rows
 
 __all__ = ["GltfMaterial", "GltfPrimitive", "read_gltf", "write_glb"]

@@ -1,6 +1,6 @@
 """The glTF 2.0 JSON as the reader reads it, declared once (formats/schema.py).
 
-Every key that gltf_data.py and gltf.py read is here with its type, so a wrong type or a missing
+Every key that container.py and reader.py read is here with its type, so a wrong type or a missing
 required key is one line naming the key path (`m.gltf: accessors[2].count: expected a whole
 number >= 1 and <= 4294967296, got 'x'`) before any buffer is read. What a declaration cannot
 say stays in the reader: an index within its list, byte ranges within their buffer, a node cycle.

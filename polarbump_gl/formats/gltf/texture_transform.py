@@ -5,7 +5,7 @@ KHR_texture_transform (ratified): uv' = T(offset) R(rotation) S(scale) uv, in gl
 (v down the image). The rotation's direction is the one the extension's own example fixes
 ("offset [0, 1], rotation pi/2, scale 0.5 reads the lower-left quadrant, rotated clockwise"):
 u' = cos r u + sin r v, v' = -sin r u + cos r v. texture_transform() gives the 3x3 affine
-matrix, applied to the UVs on the CPU (gltf_mesh.py), so the GL path and the float64
+matrix, applied to the UVs on the CPU (gltf/mesh.py), so the GL path and the float64
 reference read the same coordinates.
 """
 
@@ -75,7 +75,7 @@ _FLIP_V = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 1.0], [0.0, 0.0, 1.0]])  # v' =
 
 
 def in_our_uvs(matrix: np.ndarray) -> np.ndarray:
-    """A glTF-space UV transform as it acts on our UVs (v' = 1 - v, gltf.py's convention)."""
+    """A glTF-space UV transform as it acts on our UVs (v' = 1 - v, gltf/reader.py's convention)."""
     return _FLIP_V @ matrix @ _FLIP_V
 
 

@@ -11,11 +11,11 @@ import numpy as np
 from PIL import Image, UnidentifiedImageError
 
 from polarbump_gl import budget
-from polarbump_gl.bands import for_bands
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import read_input
-from polarbump_gl.formats.jpeg import decode_jpeg
-from polarbump_gl.formats.png16 import png_header, read_png16, read_png_fast
+from polarbump_gl.formats.maps.jpeg import decode_jpeg
+from polarbump_gl.formats.maps.png16 import png_header, read_png16, read_png_fast
+from polarbump_gl.parallel_rows import for_bands
 from polarbump_gl.progress import Stage
 
 # The largest image accepted, checked from the header before any pixel is decoded: 8192 x 8192

@@ -18,8 +18,8 @@ from PIL import Image
 from polarbump_gl import budget
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import write_atomic
-from polarbump_gl.formats.png16 import write_png16
-from polarbump_gl.formats.textures import load_image
+from polarbump_gl.formats.maps.decode import load_image
+from polarbump_gl.formats.maps.png16 import write_png16
 
 # --bump-strength default, in height_to_normal's units: a full-range step (0 -> 1) between
 # neighbouring texels is DEFAULT_STRENGTH texels tall. MTL `-bm m` multiplies it.

@@ -15,7 +15,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from polarbump_gl.bands import workers
+from polarbump_gl.parallel_rows import workers
 
 PARALLEL_BYTES = 8 << 20  # text below this is parsed in this process
 # Only with a core to spare: on a machine whose other processes keep every core busy the worker

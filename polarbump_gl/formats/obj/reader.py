@@ -8,7 +8,7 @@ reader splits and joins Python strings per face (docs/scaling.md has the figures
 The result is what trimesh gives for the same file (tests/test_fast_paths.py checks it): a
 vertex per distinct (v, vt, vn) triple in order of v, quads split as trimesh splits them
 (all first halves, then all second halves), faces grouped by `usemtl` material. Where the
-file has no `vn`, the normals follow its smoothing groups (`s`; obj_normals.py), face by face,
+file has no `vn`, the normals follow its smoothing groups (`s`; smoothing_groups.py), face by face,
 which trimesh does not read: vertices are split by normal there.
 
 A file with anything else (polygons of more than four corners, mixed face layouts, negative
@@ -26,9 +26,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from polarbump_gl.formats.obj_normals import flat_face_count, group_normals, smoothing_group
-from polarbump_gl.formats.obj_text import content_span
-from polarbump_gl.formats.parallel_parse import parse_blocks
+from polarbump_gl.formats.obj.parallel_numbers import parse_blocks
+from polarbump_gl.formats.obj.smoothing_groups import flat_face_count, group_normals, smoothing_group
+from polarbump_gl.formats.obj.text import content_span
 
 # Statements that carry no geometry, and those whose lines are read one by one here.
 _SKIPPED = {b"o", b"g", b"s", b"mtllib", b"usemtl"}
@@ -42,7 +42,7 @@ class ObjPart:
     material: str | None  # the `usemtl` name its faces follow (None before any usemtl)
     positions: np.ndarray  # (V, 3) float64
     uvs: np.ndarray  # (V, 2) float64
-    normals: np.ndarray  # (V, 3) float64: the file's vn, else by smoothing group (obj_normals.py)
+    normals: np.ndarray  # (V, 3) float64: the file's vn, else by smoothing group (smoothing_groups.py)
     indices: np.ndarray  # (F, 3) int64
     file_normals: bool  # True when the normals came from vn lines
     flat_faces: int = 0  # triangles shaded flat: no vn and in no smoothing group
@@ -58,7 +58,7 @@ class ObjFile:
 def read_obj(path, smooth_all: bool = False) -> ObjFile | None:
     """The OBJ at `path`, or None when it is not a file the fast reader handles. The file is
     memory-mapped: its bytes stay in the page cache, not on the heap. smooth_all: without vn,
-    every face in one smoothing group (obj_normals.py)."""
+    every face in one smoothing group (smoothing_groups.py)."""
     with open(path, "rb") as f:
         if os.fstat(f.fileno()).st_size == 0:
             return None

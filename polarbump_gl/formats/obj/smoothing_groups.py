@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.rows import row_groups
+from polarbump_gl.equal_rows import row_groups
 from polarbump_gl.scene.mesh import angle_weighted_normals
 
 

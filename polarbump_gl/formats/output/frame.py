@@ -10,7 +10,7 @@ from PIL import Image, ImageDraw, ImageFont
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import save_npy, write_atomic
-from polarbump_gl.formats.textures import srgb_to_linear
+from polarbump_gl.formats.maps.decode import srgb_to_linear
 
 # The linear value at which each 8-bit sRGB level k = 1..255 starts: rint(srgb(c) * 255) is
 # the number of edges <= c. A table over 2**16 equal cells of [0, 1] gives the level at each

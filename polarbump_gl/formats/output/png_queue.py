@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl.formats.image import save_png
+from polarbump_gl.formats.output.frame import save_png
 
 
 class PngQueue:

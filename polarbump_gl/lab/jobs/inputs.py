@@ -1,6 +1,6 @@
-"""The inputs of the whole-job table (lab/jobs.py): files a user would bring, written once.
+"""The inputs of the whole-job table (lab/jobs/run.py): files a user would bring, written once.
 
-- a 1M-triangle OBJ with `vt` and `vn` (the scaling table's wavy grid, lab/scaling_cases.py);
+- a 1M-triangle OBJ with `vt` and `vn` (the scaling table's wavy grid, lab/scaling/cases.py);
 - a glTF whose material has three 4096^2 JPEG maps: base colour, normal, metallic-roughness
   (the last one is read by neither renderer's Blinn-Phong but is loaded by pyrender and is what
   real files carry).
@@ -15,7 +15,7 @@ import numpy as np
 from PIL import Image
 
 from polarbump_gl.builtin.primitives import bump_normals, uv_sphere
-from polarbump_gl.lab.scaling_cases import grid, side_for, write_obj
+from polarbump_gl.lab.scaling.cases import grid, side_for, write_obj
 
 MAP_SIDE = 4096
 
@@ -70,7 +70,7 @@ def big_gltf(work: Path, side: int = MAP_SIDE) -> Path:
     (work / f"maps{side}.bin").write_bytes(bytes(blob))
     names = ("base", "normal", "mr")
     doc = {
-        "asset": {"version": "2.0", "generator": "polarbump_gl lab/jobs_cases.py"},
+        "asset": {"version": "2.0", "generator": "polarbump_gl lab/jobs/inputs.py"},
         "scene": 0,
         "scenes": [{"nodes": [0]}],
         "nodes": [{"mesh": 0}],

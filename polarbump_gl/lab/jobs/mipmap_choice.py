@@ -1,6 +1,6 @@
 """The mipmap choice, measured in a fresh process (the blit compile is once per process):
 
-    python -m polarbump_gl.lab.jobs_mipmaps
+    python -m polarbump_gl.lab.jobs.mipmap_choice
 
 prints one JSON line: for a 256^2 map (the default scene's size) and then a 4096^2 one, the
 seconds of glGenerateMipmap on a first map (for the 256^2 one the first call in the process,

@@ -28,10 +28,10 @@ from PIL import Image
 
 from polarbump_gl.builtin.scenes import DEFAULT_MESH
 from polarbump_gl.formats.loader import scene_from_file
-from polarbump_gl.lab.jobs_cases import big_gltf, big_obj
+from polarbump_gl.lab.jobs.inputs import big_gltf, big_obj
 from polarbump_gl.resources import CHECKOUT_DIR
 
-SCRIPTS = Path(__file__).resolve().parent / "jobs_scripts"
+SCRIPTS = Path(__file__).resolve().parent / "scripts"
 RENDER = [sys.executable, str(CHECKOUT_DIR / "render.py")]
 # (name, goal text, job it is paired with or None, goal: ratio or seconds)
 GOALS = {
@@ -108,7 +108,7 @@ def _child_json(cmd: list[str], timeout: float) -> dict:
 
 
 def stages(work: Path, big: bool, timeout: float) -> dict[str, dict]:
-    """Each big job's stages (lab/jobs_stages.py), in a process of its own, once."""
+    """Each big job's stages (lab/jobs/stages.py), in a process of its own, once."""
     cases = {"tbn-800": (str(DEFAULT_MESH), "800x600")}
     if big:
         cases["obj-1M"] = (str(big_obj(work)), "1920x1080")
@@ -118,7 +118,7 @@ def stages(work: Path, big: bool, timeout: float) -> dict[str, dict]:
         cmd = [
             sys.executable,
             "-m",
-            "polarbump_gl.lab.jobs_stages",
+            "polarbump_gl.lab.jobs.stages",
             mesh,
             "tbn",
             size,
@@ -169,7 +169,7 @@ def run(work: Path, rounds: int, peers: bool, big: bool, timeout: float, progres
         result["jobs"][n]["median"] = float(np.median(seconds[n]))
     result["goals"] = goals(result["jobs"])
     result["stages"] = stages(work, big, timeout)
-    result["mipmaps"] = _child_json([sys.executable, "-m", "polarbump_gl.lab.jobs_mipmaps"], timeout)
+    result["mipmaps"] = _child_json([sys.executable, "-m", "polarbump_gl.lab.jobs.mipmap_choice"], timeout)
     out = work / "out"
     result["png_levels"] = png_levels([out / "default_tbn.png", out / "default_polar.png", out / "default_diff.png"])
     return result

@@ -1,6 +1,6 @@
 """One render job's stages, timed in a process of its own, as the render command runs them:
 
-    python -m polarbump_gl.lab.jobs_stages MESH METHOD WxH OUT.png [STARTED]
+    python -m polarbump_gl.lab.jobs.stages MESH METHOD WxH OUT.png [STARTED]
 
 prints one JSON line {"wall": {stage: seconds}, "cpu": {stage: seconds}}: start + imports (from STARTED, the parent's time.time()
 just before it started this process, else from this module's first line), parse (the mesh file), materials (map decoding),
@@ -21,7 +21,7 @@ from contextlib import contextmanager
 _T0 = time.time()
 
 from polarbump_gl.formats import loader  # noqa: E402
-from polarbump_gl.formats.image import save_frame  # noqa: E402
+from polarbump_gl.formats.output.frame import save_frame  # noqa: E402
 from polarbump_gl.geometry.tangents import tangents_for  # noqa: E402
 from polarbump_gl.gl.renderer import Renderer  # noqa: E402
 from polarbump_gl.methods.registry import get_method  # noqa: E402

@@ -1,5 +1,5 @@
 """The inputs of the scaling table and the measurement of one case, run in a child process
-(python -m polarbump_gl.lab.scaling_cases CASE.json) so that each case's peak memory is its own.
+(python -m polarbump_gl.lab.scaling.cases CASE.json) so that each case's peak memory is its own.
 
 Meshes are wavy height-field grids (every vertex normal distinct, as on a scan) written as OBJ
 (with `vt` and `vn`, or `vt` only) and GLB (NORMAL, NORMAL + TANGENT, or neither: flat); maps
@@ -21,8 +21,8 @@ from PIL import Image
 
 from polarbump_gl.builtin.scenes import bump_map
 from polarbump_gl.formats.loader import load_mesh_file
-from polarbump_gl.formats.png16 import write_png16
-from polarbump_gl.formats.textures import decode_normal_map, load_image
+from polarbump_gl.formats.maps.decode import decode_normal_map, load_image
+from polarbump_gl.formats.maps.png16 import write_png16
 from polarbump_gl.geometry.tangents import compute_tangents, tangents_for
 from polarbump_gl.gl.mipmaps import build_float_mipmaps
 from polarbump_gl.gl.renderer import Renderer, upload_texture
@@ -243,4 +243,4 @@ def main(argv: list[str]) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main(sys.argv[1:]))  # a worker of lab/scaling.py, which reports its last stderr line
+    sys.exit(main(sys.argv[1:]))  # a worker of lab/scaling/run.py, which reports its last stderr line

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl.lab.scaling_cases import MESH_KINDS
+from polarbump_gl.lab.scaling.cases import MESH_KINDS
 
 MESH_STAGES = [
     ("load_s", "load"),
@@ -141,7 +141,7 @@ def compare_section(data: dict) -> list[str]:
                 "the read alone, before its mesh is turned into ours (per-corner UVs and normals); see the smaller sizes"
             )
         out += [
-            f"Chosen: the NumPy reader (formats/obj_fast.py), no new dependency: at {ours['size']} triangles it reads "
+            f"Chosen: the NumPy reader (formats/obj/reader.py), no new dependency: at {ours['size']} triangles it reads "
             f"{ours['mb'] / ours['s']:.0f} MB/s, {rank}. trimesh keeps PLY, OFF, STL and every OBJ the fast reader "
             "declines (see its docstring).",
             "",

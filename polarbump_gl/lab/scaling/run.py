@@ -5,7 +5,7 @@
     python render.py scaling goals --baseline DIR --json out/goals.json
     python render.py scaling report out/*.json -o docs/scaling.md
 
-`run` measures every case in a child process of its own (lab/scaling_cases.py), so its peak
+`run` measures every case in a child process of its own (lab/scaling/cases.py), so its peak
 memory (tracemalloc's traced peak and the process's ru_maxrss) is the case's alone. `compare`
 times, in one process and interleaved, every OBJ reader and PNG decoder that is installed.
 `goals` times whole processes (`python render.py ...`) of this checkout and of a baseline
@@ -24,8 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
-from polarbump_gl.lab.scaling_cases import MESH_KINDS, make_map, make_meshes, side_for
-from polarbump_gl.lab.scaling_report import write_report
+from polarbump_gl.lab.scaling.cases import MESH_KINDS, make_map, make_meshes, side_for
+from polarbump_gl.lab.scaling.report import write_report
 from polarbump_gl.progress import Progress
 
 SIZES = {"10k": 10_000, "100k": 100_000, "1M": 1_000_000, "4M": 4_000_000}
@@ -37,7 +37,7 @@ def _child(case: dict, timeout: float) -> dict:
         json.dump(case, f)
     try:
         out = subprocess.run(
-            [sys.executable, "-m", "polarbump_gl.lab.scaling_cases", f.name],
+            [sys.executable, "-m", "polarbump_gl.lab.scaling.cases", f.name],
             capture_output=True,
             text=True,
             timeout=timeout,
@@ -81,7 +81,7 @@ def _machine() -> dict:
 
 # -- compare: parsers and decoders --------------------------------------------------------
 def _obj_readers() -> dict:
-    from polarbump_gl.formats.obj_fast import read_obj
+    from polarbump_gl.formats.obj.reader import read_obj
 
     readers = {"polarbump obj_fast (NumPy)": read_obj}
     try:
@@ -119,7 +119,7 @@ def _obj_readers() -> dict:
 def _png_readers(bits: int) -> dict:
     from PIL import Image
 
-    from polarbump_gl.formats.png16 import read_png16
+    from polarbump_gl.formats.maps.png16 import read_png16
 
     readers = {"png16.py (NumPy)": read_png16} if bits == 16 else {"Pillow": lambda p: np.asarray(Image.open(p))}
     try:
@@ -155,7 +155,7 @@ def _pngs(work: Path) -> list[tuple[str, Path]]:
 
             lib = work / f"normal{side}_16_libpng.png"
             if not lib.is_file():
-                from polarbump_gl.formats.png16 import read_png16
+                from polarbump_gl.formats.maps.png16 import read_png16
 
                 cv2.imwrite(str(lib), read_png16(p16)[:, :, ::-1])
             out.append((f"{side}^2 16-bit RGB, adaptive filters (libpng)", lib))
@@ -175,7 +175,7 @@ def _write_paeth16(path: Path, source: Path) -> None:
     import struct
     import zlib
 
-    from polarbump_gl.formats.png16 import _SIG, read_png16
+    from polarbump_gl.formats.maps.png16 import _SIG, read_png16
 
     px = read_png16(source)
     h, w, c = px.shape
@@ -253,7 +253,7 @@ def _wall(cmd: list[str], cwd: Path, timeout: float) -> float:
 def cmd_goals(args) -> int:
     work = Path(args.work)
     work.mkdir(parents=True, exist_ok=True)
-    here = Path(__file__).resolve().parents[2]
+    here = Path(__file__).resolve().parents[3]
     base = Path(args.baseline).resolve()
     pythons = {"new": (here, sys.executable), "baseline": (base, str(base / ".venv" / "bin" / "python"))}
     obj = make_meshes(work, SIZES["1M"], ["obj+vn"])["obj+vn"]

@@ -4,7 +4,7 @@ op-cost model against the measurement."""
 
 from __future__ import annotations
 
-from polarbump_gl.lab.bench import opcost
+from polarbump_gl.lab.speed_error import opcost
 
 LEVEL = 1.0  # one 8-bit level, 1/255: the bar for "within the reference"
 

@@ -3,7 +3,7 @@ another machine writes conclusions true of that machine."""
 
 from __future__ import annotations
 
-from polarbump_gl.lab.bench.sections import LUT, median_ms
+from polarbump_gl.lab.speed_error.sections import LUT, median_ms
 
 
 def _per_pixel_ns(scene: dict, a: str, b: str) -> float:

@@ -6,8 +6,8 @@ Every sentence is computed from the figures in the result; nothing here is a con
 
 from __future__ import annotations
 
-from polarbump_gl.lab.bench import opcost
-from polarbump_gl.lab.bench.run import LEVEL
+from polarbump_gl.lab.speed_error import opcost
+from polarbump_gl.lab.speed_error.run import LEVEL
 
 BASELINES = ("tbn", "tbn-world", "tbn-vertex")
 WORLD_POLAR = ("polar-world", "polar-world-lean")

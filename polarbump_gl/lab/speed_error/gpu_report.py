@@ -23,9 +23,9 @@ from polarbump_gl.gl import egl_devices
 from polarbump_gl.gl.context import create_context, describe
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.lab import timing
-from polarbump_gl.lab.bench import gpu_tables, report
-from polarbump_gl.lab.bench.run import Config, bench_scene, check_finite, machine_info, run_bench, to_json
-from polarbump_gl.lab.bench.tables import write_outputs
+from polarbump_gl.lab.speed_error import gpu_tables, report
+from polarbump_gl.lab.speed_error.run import Config, bench_scene, check_finite, machine_info, run_bench, to_json
+from polarbump_gl.lab.speed_error.tables import write_outputs
 from polarbump_gl.methods.registry import METHODS
 
 BUDGET_S = 240.0  # the errors took ~1.5 min at 1920x1080 on llvmpipe's 2 cores; .ci/gpu-report.sh stops at 330 s

@@ -12,9 +12,9 @@ from pathlib import Path
 
 from polarbump_gl.formats.files import parse_json, read_input
 from polarbump_gl.formats.schema import validate
-from polarbump_gl.lab.bench.analysis import LEVEL
-from polarbump_gl.lab.bench.result_schema import GPU_RESULT
-from polarbump_gl.lab.bench.tables import _f
+from polarbump_gl.lab.speed_error.analysis import LEVEL
+from polarbump_gl.lab.speed_error.result_schema import GPU_RESULT
+from polarbump_gl.lab.speed_error.tables import _f
 from polarbump_gl.lab.timing import CPU_BOUND
 
 GPU_JSON = Path("docs/data/bench_gpu.json")

@@ -15,8 +15,8 @@ from pathlib import Path
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import parse_json, read_input, write_atomic
-from polarbump_gl.lab.bench.run import bench_scene
 from polarbump_gl.lab.isa import plot, report
+from polarbump_gl.lab.speed_error.run import bench_scene
 from polarbump_gl.methods.registry import METHODS
 
 ISA_JSON = Path("docs/data/isa.json")

@@ -6,7 +6,7 @@ process compiles each variant between markers and this module counts the ops by 
 figures that do not depend on machine noise. Where the driver prints no NIR (not Mesa,
 or a Mesa without the dump), `dump` returns None for that variant and callers say so.
 
-    python -m polarbump_gl.lab.bench.nir DEFINES [DEFINES ...]   # the child; DEFINES = A,B,C
+    python -m polarbump_gl.lab.speed_error.nir DEFINES [DEFINES ...]   # the child; DEFINES = A,B,C
 """
 
 from __future__ import annotations
@@ -115,7 +115,7 @@ def dump(
     """{defines: {'fragment': counts, 'vertex': counts} or None} for scene.vert/scene.frag."""
     keys = list(dict.fromkeys(tuple(v) for v in variants))
     env = dict(os.environ, MESA_SHADER_CACHE_DISABLE="true", MESA_GLSL="dump")
-    cmd = [sys.executable, "-m", "polarbump_gl.lab.bench.nir", "--backend", backend] + [",".join(k) for k in keys]
+    cmd = [sys.executable, "-m", "polarbump_gl.lab.speed_error.nir", "--backend", backend] + [",".join(k) for k in keys]
     try:
         proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=timeout, cwd=str(CHECKOUT_DIR))
     except (OSError, subprocess.TimeoutExpired):

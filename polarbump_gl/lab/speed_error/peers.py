@@ -16,7 +16,7 @@ What is comparable and what is not:
   culled (ours: not culled). Its frame is timed as draw + MSAA resolve + glFinish, without
   the read-back, as ours is draw + glFinish.
 
-    python -m polarbump_gl.lab.bench.peers SCENE.npz   # the child: reads commands on stdin
+    python -m polarbump_gl.lab.speed_error.peers SCENE.npz   # the child: reads commands on stdin
 """
 
 from __future__ import annotations
@@ -85,7 +85,7 @@ class PyrenderPeer:
         np.savez(path, **_scene_arrays(scene, size))
         env = dict(os.environ, PYOPENGL_PLATFORM="egl")
         self.proc = subprocess.Popen(
-            [sys.executable, "-m", "polarbump_gl.lab.bench.peers", str(path)],
+            [sys.executable, "-m", "polarbump_gl.lab.speed_error.peers", str(path)],
             env=env,
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,

@@ -12,9 +12,9 @@ import time
 from pathlib import Path
 
 from polarbump_gl.formats.files import output_folder, write_atomic
-from polarbump_gl.lab.bench import frontier, gpu_tables, isa_section, tables
-from polarbump_gl.lab.bench.conclusions import conclusions
-from polarbump_gl.lab.bench.sections import GPU_SECTION, machine_line, peer_section, profile_section
+from polarbump_gl.lab.speed_error import frontier, gpu_tables, isa_section, tables
+from polarbump_gl.lab.speed_error.conclusions import conclusions
+from polarbump_gl.lab.speed_error.sections import GPU_SECTION, machine_line, peer_section, profile_section
 
 
 def _pictures(result: dict, img_dir: Path, out_dir: Path | None) -> tuple[list[Path], Path | None]:
@@ -55,7 +55,7 @@ def _what_is_measured(cfg: dict) -> list[str]:
         "not methods: their method error is large by construction, and says how much of the picture the bumps "
         "and the transform are.",
         "- **Op counts** from Mesa's final NIR (`MESA_SHADER_CACHE_DISABLE=true MESA_GLSL=dump`), per-op costs from "
-        "full-screen probes (`polarbump_gl/lab/bench/opcost.py`), bytes per vertex from the method's vertex layout.",
+        "full-screen probes (`polarbump_gl/lab/speed_error/opcost.py`), bytes per vertex from the method's vertex layout.",
     ]
 
 

@@ -15,14 +15,14 @@ import numpy as np
 
 from polarbump_gl.builtin.scenes import BUILTIN, builtin_scene
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.image import to_srgb8
+from polarbump_gl.formats.output.frame import to_srgb8
 from polarbump_gl.gl import egl_devices
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.gl.variant import bytes_per_vertex, method_defines
 from polarbump_gl.lab import timing
-from polarbump_gl.lab.bench import nir, opcost, peers
-from polarbump_gl.lab.bench.analysis import LEVEL, analyse
-from polarbump_gl.lab.bench.peers import PyrenderPeer
+from polarbump_gl.lab.speed_error import nir, opcost, peers
+from polarbump_gl.lab.speed_error.analysis import LEVEL, analyse
+from polarbump_gl.lab.speed_error.peers import PyrenderPeer
 from polarbump_gl.methods.registry import METHODS, Method
 from polarbump_gl.metrics import measure_methods
 from polarbump_gl.progress import Progress

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.lab.bench import gpu_tables, tables
+from polarbump_gl.lab.speed_error import gpu_tables, tables
 
 LUT = ("polar-lut256", "polar-lut1024", "polar-lut4096")
 

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.formats.files import output_folder, write_atomic
-from polarbump_gl.formats.image import save_png
-from polarbump_gl.lab.bench import nir
-from polarbump_gl.lab.bench.run import LEVEL, to_json
+from polarbump_gl.formats.output.frame import save_png
+from polarbump_gl.lab.speed_error import nir
+from polarbump_gl.lab.speed_error.run import LEVEL, to_json
 
 CSV_FIELDS = [
     "scene",

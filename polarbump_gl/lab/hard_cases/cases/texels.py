@@ -9,8 +9,8 @@ import numpy as np
 
 from polarbump_gl.builtin import primitives
 from polarbump_gl.builtin.scenes import builtin_scene
-from polarbump_gl.formats.png16 import write_png16
-from polarbump_gl.formats.textures import decode_normal_map, load_image
+from polarbump_gl.formats.maps.decode import decode_normal_map, load_image
+from polarbump_gl.formats.maps.png16 import write_png16
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import SIZE, levels
 from polarbump_gl.metrics import pixel_error

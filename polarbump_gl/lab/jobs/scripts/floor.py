@@ -1,7 +1,7 @@
 """The floor of any job here, run as a plain script (no polarbump_gl import): Python, the three
 libraries every job loads, one EGL context, one clear and one read-back of a frame.
 
-    python polarbump_gl/lab/jobs_scripts/floor.py WIDTH HEIGHT
+    python polarbump_gl/lab/jobs/scripts/floor.py WIDTH HEIGHT
 """
 
 import sys

@@ -1,9 +1,9 @@
 """pyrender doing the render command's job as a user would write it, run as a plain script (no
 polarbump_gl import): trimesh loads the OBJ, the normal map is a PIL image, one offscreen
 frame over EGL, Pillow writes the PNG. The camera, light and size come from a JSON file that
-lab/jobs.py writes from our scene, so both draw the same view.
+lab/jobs/run.py writes from our scene, so both draw the same view.
 
-    PYOPENGL_PLATFORM=egl python polarbump_gl/lab/jobs_scripts/pyrender_job.py JOB.json
+    PYOPENGL_PLATFORM=egl python polarbump_gl/lab/jobs/scripts/pyrender_job.py JOB.json
 """
 
 import json
