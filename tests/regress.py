@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.builtin.scenes import builtin_scene
-from polarbump_gl.formats.output.frame import heatmap, save_png, to_srgb8
+from polarbump_gl.formats.output.frame import save_png, to_srgb8
+from polarbump_gl.formats.output.heatmap import heatmap
 from polarbump_gl.metrics import measure_pair, pixel_error
 
 GOLDEN_DIR = Path(__file__).resolve().parent / "goldens"

@@ -12,8 +12,9 @@ from polarbump_gl.builtin import primitives
 from polarbump_gl.cli.main import main as cli_main
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.loader import parse_texture_statement, scene_from_file
-from polarbump_gl.formats.maps.decode import SRGB_DECODE_TOLERANCE, base_color_linear, srgb_to_linear
+from polarbump_gl.formats.maps.decode import base_color_linear
 from polarbump_gl.formats.maps.height import height_to_normal
+from polarbump_gl.formats.srgb import SRGB_DECODE_TOLERANCE, srgb_to_linear
 from polarbump_gl.lab import validation
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.camera import Camera

@@ -19,7 +19,8 @@ import polarbump_gl.formats.obj.reader as obj_reader
 from polarbump_gl import equal_rows
 from polarbump_gl.builtin import primitives
 from polarbump_gl.formats.loader import load_mesh_file
-from polarbump_gl.formats.output.frame import _SRGB8_EDGES, to_srgb8
+from polarbump_gl.formats.output.frame import to_srgb8
+from polarbump_gl.formats.srgb import SRGB8_EDGES
 from polarbump_gl.geometry import polar_frame
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.mesh import Mesh, angle_weighted_normals, smooth_normals
@@ -310,13 +311,13 @@ def test_pyspng_gives_what_the_previous_decoders_give(tmp_path, monkeypatch, cha
 
 def test_srgb8_table_matches_the_binary_search():
     x = np.concatenate(
-        [np.linspace(-0.1, 1.1, 600_000), _SRGB8_EDGES, np.nextafter(_SRGB8_EDGES, 0), [np.nan, np.inf, -np.inf]]
+        [np.linspace(-0.1, 1.1, 600_000), SRGB8_EDGES, np.nextafter(SRGB8_EDGES, 0), [np.nan, np.inf, -np.inf]]
     )
     x = x[: len(x) // 3 * 3].reshape(-1, 1, 3)
     mask = np.ones(x.shape[:2], bool)
-    expected = np.searchsorted(_SRGB8_EDGES, np.nan_to_num(x), side="right").astype(np.uint8)
+    expected = np.searchsorted(SRGB8_EDGES, np.nan_to_num(x), side="right").astype(np.uint8)
     for arr in (x, x.astype(np.float32)):
-        exp = expected if arr.dtype == np.float64 else np.searchsorted(_SRGB8_EDGES, np.nan_to_num(arr), "right")
+        exp = expected if arr.dtype == np.float64 else np.searchsorted(SRGB8_EDGES, np.nan_to_num(arr), "right")
         assert np.array_equal(to_srgb8(arr, mask), exp.astype(np.uint8))
 
 

@@ -1,5 +1,5 @@
-"""8-bit normal maps decoded once per distinct texel (formats/decode.decode_normal_map8): the
-normals decode_normal_map gives for texels / 255, bit for bit, on every path."""
+"""8-bit normal maps decoded once per distinct texel (formats/maps/decode.decode_normal_map of uint8
+texels): the normals it gives for the float texels / 255, bit for bit, on every path."""
 
 import numpy as np
 import pytest
@@ -22,13 +22,13 @@ def test_distinct_texel_decode_is_the_band_decode_bit_for_bit(monkeypatch, scale
     expected = decode.decode_normal_map(t / 255.0, "t", scale, y_up)
     monkeypatch.setattr(decode, "DISTINCT_MIN_TEXELS", 1)  # the distinct path even for a small map
     monkeypatch.setattr(decode, "_DECODE_TEXELS", 96)  # gathered in bands of 2 rows, on every core
-    got = decode.decode_normal_map8(t, "t", scale, y_up)
+    got = decode.decode_normal_map(t, "t", scale, y_up)
     assert got.dtype == np.float32 and np.array_equal(got, expected)
 
 
 def test_a_map_without_repeats_and_a_grey_one_take_the_band_path(monkeypatch):
     monkeypatch.setattr(decode, "DISTINCT_MIN_TEXELS", 1)
     t = np.random.default_rng(2).integers(0, 256, (40, 40, 3)).astype(np.uint8)  # ~every texel distinct
-    assert np.array_equal(decode.decode_normal_map8(t, "t"), decode.decode_normal_map(t / 255.0, "t"))
+    assert np.array_equal(decode.decode_normal_map(t, "t"), decode.decode_normal_map(t / 255.0, "t"))
     with pytest.raises(InputError, match="a normal map needs RGB channels, this image has 1"):
-        decode.decode_normal_map8(t[:, :, :1], "g.png")
+        decode.decode_normal_map(t[:, :, :1], "g.png")

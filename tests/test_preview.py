@@ -22,7 +22,8 @@ from polarbump_gl.builtin.primitives import ASSETS_DIR
 from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.cli.preview import controls
 from polarbump_gl.formats.maps.decode import decode_normal_map, load_image
-from polarbump_gl.formats.output.frame import heatmap, to_srgb8
+from polarbump_gl.formats.output.frame import to_srgb8
+from polarbump_gl.formats.output.heatmap import heatmap
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.scene import orbit
 from polarbump_gl.scene.light import Light

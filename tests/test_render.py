@@ -98,8 +98,8 @@ def test_gl_objects_of_dead_meshes_are_released(renderer):
 
 def test_srgb8_encoding_is_the_srgb_curve_rounded():
     """to_srgb8's binary search over level edges equals rounding the sRGB curve itself."""
-    from polarbump_gl.formats.maps.decode import linear_to_srgb
     from polarbump_gl.formats.output.frame import to_srgb8
+    from polarbump_gl.formats.srgb import linear_to_srgb
 
     c = np.linspace(-0.1, 1.1, 600_000).reshape(-1, 1, 3)
     want = np.clip(np.rint(linear_to_srgb(c) * 255), 0, 255)
@@ -112,9 +112,10 @@ def test_srgb8_float32_table_equals_the_edges_at_every_edge():
     """float32 frames take the bit-pattern table: at each level edge, the 129 float32 values
     around it (where a table could be off by one) and the specials get the same levels as the
     float64 binary search."""
-    from polarbump_gl.formats.output.frame import _SRGB8_EDGES, to_srgb8
+    from polarbump_gl.formats.output.frame import to_srgb8
+    from polarbump_gl.formats.srgb import SRGB8_EDGES
 
-    e32 = _SRGB8_EDGES.astype(np.float32).view(np.int32)
+    e32 = SRGB8_EDGES.astype(np.float32).view(np.int32)
     bits = (e32[:, None] + np.arange(-64, 65)[None, :]).astype(np.int32).ravel()
     specials = np.float32([0.0, -0.0, -1.0, 1.0, 2.0, 1e-45, np.inf, -np.inf, np.nan]).view(np.int32)
     c32 = np.concatenate([bits, specials]).view(np.float32)

@@ -5,8 +5,8 @@ import moderngl
 import numpy as np
 import pytest
 
-from polarbump_gl.formats.maps.decode import SRGB8_LINEAR, SRGB_DECODE_TOLERANCE
 from polarbump_gl.formats.output.frame import encode_srgb8
+from polarbump_gl.formats.srgb import SRGB8_LINEAR, SRGB_DECODE_TOLERANCE
 from polarbump_gl.gl import mipmaps
 from polarbump_gl.gl.renderer import upload_texture
 

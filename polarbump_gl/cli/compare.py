@@ -21,7 +21,8 @@ from polarbump_gl.cli.outputs import guard_inputs, output_folder
 from polarbump_gl.cli.scene_args import make_renderer, scene_from_args
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import save_json
-from polarbump_gl.formats.output.frame import heatmap, save_png
+from polarbump_gl.formats.output.frame import save_png
+from polarbump_gl.formats.output.heatmap import heatmap
 from polarbump_gl.gl.renderer import Frame
 from polarbump_gl.methods.registry import parse_methods
 from polarbump_gl.metrics import TOLERANCE, compare_scene, pixel_error

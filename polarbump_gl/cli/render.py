@@ -10,7 +10,8 @@ from polarbump_gl.cli.outputs import guard_inputs, output_path
 from polarbump_gl.cli.scene_args import make_renderer, scene_from_args
 from polarbump_gl.cli.turntable import render_turntable
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.output.frame import heatmap, save_frame
+from polarbump_gl.formats.output.frame import save_frame
+from polarbump_gl.formats.output.heatmap import heatmap
 from polarbump_gl.formats.output.png_queue import PngQueue
 from polarbump_gl.methods.registry import parse_methods
 

@@ -218,9 +218,5 @@ def write_atomic(path, write: Callable[[Path], object]) -> Path:
     return p
 
 
-def save_npy(path, array: np.ndarray) -> Path:
-    return write_atomic(path, lambda tmp: np.save(tmp, array))
-
-
 def save_json(path, data) -> Path:
     return write_atomic(path, lambda tmp: tmp.write_text(json.dumps(data, indent=2) + "\n"))

@@ -19,7 +19,8 @@ from pathlib import Path
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import check_input
-from polarbump_gl.formats.materials import looks_like_normal_map, material_from, override_normal_map
+from polarbump_gl.formats.maps.kind import looks_like_normal_map
+from polarbump_gl.formats.materials import material_from, override_normal_map
 from polarbump_gl.formats.obj.mtl import parse_mtl, parse_texture_statement
 from polarbump_gl.formats.obj_ply_off_stl import load_trimesh
 from polarbump_gl.formats.sources import MaterialSource, MeshFile, checked

@@ -9,19 +9,22 @@ import numpy as np
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.maps.decode import (
-    SRGB8_LINEAR,
     as_rgb,
     decode_normal_map,
-    decode_normal_map8,
     image_to_array,
     load_image,
     load_texels8,
-    srgb_to_linear,
 )
 from polarbump_gl.formats.maps.height import DEFAULT_STRENGTH, height_from_texels, height_to_normal, load_height
-from polarbump_gl.formats.maps.kind import height_map_doubt, normal_map_doubt
+from polarbump_gl.formats.maps.kind import (
+    height_map_doubt,
+    looks_like_height_map,
+    looks_like_normal_map,
+    normal_map_doubt,
+)
 from polarbump_gl.formats.obj.mtl import BUMP_KINDS
 from polarbump_gl.formats.sources import MaterialSource
+from polarbump_gl.formats.srgb import SRGB8_LINEAR, srgb_to_linear
 from polarbump_gl.scene.material import Material
 
 log = logging.getLogger("polarbump_gl")
@@ -34,32 +37,15 @@ def _texels(source, label) -> np.ndarray:
     return image_to_array(source, label)
 
 
-def _is_grey(texels: np.ndarray) -> bool:
-    return texels.shape[2] < 3 or bool(
-        np.allclose(texels[..., 0], texels[..., 1], atol=1 / 255)
-        and np.allclose(texels[..., 1], texels[..., 2], atol=1 / 255)
-    )
-
-
-def looks_like_normal_map(texels: np.ndarray) -> bool:
-    """True for an RGB image whose texels decode to unit vectors leaning towards +z, as a
-    tangent-space normal map's do; a height map is grey (R = G = B) or arbitrary colour."""
-    if texels.shape[2] < 3 or np.allclose(texels[..., 0], texels[..., 1], atol=1 / 255):
-        return False
-    n = 2.0 * texels[..., :3] - 1.0
-    length = np.linalg.norm(n, axis=2)
-    # 8-bit quantisation moves |n| by at most sqrt(3)/255; 0.1 also allows sloppy encoders
-    return float(np.median(np.abs(length - 1.0))) < 0.1 and float(np.mean(n[..., 2])) > 0.5
-
-
 def bump_kind(texels: np.ndarray, src: MaterialSource, owner: str, kind: str) -> str:
     """'normal' or 'height' for an MTL bump map: `kind` when it says, else sniffed; an RGB image
-    that is neither grey nor a clear normal map is taken as height, with a warning."""
+    that is neither grey nor a clear normal map is taken as height, with a warning. The tests are
+    maps/kind.py's, the ones that warn about a map given as --normal-map or --height-map."""
     if kind not in BUMP_KINDS:
         raise InputError("--bump-kind", f"expected one of {', '.join(BUMP_KINDS)}, got {kind!r}")
     if kind != "auto":
         return kind
-    if _is_grey(texels):
+    if looks_like_height_map(texels):
         return "height"
     if looks_like_normal_map(texels):
         log.warning(
@@ -95,7 +81,7 @@ def _normal_map(source, label, scale: float, y_up: bool) -> np.ndarray:
     texels = load_texels8(source, label)
     if texels is not None:
         warn_if_doubtful(texels, label, "normal")
-        return decode_normal_map8(texels, label, scale, y_up)
+        return decode_normal_map(texels, label, scale, y_up)
     texels = _texels(source, label)
     warn_if_doubtful(texels, label, "normal")
     return decode_normal_map(texels, label, scale, y_up)

@@ -20,8 +20,8 @@ import ctypes
 import moderngl
 import numpy as np
 
-from polarbump_gl.formats.maps.decode import srgb_to_linear
 from polarbump_gl.formats.output.frame import encode_srgb8
+from polarbump_gl.formats.srgb import SRGB8_LINEAR
 from polarbump_gl.parallel_rows import for_bands
 
 GL_TEXTURE_2D, GL_UNPACK_ALIGNMENT = 0x0DE1, 0x0CF5
@@ -29,7 +29,7 @@ GL_FLOAT, GL_UNSIGNED_BYTE = 0x1406, 0x1401
 PIXEL_FORMAT = {1: 0x1903, 2: 0x8227, 3: 0x1907, 4: 0x1908}  # RED, RG, RGB, RGBA
 FLOAT_INTERNAL = {1: 0x822E, 2: 0x8230, 3: 0x8815, 4: 0x8814}  # R32F, RG32F, RGB32F, RGBA32F
 SRGB_INTERNAL = {3: 0x8C41, 4: 0x8C43}  # SRGB8, SRGB8_ALPHA8
-SRGB8_TO_LINEAR = srgb_to_linear(np.arange(256) / 255.0).astype(np.float32)
+SRGB8_TO_LINEAR = SRGB8_LINEAR.astype(np.float32)  # the one table (formats/srgb.py), in float32
 
 
 def _halve_axis(a: np.ndarray, axis: int) -> np.ndarray:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.formats.output.frame import heatmap
+from polarbump_gl.formats.output.heatmap import heatmap
 
 HELP = [  # rows of (key, action, key, action)
     ("left-drag", "orbit the camera", "wheel", "zoom"),

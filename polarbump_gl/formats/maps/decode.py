@@ -1,10 +1,13 @@
-"""Images as linear data: loading (8 or 16 bits), normal-map decoding, sRGB conversion."""
+"""Images as linear data: loading (8 or 16 bits), normal-map decoding, base-colour maps through the
+sRGB table (formats/srgb.py)."""
 
 from __future__ import annotations
 
 import io
 import struct
 import zlib
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +18,7 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import read_input
 from polarbump_gl.formats.maps.jpeg import decode_jpeg
 from polarbump_gl.formats.maps.png16 import png_header, read_png16, read_png_fast
+from polarbump_gl.formats.srgb import SRGB8_LINEAR
 from polarbump_gl.parallel_rows import for_bands
 from polarbump_gl.progress import Stage
 
@@ -71,28 +75,37 @@ def check_image_size(w: int, h: int, source) -> None:
 _DECODE_ERRORS = (UnidentifiedImageError, OSError, ValueError, SyntaxError, zlib.error, struct.error, EOFError)
 
 
+@contextmanager
+def decoding(source) -> Iterator[None]:
+    """The one decode-error path: whatever a decoder (Pillow, libspng, simplejpeg, ours) raises on
+    a corrupt file becomes one InputError naming the file; our own InputErrors pass as they are."""
+    try:
+        yield
+    except InputError:
+        raise
+    except _DECODE_ERRORS as err:
+        raise InputError(source, f"cannot decode image ({type(err).__name__}: {err})") from None
+
+
 def open_image(raw: bytes, source) -> Image.Image:
     """Decoded Pillow image of encoded bytes (PNG, JPEG, TIFF, ...), its size checked from the
     header against MAX_IMAGE_PIXELS before the pixels are decoded."""
     fast = decode_jpeg(raw, lambda w, h: check_image_size(w, h, source))
     if fast is not None:
         return fast  # type: ignore[return-value]  # DecodedImage has the Image API its callers use
-    try:
-        img = Image.open(io.BytesIO(raw))
-        check_image_size(*img.size, source)
-        wide = {"I": 4, "F": 4}.get(img.mode, 2 if img.mode.startswith("I;16") else 1)
-        check_decode_memory(*img.size, len(img.getbands()), wide, source)
-        img.load()
-        return img
-    except InputError:
-        raise
-    except Image.DecompressionBombError:  # Pillow's own limit, above ours: read the size to say it
-        check_image_size(*_header_size(raw), source)
-        raise
-    except UnidentifiedImageError:
-        raise InputError(source, "cannot decode image (not a format Pillow reads: PNG, JPEG, TIFF, ...)") from None
-    except _DECODE_ERRORS as err:
-        raise InputError(source, f"cannot decode image ({type(err).__name__}: {err})") from None
+    with decoding(source):
+        try:
+            img = Image.open(io.BytesIO(raw))
+            check_image_size(*img.size, source)
+            wide = {"I": 4, "F": 4}.get(img.mode, 2 if img.mode.startswith("I;16") else 1)
+            check_decode_memory(*img.size, len(img.getbands()), wide, source)
+            img.load()
+            return img
+        except Image.DecompressionBombError:  # Pillow's own limit, above ours: read the size to say it
+            check_image_size(*_header_size(raw), source)
+            raise
+        except UnidentifiedImageError:
+            raise InputError(source, "cannot decode image (not a format Pillow reads: PNG, JPEG, TIFF, ...)") from None
 
 
 def _header_size(raw: bytes) -> tuple[int, int]:
@@ -107,7 +120,7 @@ def _header_size(raw: bytes) -> tuple[int, int]:
 
 def image_bytes_to_array(raw: bytes, source) -> np.ndarray:
     """Encoded image bytes as linear data, 8 or 16 bits per channel (16-bit PNG decoded here)."""
-    try:
+    with decoding(source):
         head = png_header(raw)  # any PNG: its size is checked before a decoder allocates
         if head is not None:
             check_image_size(head[0], head[1], source)
@@ -117,10 +130,6 @@ def image_bytes_to_array(raw: bytes, source) -> np.ndarray:
                 px = read_png16(raw)  # None unless a 16-bit PNG, which Pillow would truncate
             if px is not None:
                 return px / (65535.0 if px.dtype == np.uint16 else 255.0)
-    except InputError:
-        raise
-    except _DECODE_ERRORS as err:
-        raise InputError(source, f"cannot decode image ({type(err).__name__}: {err})") from None
     return image_to_array(open_image(raw, source), source)
 
 
@@ -146,7 +155,7 @@ def load_texels8(source, label) -> np.ndarray | None:
         return _texels8(source)
     with Stage(f"reading {Path(source).name}"):
         raw = read_input(source, "image file")
-        try:
+        with decoding(source):
             head = png_header(raw)
             if head is not None:
                 check_image_size(head[0], head[1], source)
@@ -155,10 +164,6 @@ def load_texels8(source, label) -> np.ndarray | None:
                 px = read_png_fast(raw)
                 if px is not None:
                     return px
-        except InputError:
-            raise
-        except _DECODE_ERRORS as err:
-            raise InputError(source, f"cannot decode image ({type(err).__name__}: {err})") from None
         return _texels8(open_image(raw, label))
 
 
@@ -171,6 +176,15 @@ def as_rgb(texels: np.ndarray) -> np.ndarray:
 
 
 def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool = True) -> np.ndarray:
+    """The one normal-map decoder: stored texels, uint8 as the file holds them or float in [0, 1],
+    to unit tangent-space normals, float32. uint8 texels give what their float value t / 255
+    gives, bit for bit (decoded per distinct texel when big, _decode_distinct8)."""
+    if texels.dtype == np.uint8:
+        return _decode_distinct8(texels, source, scale, y_up)
+    return _decode_in_bands(texels, source, scale, y_up)
+
+
+def _decode_in_bands(texels: np.ndarray, source, scale: float = 1.0, y_up: bool = True) -> np.ndarray:
     """Stored texels t in [0,1] -> unit tangent-space normals n = normalize(2t - 1), float32.
 
     xy is scaled by `scale`; y is negated for DirectX-style (green down) maps. A texel that
@@ -196,19 +210,19 @@ def decode_normal_map(texels: np.ndarray, source, scale: float = 1.0, y_up: bool
     return out
 
 
-_DECODE_TEXELS = 1 << 20  # texels per band of decode_normal_map
+_DECODE_TEXELS = 1 << 20  # texels per band of _decode_in_bands
 DISTINCT_MIN_TEXELS = 1 << 20  # from this size an 8-bit map is decoded per distinct texel
 
 
-def decode_normal_map8(texels: np.ndarray, source, scale: float = 1.0, y_up: bool = True) -> np.ndarray:
-    """decode_normal_map of uint8 texels (as texels / 255), bit for bit, computed once per
+def _decode_distinct8(texels: np.ndarray, source, scale: float = 1.0, y_up: bool = True) -> np.ndarray:
+    """_decode_in_bands of uint8 texels (as texels / 255), bit for bit, computed once per
     distinct (r, g, b): a 4096^2 map holds far fewer distinct texels than texels, and the
     float64 decode of each is what costs (1.0 s of CPU for 4096^2 in bands, measured; this
     way a few hundred ms, most of it the gather of the result)."""
     c = texels.shape[2]
     h, w = texels.shape[:2]
     if c < 3 or h * w < DISTINCT_MIN_TEXELS:
-        return decode_normal_map(texels / 255.0, source, scale, y_up)  # the error, or a small map
+        return _decode_in_bands(texels / 255.0, source, scale, y_up)  # the error, or a small map
     with Stage(f"decoding normal map {Path(str(source)).name}"):
         rgb = texels[:, :, :3]
         key = rgb[:, :, 0].astype(np.int32) << 16
@@ -218,7 +232,7 @@ def decode_normal_map8(texels: np.ndarray, source, scale: float = 1.0, y_up: boo
         seen[key] = True
         values = np.flatnonzero(seen)
         if len(values) > h * w // 4:  # hardly any texel repeats: no gain over the bands
-            return decode_normal_map(texels / 255.0, source, scale, y_up)
+            return _decode_in_bands(texels / 255.0, source, scale, y_up)
         index = np.empty(1 << 24, np.int32)
         index[values] = np.arange(len(values), dtype=np.int32)
         distinct = np.stack([values >> 16, (values >> 8) & 255, values & 255], axis=1)[:, None, :] / 255.0
@@ -256,18 +270,6 @@ def _decode_band(t: np.ndarray, scale: float, y_up: bool) -> np.ndarray:
     return n
 
 
-def srgb_to_linear(c: np.ndarray) -> np.ndarray:
-    c = np.asarray(c, dtype=np.float64)
-    return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
-
-
-SRGB8_LINEAR = srgb_to_linear(np.arange(256) / 255.0)  # float64 linear value of each 8-bit level
-# How far a GPU's decode of an sRGB8 texel may be from the formula: llvmpipe's is a polynomial,
-# measured within 0.0012 (0.34 of an 8-bit output level; every level still encodes back to
-# itself); a hardware table is exact. Far inside the regression tests' 2/255 (metrics.TOLERANCE).
-SRGB_DECODE_TOLERANCE = 1.5e-3
-
-
 def base_color_linear(material) -> np.ndarray | None:
     """A material's base-colour map as float64 linear RGB: an sRGB-encoded uint8 map decoded
     with the exact formula (the GPU's decode of the same texels is within SRGB_DECODE_TOLERANCE
@@ -276,8 +278,3 @@ def base_color_linear(material) -> np.ndarray | None:
     if m is None:
         return None
     return SRGB8_LINEAR[m] if m.dtype == np.uint8 else m.astype(np.float64)
-
-
-def linear_to_srgb(c: np.ndarray) -> np.ndarray:
-    c = np.clip(np.asarray(c, dtype=np.float64), 0.0, 1.0)
-    return np.where(c <= 0.0031308, c * 12.92, 1.055 * c ** (1 / 2.4) - 0.055)

@@ -47,6 +47,17 @@ def colour_share(texels: np.ndarray) -> float:
     return float(np.mean(rgb.max(axis=2) - rgb.min(axis=2) > CHROMA))
 
 
+def looks_like_normal_map(texels: np.ndarray) -> bool:
+    """The one "is this a normal map?": an MTL bump map is used as one when this holds, and a map
+    given as --normal-map gets a warning when it does not."""
+    return normal_share(texels) >= NORMAL_SHARE
+
+
+def looks_like_height_map(texels: np.ndarray) -> bool:
+    """The one "is this a height map?" (grey): at most COLOUR_SHARE of its texels coloured."""
+    return colour_share(texels) <= COLOUR_SHARE
+
+
 def normal_map_doubt(texels: np.ndarray) -> str | None:
     """Why an image given as a normal map does not look like one, or None when it does."""
     share = normal_share(texels)
@@ -63,5 +74,5 @@ def height_map_doubt(texels: np.ndarray) -> str | None:
     share = colour_share(texels)
     if share <= COLOUR_SHARE:
         return None
-    hint = " It looks like a normal map: pass it as --normal-map." if normal_share(texels) >= NORMAL_SHARE else ""
+    hint = " It looks like a normal map: pass it as --normal-map." if looks_like_normal_map(texels) else ""
     return f"{share:.0%} of its texels are coloured, where a height map is grey; using the mean of R, G, B.{hint}"

@@ -1,4 +1,5 @@
-"""Frames to pictures: sRGB encoding, PNG writing, difference heatmaps with a legend."""
+"""A rendered frame written: its 8-bit sRGB PNG (the encoder reads formats/srgb.py's level edges)
+and its linear float32 NPY."""
 
 from __future__ import annotations
 
@@ -6,24 +7,11 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from PIL import Image, ImageDraw, ImageFont
+from PIL import Image
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.files import save_npy, write_atomic
-from polarbump_gl.formats.maps.decode import srgb_to_linear
-
-# The linear value at which each 8-bit sRGB level k = 1..255 starts: rint(srgb(c) * 255) is
-# the number of edges <= c. A table over 2**16 equal cells of [0, 1] gives the level at each
-# cell's start; the narrowest gap between edges (1 / (255 * 12.92) = 3e-4, near black) is wider
-# than a cell (1.5e-5), so at most one edge lies inside a cell and one comparison finishes the
-# count: the same levels as a binary search over the edges, in two table look-ups.
-_SRGB8_EDGES = srgb_to_linear((np.arange(1, 256) - 0.5) / 255.0)
-_CELLS = 1 << 16
-_CELL_LEVEL = np.searchsorted(_SRGB8_EDGES, np.arange(_CELLS) / _CELLS, side="right").astype(np.uint8)
-_NEXT_EDGE = np.append(_SRGB8_EDGES, np.inf)  # _NEXT_EDGE[k]: where level k + 1 starts
-# the same edges for float32 input: the smallest float32 >= each edge, so c >= it iff c >= the edge
-_NEXT_EDGE32 = _NEXT_EDGE.astype(np.float32)
-_NEXT_EDGE32 = np.where(_NEXT_EDGE32 < _NEXT_EDGE, np.nextafter(_NEXT_EDGE32, np.float32(np.inf)), _NEXT_EDGE32)
+from polarbump_gl.formats.files import write_atomic
+from polarbump_gl.formats.srgb import CELL_LEVEL, ENCODE_CELLS, NEXT_EDGE, NEXT_EDGE32
 
 
 def to_srgb8(color: np.ndarray, mask: np.ndarray, background=(0.12, 0.12, 0.14)) -> np.ndarray:
@@ -43,10 +31,10 @@ def encode_srgb8(color: np.ndarray) -> np.ndarray:
         linear = linear.astype(np.float64, copy=False)
     c = np.fmax(linear, 0.0, dtype=linear.dtype)  # fmax ignores NaN: NaN -> 0
     np.fmin(c, 1.0, out=c)
-    cell = (c * _CELLS).astype(np.int32)
-    np.minimum(cell, _CELLS - 1, out=cell)
-    level = _CELL_LEVEL[cell]
-    edges = _NEXT_EDGE32 if c.dtype == np.float32 else _NEXT_EDGE
+    cell = (c * ENCODE_CELLS).astype(np.int32)
+    np.minimum(cell, ENCODE_CELLS - 1, out=cell)
+    level = CELL_LEVEL[cell]
+    edges = NEXT_EDGE32 if c.dtype == np.float32 else NEXT_EDGE
     out = level + (c >= edges[level])
     return out.astype(np.uint8, copy=False)
 
@@ -60,6 +48,11 @@ PNG_LEVEL = 2
 def save_png(path, pixels: np.ndarray) -> Path:
     """Write an 8-bit PNG atomically (files.write_atomic: never over an input file)."""
     return write_atomic(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG", compress_level=PNG_LEVEL))
+
+
+def save_npy(path, array: np.ndarray) -> Path:
+    """Write an array as .npy atomically (files.write_atomic: never over an input file)."""
+    return write_atomic(path, lambda tmp: np.save(tmp, array))
 
 
 def save_frame(
@@ -89,36 +82,3 @@ def check_finite(frame, where) -> None:
             f"{bad} of {len(covered)} covered pixels came out NaN or Inf: a light or material value "
             "(--ks, --kd, --ambient, --light-intensity, Kd/Ks, baseColorFactor) overflows float32; nothing written",
         )
-
-
-def _inferno_like(t: np.ndarray) -> np.ndarray:
-    """A dark-to-bright map (black, purple, orange, yellow-white) without matplotlib."""
-    stops = np.array([[0, 0, 4], [87, 16, 110], [188, 55, 84], [249, 142, 9], [252, 255, 164]], float)
-    x = np.clip(t, 0.0, 1.0) * (len(stops) - 1)
-    i = np.minimum(x.astype(int), len(stops) - 2)
-    f = (x - i)[..., None]
-    return stops[i] * (1 - f) + stops[i + 1] * f
-
-
-def heatmap(diff: np.ndarray, mask: np.ndarray, vmax: float, title: str, unit: str = "8-bit levels") -> np.ndarray:
-    """(H, W) non-negative error -> RGB picture with a colour bar labelled 0 .. vmax."""
-    h, w = diff.shape
-    vmax = float(vmax) if vmax > 0 else 1.0
-    body = np.full((h, w, 3), 40.0)  # uncovered: dark grey; the colour map only where covered
-    body[mask] = _inferno_like(np.nan_to_num(diff[mask]) / vmax)
-    bar_w, pad = 70, 8
-    canvas = np.full((max(h, 120), w + bar_w + pad, 3), 255.0)
-    canvas[:h, :w] = body
-    bar_h = max(h - 40, 40)
-    ramp = _inferno_like(np.linspace(1.0, 0.0, bar_h))[:, None, :]
-    canvas[20 : 20 + bar_h, w + pad : w + pad + 16] = ramp
-    img = Image.fromarray(np.clip(canvas, 0, 255).astype(np.uint8))
-    draw = ImageDraw.Draw(img)
-    font = ImageFont.load_default()
-    x = w + pad + 20
-    draw.text((x, 16), f"{vmax:.3g}", fill=(0, 0, 0), font=font)
-    draw.text((x, 12 + bar_h // 2), f"{vmax / 2:.3g}", fill=(0, 0, 0), font=font)
-    draw.text((x, 12 + bar_h), "0", fill=(0, 0, 0), font=font)
-    draw.text((w + pad, 2), unit[:12], fill=(0, 0, 0), font=font)
-    draw.text((4, 4), title, fill=(255, 255, 255), font=font)
-    return np.asarray(img)
