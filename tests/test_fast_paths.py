@@ -167,7 +167,7 @@ def _load_both(path, monkeypatch):
     fast = load_mesh_file(path)
     assert obj_reader.read_obj(path) is not None  # the fast path really ran
     with monkeypatch.context() as m:
-        m.setattr("polarbump_gl.formats.obj_ply_off_stl.read_obj", lambda p, *a: None)  # trimesh's path
+        m.setattr("polarbump_gl.formats.obj.load.read_obj", lambda p, *a: None)  # trimesh's path
         slow = load_mesh_file(path)
     return fast, slow
 

@@ -16,14 +16,6 @@ from pathlib import Path
 import polarbump_gl
 
 ROOT = Path(polarbump_gl.__file__).resolve().parent
-MAX_LINES = 400
-# A longer module says why here.
-LONG_OK: dict[str, str] = {}
-# Lines of one function, `def` to its last line with its docstring: past this a function holds
-# several steps that each deserve a name (the module cap above had pushed length into functions).
-MAX_FUNCTION_LINES = 80
-# "module.function" that must stay longer, and why (none today).
-LONG_FUNCTIONS_OK: dict[str, str] = {}
 
 
 def module_name(path: Path) -> str:
@@ -121,41 +113,53 @@ def test_default_render_loads_no_batch_ray_or_lab(tmp_path):
     assert heavy == []
 
 
-def test_modules_are_short():
-    long = {
-        module_name(p): n
-        for p in ROOT.rglob("*.py")
-        if (n := len(p.read_text().splitlines())) > MAX_LINES and module_name(p) not in LONG_OK
+# Concept rules (they replace the 400-line module and 80-line function caps, which split files by
+# length, not by what they hold): a file format, or one measurement of lab/, is one module or one
+# package, never a family of siblings named by a common prefix (gltf.py beside gltf_data.py,
+# jobs.py beside jobs_report.py); and no two modules of the tree are named for the same command.
+CONCEPT_FOLDERS = ("formats", "formats/gltf", "formats/obj", "formats/maps", "formats/output", "lab")
+
+
+def sibling_families(names: list[str]) -> dict[str, list[str]]:
+    """{prefix: names} for each prefix before the first "_" that more than one name shares."""
+    families: dict[str, list[str]] = {}
+    for name in names:
+        families.setdefault(name.split("_")[0], []).append(name)
+    return {head: sorted(group) for head, group in families.items() if len(group) > 1}
+
+
+def _members(folder: Path) -> list[str]:
+    """The modules and subpackages of a folder, by name."""
+    names = [p.stem for p in folder.glob("*.py") if p.stem != "__init__"]
+    return names + [p.name for p in folder.iterdir() if (p / "__init__.py").is_file()]
+
+
+def test_a_format_or_measurement_is_one_module_or_one_package():
+    found = {f: fam for f in CONCEPT_FOLDERS if (fam := sibling_families(_members(ROOT / f)))}
+    assert found == {}
+
+
+def test_the_family_rule_sees_a_module_beside_its_siblings():
+    assert sibling_families(["gltf", "gltf_data", "gltf_mesh", "loader"]) == {
+        "gltf": ["gltf", "gltf_data", "gltf_mesh"]
     }
-    assert long == {}
+    assert sibling_families(["reader", "writer", "mesh_files"]) == {}
 
 
-def long_functions(source: str, module: str, limit: int = MAX_FUNCTION_LINES) -> dict[str, int]:
-    """{"module.function": lines} for each function (methods and nested ones too) over `limit`."""
-    found = {}
-    for node in ast.walk(ast.parse(source)):
-        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
-            lines = node.end_lineno - node.lineno + 1
-            if lines > limit:
-                found[f"{module}.{node.name}"] = lines
-    return found
+def test_a_command_word_names_one_command_module():
+    """`render.py X` is cli/X, and inside cli/ no other module is called X; outside cli/ at most
+    its measurement is (lab/isa/ for isa). There were three `bench` modules: cli/bench.py (the
+    command), cli/batch/bench.py (batch-bench, now cli/batch/throughput.py) and lab/bench/ (now
+    lab/speed_error/, named for what it measures)."""
+    from polarbump_gl.cli.main import SUBCOMMANDS
 
-
-def test_functions_are_short():
-    long = {
-        name: n
-        for p in ROOT.rglob("*.py")
-        for name, n in long_functions(p.read_text(), module_name(p)).items()
-        if name not in LONG_FUNCTIONS_OK
-    }
-    assert long == {}
-
-
-def test_the_function_check_counts_def_to_last_line():
-    body = "".join(f"        x{i} = {i}\n" for i in range(MAX_FUNCTION_LINES))  # with its def: one too many
-    source = f"class C:\n    def long(self):\n{body}\n    def short(self):\n        pass\n"
-    assert long_functions(source, "m") == {"m.long": MAX_FUNCTION_LINES + 1}
-    assert long_functions(source, "m", MAX_FUNCTION_LINES + 1) == {}
+    clashes = {}
+    for word in SUBCOMMANDS:
+        named = sorted(m for m in modules() if m.rpartition(".")[2] == word.replace("-", "_"))
+        in_cli = [m for m in named if _inside(m, CLI)]
+        if len(in_cli) > 1 or len(named) - len(in_cli) > 1:
+            clashes[word] = named
+    assert clashes == {}
 
 
 def test_every_subpackage_is_in_the_wheel():

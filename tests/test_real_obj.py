@@ -70,7 +70,7 @@ def test_trailing_nul_bom_crlf_and_blanks_are_padding_not_binary(capsys, tmp_pat
     if fast:
         assert obj_reader.read_obj(noisy) is not None  # the fast reader takes it
     else:
-        monkeypatch.setattr("polarbump_gl.formats.obj_ply_off_stl.read_obj", lambda p, *a: None)
+        monkeypatch.setattr("polarbump_gl.formats.obj.load.read_obj", lambda p, *a: None)
     clean, got = load_mesh_file(tmp_path / "clean.obj").mesh, load_mesh_file(noisy).mesh
     assert np.abs(clean.positions - got.positions).max() <= TOL and np.array_equal(clean.indices, got.indices)
     code, _, err = run_cli(capsys, "--mesh", noisy, "--size", "32x24", "-o", tmp_path / "out.png")

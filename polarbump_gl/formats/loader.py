@@ -2,7 +2,8 @@
 
 glTF/GLB goes through our own reader (gltf/reader.py, gltf/mesh.py), which keeps TANGENT,
 normalTexture.scale and texCoord, doubleSided, node transforms and every primitive. OBJ goes through our
-reader (obj/reader.py, trimesh where it declines), PLY, OFF and STL through trimesh (obj_ply_off_stl.py); the MTL is parsed by obj/mtl.py (norm,
+reader (obj/load.py: obj/reader.py, trimesh where it declines), PLY, OFF and STL through trimesh
+(trimesh_meshes.py); the MTL is parsed by obj/mtl.py (norm,
 map_normal, map_Bump/bump with -bm, map_Kd, Kd/Ks/Ns), and without vn the normals follow the
 smoothing groups (obj/smoothing_groups.py), paths relative to the MTL file. Several materials
 in one file become Mesh.face_materials plus Scene.extra_materials. See docs/conventions.md.
@@ -22,8 +23,8 @@ from polarbump_gl.formats.files import check_input
 from polarbump_gl.formats.maps.kind import looks_like_normal_map
 from polarbump_gl.formats.materials import material_from, override_normal_map
 from polarbump_gl.formats.obj.mtl import parse_mtl, parse_texture_statement
-from polarbump_gl.formats.obj_ply_off_stl import load_trimesh
 from polarbump_gl.formats.sources import MaterialSource, MeshFile, checked
+from polarbump_gl.formats.trimesh_meshes import load_trimesh
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.scene import Scene
 
@@ -62,6 +63,10 @@ def load_mesh_file(path: str | os.PathLike[str], smooth_normals: bool = False) -
             from polarbump_gl.formats.gltf.mesh import load_gltf  # here: the OBJ/PLY path does not load it
 
             return checked(load_gltf(p), p)
+        if p.suffix.lower() == ".obj":
+            from polarbump_gl.formats.obj.load import load_obj
+
+            return checked(load_obj(p, smooth_normals), p)
         return checked(load_trimesh(p, smooth_normals), p)
 
 

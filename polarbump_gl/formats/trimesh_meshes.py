@@ -1,7 +1,7 @@
-"""OBJ through our reader (obj/reader.py) and, where it declines a file, trimesh; PLY, OFF and STL
-through trimesh: the file is read here (bounded, a regular file only)
-and handed over as bytes, with a resolver that gives trimesh the MTL libraries and nothing
-else (our own MTL reader, obj/mtl.py, decodes the textures)."""
+"""PLY, OFF and STL, and the OBJ files our reader (obj/reader.py) declines, through trimesh: the
+file is read here (bounded, a regular file only) and handed over as bytes, with a resolver that
+gives trimesh the MTL libraries and nothing else (our own MTL reader, obj/mtl.py, decodes the
+textures)."""
 
 from __future__ import annotations
 
@@ -15,7 +15,6 @@ from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import MAX_INPUT_BYTES, is_regular, read_input
 from polarbump_gl.formats.obj.face_index import bad_face_index
 from polarbump_gl.formats.obj.mtl import obj_materials, obj_statements
-from polarbump_gl.formats.obj.reader import read_obj
 from polarbump_gl.formats.obj.smoothing_groups import flat_face_count, group_normals, smoothing_group
 from polarbump_gl.formats.obj.text import obj_content
 from polarbump_gl.formats.sources import MaterialSource, MeshFile
@@ -134,13 +133,6 @@ def _smooth_group(text: str | None, smooth_all: bool) -> int | None:
 def load_trimesh(p: Path, smooth_normals: bool = False) -> MeshFile:
     """`p` has passed files.check_input (a regular file within the size limit). smooth_normals:
     an OBJ without vn is smoothed by position, its smoothing groups aside."""
-    fast = read_obj(p, smooth_normals) if p.suffix.lower() == ".obj" else None  # None: left to trimesh
-    if fast is not None:
-        sources, used = obj_materials(p, fast.used, fast.mtllibs)
-        parts = [(Mesh(o.positions, o.normals, o.uvs, o.indices, None, str(p)), o.material) for o in fast.parts]
-        # a name the MTL does not define gets trimesh's default material name, as before
-        parts = [(m, n if n in sources else "material_0") for m, n in parts]
-        return _mesh_file(p, parts, sources, used, sum(o.flat_faces for o in fast.parts))
     import trimesh
 
     data = read_input(p, "mesh file")
@@ -175,10 +167,10 @@ def load_trimesh(p: Path, smooth_normals: bool = False) -> MeshFile:
             raise InputError(p, where or err.problem) from None
         parts.append((mesh, getattr(getattr(tm.visual, "material", None), "name", None)))
         flat += n_flat
-    return _mesh_file(p, parts, sources, used, flat)
+    return mesh_file(p, parts, sources, used, flat)
 
 
-def _mesh_file(p: Path, parts: list, sources: dict, used: list[str], flat_faces: int = 0) -> MeshFile:
+def mesh_file(p: Path, parts: list, sources: dict, used: list[str], flat_faces: int = 0) -> MeshFile:
     """(Mesh, material name) parts in `usemtl` order, merged, with their materials."""
     order = used + [n for n in sources if n not in used]
     keyed = [(order.index(name) if name in order else len(order), name, mesh) for mesh, name in parts]
