@@ -27,7 +27,7 @@ from pathlib import Path
 from polarbump_gl.cli.options import size
 from polarbump_gl.cli.outputs import output_folder
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.files import parse_json, read_input
+from polarbump_gl.formats.files import is_input, parse_json, read_input, save_json
 from polarbump_gl.gl.context import create_context
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.lab.speed_error import gpu_report, report
@@ -54,6 +54,10 @@ def write_report(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = 
 # -- command line ------------------------------------------------------------------------
 def sizes(text: str) -> tuple[tuple[int, int], ...]:
     return tuple(size(part) for part in text.split(",") if part.strip())
+
+
+# the --docs run's result: `bench --from-json docs/data/bench.json --docs` redraws the page and its plots
+DOCS_RESULT = Path("docs/data/bench.json")
 
 
 def add_gpu_report_arguments(p: argparse.ArgumentParser) -> None:
@@ -94,7 +98,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="normal-map filtering while timing (errors always use bilinear, which the reference emulates)",
     )
     p.add_argument("--out", type=Path, default=Path("out/bench"), help="output folder (default out/bench)")
-    p.add_argument("--docs", action="store_true", help="also write docs/benchmark.md and docs/img/bench_*.png")
+    p.add_argument(
+        "--docs",
+        action="store_true",
+        help="also write docs/benchmark.md, docs/img/bench_*.png and docs/data/bench.json",
+    )
     peer = p.add_mutually_exclusive_group()
     peer.add_argument("--peer", action="store_true", help="time pyrender beside ours (default in a full run)")
     peer.add_argument("--no-peer", action="store_true", help="skip pyrender")
@@ -177,6 +185,8 @@ def run(args) -> int:
     if args.docs:
         for p in write_report(result, Path("docs/benchmark.md"), Path("docs/img"), pictures):
             print(f"wrote {p}")
+        if not (args.from_json and is_input(DOCS_RESULT)):  # kept, so that the plots can be redrawn from it
+            print(f"wrote {save_json(DOCS_RESULT, to_json(result))}")
     print(summary(result))
     bad = check_finite(to_json(result))
     if bad:

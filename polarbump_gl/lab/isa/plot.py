@@ -5,7 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from polarbump_gl.formats.files import write_atomic
-from polarbump_gl.lab.isa.report import FLOORS, LEVEL, NAMES, busiest, fronts, methods_of, worst_p99
+from polarbump_gl.lab.isa.report import LEVEL, NAMES, busiest, fronts, methods_of, worst_p99
+from polarbump_gl.lab.plot_style import method_legend, method_styles
 
 
 def plot(isa: dict, bench: dict, drawn: dict, path: Path) -> bool:
@@ -21,8 +22,12 @@ def plot(isa: dict, bench: dict, drawn: dict, path: Path) -> bool:
     front = fronts(isa, bench, drawn)
     cols = min(3, len(fams))
     rows_n = (len(fams) + cols - 1) // cols
-    fig, axes = plt.subplots(rows_n, cols, figsize=(6.0 * cols, 4.8 * rows_n), squeeze=False)
+    fig, axes = plt.subplots(
+        rows_n, cols, figsize=(6.0 * cols + (0 if len(fams) % cols else 2.0), 4.8 * rows_n), squeeze=False
+    )
     floor = 0.01  # p99 of 0 on a log axis
+    styles = method_styles(methods_of(isa))
+    shown: set[str] = set()
     for ax, fam in zip(axes.flat, fams):
         pts = {}
         for m in methods_of(isa):
@@ -31,9 +36,9 @@ def plot(isa: dict, bench: dict, drawn: dict, path: Path) -> bool:
                 continue
             pts[m] = (busiest(isa, fam, drawn, m)["busy_cycles"], max(e, floor))
             on = m in front[fam]
-            color = "tab:red" if m.startswith("tbn") else ("tab:gray" if m in FLOORS else "tab:blue")
-            ax.plot(*pts[m], "o", color=color, ms=7 if on else 4, mec="black" if on else color)
-            ax.annotate(m, pts[m], fontsize=6, xytext=(3, 3), textcoords="offset points")
+            color, marker = styles[m]
+            ax.plot(*pts[m], marker, color=color, ms=8 if on else 6, mec="black" if on else color)
+            shown.add(m)
         xy = sorted(pts[m] for m in front[fam])
         if xy:
             xs, ys = zip(*xy)
@@ -48,7 +53,8 @@ def plot(isa: dict, bench: dict, drawn: dict, path: Path) -> bool:
     for ax in list(axes.flat)[len(fams) :]:
         ax.axis("off")
     fig.suptitle(f"polarbump_gl: method error against AMD GPU code cost, Mesa {isa['meta']['mesa']} ACO", fontsize=11)
-    fig.tight_layout()
+    spare = list(axes.flat)[len(fams) :]
+    fig.tight_layout(rect=(0, 0, method_legend(fig, styles, shown, spare[0] if spare else None), 1))
     write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=100, format="png"))
     plt.close(fig)
     return True

@@ -10,6 +10,7 @@ import numpy as np
 
 from polarbump_gl.formats.files import output_folder, write_atomic
 from polarbump_gl.formats.output.frame import save_png
+from polarbump_gl.lab.plot_style import method_legend, method_styles
 from polarbump_gl.lab.speed_error import nir
 from polarbump_gl.lab.speed_error.run import LEVEL, to_json
 
@@ -255,26 +256,26 @@ def plot(result: dict, path: Path) -> bool:
     scenes = list(result["scenes"].items())
     cols = 2 if len(scenes) > 1 else 1
     rows_n = (len(scenes) + cols - 1) // cols
-    fig, axes = plt.subplots(rows_n, cols, figsize=(7.5 * cols, 5.2 * rows_n), squeeze=False)
+    fig, axes = plt.subplots(rows_n, cols, figsize=(7.5 * cols + 2.0, 5.2 * rows_n), squeeze=False)
     floor = 0.01
+    styles = method_styles(dict.fromkeys(n for _, s in scenes for n in s["results"]))
     for ax, (sname, s) in zip(axes.flat, scenes):
         res = s["results"]
         front = result["analysis"]["pareto"][sname]
         for n, r in res.items():
             t, e = r["time"], max(r["method"]["p99"], floor)
-            color = "tab:red" if n.startswith("tbn") else ("tab:gray" if n in ("flat", "fetch") else "tab:blue")
+            color, marker = styles[n]
             ax.errorbar(
                 t["median_ms"],
                 e,
                 xerr=[[t["median_ms"] - t["min_ms"]], [t["max_ms"] - t["median_ms"]]],
-                fmt="o",
+                fmt=marker,
                 color=color,
-                ms=7 if n in front else 4,
+                ms=8 if n in front else 6,
                 mec="black" if n in front else color,
                 elinewidth=0.8,
                 capsize=2,
             )
-            ax.annotate(n, (t["median_ms"], e), fontsize=6.5, xytext=(3, 3), textcoords="offset points")
         pts = sorted((res[n]["time"]["median_ms"], max(res[n]["method"]["p99"], floor)) for n in front)
         if pts:
             xs, ys = zip(*pts)
@@ -293,7 +294,7 @@ def plot(result: dict, path: Path) -> bool:
     m = result["meta"]["machine"]
     w, h = result["meta"]["config"]["size"]
     fig.suptitle(f"polarbump_gl bench, {w}x{h}, {m['gl_renderer']}, {m['threads']} threads", fontsize=11)
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0, method_legend(fig, styles, set(styles)), 1))
     write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
     plt.close(fig)
     return True
