@@ -79,10 +79,8 @@ def _normal_map(source, label, scale: float, y_up: bool) -> np.ndarray:
     """An 8-bit map decoded from its stored bytes (per distinct texel when big), any other depth
     from its linear data: the same normals either way."""
     texels = load_texels8(source, label)
-    if texels is not None:
-        warn_if_doubtful(texels, label, "normal")
-        return decode_normal_map(texels, label, scale, y_up)
-    texels = _texels(source, label)
+    if texels is None:
+        texels = _texels(source, label)
     warn_if_doubtful(texels, label, "normal")
     return decode_normal_map(texels, label, scale, y_up)
 
