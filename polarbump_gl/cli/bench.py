@@ -3,7 +3,7 @@
     python render.py bench              # full run: 1920x1080, four scenes, into out/bench/
     python render.py bench --quick      # 320x240, two scenes, in well under a minute
     python render.py bench --docs       # full run, and docs/benchmark.md + docs/img/bench_*
-    python render.py bench --gpu-report # a GPU machine's run (.ci/gpu-report.sh, lab/bench/gpu_report.py)
+    python render.py bench --gpu-report # a GPU machine's run (.ci/gpu-report.sh, lab/speed_error/gpu_report.py)
 
 Per scene and variant (every method in the registry, so new ones are measured too):
 - errors against the float64 reference, first: implementation (GL X vs reference X) and
@@ -27,12 +27,12 @@ from pathlib import Path
 from polarbump_gl.cli.options import size
 from polarbump_gl.cli.outputs import output_folder
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.files import parse_json, read_input
+from polarbump_gl.formats.files import is_input, parse_json, read_input, save_json
 from polarbump_gl.gl.context import create_context
 from polarbump_gl.gl.renderer import Renderer
-from polarbump_gl.lab.bench import gpu_report, report
-from polarbump_gl.lab.bench.result_schema import check_result
-from polarbump_gl.lab.bench.run import (
+from polarbump_gl.lab.speed_error import gpu_report, report
+from polarbump_gl.lab.speed_error.result_schema import check_result
+from polarbump_gl.lab.speed_error.run import (
     FULL_SCENES,
     Config,
     analyse,
@@ -42,7 +42,7 @@ from polarbump_gl.lab.bench.run import (
     run_bench,
     to_json,
 )
-from polarbump_gl.lab.bench.tables import markdown_tables, write_outputs
+from polarbump_gl.lab.speed_error.tables import markdown_tables, write_outputs
 from polarbump_gl.methods.registry import parse_methods
 from polarbump_gl.metrics import ERROR_BASELINE
 
@@ -57,12 +57,16 @@ def sizes(text: str) -> tuple[tuple[int, int], ...]:
     return tuple(size(part) for part in text.split(",") if part.strip())
 
 
+# the --docs run's result: `bench --from-json docs/data/bench.json --docs` redraws the page and its plots
+DOCS_RESULT = Path("docs/data/bench.json")
+
+
 def add_gpu_report_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--gpu-report",
         action="store_true",
         help="the GPU machine's run: every method, timer queries at --gpu-sizes, no NIR counts, "
-        "probes or peer; writes the report pages under --out (see polarbump_gl/lab/bench/gpu_report.py)",
+        "probes or peer; writes the report pages under --out (see polarbump_gl/lab/speed_error/gpu_report.py)",
     )
     p.add_argument(
         "--gpu-sizes",
@@ -95,7 +99,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
         help="normal-map filtering while timing (errors always use bilinear, which the reference emulates)",
     )
     p.add_argument("--out", type=Path, default=Path("out/bench"), help="output folder (default out/bench)")
-    p.add_argument("--docs", action="store_true", help="also write docs/benchmark.md and docs/img/bench_*.png")
+    p.add_argument(
+        "--docs",
+        action="store_true",
+        help="also write docs/benchmark.md, docs/img/bench_*.png and docs/data/bench.json",
+    )
     peer = p.add_mutually_exclusive_group()
     peer.add_argument("--peer", action="store_true", help="time pyrender beside ours (default in a full run)")
     peer.add_argument("--no-peer", action="store_true", help="skip pyrender")
@@ -178,6 +186,8 @@ def run(args) -> int:
     if args.docs:
         for p in write_report(result, Path("docs/benchmark.md"), Path("docs/img"), pictures):
             print(f"wrote {p}")
+        if not (args.from_json and is_input(DOCS_RESULT)):  # kept, so that the plots can be redrawn from it
+            print(f"wrote {save_json(DOCS_RESULT, to_json(result))}")
     print(summary(result))
     bad = check_finite(to_json(result))
     if bad:
