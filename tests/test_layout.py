@@ -175,7 +175,7 @@ def test_every_subpackage_is_in_the_wheel():
 
 # folders of .py files that are not packages, and why
 NOT_PACKAGES = {
-    "polarbump_gl/lab/jobs_scripts": "scripts lab/jobs.py runs as files from the checkout (not in the wheel)"
+    "polarbump_gl/lab/jobs/scripts": "scripts lab/jobs/run.py runs as files from the checkout (not in the wheel)"
 }
 
 
@@ -255,10 +255,10 @@ NAMES_PENDING: dict[str, str] = {
     "polarbump_gl.lab.hard_cases.doc": "the hard cases page's note on polar-safe",
     "polarbump_gl.lab.hard_cases.probe": "the GL probe's per-method varyings (tbn, polar-twist)",
     "polarbump_gl.lab.isa.report": "the ISA page's fixed prose about polar-world-lean against tbn-world",
-    "polarbump_gl.lab.jobs": "the whole-job cases render tbn",
-    "polarbump_gl.lab.scaling": "the scaling cases render tbn and polar",
-    "polarbump_gl.lab.scaling_cases": "the scaling cases render tbn",
-    "polarbump_gl.lab.scaling_report": "the scaling page names tbn",
+    "polarbump_gl.lab.jobs.run": "the whole-job cases render tbn",
+    "polarbump_gl.lab.scaling.run": "the scaling cases render tbn and polar",
+    "polarbump_gl.lab.scaling.cases": "the scaling cases render tbn",
+    "polarbump_gl.lab.scaling.report": "the scaling page names tbn",
     "polarbump_gl.lab.timing": "the timer's tbn reference",
 }
 
