@@ -26,7 +26,7 @@ from polarbump_gl.builtin.primitives import (
     validation_meshes,
 )
 from polarbump_gl.cli.entry import run_entry
-from polarbump_gl.formats.gltf.reader import write_glb
+from polarbump_gl.formats.gltf.writer import write_glb
 from polarbump_gl.formats.obj.writer import write_obj
 from polarbump_gl.geometry.tangents import tangents_for
 from polarbump_gl.scene.mesh import Mesh

@@ -14,7 +14,8 @@ from PIL import Image
 from polarbump_gl.builtin.primitives import plane
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import NAME_MAX, json_depth
-from polarbump_gl.formats.gltf.reader import read_gltf, write_glb
+from polarbump_gl.formats.gltf.reader import read_gltf
+from polarbump_gl.formats.gltf.writer import write_glb
 from polarbump_gl.formats.loader import load_mesh_file, parse_texture_statement, scene_from_file
 from polarbump_gl.formats.maps.decode import MAX_IMAGE_PIXELS, base_color_linear, load_image
 from polarbump_gl.formats.obj.writer import write_obj

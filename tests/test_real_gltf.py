@@ -14,7 +14,7 @@ from PIL import Image
 
 from polarbump_gl.builtin.primitives import bump_normals, encode_normals_8bit, plane
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.gltf.reader import write_glb
+from polarbump_gl.formats.gltf.writer import write_glb
 from polarbump_gl.formats.loader import scene_from_file
 from polarbump_gl.formats.output.frame import to_srgb8
 from polarbump_gl.geometry.tangents import compute_tangents

@@ -35,7 +35,7 @@ def base_files() -> dict:
     from pathlib import Path
 
     from polarbump_gl.builtin.primitives import plane
-    from polarbump_gl.formats.gltf.reader import write_glb
+    from polarbump_gl.formats.gltf.writer import write_glb
     from polarbump_gl.formats.obj.writer import write_obj
 
     mesh = plane(2.0, 2)

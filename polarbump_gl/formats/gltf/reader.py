@@ -27,10 +27,9 @@ import numpy as np
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.gltf.container import GltfMaterial, GltfPrimitive, Reader
-from polarbump_gl.formats.gltf.writer import write_glb
 from polarbump_gl.vectors import unit_rows
 
-__all__ = ["GltfMaterial", "GltfPrimitive", "read_gltf", "write_glb"]
+__all__ = ["GltfMaterial", "GltfPrimitive", "read_gltf"]
 
 _MODES = {0: "POINTS", 1: "LINES", 2: "LINE_LOOP", 3: "LINE_STRIP", 5: "TRIANGLE_STRIP", 6: "TRIANGLE_FAN"}
 MAX_NODE_DEPTH = 256

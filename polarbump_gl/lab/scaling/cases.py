@@ -69,7 +69,7 @@ def write_obj(path: Path, pos, nrm, uv, idx, with_normals: bool) -> None:
 
 
 def write_glb(path: Path, pos, nrm, uv, idx, tangents=None) -> None:
-    """A one-primitive GLB; NORMAL and TANGENT only when given (formats/gltf.write_glb always
+    """A one-primitive GLB; NORMAL and TANGENT only when given (formats/gltf/writer.write_glb always
     writes NORMAL, and the table needs files without)."""
     chunks, views, accs = [], [], []
     attrs = {}
