@@ -7,7 +7,7 @@ False positives: a real normal map given as --normal-map, or a real (grey) heigh
 normal map given as --height-map, that gets one. The generated set (`generated()`: the project's
 own maps, built-in and committed, and photo-like images) is what tests/test_map_kind.py holds to;
 files on the command line (third-party maps, real photographs) are added to it. A file is
-decoded as the renderer decodes it (textures.load_image).
+decoded as the renderer decodes it (decode.load_image).
 """
 
 from __future__ import annotations

@@ -5,7 +5,7 @@ right) and y = +v (towards the image top) in the OpenGL/glTF "green up"
 convention; ``y_up=False`` gives DirectX "green down".
 
 Pillow cannot hold 16-bit-per-channel RGB, so 16-bit PNGs go through png16.py
-(reading happens in textures.load_image).
+(reading happens in decode.load_image).
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ def load_height(path, check=None) -> np.ndarray:
     """Read an image as linear height data in [0, 1], shape (H, W).
 
     Grey (L, I;16, 16-bit grey PNG) is used as is; colour is averaged over R, G, B;
-    alpha is ignored; a palette image is expanded first (textures.load_image). `check(texels,
+    alpha is ignored; a palette image is expanded first (decode.load_image). `check(texels,
     path, "height")`, when given, sees the image first (materials.warn_if_doubtful).
     """
     if not Path(path).exists():
@@ -42,7 +42,7 @@ def load_height(path, check=None) -> np.ndarray:
 
 
 def height_from_texels(texels: np.ndarray, source) -> np.ndarray:
-    """(H, W, C) linear image data (textures.load_image) -> (H, W) heights in [0, 1]."""
+    """(H, W, C) linear image data (decode.load_image) -> (H, W) heights in [0, 1]."""
     h, w, c = texels.shape
     budget.check(f"the heights of a {w}x{h} map", h * w * HEIGHT_BYTES_PER_TEXEL, source)
     arr = texels[..., :3].mean(axis=2) if c >= 3 else texels[..., 0]  # LA: grey plus alpha
