@@ -255,7 +255,6 @@ NAMES_PENDING: dict[str, str] = {
     "polarbump_gl.lab.scaling": "the scaling cases render tbn and polar",
     "polarbump_gl.lab.scaling_cases": "the scaling cases render tbn",
     "polarbump_gl.lab.scaling_report": "the scaling page names tbn",
-    "polarbump_gl.lab.timing": "the timer's tbn reference",
 }
 
 

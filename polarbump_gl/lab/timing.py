@@ -26,6 +26,7 @@ from polarbump_gl.gl.egl_devices import is_software_renderer
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.gl.variant import material_runs, method_defines
 from polarbump_gl.methods.record import Method
+from polarbump_gl.metrics import ERROR_BASELINE
 from polarbump_gl.scene.scene import Scene
 
 TARGET_S = 0.005  # GPU time per sample
@@ -214,9 +215,9 @@ def bench_gpu(
             if deadline is not None and time.monotonic() > deadline:
                 out["skipped"].append(f"{scene.name} {key}")
                 continue
-            covered = int(renderer.render(scene, "tbn", size, filter).mask.sum())
+            covered = int(renderer.render(scene, ERROR_BASELINE, size, filter).mask.sum())
             t = time_variants(renderer, scene, methods, size, frames, warmup, filter, allow_software, progress=progress)
-            ref = t["samples"].get("tbn") or next(iter(t["samples"].values()))
+            ref = t["samples"].get(ERROR_BASELINE) or next(iter(t["samples"].values()))
             out["runs"][key][scene.name] = {
                 "reps": t["reps"],
                 "covered_pixels": covered,
