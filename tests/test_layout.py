@@ -259,7 +259,6 @@ NAMES_PENDING: dict[str, str] = {
     "polarbump_gl.lab.scaling.run": "the scaling cases render tbn and polar",
     "polarbump_gl.lab.scaling.cases": "the scaling cases render tbn",
     "polarbump_gl.lab.scaling.report": "the scaling page names tbn",
-    "polarbump_gl.lab.timing": "the timer's tbn reference",
 }
 
 
