@@ -32,6 +32,7 @@ TAGS: dict[str, str] = {
     "tbn-family": "built on a T, B, N matrix",
     "vertex-lit": "L and H (or their angles) computed per vertex and interpolated",
     "table": "sine and cosine read from a table texture (the paper's proposed speed-up)",
+    "mesh-axis": "the polar frame about a per-mesh axis away from every vertex normal (geometry/polar_frame.py)",
 }
 
 

@@ -8,15 +8,11 @@ from __future__ import annotations
 
 from polarbump_gl.lab.bench import opcost
 from polarbump_gl.lab.bench.run import LEVEL
-from polarbump_gl.methods.registry import METHODS, tagged
-from polarbump_gl.metrics import ERROR_BASELINE
+from polarbump_gl.lab.method_roles import BASELINE, TANGENT_READERS, VERTEX_BASE, WORLD_BASE, WORLD_POLAR
 
-# The methods this section compares, chosen by their records' tags (methods/record.py TAGS).
-BASELINES = tuple(m.name for m in METHODS.values() if m.reads_tangents)  # what engines ship
-WORLD_POLAR = tuple(m.name for m in tagged("world-space", "polar-family"))  # built to beat them
-WORLD_BASE = next(m.name for m in tagged("world-space", "tbn-family") if m.reads_tangents)
-VERTEX_BASE = next((m.name for m in tagged("vertex-lit") if m.reads_tangents), None)
-ERROR_BASE = ERROR_BASELINE
+# The methods this section compares, by role (lab/method_roles.py: chosen by the records' tags).
+BASELINES = TANGENT_READERS  # what engines ship
+ERROR_BASE = BASELINE
 
 
 def _ms(r: dict) -> float:
@@ -193,6 +189,6 @@ def section(result: dict) -> str:
         text.append(
             _verdict(result, pw) + _nir_clause(result, pw) + _priced_clause(result, pw) + _gpu_clause(result, pw)
         )
-    if VERTEX_BASE is not None and VERTEX_BASE in methods:
+    if VERTEX_BASE in methods:
         text.append(_tbn_vertex_note(res_all))
     return "\n\n".join(text)

@@ -8,27 +8,23 @@ charts), which the bench side computes from its scenes.
 from __future__ import annotations
 
 from polarbump_gl.lab.isa import table
-from polarbump_gl.methods.registry import METHODS, tagged
+from polarbump_gl.lab.method_roles import (
+    FLOORS,
+    PAPER_POLAR,
+    PAPER_TBN,
+    STABLE_POLAR,
+    VERTEX_BASE,
+    WORLD_BASE,
+    WORLD_POLAR,
+)
+from polarbump_gl.methods.registry import METHODS
 
 LEVEL = 1.0  # one 8-bit level: the bar for "within the reference", as the bench's analysis
-# The methods the sentences compare, chosen by their records' tags (methods/record.py TAGS).
-FLOORS = tuple(m.name for m in tagged("floor"))
-BASE = next(m.name for m in tagged("world-space", "tbn-family") if m.reads_tangents)  # the engines' method
-EQ1 = next(m.name for m in tagged("paper", "tbn-family"))
-EQ5 = next(m.name for m in tagged("paper", "polar-family"))
-STABLE = next(  # the first rewrite of eq. 5 that keeps its implied frame, per fragment, without a table
-    m.name
-    for m in tagged("tangent-space", "implied-frame", "polar-family")
-    if not (m.has("paper") or m.has("table") or m.has("vertex-lit") or m.uniforms)
-)
+# The methods the sentences compare, by role (lab/method_roles.py: chosen by the records' tags).
+BASE = WORLD_BASE  # the engines' method
+EQ1, EQ5, STABLE = PAPER_TBN, PAPER_POLAR, STABLE_POLAR
 # the frame estimate's rows: the paper's two, what engines ship, and the world-space polar methods
-ESTIMATED = (
-    EQ1,
-    BASE,
-    *(m.name for m in tagged("vertex-lit") if m.reads_tangents),
-    EQ5,
-    *(m.name for m in tagged("world-space", "polar-family")),
-)
+ESTIMATED = (EQ1, BASE, VERTEX_BASE, EQ5, *WORLD_POLAR)
 NAMES = {"gfx1100": "RDNA3", "navi21": "RDNA2", "navi10": "RDNA1", "vega10": "GCN5", "polaris10": "GCN4"}
 
 WHAT = (

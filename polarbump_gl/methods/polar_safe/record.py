@@ -17,7 +17,7 @@ METHODS = (
         (),
         "polar-stable about a per-mesh axis away from every vertex normal (uniform u_polar_rotation)",
         Kernels(kernels.polar_safe_space, kernels.polar_safe_space_to_tangent),
-        tags=frozenset({"tangent-space", "implied-frame", "polar-family"}),
+        tags=frozenset({"tangent-space", "implied-frame", "polar-family", "mesh-axis"}),
         order=40,
         uniforms=polar_rotation_uniforms,
     ),

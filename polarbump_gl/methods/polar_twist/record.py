@@ -17,7 +17,7 @@ METHODS = (
         ("twist", "handedness"),
         "polar frames (two charts) turned about N per vertex onto the UV frame, w included",
         Kernels(kernels.polar_twist_space, kernels.polar_twist_space_to_tangent),
-        tags=frozenset({"tangent-space", "uv-frame", "polar-family"}),
+        tags=frozenset({"tangent-space", "uv-frame", "polar-family", "mesh-axis"}),
         order=50,
         uniforms=lambda scene: polar_rotation_uniforms(scene, both=True),
     ),

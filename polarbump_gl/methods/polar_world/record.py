@@ -22,7 +22,7 @@ METHODS = (
             kernels.polar_world_space_to_tangent,
             normal_to_world=kernels.polar_world_space_to_world,
         ),
-        tags=frozenset({"world-space", "uv-frame", "polar-family"}),
+        tags=frozenset({"world-space", "uv-frame", "polar-family", "mesh-axis"}),
         order=130,
         flags=("SHADE_IN_WORLD",),
         uniforms=polar_axes_uniforms,

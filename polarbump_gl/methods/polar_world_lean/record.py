@@ -29,7 +29,7 @@ METHODS = (
             kernels.polar_world_lean_space_to_tangent,
             normal_to_world=kernels.polar_world_lean_space_to_world,
         ),
-        tags=frozenset({"world-space", "uv-frame", "polar-family"}),
+        tags=frozenset({"world-space", "uv-frame", "polar-family", "mesh-axis"}),
         order=140,
         flags=("SHADE_IN_WORLD",),
         uniforms=_lean_axes,

@@ -10,6 +10,7 @@ from polarbump_gl.geometry.tangents import compute_tangents, uv_orientation
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import SIZE, stats_levels
 from polarbump_gl.lab.hard_cases.scenes import make_scene
+from polarbump_gl.lab.method_roles import BASELINE, TWIST_POLAR
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.mesh import Mesh
 
@@ -32,8 +33,8 @@ def case8_degenerate_uvs(renderer) -> dict:
     for label, mesh in meshes.items():
         t = compute_tangents(mesh)
         sc = make_scene(mesh, (0.3, 0.4, 3.4), (0.35, 0.45, 1.0), name=label)
-        gl = renderer.render(sc, "tbn", SIZE, "bilinear")
-        ref = reference.render(renderer, sc, "tbn", SIZE)
+        gl = renderer.render(sc, BASELINE, SIZE, "bilinear")
+        ref = reference.render(renderer, sc, BASELINE, SIZE)
         out[label] = {
             "finite": bool(np.isfinite(t).all()),
             "max_len_err": float(np.abs(np.linalg.norm(t[:, :3], axis=1) - 1).max()),
@@ -47,8 +48,8 @@ def case8_degenerate_uvs(renderer) -> dict:
     mesh = meshes["mirrored islands"]
     t = compute_tangents(mesh)
     sc = builtin_scene("mirrored")
-    ref_tbn = reference.render(renderer, sc, "tbn", SIZE)
-    twist = renderer.render(sc, "polar-twist", SIZE, "bilinear")
+    ref_tbn = reference.render(renderer, sc, BASELINE, SIZE)
+    twist = renderer.render(sc, TWIST_POLAR, SIZE, "bilinear")
     out["mirror seam weld"] = {
         "vertices_with_other_islands_w": int(np.sum(t[:, 3] != uv_orientation(mesh))),
         "polar_twist_vs_tbn_split_weld_max_levels": stats_levels(twist, ref_tbn)["max"],
@@ -65,7 +66,7 @@ def _summary_8(r):
         f"{fmt(max(r[k]['max_len_err'] for k in meshes))}, max |T.N| {fmt(max(r[k]['max_T.N'] for k in meshes))}); "
         f"GL tbn vs reference <= {fmt(max(r[k]['impl_max_levels'] for k in meshes), 3)} levels. Mirror seam: "
         f"{w['vertices_with_other_islands_w']} vertices get the other island's w (corners are grouped by "
-        f"UV orientation); polar-twist vs reference tbn there {fmt(w['polar_twist_vs_tbn_split_weld_max_levels'], 3)} levels"
+        f"UV orientation); {TWIST_POLAR} vs reference tbn there {fmt(w['polar_twist_vs_tbn_split_weld_max_levels'], 3)} levels"
     )
 
 

@@ -7,6 +7,7 @@ import numpy as np
 from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import ALL_METHODS, SIZE, levels
+from polarbump_gl.lab.method_roles import BASELINE
 from polarbump_gl.metrics import error_stats
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.reference import kernels, shading
@@ -43,8 +44,8 @@ def case5_horizon(renderer) -> dict:
             "impl_max_levels": round(error_stats(gl, ref)["all"]["max_levels"], 3),
         }
     # what the gate prevents: bumps beyond the terminator that face the light
-    ts = kernels.tangent_space("tbn", s, sc)
-    l_t = kernels.to_tangent("tbn", ts, np.broadcast_to(sc.light.direction, s.normal.shape))
+    ts = kernels.tangent_space(BASELINE, s, sc)
+    l_t = kernels.to_tangent(BASELINE, ts, np.broadcast_to(sc.light.direction, s.normal.shape))
     n_map = shading.sample_normal(sc.material.normal_map, s.uv)
     ungated = np.maximum(dot(n_map, l_t), 0.0) * sc.material.kd * base.max()
     beyond = n_dot_l < 0

@@ -8,6 +8,7 @@ from polarbump_gl.builtin.scenes import SMALL_SCENES, builtin_scene
 from polarbump_gl.geometry.polar_frame import polar_axis
 from polarbump_gl.lab.hard_cases.case import Case
 from polarbump_gl.lab.hard_cases.measure import SIZE, measure_scene
+from polarbump_gl.lab.method_roles import SAFE_POLAR, STABLE_POLAR, TWIST_POLAR
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.scene import Scene
 
@@ -28,7 +29,7 @@ def axis_report(scene: Scene, renderer=None, size=SIZE) -> dict:
     return out
 
 
-def method_table(renderer, methods=("polar-stable", "polar-safe", "polar-twist"), scene_names=None) -> dict:
+def method_table(renderer, methods=(STABLE_POLAR, SAFE_POLAR, TWIST_POLAR), scene_names=None) -> dict:
     """{scene: {method: {implementation, method}}} at 160x120, GL bilinear: the figures the
     regression bounds (tests/goldens/method_bounds.json) are set from."""
     out = {}

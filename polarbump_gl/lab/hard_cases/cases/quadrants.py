@@ -7,6 +7,7 @@ import numpy as np
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import exact_polar, rotation_matrix, unit
 from polarbump_gl.lab.hard_cases.probe import probe_to_tangent
+from polarbump_gl.lab.method_roles import PAPER_POLAR, STABLE_POLAR
 from polarbump_gl.methods import shared_kernels as shading
 
 
@@ -37,7 +38,7 @@ def case2_quadrants(renderer) -> dict:
         "z_negative_L": int(np.sum(v[:, 2] < 0)),
         "z_zero_L": int(np.sum(v[:, 2] == 0)),
     }
-    for m in ("polar", "polar-stable"):
+    for m in (PAPER_POLAR, STABLE_POLAR):
         out[m] = {"gl_max_err": float(np.abs(probe_to_tangent(renderer, m, n, v) - want).max())}
     n64, v64 = unit(n.astype(np.float64)), unit(v.astype(np.float64))
     want = np.einsum("pij,pj->pi", rotation_matrix(n64), v64)  # float64 throughout from here
@@ -72,8 +73,8 @@ def case2_quadrants(renderer) -> dict:
 def _summary_2(r):
     n = r["naive_atan"]
     return (
-        f"GL vs rotation matrix, all quadrants incl. z = +-0: polar {fmt(r['polar']['gl_max_err'])}, "
-        f"polar-stable {fmt(r['polar-stable']['gl_max_err'])} (max abs in L''); NumPy atan2 "
+        f"GL vs rotation matrix, all quadrants incl. z = +-0: polar {fmt(r[PAPER_POLAR]['gl_max_err'])}, "
+        f"{STABLE_POLAR} {fmt(r[STABLE_POLAR]['gl_max_err'])} (max abs in L''); NumPy atan2 "
         f"{fmt(r['numpy_atan2_max_err'])}. atan(x/z): wrong for {fmt(100 * n['wrong_when_z_signs_differ'], 0)} % of "
         f"pairs whose z signs differ ({fmt(100 * n['wrong_when_z_signs_agree'], 0)} % when they agree), error up to "
         f"{fmt(n['max_err'])} (L'' reversed); NaN at x = z = 0"
@@ -84,7 +85,7 @@ CASE = Case(
     key="2",
     title="z = 0 and z < 0 for N and L",
     naive="the printed atan(x / z) loses the back hemisphere (off by pi) and divides by zero",
-    ours="atan2 in GLSL and NumPy; polar-stable needs no angle at all (sin/cos of beta are x, z over their length)",
+    ours=f"atan2 in GLSL and NumPy; {STABLE_POLAR} needs no angle at all (sin/cos of beta are x, z over their length)",
     measure=case2_quadrants,
     summary=_summary_2,
 )

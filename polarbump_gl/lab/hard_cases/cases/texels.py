@@ -13,6 +13,7 @@ from polarbump_gl.formats.png16 import write_png16
 from polarbump_gl.formats.textures import decode_normal_map, load_image
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import SIZE, levels
+from polarbump_gl.lab.method_roles import BASELINE
 from polarbump_gl.metrics import pixel_error
 from polarbump_gl.reference import shading
 from polarbump_gl.scene.light import Light
@@ -53,10 +54,10 @@ def case9_texels(renderer) -> dict:
         }
     out["quantisation"] = {}
     sc = builtin_scene("torus")
-    base = renderer.render(sc.with_(material=Material(normal_map=maps["float"])), "tbn", SIZE, "bilinear")
+    base = renderer.render(sc.with_(material=Material(normal_map=maps["float"])), BASELINE, SIZE, "bilinear")
     for label in ("8-bit", "16-bit"):
         ang = np.degrees(np.arccos(np.clip(np.sum(maps[label].astype(np.float64) * exact, -1), -1, 1)))
-        f = renderer.render(sc.with_(material=Material(normal_map=maps[label])), "tbn", SIZE, "bilinear")
+        f = renderer.render(sc.with_(material=Material(normal_map=maps[label])), BASELINE, SIZE, "bilinear")
         e = pixel_error(f, base)[f.mask] * 255
         out["quantisation"][label] = {
             "max_angle_deg": round(float(ang.max()), 4),
@@ -66,10 +67,10 @@ def case9_texels(renderer) -> dict:
         }
     # a "flat" 8-bit map is not flat: the plane lit at a low angle, against no map at all
     plane = builtin_scene("plane").with_(light=Light(np.array([1.0, 0.0, 0.25])))
-    none = renderer.render(plane.with_(material=Material()), "tbn", SIZE, "bilinear")
+    none = renderer.render(plane.with_(material=Material()), BASELINE, SIZE, "bilinear")
     for label in ("8-bit (128, 128, 255)", "16-bit (32768, 32768, 65535)"):
         flat = decode_normal_map(np.tile(np.array(texels[label], float), (4, 4, 1)), label)
-        f = renderer.render(plane.with_(material=Material(normal_map=flat)), "tbn", SIZE, "bilinear")
+        f = renderer.render(plane.with_(material=Material(normal_map=flat)), BASELINE, SIZE, "bilinear")
         out["decode"][label]["lighting_vs_no_map_max_levels"] = round(levels(pixel_error(f, none).max()), 3)
     return out
 

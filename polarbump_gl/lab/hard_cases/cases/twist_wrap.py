@@ -10,6 +10,7 @@ from polarbump_gl.gl.renderer import Frame
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import SIZE, stats_levels
 from polarbump_gl.lab.hard_cases.scenes import make_scene
+from polarbump_gl.lab.method_roles import BASELINE, TWIST_POLAR
 from polarbump_gl.methods.registry import get_method
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.scene.mesh import Mesh
@@ -27,8 +28,8 @@ def twist_wrap(renderer) -> dict:
     sc = make_scene(mesh, (0.5, -0.4, 3.2), (0.35, 0.45, 1.0), name="twist-wrap")
     tw = vertex_twist(mesh)
     gamma = np.degrees(np.arctan2(tw[:, 1], tw[:, 0]))
-    ref_tbn = reference.render(renderer, sc, "tbn", SIZE)
-    gl = renderer.render(sc, "polar-twist", SIZE, "bilinear")
+    ref_tbn = reference.render(renderer, sc, BASELINE, SIZE)
+    gl = renderer.render(sc, TWIST_POLAR, SIZE, "bilinear")
     # the same frame with gamma interpolated as an angle (what a float twist attribute would do)
     s = reference.visible_surface(renderer, sc, SIZE, ("tangent", "twist", "handedness"))
     g = np.arctan2(tw[:, 1], tw[:, 0])
@@ -37,7 +38,7 @@ def twist_wrap(renderer) -> dict:
     as_angle["twist"] = np.column_stack([np.cos(g_pix), np.sin(g_pix), np.cos(g_pix), np.sin(g_pix)])
     from dataclasses import replace
 
-    color, _ = reference.fragment(get_method("polar-twist"), sc, replace(s, attributes=as_angle))
+    color, _ = reference.fragment(get_method(TWIST_POLAR), sc, replace(s, attributes=as_angle))
     angle_frame = Frame(s.image(color, 0.0), s.mask, None, 0.0)
     return {
         "corner_gamma_deg": [round(float(gamma.min()), 2), round(float(gamma.max()), 2)],

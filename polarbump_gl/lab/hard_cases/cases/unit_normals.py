@@ -8,6 +8,7 @@ from polarbump_gl.builtin import primitives
 from polarbump_gl.lab.hard_cases.case import UNNORM_ANGLE, Case, fmt
 from polarbump_gl.lab.hard_cases.measure import ALL_METHODS, SIZE, levels, unit
 from polarbump_gl.lab.hard_cases.scenes import make_scene
+from polarbump_gl.lab.method_roles import BASELINE, PAPER_POLAR, STABLE_POLAR
 from polarbump_gl.methods.registry import get_method
 from polarbump_gl.reference import frame as reference
 
@@ -47,9 +48,9 @@ def _summary_7(r):
     m = r["methods"]
     return (
         f"coarse 12x6 sphere, |N interpolated| >= {r['min_length']}: not normalising moves the frame by up to "
-        f"{fmt(m['tbn']['unnormalised_max_levels'], 1)} levels (tbn), {fmt(m['polar']['unnormalised_max_levels'], 1)} "
-        f"(polar, L'' off by {fmt(m['polar'][UNNORM_ANGLE], 1)} deg), "
-        f"{fmt(m['polar-stable']['unnormalised_max_levels'], 0)} (polar-stable: L'' shrinks with |N|, the specular "
+        f"{fmt(m[BASELINE]['unnormalised_max_levels'], 1)} levels (tbn), {fmt(m[PAPER_POLAR]['unnormalised_max_levels'], 1)} "
+        f"(polar, L'' off by {fmt(m[PAPER_POLAR][UNNORM_ANGLE], 1)} deg), "
+        f"{fmt(m[STABLE_POLAR]['unnormalised_max_levels'], 0)} ({STABLE_POLAR}: L'' shrinks with |N|, the specular "
         f"power amplifies it). Normalised (what scene.frag does): GL vs reference <= "
         f"{fmt(max(v['gl_impl_max_levels'] for v in m.values()), 3)} levels"
     )

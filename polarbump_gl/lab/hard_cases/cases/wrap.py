@@ -7,6 +7,7 @@ import numpy as np
 from polarbump_gl.lab.hard_cases.case import Case, fmt
 from polarbump_gl.lab.hard_cases.measure import exact_polar
 from polarbump_gl.lab.hard_cases.probe import probe_to_tangent
+from polarbump_gl.lab.method_roles import PAPER_POLAR, STABLE_POLAR
 from polarbump_gl.methods import shared_kernels as shading
 from polarbump_gl.methods.polar_vertex.kernels import polar_angles_to_tangent
 
@@ -32,7 +33,7 @@ def case3_wrap(renderer) -> dict:
         n32, v32 = n.astype(np.float32), v.astype(np.float32)
         want = exact_polar(n32, v32)
         out[label] = {
-            m: float(np.abs(probe_to_tangent(renderer, m, n32, v32) - want).max()) for m in ("polar", "polar-stable")
+            m: float(np.abs(probe_to_tangent(renderer, m, n32, v32) - want).max()) for m in (PAPER_POLAR, STABLE_POLAR)
         }
     n, v = sets["crossing"]
     an, av = shading.polar_angles(n), shading.polar_angles(v)
@@ -49,8 +50,8 @@ def case3_wrap(renderer) -> dict:
 def _summary_3(r):
     return (
         f"d in [{r['d_range'][0]}, {r['d_range'][1]}]: GL max error crossing / control pairs: polar "
-        f"{fmt(r['crossing']['polar'])} / {fmt(r['control']['polar'])}, polar-stable {fmt(r['crossing']['polar-stable'])} / "
-        f"{fmt(r['control']['polar-stable'])}; float64 wrapped vs unwrapped {fmt(r['numpy_wrapped_vs_unwrapped'])}"
+        f"{fmt(r['crossing'][PAPER_POLAR])} / {fmt(r['control'][PAPER_POLAR])}, {STABLE_POLAR} {fmt(r['crossing'][STABLE_POLAR])} / "
+        f"{fmt(r['control'][STABLE_POLAR])}; float64 wrapped vs unwrapped {fmt(r['numpy_wrapped_vs_unwrapped'])}"
     )
 
 
@@ -58,7 +59,7 @@ CASE = Case(
     key="3",
     title="beta_L - beta_N crossing +-pi",
     naive="a difference near -2pi or 2pi could be thought to need unwrapping",
-    ours="none needed: eq. 5 uses only sin(d), cos(d), which are 2pi-periodic; polar-stable forms no difference",
+    ours=f"none needed: eq. 5 uses only sin(d), cos(d), which are 2pi-periodic; {STABLE_POLAR} forms no difference",
     measure=case3_wrap,
     summary=_summary_3,
 )

@@ -1,0 +1,35 @@
+"""The methods the lab's studies and reports compare, each named by the role it plays and chosen
+by the records' tags (methods/record.py TAGS), never by a method's name: a new method takes a
+role by its tags, and a role with several candidates takes the first in list order."""
+
+from __future__ import annotations
+
+from polarbump_gl.methods.record import Method
+from polarbump_gl.methods.registry import METHODS, tagged
+from polarbump_gl.metrics import ERROR_BASELINE
+
+
+def _first(candidates: list[Method]) -> str:
+    return candidates[0].name
+
+
+def _polar_rewrites(*tags: str) -> list[Method]:
+    """Tangent-space polar methods with per-fragment trig (no table, nothing per vertex)."""
+    return [
+        m
+        for m in tagged("tangent-space", "polar-family", *tags)
+        if not (m.has("paper") or m.has("table") or m.has("vertex-lit"))
+    ]
+
+
+BASELINE = ERROR_BASELINE  # every method's error is measured against its reference
+FLOORS = tuple(m.name for m in tagged("floor"))  # wrong by construction: never a candidate
+PAPER_TBN = _first(tagged("paper", "tbn-family"))  # eq. 1
+PAPER_POLAR = _first(tagged("paper", "polar-family"))  # eq. 5 as the paper writes it
+STABLE_POLAR = _first([m for m in _polar_rewrites("implied-frame") if not m.has("mesh-axis")])  # no asin/atan2
+SAFE_POLAR = _first(_polar_rewrites("implied-frame", "mesh-axis"))  # about a per-mesh axis
+TWIST_POLAR = _first(_polar_rewrites("uv-frame"))  # turned onto the UV frame
+WORLD_BASE = _first([m for m in tagged("world-space", "tbn-family") if m.reads_tangents])  # what engines ship
+VERTEX_BASE = _first([m for m in tagged("vertex-lit", "tbn-family") if m.reads_tangents])  # lit per vertex
+WORLD_POLAR = tuple(m.name for m in tagged("world-space", "polar-family"))  # built to beat WORLD_BASE
+TANGENT_READERS = tuple(m.name for m in METHODS.values() if m.reads_tangents)
