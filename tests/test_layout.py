@@ -236,12 +236,6 @@ NAMES_PENDING: dict[str, str] = {
     "polarbump_gl.lab.bench.run": "the bench's default methods and its tbn/fetch references",
     "polarbump_gl.lab.bench.sections": "the bench page's sections name the methods they discuss",
     "polarbump_gl.lab.bench.tables": "the bench tables' groups and floors",
-    "polarbump_gl.lab.hard_cases.cases.degenerate_h": "a hard case comparing named polar methods",
-    "polarbump_gl.lab.hard_cases.cases.near_y": "a hard case comparing polar and polar-stable",
-    "polarbump_gl.lab.hard_cases.cases.pole": "a hard case comparing the polar methods at the pole",
-    "polarbump_gl.lab.hard_cases.cases.seam": "a hard case comparing the polar methods on a seam",
-    "polarbump_gl.lab.hard_cases.doc": "the hard cases page's note on polar-safe",
-    "polarbump_gl.lab.hard_cases.probe": "the GL probe's per-method varyings (tbn, polar-twist)",
     "polarbump_gl.lab.isa.report": "the ISA page's fixed prose about polar-world-lean against tbn-world",
     "polarbump_gl.lab.jobs": "the whole-job cases render tbn",
     "polarbump_gl.lab.scaling": "the scaling cases render tbn and polar",
@@ -283,7 +277,7 @@ def _named_methods(path: Path, names: set[str]) -> list[str]:
         if not (isinstance(n, ast.Constant) and isinstance(n.value, str)) or id(n) in docstrings | allowed:
             continue
         s = n.value
-        items = {x.strip() for x in s.split(",")}
+        items = set(s.split(",")) if re.fullmatch(r"[\w.-]+(,[\w.-]+)*", s) else set()  # "tbn,polar", not prose
         hits = (items & names) | {m for m in names if f"`{m}`" in s} | {m for m in hyphenated if m in s}
         found += [f"{module}:{n.lineno}: {m}" for m in sorted(hits)]
     return found

@@ -29,6 +29,7 @@ PAPER_POLAR = _first(tagged("paper", "polar-family"))  # eq. 5 as the paper writ
 STABLE_POLAR = _first([m for m in _polar_rewrites("implied-frame") if not m.has("mesh-axis")])  # no asin/atan2
 SAFE_POLAR = _first(_polar_rewrites("implied-frame", "mesh-axis"))  # about a per-mesh axis
 TWIST_POLAR = _first(_polar_rewrites("uv-frame"))  # turned onto the UV frame
+VERTEX_POLAR = _first(tagged("vertex-lit", "polar-family"))  # eq. 5 on angles interpolated from the vertices
 WORLD_BASE = _first([m for m in tagged("world-space", "tbn-family") if m.reads_tangents])  # what engines ship
 VERTEX_BASE = _first([m for m in tagged("vertex-lit", "tbn-family") if m.reads_tangents])  # lit per vertex
 WORLD_POLAR = tuple(m.name for m in tagged("world-space", "polar-family"))  # built to beat WORLD_BASE

@@ -9,6 +9,7 @@ from pathlib import Path
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import write_atomic
 from polarbump_gl.lab.hard_cases.registry import CASES
+from polarbump_gl.lab.method_roles import SAFE_POLAR
 
 # the cases with a row in the table (the others have their own table)
 ROWS = [c for c in CASES.values() if c.summary is not None]
@@ -31,7 +32,7 @@ def markdown_table(results: dict) -> str:
 
 def methods_markdown(table: dict) -> str:
     lines = [
-        "| scene | polar-safe axis A (min angle to a vertex normal) | visible px within 2 deg of +-A | method | "
+        f"| scene | {SAFE_POLAR} axis A (min angle to a vertex normal) | visible px within 2 deg of +-A | method | "
         "implementation max / p99.9 | method (vs tbn) max / p99.9 |",
         "| --- | --- | --- | --- | --- | --- |",
     ]

@@ -12,6 +12,7 @@ import numpy as np
 from polarbump_gl.geometry.polar_frame import polar_axis, twist_in_chart
 from polarbump_gl.gl import shaders
 from polarbump_gl.gl.renderer import Renderer, set_uniforms
+from polarbump_gl.lab.method_roles import PAPER_TBN, SAFE_POLAR, TWIST_POLAR
 from polarbump_gl.methods.registry import get_method
 from polarbump_gl.scene.mesh import Mesh
 
@@ -29,8 +30,8 @@ _VARYING = re.compile(r"^in (\w+ \w+;)", re.M)  # a fragment hook's varying: a g
 _ZERO_FRAGMENT = "Fragment(n, 1.0, vec3(0.0), vec2(0.0))"  # a front face; no case's method reads position or uv
 # probe_space(...): the method's fragment hook on a probe row, its varyings set from the arguments
 _PROBE_SPACE = {
-    "tbn": f"TangentSpace probe_space(vec3 n, vec4 t) {{ v_tangent = t; return tangent_space({_ZERO_FRAGMENT}); }}",
-    "polar-twist": (
+    PAPER_TBN: f"TangentSpace probe_space(vec3 n, vec4 t) {{ v_tangent = t; return tangent_space({_ZERO_FRAGMENT}); }}",
+    TWIST_POLAR: (
         "TangentSpace probe_space(vec3 n, vec4 twists, float w) {\n"
         f"    v_twist = twists; v_handedness = w; return tangent_space({_ZERO_FRAGMENT});\n}}"
     ),
@@ -93,14 +94,14 @@ def probe_to_tangent(renderer, method: str, n, v, mesh: Mesh | None = None, tang
     """(P, 3) float32 to_tangent(probe_space(n, ...), v) in GLSL. polar-safe/-twist use the
     axes of `mesh`; tbn takes `tangent` (P, 4); polar-twist takes the twist of `tangent`."""
     uniforms = {}
-    if mesh is not None and method in ("polar-safe", "polar-twist"):
+    if mesh is not None and method in (SAFE_POLAR, TWIST_POLAR):
         ax = polar_axis(mesh)
         uniforms = {"u_polar_rotation": ax.rotation, "u_polar_rotation2": ax.rotation2}
-    if method == "tbn":
+    if method == PAPER_TBN:
         return probe(
             renderer, method, "vec4(to_tangent(probe_space(in0.xyz, in2), in1.xyz), 0.0)", [n, v, tangent], uniforms
         )[:, :3]
-    if method == "polar-twist":
+    if method == TWIST_POLAR:
         ax = polar_axis(mesh)
         tw = np.hstack(
             [

@@ -10,6 +10,7 @@ from polarbump_gl.lab.hard_cases.case import H_LEN, Case, fmt
 from polarbump_gl.lab.hard_cases.measure import ALL_METHODS, levels, unit
 from polarbump_gl.lab.hard_cases.probe import probe
 from polarbump_gl.lab.hard_cases.scenes import make_scene
+from polarbump_gl.lab.method_roles import BASELINE, PAPER_POLAR, SAFE_POLAR, STABLE_POLAR, TWIST_POLAR
 from polarbump_gl.reference import frame as reference
 
 
@@ -25,8 +26,8 @@ def case6_degenerate_h(renderer) -> dict:
     ax = polar_axis(primitives.uv_sphere(1.0, 16, 8))  # any mesh: polar-safe and -twist need axes
     twists = np.hstack([twist_in_chart(n, tangent, ax.rotation), twist_in_chart(n, tangent, ax.rotation2)])
     spaces = {
-        "tbn": ("probe_space(in0.xyz, in2)", tangent),
-        "polar-twist": ("probe_space(in0.xyz, in2, 1.0)", twists),
+        BASELINE: ("probe_space(in0.xyz, in2)", tangent),
+        TWIST_POLAR: ("probe_space(in0.xyz, in2, 1.0)", twists),
     }
     out = {"probe": {}}
     for m in ALL_METHODS:
@@ -70,12 +71,12 @@ def case6_degenerate_h(renderer) -> dict:
 def _summary_6(r):
     p, f = r["probe"], r["frame"]
     return (
-        f"probe, L = -V on the lit side: finite for all; specular tbn {fmt(p['tbn']['max_specular'])}, polar-stable/-safe/-twist "
-        f"{fmt(max(p[m]['max_specular'] for m in ('polar-stable', 'polar-safe', 'polar-twist')))}, polar "
-        f"{fmt(p['polar']['max_specular'])} (its H'' of a zero H has length {fmt(p['polar'][H_LEN])}). "
+        f"probe, L = -V on the lit side: finite for all; specular tbn {fmt(p[BASELINE]['max_specular'])}, {STABLE_POLAR}/-safe/-twist "
+        f"{fmt(max(p[m]['max_specular'] for m in (STABLE_POLAR, SAFE_POLAR, TWIST_POLAR)))}, polar "
+        f"{fmt(p[PAPER_POLAR]['max_specular'])} (its H'' of a zero H has length {fmt(p[PAPER_POLAR][H_LEN])}). "
         f"Frame (plane from behind, L = -V at the centre pixel): centre pixel GL vs reference polar "
-        f"{fmt(f['polar']['centre_gl_minus_ref_levels'], 0)} levels, tbn {fmt(f['tbn']['centre_gl_minus_ref_levels'])}, "
-        f"polar-stable/-safe/-twist {fmt(max(f[m]['centre_gl_minus_ref_levels'] for m in ('polar-stable', 'polar-safe', 'polar-twist')))}"
+        f"{fmt(f[PAPER_POLAR]['centre_gl_minus_ref_levels'], 0)} levels, tbn {fmt(f[BASELINE]['centre_gl_minus_ref_levels'])}, "
+        f"{STABLE_POLAR}/-safe/-twist {fmt(max(f[m]['centre_gl_minus_ref_levels'] for m in (STABLE_POLAR, SAFE_POLAR, TWIST_POLAR)))}"
     )
 
 

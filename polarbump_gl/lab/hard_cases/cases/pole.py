@@ -18,6 +18,7 @@ from polarbump_gl.lab.hard_cases.measure import (
 )
 from polarbump_gl.lab.hard_cases.probe import probe_to_tangent
 from polarbump_gl.lab.hard_cases.scenes import pole_plane, pole_top_scene
+from polarbump_gl.lab.method_roles import BASELINE, PAPER_POLAR, SAFE_POLAR, STABLE_POLAR, TWIST_POLAR
 from polarbump_gl.reference import frame as reference
 
 
@@ -36,7 +37,7 @@ def case1_pole(renderer) -> dict:
                 n = np.tile(np.float32([0.0, sign, 0.0]), (64, 1))
             key = f"{'+' if sign > 0 else '-'}Y tilt {tilt:g}"
             res = {}
-            for m in ("polar", "polar-stable"):
+            for m in (PAPER_POLAR, STABLE_POLAR):
                 got = probe_to_tangent(renderer, m, n, lights)
                 tx = probe_to_tangent(renderer, m, n, np.tile(np.float32([1, 0, 0]), (64, 1)))
                 tz = probe_to_tangent(renderer, m, n, np.tile(np.float32([0, 0, 1]), (64, 1)))
@@ -55,7 +56,7 @@ def case1_pole(renderer) -> dict:
         sc = pole_plane(tilt)
         st = measure_scene(renderer, sc, ALL_METHODS)
         s = reference.visible_surface(renderer, sc, SIZE, ("tangent", "twist", "handedness"))
-        rows_tbn = frame_rows("tbn", sc, s)
+        rows_tbn = frame_rows(BASELINE, sc, s)
         entry = {}
         for m in ALL_METHODS:
             tw = twist_deg(frame_rows(m, sc, s), rows_tbn)
@@ -69,7 +70,7 @@ def case1_pole(renderer) -> dict:
     for key, sc in (("pole_top", pole_top_scene()), ("sphere_pole", builtin_scene("sphere-pole"))):
         st = measure_scene(renderer, sc, ALL_METHODS)
         s = reference.visible_surface(renderer, sc, SIZE, ("tangent", "twist", "handedness"))
-        rows_tbn = frame_rows("tbn", sc, s)
+        rows_tbn = frame_rows(BASELINE, sc, s)
         for m in ALL_METHODS:
             rows = frame_rows(m, sc, s)
             tw = np.abs(twist_deg(rows, rows_tbn))
@@ -93,16 +94,16 @@ def _summary_1(r):
     )
     return (
         f"no NaN/Inf: {'yes' if finite else 'NO'} (N = +-Y exactly, 1e-3, 1e-6; all methods). "
-        f"Within 1e-6 of +Y the polar T turns {fmt(p['+Y tilt 1e-06']['polar']['T_turn_deg'], 0)} deg over the "
-        f"tilt's azimuths (polar-stable {fmt(p['+Y tilt 1e-06']['polar-stable']['T_turn_deg'], 0)}). "
-        f"N exactly +Y: GL polar vs float64 reference {fmt(r['plane']['tilt 0']['polar']['impl_max'])} levels "
-        f"(llvmpipe atan(0,0) = 3pi/4, NumPy 0), polar-stable {fmt(r['plane']['tilt 0']['polar-stable']['impl_max'])}. "
-        f"Pole facing the camera (pole-top): adjacent-pixel frame jump polar {fmt(pt['polar']['frame_jump_deg'], 0)} deg, "
-        f"polar-safe {fmt(pt['polar-safe']['frame_jump_deg'], 1)}, tbn {fmt(pt['tbn']['frame_jump_deg'], 1)}; twist vs UV "
-        f"frame up to {fmt(pt['polar']['twist_max_deg'], 0)} deg, lighting error vs tbn max {fmt(pt['polar']['method']['max'], 0)} / "
-        f"p99.9 {fmt(pt['polar']['method']['p99_9'], 0)} levels (polar-twist {fmt(pt['polar-twist']['method']['max'])} / "
-        f"{fmt(pt['polar-twist']['method']['p99_9'])}). sphere-pole: polar-safe jump {fmt(sp['polar-safe']['frame_jump_deg'], 1)} deg "
-        f"(tbn {fmt(sp['tbn']['frame_jump_deg'], 0)}: the UV pole itself)"
+        f"Within 1e-6 of +Y the polar T turns {fmt(p['+Y tilt 1e-06'][PAPER_POLAR]['T_turn_deg'], 0)} deg over the "
+        f"tilt's azimuths ({STABLE_POLAR} {fmt(p['+Y tilt 1e-06'][STABLE_POLAR]['T_turn_deg'], 0)}). "
+        f"N exactly +Y: GL polar vs float64 reference {fmt(r['plane']['tilt 0'][PAPER_POLAR]['impl_max'])} levels "
+        f"(llvmpipe atan(0,0) = 3pi/4, NumPy 0), {STABLE_POLAR} {fmt(r['plane']['tilt 0'][STABLE_POLAR]['impl_max'])}. "
+        f"Pole facing the camera (pole-top): adjacent-pixel frame jump polar {fmt(pt[PAPER_POLAR]['frame_jump_deg'], 0)} deg, "
+        f"{SAFE_POLAR} {fmt(pt[SAFE_POLAR]['frame_jump_deg'], 1)}, tbn {fmt(pt[BASELINE]['frame_jump_deg'], 1)}; twist vs UV "
+        f"frame up to {fmt(pt[PAPER_POLAR]['twist_max_deg'], 0)} deg, lighting error vs tbn max {fmt(pt[PAPER_POLAR]['method']['max'], 0)} / "
+        f"p99.9 {fmt(pt[PAPER_POLAR]['method']['p99_9'], 0)} levels ({TWIST_POLAR} {fmt(pt[TWIST_POLAR]['method']['max'])} / "
+        f"{fmt(pt[TWIST_POLAR]['method']['p99_9'])}). sphere-pole: {SAFE_POLAR} jump {fmt(sp[SAFE_POLAR]['frame_jump_deg'], 1)} deg "
+        f"(tbn {fmt(sp[BASELINE]['frame_jump_deg'], 0)}: the UV pole itself)"
     )
 
 
@@ -114,8 +115,8 @@ CASE = Case(
         "direction of a 1e-6 tilt; atan(0, 0) is undefined in GLSL (llvmpipe returns 3pi/4)"
     ),
     ours=(
-        "No NaN in any method. polar-stable takes beta = 0 at the pole (defined, same in GL and NumPy). "
-        "polar-safe moves the singular axis off every vertex normal; polar-twist also follows the UV frame (two charts)"
+        f"No NaN in any method. {STABLE_POLAR} takes beta = 0 at the pole (defined, same in GL and NumPy). "
+        f"{SAFE_POLAR} moves the singular axis off every vertex normal; {TWIST_POLAR} also follows the UV frame (two charts)"
     ),
     measure=case1_pole,
     summary=_summary_1,
