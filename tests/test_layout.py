@@ -227,20 +227,12 @@ def test_method_folders_are_self_contained():
 DEFAULT_METHOD_OPTIONS = ("default",)  # add_argument(..., default="tbn,polar")
 # Modules of lab/ and cli/ that still name methods, and why (issue 26: to move to tags).
 NAMES_PENDING: dict[str, str] = {
-    "polarbump_gl.lab.bench.analysis": "the bench's analysis sentences name tbn, polar and fetch",
-    "polarbump_gl.lab.bench.conclusions": "the bench page's conclusions: prose about named methods (55 places)",
-    "polarbump_gl.lab.bench.gpu_report": "the GPU report's ratios to tbn",
-    "polarbump_gl.lab.bench.gpu_tables": "the GPU tables' floors and tbn ratio",
-    "polarbump_gl.lab.bench.report": "the bench report's tbn ratio and floors",
-    "polarbump_gl.lab.bench.result_schema": "the result schema's tbn ratio key",
-    "polarbump_gl.lab.bench.run": "the bench's default methods and its tbn/fetch references",
-    "polarbump_gl.lab.bench.sections": "the bench page's sections name the methods they discuss",
-    "polarbump_gl.lab.bench.tables": "the bench tables' groups and floors",
-    "polarbump_gl.lab.isa.report": "the ISA page's fixed prose about polar-world-lean against tbn-world",
-    "polarbump_gl.lab.jobs": "the whole-job cases render tbn",
-    "polarbump_gl.lab.scaling": "the scaling cases render tbn and polar",
-    "polarbump_gl.lab.scaling_cases": "the scaling cases render tbn",
-    "polarbump_gl.lab.scaling_report": "the scaling page names tbn",
+    "polarbump_gl.lab.bench.tables": "the bench tables' grouping shows one table variant by name (polar-lut1024-linear)",
+    "polarbump_gl.lab.isa.report": "the ISA page's fixed prose cites docs/isa.md's breakdown of polar-world-lean against tbn-world",
+    "polarbump_gl.lab.jobs": "the whole-job cases render tbn (lab/jobs*: issue 26b reorganises them)",
+    "polarbump_gl.lab.scaling": "the scaling cases render tbn (lab/scaling*: issue 26b reorganises them)",
+    "polarbump_gl.lab.scaling_cases": "the scaling cases render tbn (issue 26b)",
+    "polarbump_gl.lab.scaling_report": "the scaling page names tbn (issue 26b)",
 }
 
 

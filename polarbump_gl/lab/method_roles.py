@@ -24,6 +24,8 @@ def _polar_rewrites(*tags: str) -> list[Method]:
 
 BASELINE = ERROR_BASELINE  # every method's error is measured against its reference
 FLOORS = tuple(m.name for m in tagged("floor"))  # wrong by construction: never a candidate
+FLAT = _first([m for m in tagged("floor") if not m.uses_normal_map])  # the floor for lighting
+FETCH = _first([m for m in tagged("floor") if m.uses_normal_map])  # the floor for normal mapping
 PAPER_TBN = _first(tagged("paper", "tbn-family"))  # eq. 1
 PAPER_POLAR = _first(tagged("paper", "polar-family"))  # eq. 5 as the paper writes it
 STABLE_POLAR = _first([m for m in _polar_rewrites("implied-frame") if not m.has("mesh-axis")])  # no asin/atan2
@@ -31,6 +33,15 @@ SAFE_POLAR = _first(_polar_rewrites("implied-frame", "mesh-axis"))  # about a pe
 TWIST_POLAR = _first(_polar_rewrites("uv-frame"))  # turned onto the UV frame
 VERTEX_POLAR = _first(tagged("vertex-lit", "polar-family"))  # eq. 5 on angles interpolated from the vertices
 WORLD_BASE = _first([m for m in tagged("world-space", "tbn-family") if m.reads_tangents])  # what engines ship
+DERIV_TBN = _first(  # a UV frame without the tangent attribute
+    [m for m in tagged("tangent-space", "uv-frame", "tbn-family") if not (m.reads_tangents or m.has("vertex-lit"))]
+)
 VERTEX_BASE = _first([m for m in tagged("vertex-lit", "tbn-family") if m.reads_tangents])  # lit per vertex
 WORLD_POLAR = tuple(m.name for m in tagged("world-space", "polar-family"))  # built to beat WORLD_BASE
 TANGENT_READERS = tuple(m.name for m in METHODS.values() if m.reads_tangents)
+
+
+def in_family(name: str, family: str) -> bool:
+    """Whether the method `name` (a name in a result, maybe from another checkout) is in `family`
+    ("polar-family", "tbn-family")."""
+    return name in METHODS and METHODS[name].has(family)

@@ -5,6 +5,7 @@ op-cost model against the measurement."""
 from __future__ import annotations
 
 from polarbump_gl.lab.bench import opcost
+from polarbump_gl.lab.method_roles import BASELINE, FETCH, in_family
 
 LEVEL = 1.0  # one 8-bit level, 1/255: the bar for "within the reference"
 
@@ -26,18 +27,18 @@ def analyse(result: dict) -> dict:
     for sname, s in result["scenes"].items():
         res = s["results"]
         out["pareto"][sname] = pareto({n: (r["time"]["median_ms"], r["method"]["p99"]) for n, r in res.items()})
-        tbn_ms = res["tbn"]["time"]["median_ms"]
+        tbn_ms = res[BASELINE]["time"]["median_ms"]
         out["faster_polar_within_level"][sname] = [  # faster by the median and by the paired ratio
             n
             for n, r in res.items()
-            if n.startswith("polar")
+            if in_family(n, "polar-family")
             and r["time"]["median_ms"] < tbn_ms
             and r["time"].get("paired_ratio_tbn", 0.0) < 1.0
             and r["method"]["p99"] < LEVEL
         ]
         if s.get("peer"):
-            out["peer_ratio"][sname] = {"tbn": tbn_ms / s["peer"]["median_ms"]}
-            polar = [n for n in res if n.startswith("polar")]
+            out["peer_ratio"][sname] = {BASELINE: tbn_ms / s["peer"]["median_ms"]}
+            polar = [n for n in res if in_family(n, "polar-family")]
             if polar:
                 best = min(polar, key=lambda n: res[n]["time"]["median_ms"])
                 out["peer_ratio"][sname]["best_polar"] = best
@@ -49,7 +50,7 @@ def analyse(result: dict) -> dict:
     if totals:
         out["slowest"] = max(totals, key=totals.get)
     costs = result.get("opcost")
-    fetch_ops = (result["methods"].get("fetch") or {}).get("ops")
+    fetch_ops = (result["methods"].get(FETCH) or {}).get("ops")
     if costs and fetch_ops:
         for n, meta in result["methods"].items():
             if not meta["ops"]:
@@ -62,7 +63,7 @@ def analyse(result: dict) -> dict:
             lat_base = opcost.model(fetch_ops["fragment"], lat) if lat else None
             measured = {}
             for sname, s in result["scenes"].items():
-                r, f = s["results"].get(n), s["results"].get("fetch")
+                r, f = s["results"].get(n), s["results"].get(FETCH)
                 if r and f and s["covered_pixels"]:
                     measured[sname] = (r["time"]["median_ms"] - f["time"]["median_ms"]) * 1e6 / s["covered_pixels"]
             out["model"][n] = {

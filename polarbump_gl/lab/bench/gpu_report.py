@@ -26,6 +26,7 @@ from polarbump_gl.lab import timing
 from polarbump_gl.lab.bench import gpu_tables, report
 from polarbump_gl.lab.bench.run import Config, bench_scene, check_finite, machine_info, run_bench, to_json
 from polarbump_gl.lab.bench.tables import write_outputs
+from polarbump_gl.lab.method_roles import BASELINE
 from polarbump_gl.methods.registry import METHODS
 
 BUDGET_S = 240.0  # the errors took ~1.5 min at 1920x1080 on llvmpipe's 2 cores; .ci/gpu-report.sh stops at 330 s
@@ -47,8 +48,8 @@ def run(cfg: Config, args) -> int:
     renderer = Renderer(ctx)
     out = args.out
     methods = [METHODS[n] for n in cfg.methods] if cfg.methods else list(METHODS.values())
-    if "tbn" not in {m.name for m in methods}:
-        methods.insert(0, METHODS["tbn"])  # the ratios' reference, as in run_bench
+    if BASELINE not in {m.name for m in methods}:
+        methods.insert(0, METHODS[BASELINE])  # the ratios' reference, as in run_bench
     gpu = timing.bench_gpu(
         renderer,
         [bench_scene(n) for n in cfg.scenes],
@@ -134,8 +135,8 @@ def summary(result: dict) -> list[str]:
             n = best.get(sname)
             pick = f"; fastest within 1 level {n} {res[n]['gpu_median_ms']:.3f} ms (× tbn {res[n]['ratio_tbn']:.2f})"
             lines.append(
-                f"{key} {sname}: tbn {res['tbn']['gpu_median_ms']:.3f} ms GPU, "
-                f"{res['tbn']['wall_median_ms']:.3f} ms wall, {s['reps']} frames/sample" + (pick if n else "")
+                f"{key} {sname}: tbn {res[BASELINE]['gpu_median_ms']:.3f} ms GPU, "
+                f"{res[BASELINE]['wall_median_ms']:.3f} ms wall, {s['reps']} frames/sample" + (pick if n else "")
             )
     if g.get("skipped"):
         lines.append(f"skipped (budget): {', '.join(g['skipped'])}")

@@ -15,12 +15,13 @@ from polarbump_gl.formats.schema import validate
 from polarbump_gl.lab.bench.analysis import LEVEL
 from polarbump_gl.lab.bench.result_schema import GPU_RESULT
 from polarbump_gl.lab.bench.tables import _f
+from polarbump_gl.lab.method_roles import BASELINE, FETCH, FLAT
 from polarbump_gl.lab.timing import CPU_BOUND
 
 GPU_JSON = Path("docs/data/bench_gpu.json")
 PREP = "bash .ci/gpu-prep.sh"
 DEVICE_CALL = 'run(command="bash .ci/gpu-report.sh", carry=[".gl", ".whl"], timeout_s=360)'
-FLOORS = ("flat", "fetch")  # cost floors, not methods: their method error is large by construction
+FLOORS = (FLAT, FETCH)  # cost floors, not methods: their method error is large by construction
 
 
 def machine_line(result: dict) -> str:
@@ -80,7 +81,7 @@ def size_tables(result: dict, key: str, run: dict) -> list[str]:
             )
         lines += [""]
     lines += [
-        f"Bold: the fastest variant whose method error p99 is under one level ({LEVEL:g}/255) of reference `tbn`. "
+        f"Bold: the fastest variant whose method error p99 is under one level ({LEVEL:g}/255) of reference `{BASELINE}`. "
         f"† the CPU took {CPU_BOUND:.0%} or more of the GPU time to submit the loop, so the GPU may have waited for it "
         f"and the figure is an upper bound. Samples: {g['frames']} per variant after {g['warmup']} warm-up "
         f"round(s), each at least {g['target_ms']:g} ms of GPU time.",
@@ -175,7 +176,7 @@ def section(result: dict | None, committed: Path | None = GPU_JSON) -> str:
         f"{'x'.join(map(str, src['meta']['config']['size']))}). Mesa's NIR op counts and the per-op probes "
         "are not run on a GPU driver.",
         "",
-        "Fastest variant within one level of `tbn`, per size and scene:",
+        f"Fastest variant within one level of `{BASELINE}`, per size and scene:",
         "",
         *findings(src),
         "",

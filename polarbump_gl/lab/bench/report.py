@@ -15,6 +15,7 @@ from polarbump_gl.formats.files import output_folder, write_atomic
 from polarbump_gl.lab.bench import frontier, gpu_tables, isa_section, tables
 from polarbump_gl.lab.bench.conclusions import conclusions
 from polarbump_gl.lab.bench.sections import GPU_SECTION, machine_line, peer_section, profile_section
+from polarbump_gl.lab.method_roles import BASELINE, FETCH, FLAT
 
 
 def _pictures(result: dict, img_dir: Path, out_dir: Path | None) -> tuple[list[Path], Path | None]:
@@ -44,14 +45,14 @@ def _what_is_measured(cfg: dict) -> list[str]:
         "× tbn and × fetch are ratios of medians from the same run.",
         "- **Errors** against the float64 NumPy reference (visibility buffer, `polarbump_gl/reference/frame.py`), each variant first: "
         "*implementation* error is GL X against reference X (is the GLSL what it says?), *method* error is GL X "
-        "against reference `tbn` (what does the method cost against the classic one?). Levels are linear "
+        f"against reference `{BASELINE}` (what does the method cost against the classic one?). Levels are linear "
         "intensity (clipped to the displayable [0, 1]) x 255, the worst channel per pixel, as `render.py "
         "compare` and the regression tests count them, so 1.0 = 1/255; max, p99 and mean over covered "
         "pixels. L'' max ° is the largest angle between the GL and reference light vectors in tangent space. "
         "Error frames use bilinear filtering, which the reference emulates exactly. *verified* = implementation "
         "p99 under one level. A max much larger than p99 comes from a few pixels where a hard threshold flips "
         "(the horizon test L''.z > 0, a nearest table entry, the sign of atan2's argument).",
-        "- **Floors**: `flat` (no normal map) and `fetch` (the map's normal used untransformed) are cost floors, "
+        f"- **Floors**: `{FLAT}` (no normal map) and `{FETCH}` (the map's normal used untransformed) are cost floors, "
         "not methods: their method error is large by construction, and says how much of the picture the bumps "
         "and the transform are.",
         "- **Op counts** from Mesa's final NIR (`MESA_SHADER_CACHE_DISABLE=true MESA_GLSL=dump`), per-op costs from "
@@ -92,7 +93,7 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "",
         "The paper counts, per vector, 6 multiplications, 3 additions and 6 table look-ups for eq. 5 against 9 "
         "multiplications, 6 additions and a normalization for eq. 1. Below, for L and H together, the same "
-        "counts as Mesa compiles them: each variant's fragment shader minus `fetch`'s (same lighting, no "
+        f"counts as Mesa compiles them: each variant's fragment shader minus `{FETCH}`'s (same lighting, no "
         "transform), so the frame construction is included.",
         "",
         tables.paper_table(result),

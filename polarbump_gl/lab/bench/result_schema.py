@@ -12,6 +12,7 @@ from __future__ import annotations
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.schema import ANY, BOOL, NULL, NUM, STR, Int, ListOf, MapOf, Maybe, Num, Obj, OneOf, validate
+from polarbump_gl.lab.method_roles import BASELINE
 
 _COUNT = Int(0)
 _MS = Num(0)
@@ -154,7 +155,7 @@ def check_result(doc, source) -> dict:
     """The bench result `doc` read from `source`, or an InputError naming the first bad key."""
     validate(doc, RESULT, source)
     for sname, s in doc["scenes"].items():
-        for n in ("tbn", *s["results"]):  # every ratio is to tbn; every row has its method's record
+        for n in (BASELINE, *s["results"]):  # every ratio is to tbn; every row has its method's record
             if n not in s["results"]:
                 raise InputError(source, f"scenes.{sname}.results.{n}: missing")
             if n not in doc["methods"]:

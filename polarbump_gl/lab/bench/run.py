@@ -23,6 +23,7 @@ from polarbump_gl.lab import timing
 from polarbump_gl.lab.bench import nir, opcost, peers
 from polarbump_gl.lab.bench.analysis import LEVEL, analyse
 from polarbump_gl.lab.bench.peers import PyrenderPeer
+from polarbump_gl.lab.method_roles import BASELINE, FETCH, PAPER_POLAR
 from polarbump_gl.methods.record import Method
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.metrics import measure_methods
@@ -33,8 +34,8 @@ FULL_SCENES = ("default", "sphere-pole", "torus", "dense")
 QUICK_SCENES = ("default", "sphere-pole")
 # The paper's per-vector claim (docs/method.md): eq. 5 vs eq. 1, for L and H together.
 PAPER = {
-    "polar": {"fmul": 12, "fadd": 6, "lookups": 12, "normalize": 0},
-    "tbn": {"fmul": 18, "fadd": 12, "lookups": 0, "normalize": 2},
+    PAPER_POLAR: {"fmul": 12, "fadd": 6, "lookups": 12, "normalize": 0},
+    BASELINE: {"fmul": 18, "fadd": 12, "lookups": 0, "normalize": 2},
 }
 
 
@@ -206,7 +207,7 @@ def _method_records(cfg: Config, methods: list[Method], material, bar) -> dict:
 def _paired_timing(samples: dict, name: str, covered: int) -> dict:
     """timing_stats of `name`, and its ratio to tbn round by round (same round: same load)."""
     t = timing_stats(samples[name], covered)
-    paired = [a / b for a, b in zip(samples[name], samples["tbn"])]
+    paired = [a / b for a, b in zip(samples[name], samples[BASELINE])]
     t["paired_ratio_tbn"] = statistics.median(paired)
     t["rounds_faster_than_tbn"] = sum(x < 1.0 for x in paired)
     return t
@@ -225,8 +226,8 @@ def run_bench(cfg: Config, renderer: Renderer | None = None, stream=None) -> dic
     started = time.perf_counter()
     renderer = renderer if renderer is not None else Renderer()
     methods = [METHODS[n] for n in cfg.methods] if cfg.methods else list(METHODS.values())
-    if "tbn" not in {m.name for m in methods}:
-        methods.insert(0, METHODS["tbn"])  # the method error's reference, and the ratio's
+    if BASELINE not in {m.name for m in methods}:
+        methods.insert(0, METHODS[BASELINE])  # the method error's reference, and the ratio's
     scenes = [bench_scene(n) for n in cfg.scenes]
     peer_reason = None
     if cfg.peer:
@@ -276,7 +277,7 @@ def run_bench(cfg: Config, renderer: Renderer | None = None, stream=None) -> dic
                 entry["peer"] = _peer_timing(peer, samples.pop("pyrender"), covered)
                 result["meta"]["peer"] = "pyrender " + _version("pyrender") + ", PyOpenGL " + _version("OpenGL")
                 if scene.name == scenes[0].name:  # the side-by-side picture of the report
-                    ours = renderer.render(scene, "tbn", cfg.size, cfg.filter)
+                    ours = renderer.render(scene, BASELINE, cfg.size, cfg.filter)
                     entry["peer_image"] = np.concatenate([to_srgb8(ours.color, ours.mask, (0, 0, 0)), peer.image()], 1)
         finally:
             if peer is not None:
@@ -320,8 +321,8 @@ def _config_json(cfg: Config) -> dict:
 
 
 def _ratios(results: dict) -> None:
-    tbn = results["tbn"]["time"]["median_ms"]
-    fetch = results["fetch"]["time"]["median_ms"] if "fetch" in results else None
+    tbn = results[BASELINE]["time"]["median_ms"]
+    fetch = results[FETCH]["time"]["median_ms"] if FETCH in results else None
     for r in results.values():
         t = r["time"]
         t["ratio_tbn"] = t["median_ms"] / tbn

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from polarbump_gl.lab.bench import gpu_tables, tables
+from polarbump_gl.lab.method_roles import BASELINE, DERIV_TBN, FETCH, PAPER_POLAR, VERTEX_POLAR, in_family
 
 LUT = ("polar-lut256", "polar-lut1024", "polar-lut4096")
 
@@ -55,18 +56,18 @@ def peer_section(result: dict) -> str:
         if not s.get("peer"):
             continue
         res, p = s["results"], s["peer"]
-        polar = [n for n in res if n.startswith("polar")]
+        polar = [n for n in res if in_family(n, "polar-family")]
         best = min(polar, key=lambda n: median_ms(res[n])) if polar else None
         out.append(
-            f"| {sname} | {fmt(median_ms(res['tbn']))} | {best} {fmt(median_ms(res[best])) if best else ''} | "
-            f"{fmt(p['median_ms'])} | **{fmt(median_ms(res['tbn']) / p['median_ms'])}** | "
+            f"| {sname} | {fmt(median_ms(res[BASELINE]))} | {best} {fmt(median_ms(res[best])) if best else ''} | "
+            f"{fmt(p['median_ms'])} | **{fmt(median_ms(res[BASELINE]) / p['median_ms'])}** | "
             f"{fmt(median_ms(res[best]) / p['median_ms']) if best else '–'} | {fmt(p['render_call_ms'])} |"
         )
-    worst = max(median_ms(s["results"]["tbn"]) / s["peer"]["median_ms"] for s in rows)
+    worst = max(median_ms(s["results"][BASELINE]) / s["peer"]["median_ms"] for s in rows)
     verdict = (
-        "Our `tbn` frame is faster than pyrender's on every scene (ratio below 1), so the performance bar holds."
+        f"Our `{BASELINE}` frame is faster than pyrender's on every scene (ratio below 1), so the performance bar holds."
         if worst < 1
-        else "Our `tbn` frame is **not** faster than pyrender's on every scene: the performance bar fails "
+        else f"Our `{BASELINE}` frame is **not** faster than pyrender's on every scene: the performance bar fails "
         f"(worst ratio {worst:.2f})."
     )
     out += [
@@ -77,10 +78,10 @@ def peer_section(result: dict) -> str:
         "8-bit map as committed), the same camera, light direction and frame size, the same GL "
         "implementation and threads, timed the same way (wall clock around the draw and a finish, no "
         "read-back). What is not: pyrender ignores supplied tangents and always builds its frame from "
-        "dFdx/dFdy (as our `tbn-deriv` does), shades metallic-roughness PBR rather than Blinn-Phong, "
+        f"dFdx/dFdy (as our `{DERIV_TBN}` does), shades metallic-roughness PBR rather than Blinn-Phong, "
         "renders into a 4x multisampled RGBA8 target that it resolves (ours: one sample, RGBA32F), and "
         "culls back faces (ours does not). Its images are therefore not compared against the reference; "
-        "its frame time includes the resolve blit. The picture below (ours `tbn` left, pyrender right) "
+        f"its frame time includes the resolve blit. The picture below (ours `{BASELINE}` left, pyrender right) "
         "shows that it draws the same bumps from the same light.",
         "",
         "![ours tbn | pyrender](img/bench_peer.png)",
@@ -138,7 +139,7 @@ def _model_rows(result: dict) -> list[str]:
     a = result["analysis"]
     lines = [
         "",
-        "Model against measurement, every variant: the extra cost over `fetch` per covered pixel "
+        f"Model against measurement, every variant: the extra cost over `{FETCH}` per covered pixel "
         "(ns), priced from the op counts (throughput – latency) and as measured (frame-time difference / "
         "covered pixels, from the medians). The measurement also holds what op counts miss (register "
         "spills in long shaders, varyings, vertex work, the 2x2 quads at triangle edges, the branch both "
@@ -259,17 +260,17 @@ def _rank_correlation(model: dict) -> float | None:
     return float(np.mean(rhos)) if rhos else None
 
 
-GPU_SECTION = """A GPU run (`python render.py bench --docs` on a machine whose GL is a GPU driver) would have to
+GPU_SECTION = f"""A GPU run (`python render.py bench --docs` on a machine whose GL is a GPU driver) would have to
 confirm or overturn the op-cost argument, because there the prices differ:
 - sin, cos, rsqrt and exp2/log2 run on special-function units at a fixed fraction of the fma rate, so
-  the 10 sin/cos of `polar` cost a few fmas each, not tens; atan2 and asin are still polynomial
+  the 10 sin/cos of `{PAPER_POLAR}` cost a few fmas each, not tens; atan2 and asin are still polynomial
   expansions (they are not SFU ops), so the angle computation the paper leaves out still counts;
 - texture look-ups go through fixed-function samplers with their own caches and latency hidden by
   other warps; a small table is nearly free in throughput, unlike llvmpipe's per-lane gather;
 - GL_LINEAR on most GPUs interpolates with 8-bit sub-texel weights, so `polar-lut*-linear`'s error
   there is larger than this float emulation (the reference mirror assumes exact weights);
 - at 1920x1080 a GPU may be limited by bandwidth or by the vertex stage on the dense mesh, where
-  `polar-vertex`'s per-vertex trig and `tbn`'s 16 extra bytes per vertex show;
+  `{VERTEX_POLAR}`'s per-vertex trig and `{BASELINE}`'s 16 extra bytes per vertex show;
 - GL timer queries measure GPU time there (on llvmpipe they do not), and op counts need the
   vendor's own tools (Mesa's NIR dump exists only for Mesa drivers: radeonsi, iris, nouveau).
 The errors do not depend on the machine beyond float32 trig precision; the bench recomputes them anyway."""

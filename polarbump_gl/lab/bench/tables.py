@@ -12,6 +12,18 @@ from polarbump_gl.formats.files import output_folder, write_atomic
 from polarbump_gl.formats.image import save_png
 from polarbump_gl.lab.bench import nir
 from polarbump_gl.lab.bench.run import LEVEL, to_json
+from polarbump_gl.lab.method_roles import (
+    BASELINE,
+    DERIV_TBN,
+    FETCH,
+    FLAT,
+    PAPER_POLAR,
+    SAFE_POLAR,
+    STABLE_POLAR,
+    TWIST_POLAR,
+    VERTEX_POLAR,
+    in_family,
+)
 
 CSV_FIELDS = [
     "scene",
@@ -70,7 +82,7 @@ def csv_rows(result: dict) -> list[dict]:
                     "scene": sname,
                     "method": "pyrender (peer)",
                     **{k: p.get(k) for k in ("median_ms", "min_ms", "max_ms", "frames", "mpix_s")},
-                    "ratio_tbn": p["median_ms"] / s["results"]["tbn"]["time"]["median_ms"],
+                    "ratio_tbn": p["median_ms"] / s["results"][BASELINE]["time"]["median_ms"],
                 }
             )
     return rows
@@ -125,7 +137,7 @@ def markdown_tables(result: dict) -> str:
             p = s["peer"]
             lines.append(
                 f"| pyrender (peer) | {_f(p['median_ms'])} ({_f(p['min_ms'])}–{_f(p['max_ms'])}) | "
-                f"{_f(p['mpix_s'], 1)} | {_f(p['median_ms'] / s['results']['tbn']['time']['median_ms'])} | "
+                f"{_f(p['mpix_s'], 1)} | {_f(p['median_ms'] / s['results'][BASELINE]['time']['median_ms'])} | "
                 f"– | not comparable | not comparable | – | 32 | – |"
             )
         lines += [
@@ -140,7 +152,7 @@ def markdown_tables(result: dict) -> str:
 
 def ops_table(result: dict) -> str:
     rows = ["### Fragment-shader op counts (Mesa final NIR, `MESA_GLSL=dump`)", ""]
-    fetch = (result["methods"].get("fetch") or {}).get("ops")
+    fetch = (result["methods"].get(FETCH) or {}).get("ops")
     if not any(m["ops"] for m in result["methods"].values()):
         return "\n".join(rows + ["This driver printed no NIR for these shaders, so no op counts are given."])
     model = result.get("analysis", {}).get("model", {})
@@ -174,7 +186,7 @@ def ops_table(result: dict) -> str:
 
 def paper_table(result: dict) -> str:
     m = result["methods"]
-    fetch = (m.get("fetch") or {}).get("ops")
+    fetch = (m.get(FETCH) or {}).get("ops")
     if not fetch:
         return ""
     f0 = fetch["fragment"]
@@ -186,8 +198,8 @@ def paper_table(result: dict) -> str:
     ]
     for n in m:
         if not m[n]["ops"] or not (
-            n in ("tbn", "polar", "tbn-deriv", "polar-vertex")
-            or n.startswith(("polar-lut1024-linear", "polar-stable", "polar-twist", "polar-safe"))
+            n in (BASELINE, PAPER_POLAR, DERIV_TBN, VERTEX_POLAR)
+            or n.startswith(("polar-lut1024-linear", STABLE_POLAR, TWIST_POLAR, SAFE_POLAR))
         ):
             continue
         f = m[n]["ops"]["fragment"]
@@ -262,7 +274,7 @@ def plot(result: dict, path: Path) -> bool:
         front = result["analysis"]["pareto"][sname]
         for n, r in res.items():
             t, e = r["time"], max(r["method"]["p99"], floor)
-            color = "tab:red" if n.startswith("tbn") else ("tab:gray" if n in ("flat", "fetch") else "tab:blue")
+            color = "tab:red" if in_family(n, "tbn-family") else ("tab:gray" if n in (FLAT, FETCH) else "tab:blue")
             ax.errorbar(
                 t["median_ms"],
                 e,
