@@ -231,34 +231,12 @@ def test_method_folders_are_self_contained():
 DEFAULT_METHOD_OPTIONS = ("default",)  # add_argument(..., default="tbn,polar")
 # Modules of lab/ and cli/ that still name methods, and why (issue 26: to move to tags).
 NAMES_PENDING: dict[str, str] = {
-    "polarbump_gl.lab.speed_error.analysis": "the bench's analysis sentences name tbn, polar and fetch",
-    "polarbump_gl.lab.speed_error.conclusions": "the bench page's conclusions: prose about named methods (55 places)",
-    "polarbump_gl.lab.speed_error.gpu_report": "the GPU report's ratios to tbn",
-    "polarbump_gl.lab.speed_error.gpu_tables": "the GPU tables' floors and tbn ratio",
-    "polarbump_gl.lab.speed_error.report": "the bench report's tbn ratio and floors",
-    "polarbump_gl.lab.speed_error.result_schema": "the result schema's tbn ratio key",
-    "polarbump_gl.lab.speed_error.run": "the bench's default methods and its tbn/fetch references",
-    "polarbump_gl.lab.speed_error.sections": "the bench page's sections name the methods they discuss",
-    "polarbump_gl.lab.speed_error.tables": "the bench tables' groups and floors",
-    "polarbump_gl.lab.hard_cases.cases.degenerate_h": "a hard case comparing named polar methods",
-    "polarbump_gl.lab.hard_cases.cases.degenerate_uvs": "a hard case comparing tbn and polar-twist",
-    "polarbump_gl.lab.hard_cases.cases.horizon": "a hard case on tbn's horizon gate",
-    "polarbump_gl.lab.hard_cases.cases.method_table": "the hard cases' method table",
-    "polarbump_gl.lab.hard_cases.cases.near_y": "a hard case comparing polar and polar-stable",
-    "polarbump_gl.lab.hard_cases.cases.pole": "a hard case comparing the polar methods at the pole",
-    "polarbump_gl.lab.hard_cases.cases.quadrants": "a hard case comparing polar and polar-stable",
-    "polarbump_gl.lab.hard_cases.cases.seam": "a hard case comparing the polar methods on a seam",
-    "polarbump_gl.lab.hard_cases.cases.texels": "a hard case against tbn",
-    "polarbump_gl.lab.hard_cases.cases.twist_wrap": "a hard case on polar-twist",
-    "polarbump_gl.lab.hard_cases.cases.unit_normals": "a hard case comparing named polar methods",
-    "polarbump_gl.lab.hard_cases.cases.wrap": "a hard case comparing polar and polar-stable",
-    "polarbump_gl.lab.hard_cases.doc": "the hard cases page's note on polar-safe",
-    "polarbump_gl.lab.hard_cases.probe": "the GL probe's per-method varyings (tbn, polar-twist)",
-    "polarbump_gl.lab.isa.report": "the ISA page's fixed prose about polar-world-lean against tbn-world",
-    "polarbump_gl.lab.jobs.run": "the whole-job cases render tbn",
-    "polarbump_gl.lab.scaling.run": "the scaling cases render tbn and polar",
-    "polarbump_gl.lab.scaling.cases": "the scaling cases render tbn",
-    "polarbump_gl.lab.scaling.report": "the scaling page names tbn",
+    "polarbump_gl.lab.speed_error.tables": "the bench tables' grouping shows one table variant by name (polar-lut1024-linear)",
+    "polarbump_gl.lab.isa.report": "the ISA page's fixed prose cites docs/isa.md's breakdown of polar-world-lean against tbn-world",
+    "polarbump_gl.lab.jobs.run": "the whole-job cases render tbn (lab/jobs*: issue 26b reorganises them)",
+    "polarbump_gl.lab.scaling.run": "the scaling cases render tbn (lab/scaling*: issue 26b reorganises them)",
+    "polarbump_gl.lab.scaling.cases": "the scaling cases render tbn (issue 26b)",
+    "polarbump_gl.lab.scaling.report": "the scaling page names tbn (issue 26b)",
 }
 
 
@@ -295,7 +273,7 @@ def _named_methods(path: Path, names: set[str]) -> list[str]:
         if not (isinstance(n, ast.Constant) and isinstance(n.value, str)) or id(n) in docstrings | allowed:
             continue
         s = n.value
-        items = {x.strip() for x in s.split(",")}
+        items = set(s.split(",")) if re.fullmatch(r"[\w.-]+(,[\w.-]+)*", s) else set()  # "tbn,polar", not prose
         hits = (items & names) | {m for m in names if f"`{m}`" in s} | {m for m in hyphenated if m in s}
         found += [f"{module}:{n.lineno}: {m}" for m in sorted(hits)]
     return found
