@@ -29,6 +29,7 @@ SUBCOMMANDS = {
         "polarbump_gl.cli.hard_cases",
         "the paper's formulas on their hard cases, measured (docs/hard_cases.md)",
     ),
+    "check": ("polarbump_gl.cli.check", "what is wrong with an asset's normal maps: green channel, tangents, texels"),
     "validate": ("polarbump_gl.cli.validate", "the normal-tangent validation scene: quads against the real hemisphere"),
     "heightmap": ("polarbump_gl.cli.heightmap", "bake a height map into a tangent-space normal map"),
     "scaling": ("polarbump_gl.cli.scaling", "how each cost grows with the mesh and the map (docs/scaling.md)"),

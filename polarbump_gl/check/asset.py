@@ -1,0 +1,193 @@
+"""render.py check's library face: every normal-mapped material of an asset (anything --mesh
+takes; --normal-map overrides the map) through the checks of this package.
+
+    from polarbump_gl.check import check_asset
+    report = check_asset("assets/example.glb")   # report.table(), report.as_json(), report.exit_code
+"""
+
+from __future__ import annotations
+
+import io
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from polarbump_gl.check import green, pictures
+from polarbump_gl.check.islands import Layout, island_cells, layout
+from polarbump_gl.check.report import Finding, Report
+from polarbump_gl.check.seams import check_seams, seam_jumps
+from polarbump_gl.check.tangent_basis import compare
+from polarbump_gl.check.texels import check_texels
+from polarbump_gl.formats.files import read_input
+from polarbump_gl.formats.loader import load_mesh_file, material_from
+from polarbump_gl.formats.textures import image_to_array, load_image, load_texels8
+from polarbump_gl.scene.mesh import Mesh
+from polarbump_gl.scene.mikktspace import corner_tangents
+
+MAX_ISLANDS = 64  # the largest islands judged one by one; the rest count towards the whole map only
+
+
+@dataclass
+class MapSource:
+    label: str
+    texels: np.ndarray  # (H, W, C) float64 in [0, 1], as stored
+    texels8: np.ndarray | None
+    info: dict  # the PNG's chunks as Pillow reads them (srgb, gamma, icc_profile)
+
+
+def read_map(source, label) -> MapSource:
+    if isinstance(source, (str, Path)):
+        raw = read_input(source, "image file")
+        try:
+            info = dict(Image.open(io.BytesIO(raw)).info)
+        except Exception:  # noqa: BLE001 - load_image below names the problem in one line
+            info = {}
+        return MapSource(str(source), load_image(source), load_texels8(source, label), info)
+    return MapSource(label, image_to_array(source, label), load_texels8(source, label), dict(source.info))
+
+
+def _sub_mesh(mesh: Mesh, faces: np.ndarray) -> Mesh:
+    return Mesh(mesh.positions, mesh.normals, mesh.uvs, mesh.indices[faces], mesh.tangents, mesh.name)
+
+
+def _green(src: MapSource, mesh: Mesh, lay: Layout, mirrored: np.ndarray, material: str, y_up: bool):
+    vectors = 2.0 * src.texels[..., :3] - 1.0
+    h, w = vectors.shape[:2]
+    cells = island_cells(mesh, np.arange(len(mesh.indices)), (h, w))
+    whole = green.judge(vectors, cells)
+    expected = "opengl" if y_up else "directx"
+    figures = whole.as_dict() | {"expected": expected}
+    out = []
+    if whole.verdict == "undecided":
+        out.append(
+            Finding(
+                "green-channel",
+                "info",
+                material,
+                f"green channel undecided for {src.label}: {whole.why} (curl ratio {whole.ratio:.2f})",
+                whole.as_dict(),
+                "nothing to do unless the bumps look inverted; then pass --normal-y " + ("down" if y_up else "up"),
+            )
+        )
+    elif whole.verdict != expected:
+        fix = (
+            "pass --normal-y down to render it as it is, or flip the map's green channel (bake with Y+ / OpenGL; "
+            "glTF requires +Y up)"
+            if y_up
+            else "drop --normal-y down: the map is OpenGL (+Y up)"
+        )
+        out.append(
+            Finding(
+                "green-channel",
+                "error",
+                material,
+                f"{src.label} reads as {whole.verdict}, drawn as {expected}: its |curl| is {whole.ratio:.1f}x "
+                f"smaller as {whole.verdict}",
+                whole.as_dict(),
+                fix,
+                lambda: pictures.curl_picture(src.texels, expected),
+            )
+        )
+    out += _islands(vectors, mesh, lay, mirrored, material, whole.verdict, src.label)
+    return figures, out
+
+
+def _islands(vectors, mesh: Mesh, lay: Layout, mirrored, material, verdict, label) -> list[Finding]:
+    """Each large island judged on its own: one that disagrees with the whole map was baked in
+    another frame (a mirrored island baked without its handedness, most often)."""
+    if verdict == "undecided" or lay.islands < 2:
+        return []
+    h, w = vectors.shape[:2]
+    sizes = np.bincount(lay.face_island, minlength=lay.islands)
+    odd = []
+    for isl in np.argsort(-sizes)[:MAX_ISLANDS]:
+        faces = np.flatnonzero(lay.face_island == isl)
+        cells = island_cells(mesh, faces, (h, w))
+        js, is_ = np.nonzero(cells)
+        if len(js) < green.MIN_CELLS:
+            continue
+        j0, j1, i0, i1 = js.min(), js.max() + 1, is_.min(), is_.max() + 1
+        v = green.judge(vectors[j0 : j1 + 1, i0 : i1 + 1], cells[j0:j1, i0:i1])
+        if v.verdict not in ("undecided", verdict):
+            odd.append((int(isl), bool(mirrored[faces].mean() > 0.5), v))
+    if not odd:
+        return []
+    n_mirror = sum(m for _, m, _ in odd)
+    return [
+        Finding(
+            "green-channel",
+            "warning",
+            material,
+            f"{len(odd)} UV island(s) of {label} ({n_mirror} mirrored) read as {odd[0][2].verdict}, the rest as "
+            f"{verdict} (island {odd[0][0]}: curl ratio {odd[0][2].ratio:.1f})",
+            {"islands_off": len(odd), "mirrored_off": n_mirror, "first_island": odd[0][0], "ratio": odd[0][2].ratio},
+            "rebake with a tangent basis that keeps the handedness (MikkTSpace, w = -1 on mirrored islands)",
+        )
+    ]
+
+
+def check_material(mesh: Mesh, faces, src: MapSource | None, decoded, wrap, name: str, y_up: bool):
+    """(measured figures, findings) of one material's faces."""
+    sub = _sub_mesh(mesh, faces)
+    ct = corner_tangents(sub.positions, sub.normals, sub.uvs, sub.indices)
+    mirrored = ct.w[:, 0] < 0
+    lay = layout(sub)
+    measured: dict = {"mesh": {"faces": len(faces), "islands": lay.islands, "mirrored_faces": int(mirrored.sum())}}
+    findings: list[Finding] = []
+    if src is not None:
+        measured["texels"], f = check_texels(src.texels, src.texels8, src.info, name, src.label)
+        findings += f
+        if src.texels.shape[2] >= 3 and not any(x.severity == "error" for x in f):
+            measured["green"], f = green_findings = _green(src, sub, lay, mirrored, name, y_up)
+            findings += green_findings[1]
+    if sub.tangents is not None:
+        measured["tangents"], f = compare(sub, ct, mirrored, name)
+        findings += f
+        tangents4 = sub.tangents[sub.indices]
+        label = "the file's TANGENT"
+    else:
+        tangents4 = np.concatenate([ct.tangent, ct.w[..., None]], axis=-1)
+        label = "MikkTSpace tangents"
+    if decoded is not None:
+        jumps = seam_jumps(sub, lay, tangents4, decoded, wrap)
+        measured["seams"], f = check_seams(jumps, sub, lay, name, label)
+        for x in f:
+            rows = jumps[:, 2].astype(np.int64)
+            seam_uv = sub.uvs[sub.indices[lay.seams[rows, 0], lay.seams[rows, 1]]]
+            t = src.texels if src is not None else (decoded + 1) / 2
+            x.picture = lambda t=t, uv=seam_uv, j=jumps: pictures.uv_points_picture(
+                t, uv, j[:, 1], float(j[:, 1].max()), "seam jump", "8-bit levels"
+            )
+        findings += f
+    return measured, findings
+
+
+def check_asset(path, normal_map=None, normal_y: str = "up") -> Report:
+    mf = load_mesh_file(path)
+    mesh = mf.mesh
+    override = read_map(normal_map, normal_map) if normal_map is not None else None
+    materials, findings = [], []
+    fm = mesh.face_materials if mesh.face_materials is not None else np.zeros(len(mesh.indices), np.int64)
+    for i, ms in enumerate(mf.materials):
+        faces = np.flatnonzero(fm == i)
+        if len(faces) == 0 or (override is None and ms.normal_map is None and ms.height_map is None):
+            continue
+        name = ms.name or f"material {i}"
+        if override is not None:
+            src: MapSource | None = override
+        elif ms.normal_map is not None:
+            src = read_map(ms.normal_map, f"{Path(str(path)).name} (material {ms.name!r}, embedded normal map)")
+        else:
+            src = None  # a height map: we turn it into normals ourselves, in our own convention
+        over = None
+        if override is not None:
+            from polarbump_gl.formats.textures import decode_normal_map
+
+            over = decode_normal_map(override.texels, override.label, 1.0, normal_y == "up")
+        mat = material_from(ms, mesh.name, over, 1.0, normal_y)
+        measured, f = check_material(mesh, faces, src, mat.normal_map, mat.normal_wrap, name, normal_y == "up")
+        materials.append({"name": name, "normal_map": None if src is None else src.label, "measured": measured})
+        findings += f
+    return Report(str(path), materials, findings)

@@ -1,0 +1,108 @@
+"""UV islands, UV seams and mirrored islands of a mesh, and an island's texels.
+
+An island is a set of faces joined through edges whose two corners agree in position and UV on
+both faces. A seam is an edge that two faces share in position but not in UV. An island is
+mirrored where MikkTSpace gives it w = -1 (its UV triangles wound against the surface's)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from polarbump_gl.scene.mesh import Mesh
+
+_EDGES = ((0, 1), (1, 2), (2, 0))
+
+
+@dataclass
+class Layout:
+    face_island: np.ndarray  # (F,) island id, 0 .. islands - 1
+    islands: int
+    seams: np.ndarray  # (S, 4): face1, corner a on face1, face2, ... as (f1, k1, f2, k2): edge k of each face
+    seam_flip: np.ndarray  # (S,) True when face2's edge runs the other way
+
+
+def _ids(keys: np.ndarray) -> np.ndarray:
+    return np.unique(keys, axis=0, return_inverse=True)[1].reshape(-1)
+
+
+def _components(n: int, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Connected components of n nodes joined by edges (a, b): labels 0 .. k - 1."""
+    label = np.arange(n)
+    while True:  # min-label propagation with pointer jumping: a few passes on real meshes
+        low = np.minimum(label[a], label[b])
+        new = label.copy()
+        np.minimum.at(new, a, low)
+        np.minimum.at(new, b, low)
+        new = new[new]
+        if np.array_equal(new, label):
+            break
+        label = new
+    return np.unique(label, return_inverse=True)[1]
+
+
+def layout(mesh: Mesh) -> Layout:
+    idx = mesh.indices
+    nf = len(idx)
+    pos_id = _ids(np.round(mesh.positions, 6))[idx]  # (F, 3)
+    uv_id = _ids(np.column_stack([np.round(mesh.positions, 6), np.round(mesh.uvs, 6)]))[idx]
+    rows = []
+    for k, (i, j) in enumerate(_EDGES):
+        pa, pb = pos_id[:, i], pos_id[:, j]
+        ua, ub = uv_id[:, i], uv_id[:, j]
+        swap = pa > pb
+        rows.append(
+            np.column_stack(
+                [
+                    np.where(swap, pb, pa),
+                    np.where(swap, pa, pb),
+                    np.where(swap, ub, ua),
+                    np.where(swap, ua, ub),
+                    np.arange(nf),
+                    np.full(nf, k),
+                    swap,
+                ]
+            )
+        )
+    e = np.concatenate(rows)
+    e = e[np.lexsort((e[:, 3], e[:, 2], e[:, 1], e[:, 0]))]
+    same_pos = (e[1:, 0] == e[:-1, 0]) & (e[1:, 1] == e[:-1, 1])
+    same_uv = same_pos & (e[1:, 2] == e[:-1, 2]) & (e[1:, 3] == e[:-1, 3])
+    first, second = e[:-1][same_uv], e[1:][same_uv]
+    island = _components(nf, first[:, 4], second[:, 4])
+    seam = same_pos & ~same_uv
+    s1, s2 = e[:-1][seam], e[1:][seam]
+    seams = np.column_stack([s1[:, 4], s1[:, 5], s2[:, 4], s2[:, 5]])
+    return Layout(island, int(island.max()) + 1 if nf else 0, seams, s1[:, 6] != s2[:, 6])
+
+
+def island_cells(mesh: Mesh, faces: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """(H-1, W-1) bool: the map's 2x2 texel cells whose centres the faces' UV triangles cover
+    (UVs taken modulo 1, as a repeating sampler reads them; a triangle spanning a whole tile
+    covers every cell)."""
+    h, w = shape
+    cover = np.zeros((h - 1, w - 1), bool)
+    uv = mesh.uvs[mesh.indices[faces]]  # (F, 3, 2)
+    lo = np.floor(uv.min(axis=1))
+    uv = uv - lo[:, None, :]
+    big = (uv.max(axis=1) > 1.0).any(axis=1)
+    if big.mean() > 0.5:
+        cover[:] = True
+        return cover
+    jj, ii = np.mgrid[0 : h - 1, 0 : w - 1]
+    cu, cv = (ii + 1.0) / w, 1.0 - (jj + 1.0) / h  # a cell centre is the shared texel corner
+    for tri in uv[~big]:
+        (x0, y0), (x1, y1), (x2, y2) = tri
+        d = (y1 - y2) * (x0 - x2) + (x2 - x1) * (y0 - y2)
+        if abs(d) < 1e-14:
+            continue
+        i_lo, i_hi = max(int(tri[:, 0].min() * w) - 1, 0), min(int(tri[:, 0].max() * w) + 1, w - 1)
+        j_lo, j_hi = max(int((1 - tri[:, 1].max()) * h) - 1, 0), min(int((1 - tri[:, 1].min()) * h) + 1, h - 1)
+        if i_hi <= i_lo or j_hi <= j_lo:
+            continue
+        u, v = cu[j_lo:j_hi, i_lo:i_hi], cv[j_lo:j_hi, i_lo:i_hi]
+        a = ((y1 - y2) * (u - x2) + (x2 - x1) * (v - y2)) / d
+        b = ((y2 - y0) * (u - x2) + (x0 - x2) * (v - y2)) / d
+        cover[j_lo:j_hi, i_lo:i_hi] |= (a >= 0) & (b >= 0) & (a + b <= 1)
+    return cover

@@ -1,0 +1,78 @@
+"""Tangent basis: a file's TANGENT per corner against MikkTSpace (the project's exact
+generator, scene/mikktspace.py): the largest angle, where it is, and the corners whose
+handedness w disagrees, mirrored islands apart."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from polarbump_gl.check.report import Finding
+from polarbump_gl.scene.mesh import Mesh
+from polarbump_gl.scene.mikktspace import CornerTangents
+
+# The file's tangents of the bundled Khronos models match ours to 0.003 degrees (README); an
+# exporter's float16/8-bit tangent packing and a different weld tolerance stay within a few
+# degrees. Past 10 degrees the map is lit in another frame than the one it was baked in.
+ANGLE_WARN_DEG = 10.0
+FIX_TANGENTS = (
+    "re-export the mesh with MikkTSpace tangents (Blender glTF exporter: Tangents on), or drop its TANGENT "
+    "attribute so engines generate MikkTSpace"
+)
+
+
+def compare(mesh: Mesh, ct: CornerTangents, mirrored_face: np.ndarray, material: str) -> tuple[dict, list]:
+    """(figures, findings) of mesh.tangents (the file's) against the MikkTSpace corners ct, over
+    the corners where MikkTSpace has a frame."""
+    assert mesh.tangents is not None
+    ft = mesh.tangents[mesh.indices]  # (F, 3, 4)
+    n = mesh.normals[mesh.indices]
+    t = ft[..., :3] - n * np.sum(n * ft[..., :3], axis=-1, keepdims=True)  # as the shader uses it
+    t /= np.maximum(np.linalg.norm(t, axis=-1, keepdims=True), 1e-30)
+    cos = np.clip(np.sum(t * ct.tangent, axis=-1), -1.0, 1.0)
+    angle = np.degrees(np.arccos(cos))
+    ok = ct.defined
+    angle = np.where(ok, angle, 0.0)
+    w_file = np.where(ft[..., 3] < 0, -1.0, 1.0)
+    w_off = ok & (w_file != ct.w)
+    worst = np.unravel_index(int(np.argmax(angle)), angle.shape)
+    where = mesh.positions[mesh.indices[worst]].tolist()
+    mirrored = np.broadcast_to(mirrored_face[:, None], w_off.shape)
+    figures = {
+        "corners": int(ok.sum()),
+        "largest_angle_deg": round(float(angle.max()), 4),
+        "worst_face": int(worst[0]),
+        "worst_corner": int(worst[1]),
+        "handedness_off": int(w_off.sum()),
+        "handedness_off_mirrored": int((w_off & mirrored).sum()),
+    }
+    out = []
+    if float(angle.max()) > ANGLE_WARN_DEG:
+        share = float(np.mean(angle[ok] > ANGLE_WARN_DEG)) if ok.any() else 0.0
+        out.append(
+            Finding(
+                "tangent-basis",
+                "error",
+                material,
+                f"the file's TANGENT is up to {angle.max():.1f} degrees off MikkTSpace ({100 * share:.1f} % of corners "
+                f"past {ANGLE_WARN_DEG:g}), worst at face {worst[0]} corner {worst[1]} "
+                f"({', '.join(f'{x:.3g}' for x in where)})",
+                {k: figures[k] for k in ("largest_angle_deg", "worst_face", "worst_corner")} | {"share_off": share},
+                FIX_TANGENTS,
+            )
+        )
+    if w_off.any():
+        in_mirror = int((w_off & mirrored).sum())
+        check = "mirrored-w" if in_mirror * 2 >= int(w_off.sum()) else "tangent-basis"
+        out.append(
+            Finding(
+                check,
+                "error",
+                material,
+                f"handedness w disagrees with MikkTSpace on {int(w_off.sum())} of {int(ok.sum())} corners "
+                f"({in_mirror} on mirrored islands): the bitangent there points along -v, the map's green is read "
+                "upside down",
+                {"handedness_off": int(w_off.sum()), "handedness_off_mirrored": in_mirror},
+                "export w = -1 on mirrored UV islands (MikkTSpace): " + FIX_TANGENTS,
+            )
+        )
+    return figures, out

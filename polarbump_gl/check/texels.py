@@ -1,0 +1,155 @@
+"""Texel health of a normal map: lengths far from 1, z < 0, sRGB where linear is meant (PNG
+sRGB, gAMA, iCCP chunks; texels that only decode to unit length through the sRGB curve),
+8-bit banding in smooth regions, and two-channel XY (BC5-style) maps whose Z must be rebuilt."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from polarbump_gl.check.report import Finding
+from polarbump_gl.formats.textures import srgb_to_linear
+
+# 8-bit quantisation moves |2t - 1| by at most sqrt(3)/255 = 0.007; 0.1 allows sloppy encoders
+# and mip-filtered maps, as formats/materials.looks_like_normal_map does.
+LENGTH_TOLERANCE = 0.1
+LENGTH_SHARE_WARN = 0.05  # more than 5 % of the texels off unit length is a map that was not normalised
+NEGATIVE_Z_WARN = 0.001  # a tangent-space normal never points into the surface; 0.1 % is more than noise
+# Texels that are gamma-encoded decode to unit length only through the sRGB curve: flat (0.5, 0.5, 1)
+# stored as sRGB reads (0.47, 0.47, 1.0), length 1.20.
+SRGB_MEDIAN_OFF = 0.06
+BANDING_RUN = 6  # texels of one level in a row, inside a smooth ramp: a visible step
+BANDING_SHARE = 0.1  # of the texels on such staircases
+
+
+def _lengths(t: np.ndarray) -> np.ndarray:
+    return np.linalg.norm(2.0 * t[..., :3] - 1.0, axis=-1)
+
+
+def srgb_metadata(info: dict) -> str | None:
+    """What a PNG's chunks say about its colour space, when they say sRGB or a gamma."""
+    if "srgb" in info:
+        return "an sRGB chunk"
+    gamma = info.get("gamma")
+    if gamma is not None and abs(float(gamma) - 1.0) > 0.01:
+        return f"a gAMA chunk of {float(gamma):.5f}"
+    if info.get("icc_profile"):
+        return "an iCCP colour profile"
+    return None
+
+
+def banding(t8: np.ndarray) -> tuple[float, float]:
+    """(share of texels on 8-bit staircases, their mean step width) of uint8 texels, along rows
+    of the red and green channels: a staircase is a run of one level between two steps of one
+    level in the same direction, i.e. a smooth ramp that 8 bits hold as terraces."""
+    widths, covered = [], 0
+    for c in range(min(2, t8.shape[2])):
+        d = np.diff(t8[..., c].astype(np.int16), axis=1)
+        r, i = np.nonzero(d)
+        if len(i) < 2:
+            continue
+        same_row = r[1:] == r[:-1]
+        step = (np.abs(d[r, i]) == 1)
+        stair = same_row & step[1:] & step[:-1] & (d[r[1:], i[1:]] == d[r[:-1], i[:-1]])
+        w = (i[1:] - i[:-1])[stair]
+        widths.append(w)
+        covered += int(w.sum())
+    if not widths or not sum(len(w) for w in widths):
+        return 0.0, 0.0
+    w = np.concatenate(widths)
+    return covered / (2.0 * t8.shape[0] * t8.shape[1]), float(w.mean())
+
+
+def check_texels(t: np.ndarray, t8: np.ndarray | None, info: dict, material: str, label: str) -> tuple[dict, list]:
+    """(figures, findings) for texels t (H, W, C) in [0, 1]; t8 the uint8 texels of an 8-bit map."""
+    out: list[Finding] = []
+    c = t.shape[2]
+    blue = t[..., 2] if c >= 3 else None
+    if c < 3 or (blue is not None and float(np.ptp(blue)) < 1.5 / 255 and float(blue.mean()) < 0.9):
+        xy = 2.0 * t[..., :2] - 1.0
+        fit = float(np.mean(np.sum(xy * xy, axis=-1) <= 1.0 + LENGTH_TOLERANCE))
+        figures = {"channels": c, "blue_constant": None if blue is None else round(float(blue.mean()), 4)}
+        out.append(
+            Finding(
+                "texels",
+                "error",
+                material,
+                f"{label} is a two-channel XY map (BC5 style): Z is not stored",
+                {**figures, "xy_inside_unit_disc": round(fit, 4)},
+                "rebuild Z = sqrt(1 - x^2 - y^2) and save RGB (in the baking tool: export a three-channel "
+                "tangent-space normal map)",
+            )
+        )
+        return figures, out
+    length = _lengths(t)
+    off = float(np.mean(np.abs(length - 1.0) > LENGTH_TOLERANCE))
+    neg = float(np.mean(t[..., 2] < 0.5 - 0.5 / 255))
+    srgb_len = _lengths(srgb_to_linear(t[..., :3]))
+    med, med_lin = float(np.median(np.abs(length - 1.0))), float(np.median(np.abs(srgb_len - 1.0)))
+    meta = srgb_metadata(info)
+    figures = {
+        "share_length_off": round(off, 5),
+        "share_negative_z": round(neg, 5),
+        "median_length_off": round(med, 5),
+        "median_length_off_if_srgb_decoded": round(med_lin, 5),
+        "srgb_metadata": meta,
+    }
+    if med > SRGB_MEDIAN_OFF and med_lin < med / 3:
+        out.append(
+            Finding(
+                "texels",
+                "error",
+                material,
+                f"{label}'s texels are sRGB-encoded: their median length is {1 + med:.3f}, {1 + med_lin:.3f} "
+                "after the sRGB decode",
+                {"median_length_off": round(med, 4), "median_length_off_if_srgb_decoded": round(med_lin, 4)},
+                "re-save the map with linear values (in the baking tool: colour space Non-Color/Raw, no gamma)",
+            )
+        )
+    elif off > LENGTH_SHARE_WARN:
+        out.append(
+            Finding(
+                "texels",
+                "warning",
+                material,
+                f"{100 * off:.1f} % of {label}'s texels are more than {LENGTH_TOLERANCE} from unit length",
+                {"share_length_off": round(off, 4), "median_length_off": round(med, 4)},
+                "renormalise the map's texels (or bake without a blur/mip step that shortens them)",
+            )
+        )
+    if meta is not None:
+        out.append(
+            Finding(
+                "texels",
+                "warning",
+                material,
+                f"{label} carries {meta}: a loader that honours it decodes the normals through a gamma curve",
+                {"srgb_metadata": meta},
+                "save the PNG without sRGB/gAMA/iCCP chunks (colour space Non-Color/Raw in the baking tool)",
+            )
+        )
+    if neg > NEGATIVE_Z_WARN:
+        out.append(
+            Finding(
+                "texels",
+                "warning",
+                material,
+                f"{100 * neg:.2f} % of {label}'s texels point into the surface (z < 0)",
+                {"share_negative_z": round(neg, 5)},
+                "rebake with the cage/ray distance covering the high-poly surface; z < 0 is no tangent-space normal",
+            )
+        )
+    if t8 is not None:
+        smooth, run = banding(t8)
+        figures.update({"share_smooth": round(smooth, 4), "banding_run": round(run, 2)})
+        if run >= BANDING_RUN and smooth >= BANDING_SHARE:
+            out.append(
+                Finding(
+                    "texels",
+                    "info",
+                    material,
+                    f"8-bit banding: {100 * smooth:.0f} % of {label} lies on 8-bit terraces {run:.1f} texels wide",
+                    {"share_smooth": round(smooth, 4), "banding_run": round(run, 2)},
+                    "bake to a 16-bit PNG (or add dither) where the surface curves gently",
+                )
+            )
+    return figures, out
