@@ -1,0 +1,186 @@
+"""render.py check: the bundled assets come out clean, and each injected defect (green flipped,
+w forced to +1, tangents turned by 90 degrees, a map saved as sRGB) is found with its fix."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import struct
+
+import numpy as np
+import pytest
+from PIL import Image
+from PIL.PngImagePlugin import PngInfo
+
+from polarbump_gl.check import REPORT, check_asset
+from polarbump_gl.check.green import judge
+from polarbump_gl.cli.main import main
+from polarbump_gl.formats.schema import declares, validate
+from polarbump_gl.formats.textures import linear_to_srgb
+
+NTMT = "assets/third_party/NormalTangentMirrorTest"
+BUNDLED = [
+    "assets/example.glb",
+    "assets/third_party/Barrel/barrel.glb",
+    f"{NTMT}/NormalTangentMirrorTest.gltf",
+    "assets/third_party/TextureTransformTest/TextureTransformTest.gltf",
+]
+
+
+def _warnings(report):
+    return [f for f in report.findings if f.at_least_warning]
+
+
+@pytest.mark.parametrize("asset", BUNDLED)
+def test_bundled_assets_are_clean(asset):
+    report = check_asset(asset)
+    assert _warnings(report) == [] and report.exit_code == 0
+
+
+def test_mirror_model_figures():
+    m = check_asset(f"{NTMT}/NormalTangentMirrorTest.gltf").materials[0]["measured"]
+    assert m["green"]["verdict"] == "opengl"
+    assert m["green"]["ratio"] > 5  # measured 11.8: the hemispheres hold plenty of off-axis detail
+    assert m["tangents"]["handedness_off"] == 0
+    assert m["tangents"]["largest_angle_deg"] < 0.01  # README: the file's tangents within 0.003 degrees of ours
+    assert m["mesh"]["mirrored_faces"] > 0
+
+
+def _copy(tmp_path):
+    dst = tmp_path / "m"
+    shutil.copytree(NTMT, dst)
+    return dst, dst / "NormalTangentMirrorTest.gltf"
+
+
+def _accessor(gltf_path, name):
+    doc = json.loads(gltf_path.read_text())
+    acc = doc["accessors"][doc["meshes"][0]["primitives"][0]["attributes"][name]]
+    view = doc["bufferViews"][acc["bufferView"]]
+    start = view.get("byteOffset", 0) + acc.get("byteOffset", 0)
+    width = {"VEC3": 3, "VEC4": 4}[acc["type"]]
+    stride = view.get("byteStride", 4 * width)
+    return start, stride, width, acc["count"], gltf_path.parent / doc["buffers"][view["buffer"]]["uri"]
+
+
+def _edit(gltf_path, name, change):
+    """Every primitive's `name` attribute through change(values (count, width), primitive)."""
+    doc = json.loads(gltf_path.read_text())
+    for prim in doc["meshes"][0]["primitives"]:
+        acc = doc["accessors"][prim["attributes"][name]]
+        view = doc["bufferViews"][acc["bufferView"]]
+        buf = gltf_path.parent / doc["buffers"][view["buffer"]]["uri"]
+        data = bytearray(buf.read_bytes())
+        width = {"VEC3": 3, "VEC4": 4}[acc["type"]]
+        start = view.get("byteOffset", 0) + acc.get("byteOffset", 0)
+        stride = view.get("byteStride", 4 * width)
+        rows = [struct.unpack_from(f"<{width}f", data, start + i * stride) for i in range(acc["count"])]
+        normals = None
+        if "NORMAL" in prim["attributes"]:
+            nacc = doc["accessors"][prim["attributes"]["NORMAL"]]
+            nview = doc["bufferViews"][nacc["bufferView"]]
+            ns = nview.get("byteOffset", 0) + nacc.get("byteOffset", 0)
+            nst = nview.get("byteStride", 12)
+            normals = np.array([struct.unpack_from("<3f", data, ns + i * nst) for i in range(nacc["count"])])
+        new = change(np.array(rows), normals)
+        for i, r in enumerate(new):
+            struct.pack_into(f"<{width}f", data, start + i * stride, *r)
+        buf.write_bytes(bytes(data))
+
+
+def _findings(path, check):
+    return [f for f in check_asset(path).findings if f.check == check and f.at_least_warning]
+
+
+def test_green_flipped_is_found(tmp_path):
+    folder, gltf = _copy(tmp_path)
+    png = folder / "NormalTangentMirrorTest_Normal.png"
+    t = np.asarray(Image.open(png).convert("RGB")).copy()
+    t[..., 1] = 255 - t[..., 1]
+    Image.fromarray(t).save(png)
+    (f,) = _findings(gltf, "green-channel")
+    assert f.severity == "error" and f.evidence["verdict"] == "directx"
+    assert f.evidence["ratio"] > 5  # the same 11.8 as the original, the other way round
+    assert "--normal-y down" in f.fix
+
+
+def test_w_forced_is_found(tmp_path):
+    _, gltf = _copy(tmp_path)
+
+    def force(t, n):
+        t[:, 3] = 1.0
+        return t
+
+    _edit(gltf, "TANGENT", force)
+    (f,) = _findings(gltf, "mirrored-w")
+    assert f.evidence["handedness_off"] == f.evidence["handedness_off_mirrored"] > 0  # only mirrored islands
+    assert "w = -1 on mirrored" in f.fix
+
+
+def test_tangents_rotated_90_are_found(tmp_path):
+    _, gltf = _copy(tmp_path)
+
+    def turn(t, n):  # T about N by 90 degrees: cross(N, T)
+        t[:, :3] = np.cross(n, t[:, :3])
+        return t
+
+    _edit(gltf, "TANGENT", turn)
+    found = _findings(gltf, "tangent-basis")
+    angle = [f for f in found if "largest_angle_deg" in f.evidence]
+    assert len(angle) == 1 and 89.0 < angle[0].evidence["largest_angle_deg"] <= 90.01  # float32 TANGENT
+    assert "MikkTSpace" in angle[0].fix
+
+
+def test_map_saved_as_srgb_is_found(tmp_path):
+    folder, gltf = _copy(tmp_path)
+    png = folder / "NormalTangentMirrorTest_Normal.png"
+    t = np.asarray(Image.open(png).convert("RGB")) / 255.0
+    info = PngInfo()
+    info.add(b"sRGB", b"\x00")
+    Image.fromarray(np.round(linear_to_srgb(t) * 255).astype(np.uint8)).save(png, pnginfo=info)
+    found = _findings(gltf, "texels")
+    encoded = [f for f in found if "sRGB-encoded" in f.message]
+    chunk = [f for f in found if "sRGB chunk" in f.message]
+    assert len(encoded) == 1 and encoded[0].severity == "error" and "linear" in encoded[0].fix
+    assert len(chunk) == 1 and "without sRGB" in chunk[0].fix
+
+
+def test_green_detector_on_a_height_field():
+    """A map made from a height field (v up) reads as OpenGL, flipped as DirectX, by the ratio the
+    two conventions' curls give; a flat map and one with detail along the axes only are undecided."""
+    j, i = np.mgrid[0:256, 0:256].astype(float)
+    u, v = (i + 0.5) / 256, 1 - (j + 0.5) / 256
+    h = 0.4 * np.exp(-((u - 0.4) ** 2 + (v - 0.6) ** 2) / 0.01) + 0.1 * np.sin(19 * u + 7 * v) * np.cos(17 * v - 5 * u)
+    n = np.stack([-np.gradient(h, axis=1) * 40, np.gradient(h, axis=0) * 40, np.ones_like(h)], -1)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    assert judge(n).verdict == "opengl"
+    n[..., 1] *= -1
+    assert judge(n).verdict == "directx"
+    flat = np.zeros((64, 64, 3))
+    flat[..., 2] = 1
+    assert judge(flat).verdict == "undecided"
+    axes = np.stack([-np.gradient(np.sin(u * 30), axis=1) * 5, np.gradient(np.sin(v * 20), axis=0) * 5, np.ones_like(u)], -1)
+    assert judge(axes / np.linalg.norm(axes, axis=-1, keepdims=True)).verdict == "undecided"  # h = f(u) + g(v)
+
+
+def test_json_matches_its_schema(tmp_path, capsys):
+    folder, gltf = _copy(tmp_path)
+    png = folder / "NormalTangentMirrorTest_Normal.png"
+    t = np.asarray(Image.open(png).convert("RGB")).copy()
+    t[..., 1] = 255 - t[..., 1]
+    Image.fromarray(t).save(png)
+    out, pics = tmp_path / "r.json", tmp_path / "pics"
+    assert main(["check", str(gltf), "--json", str(out), "--images", str(pics)]) == 1
+    doc = json.loads(out.read_text())
+    validate(doc, REPORT, out)
+    assert doc["exit_code"] == 1 and doc["findings"][0]["check"] == "green-channel"
+    assert doc["findings"][0]["image"] and (pics / "00_green-channel.png").exists()
+    for f in doc["findings"]:
+        for key in f:
+            assert declares(REPORT, ("findings", 0, key))
+    assert "green-channel" in capsys.readouterr().out
+
+
+def test_bad_input_is_one_line(tmp_path, capsys):
+    assert main(["check", str(tmp_path / "none.glb")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"render.py check: error: {tmp_path / 'none.glb'}: no such file"
