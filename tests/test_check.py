@@ -158,7 +158,9 @@ def test_green_detector_on_a_height_field():
     flat = np.zeros((64, 64, 3))
     flat[..., 2] = 1
     assert judge(flat).verdict == "undecided"
-    axes = np.stack([-np.gradient(np.sin(u * 30), axis=1) * 5, np.gradient(np.sin(v * 20), axis=0) * 5, np.ones_like(u)], -1)
+    axes = np.stack(
+        [-np.gradient(np.sin(u * 30), axis=1) * 5, np.gradient(np.sin(v * 20), axis=0) * 5, np.ones_like(u)], -1
+    )
     assert judge(axes / np.linalg.norm(axes, axis=-1, keepdims=True)).verdict == "undecided"  # h = f(u) + g(v)
 
 

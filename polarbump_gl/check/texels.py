@@ -48,7 +48,7 @@ def banding(t8: np.ndarray) -> tuple[float, float]:
         if len(i) < 2:
             continue
         same_row = r[1:] == r[:-1]
-        step = (np.abs(d[r, i]) == 1)
+        step = np.abs(d[r, i]) == 1
         stair = same_row & step[1:] & step[:-1] & (d[r[1:], i[1:]] == d[r[:-1], i[:-1]])
         w = (i[1:] - i[:-1])[stair]
         widths.append(w)
@@ -59,27 +59,31 @@ def banding(t8: np.ndarray) -> tuple[float, float]:
     return covered / (2.0 * t8.shape[0] * t8.shape[1]), float(w.mean())
 
 
+def _xy_map(t: np.ndarray, blue, material: str, label: str) -> tuple[dict, list]:
+    """A two-channel XY map (BC5 style): no blue, or a constant one."""
+    c = t.shape[2]
+    xy = 2.0 * t[..., :2] - 1.0
+    fit = float(np.mean(np.sum(xy * xy, axis=-1) <= 1.0 + LENGTH_TOLERANCE))
+    figures = {"channels": c, "blue_constant": None if blue is None else round(float(blue.mean()), 4)}
+    finding = Finding(
+        "texels",
+        "error",
+        material,
+        f"{label} is a two-channel XY map (BC5 style): Z is not stored",
+        {**figures, "xy_inside_unit_disc": round(fit, 4)},
+        "rebuild Z = sqrt(1 - x^2 - y^2) and save RGB (in the baking tool: export a three-channel "
+        "tangent-space normal map)",
+    )
+    return figures, [finding]
+
+
 def check_texels(t: np.ndarray, t8: np.ndarray | None, info: dict, material: str, label: str) -> tuple[dict, list]:
     """(figures, findings) for texels t (H, W, C) in [0, 1]; t8 the uint8 texels of an 8-bit map."""
     out: list[Finding] = []
     c = t.shape[2]
     blue = t[..., 2] if c >= 3 else None
     if c < 3 or (blue is not None and float(np.ptp(blue)) < 1.5 / 255 and float(blue.mean()) < 0.9):
-        xy = 2.0 * t[..., :2] - 1.0
-        fit = float(np.mean(np.sum(xy * xy, axis=-1) <= 1.0 + LENGTH_TOLERANCE))
-        figures = {"channels": c, "blue_constant": None if blue is None else round(float(blue.mean()), 4)}
-        out.append(
-            Finding(
-                "texels",
-                "error",
-                material,
-                f"{label} is a two-channel XY map (BC5 style): Z is not stored",
-                {**figures, "xy_inside_unit_disc": round(fit, 4)},
-                "rebuild Z = sqrt(1 - x^2 - y^2) and save RGB (in the baking tool: export a three-channel "
-                "tangent-space normal map)",
-            )
-        )
-        return figures, out
+        return _xy_map(t, blue, material, label)
     length = _lengths(t)
     off = float(np.mean(np.abs(length - 1.0) > LENGTH_TOLERANCE))
     neg = float(np.mean(t[..., 2] < 0.5 - 0.5 / 255))
