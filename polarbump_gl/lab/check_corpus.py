@@ -31,7 +31,7 @@ def evaluate(manifest: Path, folder: Path) -> list[tuple[str, str, str, float, s
             found = judge(v)
             v[..., 1] *= -1.0
             flipped = judge(v)
-            out.append((row["path"], row["declared"], found.verdict, found.ratio, flipped.verdict, flipped.ratio))
+            out.append((row["path"], row["truth"], found.verdict, found.ratio, flipped.verdict, flipped.ratio))
     return out
 
 
@@ -46,8 +46,8 @@ def confusion(rows) -> dict[str, int]:
 
 def main(argv: list[str]) -> int:
     rows = evaluate(Path(argv[0]), Path(argv[1]))
-    for path, declared, found, r1, flipped, r2 in rows:
-        print(f"{path}\t{declared}\t{found} {r1:.2f}\t{flipped} {r2:.2f}")
+    for path, truth, found, r1, flipped, r2 in rows:
+        print(f"{path}\t{truth}\t{found} {r1:.2f}\t{flipped} {r2:.2f}")
     c = confusion(rows)
     n = sum(c.values())
     print(f"{len(rows)} maps, {n} readings: " + ", ".join(f"{k} {v} ({100 * v / n:.1f} %)" for k, v in c.items()))
