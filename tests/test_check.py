@@ -186,3 +186,72 @@ def test_bad_input_is_one_line(tmp_path, capsys):
     assert main(["check", str(tmp_path / "none.glb")]) == 2
     err = capsys.readouterr().err.strip()
     assert err == f"render.py check: error: {tmp_path / 'none.glb'}: no such file"
+
+
+def _two_island_plane(tmp_path, turn_right_island: bool):
+    """A plane of two UV islands (the right one turned 90 degrees in UV), its map baked from one
+    height field in each island's own MikkTSpace frame (T = +x, B = +y left; T = +y, B = -x
+    right), so the seam between them shades alike; optionally the right island's map baked in a
+    frame turned by 90 degrees (x and y swapped)."""
+    import io
+
+    from polarbump_gl.formats.gltf_write import write_glb
+    from polarbump_gl.scene.mesh import Mesh
+
+    size, k = 256, 8
+    j, i = np.mgrid[0:size, 0:size].astype(float)
+    u, v = (i + 0.5) / size, 1 - (j + 0.5) / size
+    left = u < 0.5
+    islands = (
+        (left, (u - 0.02) / 0.45, (v - 0.02) / 0.45, (1, 0, 0), (0, 1, 0)),
+        (~left, 2 - (v - 0.02) / 0.45, (u - 0.55) / 0.45, (0, 1, 0), (-1, 0, 0)),
+    )
+    tex = np.zeros((size, size, 3))
+    for mask, x, y, t, b in islands:
+        slope = 0.6 * np.cos(7 * x + 2 * y)
+        n = np.stack([-slope, -0.5 * slope - 0.45 * np.cos(5 * y), np.ones_like(x)], -1)
+        n /= np.linalg.norm(n, axis=-1, keepdims=True)
+        tex[mask] = np.stack([n @ np.array(t, float), n @ np.array(b, float), n[..., 2]], -1)[mask]
+    t8 = np.round((tex * 0.5 + 0.5) * 255).astype(np.uint8)
+    if turn_right_island:
+        t8[:, size // 2 :, :2] = t8[:, size // 2 :, 1::-1]
+    pos, uvs, tris = [], [], []
+    for isl in (0, 1):
+        base = len(pos)
+        for a in range(k + 1):
+            for c in range(k + 1):
+                x, y = a / k + isl, c / k
+                pos.append((x, y, 0.0))
+                uvs.append((0.02 + 0.45 * x, 0.02 + 0.45 * y) if isl == 0 else (0.55 + 0.45 * y, 0.47 - 0.45 * (x - 1)))
+        for a in range(k):
+            for c in range(k):
+                p0 = base + a * (k + 1) + c
+                tris += [(p0, p0 + k + 1, p0 + k + 2), (p0, p0 + k + 2, p0 + 1)]
+    mesh = Mesh(np.array(pos), np.tile([0.0, 0.0, 1.0], (len(pos), 1)), np.array(uvs), np.array(tris))
+    png = io.BytesIO()
+    Image.fromarray(t8).save(png, format="PNG")
+    path = tmp_path / f"plane_{int(turn_right_island)}.glb"
+    write_glb(
+        path,
+        [(mesh, 0)],
+        [
+            {
+                "name": "m",
+                "normal_png": png.getvalue(),
+                "normal_scale": 1.0,
+                "base_color": (0.8, 0.8, 0.8),
+                "double_sided": False,
+            }
+        ],
+    )
+    return path
+
+
+def test_seam_test_tells_a_foreign_basis(tmp_path):
+    ok = check_asset(_two_island_plane(tmp_path, False)).materials[0]["measured"]["seams"]
+    assert ok["seams"] == 8 and ok["p90_mean_jump_levels"] < 2  # measured 0.81: 8-bit texels, bilinear
+    bad = check_asset(_two_island_plane(tmp_path, True))
+    seams = bad.materials[0]["measured"]["seams"]
+    assert seams["p90_mean_jump_levels"] > 50  # measured 103
+    (f,) = [f for f in bad.findings if f.check == "seams"]
+    assert "MikkTSpace" in f.fix

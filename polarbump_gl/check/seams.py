@@ -19,21 +19,23 @@ TILT = 1.0  # lights at 45 degrees off the surface normal, towards +-T and +-B, 
 # with their own tangents it measured under 3 levels (docs/check.md); a map read in a frame
 # turned by 90 degrees or mirrored jumps by tens of levels.
 SEAM_WARN_LEVELS = 8.0
-INSET_TEXELS = 2.0  # how far inside each face its side is read
+# The shaded normal one and two texels inside a face differ by more than 5 degrees: a crease of the
+# high-poly surface runs along the seam (the Barrel's hoops), and the jump there is the crease's.
+CREASE_COS = float(np.cos(np.radians(5.0)))
 SMOOTH_COS = float(np.cos(np.radians(1.0)))  # the two sides' vertex normals within 1 degree: a smooth seam
 
 
-def _side(mesh: Mesh, tangents: np.ndarray, face: np.ndarray, edge: np.ndarray, flip: np.ndarray, normal_map, wrap):
-    """Shaded normals (S, P, 3) and geometric frames at the seam points of one side."""
+def _side(mesh: Mesh, tangents: np.ndarray, face, edge, flip, normal_map, wrap, inset: float = 0.0):
+    """Shaded normals (S, P, 3), TBN frames and interpolated normals at the seam points of one
+    side, `inset` texels inside the face."""
     i = np.array([e[0] for e in _EDGES])[edge]
     j = np.array([e[1] for e in _EDGES])[edge]
     s = np.where(flip[:, None], 1.0 - STEPS[None, :], STEPS[None, :])[..., None]  # (S, P, 1)
     ca, cb = mesh.indices[face, i], mesh.indices[face, j]
     cc = mesh.indices[face, 3 - i - j]
-    # a few texels inside the face: texels on the island's border are half padding in every engine
     mid = (mesh.uvs[ca] + mesh.uvs[cb]) / 2
     far = np.linalg.norm((mesh.uvs[cc] - mid) * np.array(normal_map.shape[1::-1]), axis=-1)
-    d = np.minimum(INSET_TEXELS / np.maximum(far, 1e-9), 0.3)[:, None, None]
+    d = np.minimum(inset / np.maximum(far, 1e-9), 0.3)[:, None, None]
 
     def lerp(a):
         return (a[ca][:, None] * (1 - s) + a[cb][:, None] * s) * (1 - d) + a[cc][:, None] * d
@@ -52,6 +54,18 @@ def _side(mesh: Mesh, tangents: np.ndarray, face: np.ndarray, edge: np.ndarray, 
     return shaded / np.maximum(np.linalg.norm(shaded, axis=-1, keepdims=True), 1e-30), tbn, n
 
 
+def _edge_side(mesh: Mesh, tangents, face, edge, flip, normal_map, wrap):
+    """One side's shaded normals on the seam, extrapolated from one and two texels inside its face
+    (2 f(1) - f(2)): the texels on an island's border are half its neighbour's, or padding, under
+    GL_LINEAR; read inside, the two sides would sit at different points of a detailed map."""
+    a, _, _ = _side(mesh, tangents, face, edge, flip, normal_map, wrap, 1.0)
+    b, _, _ = _side(mesh, tangents, face, edge, flip, normal_map, wrap, 2.0)
+    _, tbn, n = _side(mesh, tangents, face, edge, flip, normal_map, wrap, 0.0)
+    e = 2.0 * a - b
+    steady = np.sum(a * b, axis=-1) > CREASE_COS  # no crease of the baked surface at the seam
+    return e / np.maximum(np.linalg.norm(e, axis=-1, keepdims=True), 1e-30), tbn, n, steady
+
+
 def seam_jumps(mesh: Mesh, lay: Layout, corner_tangents4: np.ndarray, normal_map, wrap) -> np.ndarray:
     """(S, 3) per smooth seam: the mean over its points and lights of |I1 - I2| x 255, the max,
     and the seam's row in lay.seams."""
@@ -59,9 +73,10 @@ def seam_jumps(mesh: Mesh, lay: Layout, corner_tangents4: np.ndarray, normal_map
         return np.zeros((0, 3))
     f1, k1, f2, k2 = lay.seams.T
     none = np.zeros(len(f1), bool)
-    n1, tbn1, g = _side(mesh, corner_tangents4, f1, k1, none, normal_map, wrap)
-    n2, _, g2 = _side(mesh, corner_tangents4, f2, k2, lay.seam_flip, normal_map, wrap)
-    smooth = np.all(np.sum(g * g2, axis=-1) > SMOOTH_COS, axis=1)  # a hard edge jumps whatever the map
+    n1, tbn1, g, steady1 = _edge_side(mesh, corner_tangents4, f1, k1, none, normal_map, wrap)
+    n2, _, g2, steady2 = _edge_side(mesh, corner_tangents4, f2, k2, lay.seam_flip, normal_map, wrap)
+    # a hard edge jumps whatever the map; so does a seam on a crease of the baked surface
+    smooth = np.all((np.sum(g * g2, axis=-1) > SMOOTH_COS) & steady1 & steady2, axis=1)
     t, b = tbn1[..., 0], np.cross(g, tbn1[..., 0])
     lights = [g] + [g + TILT * d for d in (t, -t, b, -b)]
     jumps = []
