@@ -18,7 +18,7 @@ from polarbump_gl.check import green, pictures
 from polarbump_gl.check.islands import Layout, island_cells, layout
 from polarbump_gl.check.report import Finding, Report
 from polarbump_gl.check.seams import check_seams, seam_jumps
-from polarbump_gl.check.tangent_basis import compare
+from polarbump_gl.check.tangent_basis import compare, corner_differences
 from polarbump_gl.check.texels import check_texels
 from polarbump_gl.formats.files import read_input
 from polarbump_gl.formats.loader import load_mesh_file, material_from
@@ -128,6 +128,23 @@ def _islands(vectors, mesh: Mesh, lay: Layout, mirrored, material, verdict, labe
     ]
 
 
+def _tangent_pictures(found: list[Finding], mesh: Mesh, ct, texels) -> None:
+    """The corners' UVs over the map, coloured by their angle off MikkTSpace, or marked where w differs."""
+    if texels is None:
+        return
+    angle, w_off = corner_differences(mesh, ct)
+    uv = mesh.uvs[mesh.indices].reshape(-1, 2)
+    for f in found:
+        if "largest_angle_deg" in f.evidence:
+            f.picture = lambda: pictures.uv_points_picture(
+                texels, uv, angle.reshape(-1), 90.0, "TANGENT vs MikkTSpace", "degrees"
+            )
+        else:
+            f.picture = lambda: pictures.uv_points_picture(
+                texels, uv, w_off.reshape(-1).astype(float), 1.0, "w differs", "flag"
+            )
+
+
 def check_material(mesh: Mesh, faces, src: MapSource | None, decoded, wrap, name: str, y_up: bool):
     """(measured figures, findings) of one material's faces."""
     sub = _sub_mesh(mesh, faces)
@@ -138,12 +155,15 @@ def check_material(mesh: Mesh, faces, src: MapSource | None, decoded, wrap, name
     findings: list[Finding] = []
     if src is not None:
         measured["texels"], f = check_texels(src.texels, src.texels8, src.info, name, src.label)
+        for x in f:
+            x.picture = lambda x=x, t=src.texels: pictures.texel_picture(t, x.message)
         findings += f
         if src.texels.shape[2] >= 3 and not any(x.severity == "error" for x in f):
             measured["green"], f = green_findings = _green(src, sub, lay, mirrored, name, y_up)
             findings += green_findings[1]
     if sub.tangents is not None:
         measured["tangents"], f = compare(sub, ct, mirrored, name)
+        _tangent_pictures(f, sub, ct, src.texels if src is not None else None)
         findings += f
         tangents4 = sub.tangents[sub.indices]
         label = "the file's TANGENT"

@@ -41,10 +41,17 @@ def curl_picture(t: np.ndarray, wrong: str) -> np.ndarray:
     )
 
 
-def mask_picture(t: np.ndarray, bad: np.ndarray, title: str) -> np.ndarray:
-    body = map_rgb(t).astype(np.float64) * 0.35
-    body[_fit(bad)] = (255, 40, 40)
-    return _beside(map_rgb(t), heatmap(_fit(bad).astype(float), np.ones(_fit(bad).shape, bool), 1.0, title, "flag"))
+def texel_picture(t: np.ndarray, title: str) -> np.ndarray:
+    """The map beside |length - 1| of its texels (and, for a two-channel map, its x and y)."""
+    body = _fit(t)
+    if t.shape[2] >= 3:
+        off = np.abs(np.linalg.norm(2.0 * body[..., :3] - 1.0, axis=-1) - 1.0)
+        label = "| |2t-1| - 1 |"
+    else:
+        off = np.abs(2.0 * body[..., 0] - 1.0)
+        label = "|x|"
+    short = title if len(title) <= 60 else title[:57] + "..."
+    return _beside(map_rgb(t), heatmap(off, np.ones(off.shape, bool), max(float(off.max()), 0.1), short, label))
 
 
 def uv_points_picture(t: np.ndarray, uv: np.ndarray, values: np.ndarray, vmax: float, title: str, unit: str):

@@ -20,9 +20,10 @@ FIX_TANGENTS = (
 )
 
 
-def compare(mesh: Mesh, ct: CornerTangents, mirrored_face: np.ndarray, material: str) -> tuple[dict, list]:
-    """(figures, findings) of mesh.tangents (the file's) against the MikkTSpace corners ct, over
-    the corners where MikkTSpace has a frame."""
+def corner_differences(mesh: Mesh, ct: CornerTangents) -> tuple[np.ndarray, np.ndarray]:
+    """(F, 3) angle in degrees between the file's tangent (made orthogonal to N, as the shader
+    uses it) and MikkTSpace's, and (F, 3) where the handedness differs; both only where
+    MikkTSpace has a frame."""
     assert mesh.tangents is not None
     ft = mesh.tangents[mesh.indices]  # (F, 3, 4)
     n = mesh.normals[mesh.indices]
@@ -33,7 +34,14 @@ def compare(mesh: Mesh, ct: CornerTangents, mirrored_face: np.ndarray, material:
     ok = ct.defined
     angle = np.where(ok, angle, 0.0)
     w_file = np.where(ft[..., 3] < 0, -1.0, 1.0)
-    w_off = ok & (w_file != ct.w)
+    return angle, ok & (w_file != ct.w)
+
+
+def compare(mesh: Mesh, ct: CornerTangents, mirrored_face: np.ndarray, material: str) -> tuple[dict, list]:
+    """(figures, findings) of mesh.tangents (the file's) against the MikkTSpace corners ct, over
+    the corners where MikkTSpace has a frame."""
+    angle, w_off = corner_differences(mesh, ct)
+    ok = ct.defined
     worst = np.unravel_index(int(np.argmax(angle)), angle.shape)
     where = mesh.positions[mesh.indices[worst]].tolist()
     mirrored = np.broadcast_to(mirrored_face[:, None], w_off.shape)
