@@ -40,6 +40,10 @@ def probes(tmp: Path) -> dict[str, list[list[str]]]:
         "heightmap": [["heightmap", str(ASSETS_DIR / "bumps_height.png"), str(tmp / "n.png")]],
         "validate": [["validate", "--size", "64x17", "--method", "tbn", "--images", str(tmp / "v")]],
         "hard-cases": [["hard-cases", "--case", "3", "--json", str(tmp / "h.json")]],
+        "check": [
+            ["check", str(ASSETS_DIR / "example.glb"), "--json", str(tmp / "k.json"), "--images", str(tmp / "k")]
+            + ["--normal-map", str(ASSETS_DIR / "bumps_normal.png"), "--normal-y", "up"]
+        ],
         "scaling": [["scaling", "report", *scaling_data, "-o", str(tmp / "s.md")]],
         "isa": [
             ["isa", "--family", "navi21", "--method", "tbn", "--stage", "frag", "--json", str(tmp / "i.json")],
@@ -62,7 +66,7 @@ def test_every_subcommand_is_probed(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "command", ["render", "compare", "bench", "batch", "heightmap", "validate", "hard-cases", "scaling", "isa"]
+    "command", ["render", "compare", "bench", "batch", "heightmap", "validate", "hard-cases", "scaling", "isa", "check"]
 )
 def test_every_option_reaches_the_run(command, tmp_path, capsys):
     for argv in probes(tmp_path)[command]:
