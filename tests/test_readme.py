@@ -30,7 +30,7 @@ ROOT = Path(__file__).resolve().parent.parent
 README = (ROOT / "README.md").read_text()
 SMALL = (64, 48)
 SIZED = ("render.py", "compare", "bench", "preview")  # what takes --size
-UNSIZED = ("batch", "isa")  # batch: its list sets the size; isa: compiles, draws nothing
+UNSIZED = ("batch", "isa", "check")  # batch: its list sets the size; isa: compiles, draws nothing; check: no frame
 
 
 # -- reading the README ----------------------------------------------------------------------------
@@ -218,6 +218,10 @@ def check_isa(res, cwd):  # each method's fragment and vertex cost on RDNA2, fro
     assert busy["polar-world-lean"] < busy["tbn-world"] < busy["tbn"]  # what the README's findings say
 
 
+def check_asset_check(res, cwd):  # the asset checker on the shipped GLB: clean, exit code 0
+    assert res.stdout.strip() == "assets/example.glb: clean (1 normal-mapped material(s) checked)"
+
+
 CHECKS = {
     "python render.py": check_default,
     "python render.py --method polar -o out/p.png --size 1280x720": check_polar_to_file,
@@ -232,6 +236,7 @@ CHECKS = {
     "xvfb-run -a python render.py preview": check_preview("default"),
     "python render.py batch assets/example_batch.json --jobs 2": check_batch,
     "python render.py isa --family navi21": check_isa,
+    "python render.py check assets/example.glb": check_asset_check,
 }  # fmt: skip
 SLOW = {"python render.py batch assets/example_batch.json --engine ray": check_ray}  # Ray starts in ~13 s
 SKIPPED = {
