@@ -188,11 +188,13 @@ def test_bad_input_is_one_line(tmp_path, capsys):
     assert err == f"render.py check: error: {tmp_path / 'none.glb'}: no such file"
 
 
-def _two_island_plane(tmp_path, turn_right_island: bool):
+def _two_island_plane(tmp_path, turn_right_island: bool, mirror_right: bool = False, no_handedness: bool = False):
     """A plane of two UV islands (the right one turned 90 degrees in UV), its map baked from one
     height field in each island's own MikkTSpace frame (T = +x, B = +y left; T = +y, B = -x
     right), so the seam between them shades alike; optionally the right island's map baked in a
-    frame turned by 90 degrees (x and y swapped)."""
+    frame turned by 90 degrees (x and y swapped). mirror_right: the right island mirrored in UV
+    (T = +y, B = +x, w = -1), baked with its handedness unless no_handedness (B = cross(N, T) = -x,
+    as a baker that ignores w has it)."""
     import io
 
     from polarbump_gl.formats.gltf_write import write_glb
@@ -206,6 +208,9 @@ def _two_island_plane(tmp_path, turn_right_island: bool):
         (left, (u - 0.02) / 0.45, (v - 0.02) / 0.45, (1, 0, 0), (0, 1, 0)),
         (~left, 2 - (v - 0.02) / 0.45, (u - 0.55) / 0.45, (0, 1, 0), (-1, 0, 0)),
     )
+    if mirror_right:
+        right_b = (-1, 0, 0) if no_handedness else (1, 0, 0)
+        islands = (islands[0], (~left, 1 + (v - 0.02) / 0.45, (u - 0.55) / 0.45, (0, 1, 0), right_b))
     tex = np.zeros((size, size, 3))
     for mask, x, y, t, b in islands:
         slope = 0.6 * np.cos(7 * x + 2 * y)
@@ -222,7 +227,8 @@ def _two_island_plane(tmp_path, turn_right_island: bool):
             for c in range(k + 1):
                 x, y = a / k + isl, c / k
                 pos.append((x, y, 0.0))
-                uvs.append((0.02 + 0.45 * x, 0.02 + 0.45 * y) if isl == 0 else (0.55 + 0.45 * y, 0.47 - 0.45 * (x - 1)))
+                right = (0.55 + 0.45 * y, (0.02 + 0.45 * (x - 1)) if mirror_right else (0.47 - 0.45 * (x - 1)))
+                uvs.append((0.02 + 0.45 * x, 0.02 + 0.45 * y) if isl == 0 else right)
         for a in range(k):
             for c in range(k):
                 p0 = base + a * (k + 1) + c
@@ -230,7 +236,7 @@ def _two_island_plane(tmp_path, turn_right_island: bool):
     mesh = Mesh(np.array(pos), np.tile([0.0, 0.0, 1.0], (len(pos), 1)), np.array(uvs), np.array(tris))
     png = io.BytesIO()
     Image.fromarray(t8).save(png, format="PNG")
-    path = tmp_path / f"plane_{int(turn_right_island)}.glb"
+    path = tmp_path / f"plane_{int(turn_right_island)}{int(mirror_right)}{int(no_handedness)}.glb"
     write_glb(
         path,
         [(mesh, 0)],
@@ -255,3 +261,16 @@ def test_seam_test_tells_a_foreign_basis(tmp_path):
     assert seams["p90_mean_jump_levels"] > 50  # measured 103
     (f,) = [f for f in bad.findings if f.check == "seams"]
     assert "MikkTSpace" in f.fix
+
+
+def test_a_mirrored_island_baked_without_its_handedness_is_found(tmp_path):
+    """Each island judged on its own: the right island, mirrored in UV, reads as the left one when
+    baked with w = -1 (MikkTSpace), and with its green upside down when baked without it."""
+    ok = check_asset(_two_island_plane(tmp_path, False, mirror_right=True))
+    m = ok.materials[0]["measured"]
+    assert m["mesh"]["mirrored_faces"] == 128 and m["green"]["islands_opengl"] == 2  # 8 x 8 quads, 2 triangles
+    assert [f for f in ok.findings if f.check == "green-channel"] == []
+    bad = check_asset(_two_island_plane(tmp_path, False, mirror_right=True, no_handedness=True))
+    (f,) = [f for f in bad.findings if f.check == "green-channel" and f.severity == "warning"]
+    assert f.evidence["islands_off"] == 1 and f.evidence["mirrored_off"] == 1
+    assert "w = -1 on mirrored islands" in f.fix

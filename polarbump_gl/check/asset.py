@@ -90,18 +90,17 @@ def _green(src: MapSource, mesh: Mesh, lay: Layout, mirrored: np.ndarray, materi
                 lambda: pictures.curl_picture(src.texels, expected),
             )
         )
-    out += _islands(vectors, mesh, lay, mirrored, material, whole.verdict, src.label)
+    island_figures, odd = _islands(vectors, mesh, lay, mirrored, material, whole.verdict, src.label)
+    figures |= island_figures
+    out += odd
     return figures, out
 
 
-def _islands(vectors, mesh: Mesh, lay: Layout, mirrored, material, verdict, label) -> list[Finding]:
-    """Each large island judged on its own: one that disagrees with the whole map was baked in
-    another frame (a mirrored island baked without its handedness, most often)."""
-    if verdict == "undecided" or lay.islands < 2:
-        return []
+def _island_verdicts(vectors, mesh: Mesh, lay: Layout, mirrored) -> list[tuple[int, bool, green.GreenVerdict]]:
+    """(island, mirrored, verdict) of each large island with texels enough to judge, on its own."""
     h, w = vectors.shape[:2]
     sizes = np.bincount(lay.face_island, minlength=lay.islands)
-    odd = []
+    out = []
     for isl in np.argsort(-sizes)[:MAX_ISLANDS]:
         faces = np.flatnonzero(lay.face_island == isl)
         cells = island_cells(mesh, faces, (h, w))
@@ -110,22 +109,39 @@ def _islands(vectors, mesh: Mesh, lay: Layout, mirrored, material, verdict, labe
             continue
         j0, j1, i0, i1 = js.min(), js.max() + 1, is_.min(), is_.max() + 1
         v = green.judge(vectors[j0 : j1 + 1, i0 : i1 + 1], cells[j0:j1, i0:i1])
-        if v.verdict not in ("undecided", verdict):
-            odd.append((int(isl), bool(mirrored[faces].mean() > 0.5), v))
+        out.append((int(isl), bool(mirrored[faces].mean() > 0.5), v))
+    return out
+
+
+def _islands(vectors, mesh: Mesh, lay: Layout, mirrored, material, verdict, label) -> tuple[dict, list[Finding]]:
+    """Each large island judged on its own: one that disagrees with the whole map (or, where the
+    whole map cannot say, with most of the unmirrored islands' texels) was baked in another frame:
+    a mirrored island baked without its handedness, most often."""
+    if lay.islands < 2:
+        return {}, []
+    judged = _island_verdicts(vectors, mesh, lay, mirrored)
+    decided = [(i, m, v) for i, m, v in judged if v.verdict != "undecided"]
+    # the unmirrored islands' texels vote when the whole map cannot say (the mirrored ones are the suspects)
+    voters = [x for x in decided if not x[1]] or decided
+    votes = {c: sum(v.cells for _, _, v in voters if v.verdict == c) for c in ("opengl", "directx")}
+    figures = {"islands_judged": len(judged), "islands_opengl": 0, "islands_directx": 0}
+    for _, _, v in decided:
+        figures[f"islands_{v.verdict}"] += 1
+    reference = verdict if verdict != "undecided" else max(votes, key=lambda c: votes[c])
+    odd = [(i, m, v) for i, m, v in decided if v.verdict != reference]
     if not odd:
-        return []
+        return figures, []
     n_mirror = sum(m for _, m, _ in odd)
-    return [
-        Finding(
-            "green-channel",
-            "warning",
-            material,
-            f"{len(odd)} UV island(s) of {label} ({n_mirror} mirrored) read as {odd[0][2].verdict}, the rest as "
-            f"{verdict} (island {odd[0][0]}: curl ratio {odd[0][2].ratio:.1f})",
-            {"islands_off": len(odd), "mirrored_off": n_mirror, "first_island": odd[0][0], "ratio": odd[0][2].ratio},
-            "rebake with a tangent basis that keeps the handedness (MikkTSpace, w = -1 on mirrored islands)",
-        )
-    ]
+    finding = Finding(
+        "green-channel",
+        "warning",
+        material,
+        f"{len(odd)} UV island(s) of {label} ({n_mirror} mirrored) read as {odd[0][2].verdict}, the rest as "
+        f"{reference} (island {odd[0][0]}: curl ratio {odd[0][2].ratio:.1f})",
+        {"islands_off": len(odd), "mirrored_off": n_mirror, "first_island": odd[0][0], "ratio": odd[0][2].ratio},
+        "rebake with a tangent basis that keeps the handedness (MikkTSpace, w = -1 on mirrored islands)",
+    )
+    return figures, [finding]
 
 
 def _tangent_pictures(found: list[Finding], mesh: Mesh, ct, texels) -> None:
