@@ -274,3 +274,19 @@ def test_a_mirrored_island_baked_without_its_handedness_is_found(tmp_path):
     (f,) = [f for f in bad.findings if f.check == "green-channel" and f.severity == "warning"]
     assert f.evidence["islands_off"] == 1 and f.evidence["mirrored_off"] == 1
     assert "w = -1 on mirrored islands" in f.fix
+
+
+def test_green_detector_on_tiles():
+    """Square tiles with bevelled edges, 4 x 4 to the map, stored in 8 bits: along the edges the
+    detail lies on the axes (both conventions fit), only the corners tell; they suffice, and the
+    answer is never the wrong one."""
+    j, i = np.mgrid[0:256, 0:256].astype(float)
+    u, v = (i + 0.5) / 64 % 1, (1 - (j + 0.5) / 256) * 4 % 1
+    bevel = lambda t: np.clip(np.minimum(t, 1 - t) / 0.1, 0, 1)  # noqa: E731
+    h = np.minimum(bevel(u), bevel(v)) * 0.02
+    n = np.stack([-np.gradient(h, axis=1) * 256, np.gradient(h, axis=0) * 256, np.ones_like(h)], -1)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    stored = np.round((n * 0.5 + 0.5) * 255) / 255 * 2 - 1
+    assert judge(stored).verdict == "opengl"  # measured ratio 15.4
+    stored[..., 1] *= -1
+    assert judge(stored).verdict == "directx"
