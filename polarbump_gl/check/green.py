@@ -16,9 +16,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-# Ratio of the two mean curl magnitudes from which the map decides. Chosen on the corpus of
-# docs/check.md (python -m polarbump_gl.lab.check_corpus): a map read under the wrong convention
-# measured 1.5 or more where it decided; below 1.25 the ratio is within reach of noise.
+# Ratio of the two mean curl magnitudes from which the map decides. On the corpus of docs/check.md
+# (python -m polarbump_gl.lab.check_corpus) maps of fine JPEG noise measured up to 1.12 and the
+# lowest right answer was 1.26 (FlightHelmet RubberWoodMat).
 DECIDE_RATIO = 1.25
 # Fewer 2x2 cells than this (a tiny island, a tiny map) cannot decide.
 MIN_CELLS = 64

@@ -15,9 +15,9 @@ from polarbump_gl.scene.mesh import Mesh
 
 STEPS = np.array([0.25, 0.5, 0.75])  # points along each seam edge, off its ends (corners bleed)
 TILT = 1.0  # lights at 45 degrees off the surface normal, towards +-T and +-B, and one along N
-# Per-seam mean jump over its points and lights, 90th percentile over seams. On the bundled assets
-# with their own tangents it measured under 3 levels (docs/check.md); a map read in a frame
-# turned by 90 degrees or mirrored jumps by tens of levels.
+# Per-seam mean jump over its points and lights, 90th percentile over seams. A two-island plane baked
+# in its MikkTSpace frames measured 0.81 levels, with one island's frame turned 90 degrees 103
+# (tests/test_check.py); 8 is well above the first. An info note only (docs/check.md: creases).
 SEAM_WARN_LEVELS = 8.0
 # The shaded normal one and two texels inside a face differ by more than 5 degrees: a crease of the
 # high-poly surface runs along the seam (the Barrel's hoops), and the jump there is the crease's.
