@@ -20,16 +20,16 @@ import ctypes
 import moderngl
 import numpy as np
 
-from polarbump_gl.bands import for_bands
-from polarbump_gl.formats.image import encode_srgb8
-from polarbump_gl.formats.textures import srgb_to_linear
+from polarbump_gl.formats.output.frame import encode_srgb8
+from polarbump_gl.formats.srgb import SRGB8_LINEAR
+from polarbump_gl.parallel_rows import for_bands
 
 GL_TEXTURE_2D, GL_UNPACK_ALIGNMENT = 0x0DE1, 0x0CF5
 GL_FLOAT, GL_UNSIGNED_BYTE = 0x1406, 0x1401
 PIXEL_FORMAT = {1: 0x1903, 2: 0x8227, 3: 0x1907, 4: 0x1908}  # RED, RG, RGB, RGBA
 FLOAT_INTERNAL = {1: 0x822E, 2: 0x8230, 3: 0x8815, 4: 0x8814}  # R32F, RG32F, RGB32F, RGBA32F
 SRGB_INTERNAL = {3: 0x8C41, 4: 0x8C43}  # SRGB8, SRGB8_ALPHA8
-SRGB8_TO_LINEAR = srgb_to_linear(np.arange(256) / 255.0).astype(np.float32)
+SRGB8_TO_LINEAR = SRGB8_LINEAR.astype(np.float32)  # the one table (formats/srgb.py), in float32
 
 
 def _halve_axis(a: np.ndarray, axis: int) -> np.ndarray:
@@ -65,7 +65,7 @@ def halve(a: np.ndarray, decode=None) -> np.ndarray:
     """The next mipmap level of (H, W, C) float32: each side halved (rounded down, at least 1).
     `decode`, when given, maps a band of `a` to float32 first (sRGB texels to linear), so the
     decoded level 0 is never held whole. An even height is worked in bands of row pairs, on
-    every core (bands.py); each output texel is the same sum either way."""
+    every core (parallel_rows.py); each output texel is the same sum either way."""
     h, w = a.shape[:2]
     decode = decode or (lambda x: x)
     if h % 2 or h * w < 4 * _BAND_TEXELS:
