@@ -19,10 +19,12 @@ import numpy as np
 from polarbump_gl import budget
 from polarbump_gl.gl import shaders
 from polarbump_gl.gl.context import create_context
+from polarbump_gl.gl.lights import light_uniforms
 from polarbump_gl.gl.limits import Limits
 from polarbump_gl.gl.mipmaps import build_float_mipmaps, build_srgb_mipmaps, srgb_texture
 from polarbump_gl.gl.variant import (
     interleaved,
+    vertex_light_dir,
     material_runs,
     material_uniforms,
     method_defines,
@@ -34,6 +36,7 @@ from polarbump_gl.methods.record import Method, TextureInput
 from polarbump_gl.methods.registry import get_method
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.scene import Scene
+from polarbump_gl.shading.registry import get_model
 
 T = TypeVar("T")
 
@@ -254,12 +257,10 @@ class Renderer:
         values: dict[str, object] = {
             "u_view_proj": scene.camera.view_projection(size[0] / size[1], scene.mesh.bounds),
             "u_eye": scene.camera.eye,
-            "u_light_dir": scene.light.direction,
-            "u_light_intensity": scene.light.intensity,
+            "u_light_dir": vertex_light_dir(method, scene),
             "u_ambient": scene.light.ambient,
-            "u_kd": mat.kd,
-            "u_ks": mat.ks,
-            "u_shininess": mat.shininess,
+            **light_uniforms(scene.punctual_lights()),
+            **get_model(scene.shading).uniforms(mat, filter),
             "u_normal_map": TextureInput(
                 mat.normal_map if mat.normal_map is not None else _FLAT_MAP, filter, mat.normal_wrap
             ),

@@ -14,10 +14,14 @@ from polarbump_gl.methods.record import Method, TextureInput
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.scene import Scene
+from polarbump_gl.shading.pbr.record import reads_uv as _reads_pbr_map
+from polarbump_gl.shading.registry import get_model
 
 
 def _reads_base_map(material: Material | None) -> bool:
-    return material is not None and (material.base_color_map is not None or "ALPHA_MAP" in alpha_defines(material))
+    return material is not None and (
+        material.base_color_map is not None or "ALPHA_MAP" in alpha_defines(material) or _reads_pbr_map(material)
+    )
 
 
 def reads_base_uv(material: Material | None, mesh: Mesh | None) -> bool:
@@ -57,11 +61,18 @@ def vertex_layout(
 
 
 def method_defines(
-    method: Method, material: Material, write_light_t: bool = False, scene: Scene | None = None
+    method: Method,
+    material: Material,
+    write_light_t: bool = False,
+    scene: Scene | None = None,
+    shading: str | None = None,
 ) -> tuple[str, ...]:
     """The #define flags of the variant that draws `method` with `material` (on `scene`'s mesh,
-    for a method with per-mesh flags; without a scene, its default variant)."""
+    for a method with per-mesh flags; without a scene, its default variant) under the shading
+    model `shading` (default: the scene's, else blinn-phong)."""
+    model = get_model(shading or (scene.shading if scene is not None else "blinn-phong"))
     defines = list(method.defines)
+    defines += [model.define, *model.flags(material)]
     if scene is not None and method.scene_flags is not None:
         defines += method.scene_flags(scene)
     if not method.uses_normal_map:
@@ -76,6 +87,19 @@ def method_defines(
     if write_light_t:
         defines.append("WRITE_TANGENT_LIGHT")
     return tuple(defines)
+
+
+def vertex_light_dir(method: Method, scene: Scene) -> np.ndarray:
+    """u_light_dir, the one light a vertex-lit method (tbn-vertex, polar-vertex) takes into
+    tangent space per vertex: it interpolates one light's L'' and H'', so a scene with any other
+    lighting is refused, never drawn with its first light alone."""
+    lights = scene.punctual_lights()
+    if method.has("vertex-lit") and (len(lights) != 1 or lights[0].kind != "directional"):
+        raise ValueError(
+            f"method {method.name} interpolates one directional light's L'' and H'' per vertex; "
+            f"this scene has {len(lights)} light(s) ({', '.join(li.kind for li in lights)})"
+        )
+    return -lights[0].direction if lights[0].kind == "directional" else scene.light.direction
 
 
 def material_runs(scene: Scene) -> list[tuple[Material, int, int]]:

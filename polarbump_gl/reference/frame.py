@@ -23,13 +23,14 @@ import numpy as np
 
 from polarbump_gl.formats.maps.decode import base_color_linear
 from polarbump_gl.gl.renderer import Frame, Renderer, bind_texture, check_size, read_attachment, set_uniforms
-from polarbump_gl.gl.variant import alpha_defines, material_runs, material_uniforms
+from polarbump_gl.gl.variant import alpha_defines, material_runs, material_uniforms, vertex_light_dir
 from polarbump_gl.methods.attributes import ATTRIBUTES
 from polarbump_gl.methods.record import Method
 from polarbump_gl.methods.registry import get_method
 from polarbump_gl.methods.shared_kernels import front_facing, halfway
-from polarbump_gl.reference import kernels, shading
+from polarbump_gl.reference import kernels, lights, shading
 from polarbump_gl.scene.scene import Scene
+from polarbump_gl.shading.registry import get_model
 from polarbump_gl.vectors import dot, normalize
 
 
@@ -126,11 +127,12 @@ def visible_surface(renderer: Renderer, scene: Scene, size, attribute_names: tup
 
 
 def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.ndarray]:
-    """scene.frag's main(), for all covered pixels at once: (color (P, 3), L'' (P, 3))."""
-    mat, light = scene.material, scene.light
+    """scene.frag's main(), for all covered pixels at once: (color (P, 3), the first light's L'' (P, 3))."""
+    mat = scene.material
+    model = get_model(scene.shading).kernels
+    vertex_light_dir(method, scene)  # a vertex-lit method under other lights: refused, as the renderer does
     n = s.normal
-    l = np.broadcast_to(light.direction, n.shape)
-    h = halfway(l, normalize(scene.camera.eye - s.position))
+    v = normalize(scene.camera.eye - s.position)
     ts = kernels.tangent_space(method, s, scene)
     if method.uses_normal_map and mat.normal_map is not None:
         n_map = shading.sample_normal(mat.normal_map, s.uv, mat.normal_wrap)
@@ -141,15 +143,25 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
         base = shading.texture_bilinear(linear, s.base_uv, mat.base_wrap)
     else:
         base = np.broadcast_to(np.asarray(mat.base_color, dtype=np.float64), n.shape)
-    shade_args = (base, mat.kd, mat.ks, mat.shininess, light.intensity, light.ambient)
-    if method.shades_in_world:  # SHADE_IN_WORLD: the map's normal out, tbn's gate as N.L > 0
-        n_world = kernels.normal_to_world(method, ts, n_map)
-        color = shading.blinn_phong_gated(n_world, l, h, dot(n, l) > 0.0, *shade_args)
-        l_t = kernels.to_tangent(method, ts, l)
-    else:
-        l_t, h_t = kernels.light_to_tangent(method, ts, l, h)
-        color = shading.blinn_phong(n_map, l_t, h_t, *shade_args)
-    return color, l_t
+    m = model.shading_inputs(mat, s.uv, s.base_uv, base, shading.texture_bilinear)
+    n_world = kernels.normal_to_world(method, ts, n_map) if method.shades_in_world else None
+    color = model.ambient_term(m, scene.light.ambient)
+    l_first = None
+    for light in scene.punctual_lights():
+        l, radiance = lights.light_at(light, s.position)
+        h = halfway(l, v)
+        if n_world is not None:  # SHADE_IN_WORLD: the map's normal out, tbn's gate as N.L > 0
+            lit = dot(n, l) > 0.0
+            direct = model.direct_term(n_world, l, h, v, m, radiance)
+            l_t = kernels.to_tangent(method, ts, l) if l_first is None else l_first
+        else:
+            l_t, h_t = kernels.light_to_tangent(method, ts, l, h)
+            lit = l_t[..., 2] > 0.0
+            direct = model.direct_term(n_map, l_t, h_t, lights.view_in_tangent(l_t, h_t), m, radiance)
+        color = color + np.where(lit[..., None], direct, 0.0)
+        l_first = l_t if l_first is None else l_first
+    assert l_first is not None  # punctual_lights() is never empty
+    return model.finish_shading(m, color), l_first
 
 
 def render(renderer: Renderer, scene: Scene, method: Method | str = "tbn", size=(800, 600)) -> Frame:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -18,7 +18,14 @@ class Material:
     alpha_cutoff: glTF alphaMode MASK, a fragment whose alpha (alpha times alpha_map's texel,
     read at the base colour's coordinates) is below it is discarded; None = opaque.
     normal_wrap, base_wrap: each map's (u, v) wrap mode, "repeat" or "clamp" (GL_REPEAT,
-    GL_CLAMP_TO_EDGE; a glTF sampler's wrapS, wrapT); the alpha map follows base_wrap."""
+    GL_CLAMP_TO_EDGE; a glTF sampler's wrapS, wrapT); the alpha map follows base_wrap.
+
+    The pbr shading model's inputs (glTF 2.0 metallic-roughness; Blinn-Phong ignores them):
+    metallic, roughness (factors), metallic_roughness_map ((H, W, 3) float32 linear, B = metallic,
+    G = roughness, multiplied by the factors), occlusion_map ((H, W, 1) float32 linear, R) with
+    occlusion_strength (ambient only), emissive (linear RGB factor, KHR_materials_emissive_strength
+    folded in) and emissive_map ((H, W, 3) float32 linear). pbr_uv names, for each of the three
+    maps, the coordinates it reads: "uv" (the normal map's) or "base" (the base colour's)."""
 
     normal_map: np.ndarray | None = None
     kd: float = 0.8
@@ -33,3 +40,12 @@ class Material:
     alpha_map: np.ndarray | None = None  # (H, W, 1) float32 linear alpha, row 0 = top
     normal_wrap: tuple[str, str] = ("repeat", "repeat")
     base_wrap: tuple[str, str] = ("repeat", "repeat")
+    metallic: float = 0.0
+    roughness: float = 0.5
+    metallic_roughness_map: np.ndarray | None = None
+    occlusion_map: np.ndarray | None = None
+    occlusion_strength: float = 1.0
+    emissive: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    emissive_map: np.ndarray | None = None
+    pbr_wrap: dict = field(default_factory=dict)  # map name -> (u, v) wrap; missing: repeat
+    pbr_uv: dict = field(default_factory=dict)  # map name -> "uv" or "base"; missing: "base"

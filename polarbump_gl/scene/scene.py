@@ -6,7 +6,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from polarbump_gl.scene.camera import Camera
-from polarbump_gl.scene.light import Light
+from polarbump_gl.scene.light import Light, PunctualLight, check_light_count
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.tangent_split import split_for_tangents
@@ -23,6 +23,11 @@ class Scene:
     name: str = "scene"
     # Materials 1, 2, ... for a mesh with face_materials; `material` is number 0.
     extra_materials: tuple[Material, ...] = ()
+    # Punctual lights (KHR_lights_punctual, --light); none: `light`'s direction alone. `light`
+    # keeps the ambient term either way.
+    lights: tuple[PunctualLight, ...] = ()
+    # The shading model's name (polarbump_gl/shading/): blinn-phong (the paper's) or pbr.
+    shading: str = "blinn-phong"
 
     def __post_init__(self) -> None:
         # every consumer (renderer, reference, methods) draws the mesh split where MikkTSpace
@@ -30,6 +35,11 @@ class Scene:
         self.mesh = split_for_tangents(self.mesh)
         if self.camera is None:
             self.camera = Camera.framing(self.mesh.positions)
+        check_light_count(self.lights, f"scene {self.name}")
+
+    def punctual_lights(self) -> tuple[PunctualLight, ...]:
+        """The lights one pass draws: `lights`, or `light` as one directional light."""
+        return self.lights if self.lights else (PunctualLight.from_light(self.light),)
 
     @property
     def materials(self) -> list[Material]:

@@ -2,6 +2,8 @@
 //   I = I_a C + I_l (k_d C max(0, N'.L'') + k_s max(0, N'.H'')^n)
 // Light below the geometric horizon (L''.z <= 0; in world space N.L <= 0) adds neither term.
 
+#ifndef BLINN_PHONG_CHUNK  // the host (for halfway) and the blinn-phong model both include it
+#define BLINN_PHONG_CHUNK
 struct Surface {
     vec3 base;       // C, linear
     float kd;        // k_d
@@ -30,3 +32,4 @@ vec3 blinn_phong_gated(vec3 n, vec3 l, vec3 h, bool lit, Surface s, float intens
 vec3 blinn_phong(vec3 n_map, vec3 l_t, vec3 h_t, Surface s, float intensity, float ambient) {
     return blinn_phong_gated(n_map, l_t, h_t, l_t.z > 0.0, s, intensity, ambient);
 }
+#endif

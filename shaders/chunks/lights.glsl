@@ -1,0 +1,41 @@
+// Punctual lights, KHR_lights_punctual (the extension's README: "Punctual light types",
+// "Range Property", "Inner and Outer Cone Angles"), at world position p:
+//   directional: L = -d (uploaded as L), radiance = colour * intensity (lux)
+//   point:       L = (q - p) / |q - p|, radiance = colour * intensity (candela) * w / |q - p|^2,
+//                w = clamp(1 - (|q - p| / range)^4, 0, 1), the recommended window (no range: w = 1)
+//   spot:        the point light's, times clamp(dot(d, -L) * scale + offset, 0, 1)^2 with
+//                scale = 1 / max(0.001, cos(inner) - cos(outer)), offset = -cos(outer) * scale
+// (d: the way the light shines, its node's -Z). At most MAX_LIGHTS in one pass (scene/light.py).
+#define MAX_LIGHTS 8
+uniform int u_light_count;
+uniform vec4 u_light_position[MAX_LIGHTS];  // xyz: q; w: 0 directional, 1 point, 2 spot
+uniform vec3 u_light_vector[MAX_LIGHTS];    // directional: L; spot: d
+uniform vec3 u_light_radiance[MAX_LIGHTS];  // colour times intensity
+uniform vec3 u_light_falloff[MAX_LIGHTS];   // 1 / range (0: none), spot scale, spot offset
+
+void light_at(int i, vec3 p, out vec3 l, out vec3 radiance) {
+    vec4 q = u_light_position[i];
+    if (q.w == 0.0) {
+        l = u_light_vector[i];
+        radiance = u_light_radiance[i];
+        return;
+    }
+    vec3 d = q.xyz - p;
+    float dist2 = max(dot(d, d), 1e-12);  // a light on the surface: finite, if bright
+    l = d * inversesqrt(dist2);
+    vec3 falloff = u_light_falloff[i];
+    float r2 = dist2 * falloff.x * falloff.x;  // (|q - p| / range)^2
+    float attenuation = clamp(1.0 - r2 * r2, 0.0, 1.0) / dist2;
+    if (q.w == 2.0) {
+        float a = clamp(dot(u_light_vector[i], -l) * falloff.y + falloff.z, 0.0, 1.0);
+        attenuation *= a * a;
+    }
+    radiance = u_light_radiance[i] * attenuation;
+}
+
+// V in the frame of L'' and H'': V = 2 (L.H) H - L, the reflection of L about H = normalize(L + V),
+// exact for unit vectors, so every tangent-space method (vertex-lit ones too) gives pbr its N.V
+// from what it already takes into tangent space. H'' = 0 (L = -V) gives V'' = -L''.
+vec3 view_in_tangent(vec3 l_t, vec3 h_t) {
+    return dot(h_t, h_t) > 0.0 ? 2.0 * dot(l_t, h_t) * h_t - l_t : -l_t;
+}
