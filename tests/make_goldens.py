@@ -3,7 +3,8 @@
 - tests/goldens/SCENE_METHOD.png: GL frames (160x120, trilinear, sRGB) that the golden test
   compares against, so a change in the GL path shows even when the reference moves with it;
 - tests/goldens/method_bounds.json: the measured error of every method on every scene, the
-  bounds tests/test_reference.py holds each method to, so they cannot grow silently;
+  bounds tests/test_reference.py holds each method to, so they cannot grow silently (the
+  scenes under punctual lights and pbr, regress.LIT_SCENES: tests/test_lit_scenes.py);
 - tests/goldens/third_party_NAME_tbn.png and third_party_errors.json: the same for the
   third-party assets in assets/third_party/ (tests/test_third_party.py); --third-party
   regenerates only these.
@@ -50,8 +51,10 @@ def main(argv=None) -> int:
             Image.fromarray(regress.golden_render(renderer, scene_name, method)).save(path, optimize=True)
             print(f"wrote {path}")
     bounds = regress.load_bounds()
-    for scene_name in regress.SCENES:
+    for scene_name in regress.SCENES + regress.LIT_SCENES:
         for method in chosen:
+            if not regress.lights_fit(scene_name, METHODS[method]):
+                continue
             m = regress.measure(renderer, scene_name, method)
             bounds.setdefault(scene_name, {})[method] = {
                 "implementation": bound_entry(m["implementation"]),

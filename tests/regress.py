@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from polarbump_gl.builtin.lit_scenes import lit_scene
 from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.formats.output.frame import save_png, to_srgb8
 from polarbump_gl.formats.output.heatmap import heatmap
@@ -22,13 +23,28 @@ SCENES = ["default", "sphere-equator", "sphere-pole", "plane", "torus", "mirrore
 GOLDEN_METHODS = ("tbn", "polar", "tbn-world", "tbn-vertex", "polar-world")
 GOLDEN_CASES = [(s, m) for s in ("default", "sphere-pole", "torus", "mirrored") for m in GOLDEN_METHODS]
 
+# Scenes under punctual lights (builtin/lit_scenes.py), named BASE-SHADING-COUNT: every method
+# under pbr with 1, 3 and 8 lights of all three kinds, and Blinn-Phong under the same lights
+LIT_SCENES = [
+    f"{b}-{sh}-{n}" for b, sh in (("default", "pbr"), ("torus", "pbr"), ("torus", "blinn-phong")) for n in (1, 3, 8)
+]
+
 _scene_cache: dict = {}
 
 
 def scene(name: str):
     if name not in _scene_cache:
-        _scene_cache[name] = builtin_scene(name)
+        if name in LIT_SCENES:
+            base, count = name.split("-", 1)[0], int(name.rsplit("-", 1)[1])
+            _scene_cache[name] = lit_scene(base, count, name[len(base) + 1 : name.rindex("-")])
+        else:
+            _scene_cache[name] = builtin_scene(name)
     return _scene_cache[name]
+
+
+def lights_fit(scene_name: str, method) -> bool:
+    """A vertex-lit method interpolates one directional light: it draws only the 1-light scenes."""
+    return not (method.has("vertex-lit") and scene(scene_name).vertex_light_direction() is None)
 
 
 def measure(renderer, scene_name: str, method: str) -> dict:

@@ -24,13 +24,13 @@ from polarbump_gl.gl.limits import Limits
 from polarbump_gl.gl.mipmaps import build_float_mipmaps, build_srgb_mipmaps, srgb_texture
 from polarbump_gl.gl.variant import (
     interleaved,
-    vertex_light_dir,
     material_runs,
     material_uniforms,
     method_defines,
     reads_base_uv,
     reads_uv,
     vertex_layout,
+    vertex_light_dir,
 )
 from polarbump_gl.methods.record import Method, TextureInput
 from polarbump_gl.methods.registry import get_method

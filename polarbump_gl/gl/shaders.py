@@ -16,8 +16,8 @@ from functools import cache
 from pathlib import Path
 
 from polarbump_gl.methods.registry import method_chunk
-from polarbump_gl.shading.registry import shading_chunk
 from polarbump_gl.resources import data_dir
+from polarbump_gl.shading.registry import shading_chunk
 
 _INCLUDE = re.compile(r'^\s*#include\s+"([^"]+)"\s*$', re.M)
 METHOD_INCLUDE = "method"  # the include name a host uses for the method's hooks

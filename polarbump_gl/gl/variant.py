@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from polarbump_gl.errors import InputError
 from polarbump_gl.methods import attributes
 from polarbump_gl.methods.record import Method, TextureInput
 from polarbump_gl.scene.material import Material
@@ -93,13 +94,17 @@ def vertex_light_dir(method: Method, scene: Scene) -> np.ndarray:
     """u_light_dir, the one light a vertex-lit method (tbn-vertex, polar-vertex) takes into
     tangent space per vertex: it interpolates one light's L'' and H'', so a scene with any other
     lighting is refused, never drawn with its first light alone."""
+    direction = scene.vertex_light_direction()
+    if direction is not None:
+        return direction
     lights = scene.punctual_lights()
-    if method.has("vertex-lit") and (len(lights) != 1 or lights[0].kind != "directional"):
-        raise ValueError(
+    if method.has("vertex-lit"):
+        raise InputError(
+            "--light",
             f"method {method.name} interpolates one directional light's L'' and H'' per vertex; "
-            f"this scene has {len(lights)} light(s) ({', '.join(li.kind for li in lights)})"
+            f"this scene has {len(lights)} light(s) ({', '.join(li.kind for li in lights)})",
         )
-    return -lights[0].direction if lights[0].kind == "directional" else scene.light.direction
+    return scene.light.direction  # not read: the program has no u_light_dir
 
 
 def material_runs(scene: Scene) -> list[tuple[Material, int, int]]:

@@ -37,6 +37,12 @@ class Scene:
             self.camera = Camera.framing(self.mesh.positions)
         check_light_count(self.lights, f"scene {self.name}")
 
+    def vertex_light_direction(self):
+        """Towards the one directional light a vertex-lit method takes into tangent space per
+        vertex (tbn-vertex, polar-vertex); None when the scene is lit otherwise."""
+        lights = self.punctual_lights()
+        return -lights[0].direction if len(lights) == 1 and lights[0].kind == "directional" else None
+
     def punctual_lights(self) -> tuple[PunctualLight, ...]:
         """The lights one pass draws: `lights`, or `light` as one directional light."""
         return self.lights if self.lights else (PunctualLight.from_light(self.light),)

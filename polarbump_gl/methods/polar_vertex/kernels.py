@@ -16,7 +16,7 @@ def polar_vertex_space(s: Any, scene: Any) -> dict[str, np.ndarray]:
     barycentrics, as GL interpolates the varyings."""
     mesh = scene.mesh
     corners = mesh.indices[s.triangle]
-    l = np.asarray(scene.light.direction, dtype=np.float64)
+    l = np.asarray(scene.vertex_light_direction(), dtype=np.float64)
     h = halfway(l, normalize(scene.camera.eye - mesh.positions))
     return {
         "n": interpolate(s, polar_angles(normalize(mesh.normals)), corners),

@@ -27,7 +27,7 @@ def renormalize_or_zero(v: np.ndarray) -> np.ndarray:
 def tbn_vertex_space(s: Any, scene: Any) -> tuple[np.ndarray, np.ndarray]:
     """The vertex hook per vertex in float64, interpolated, face-flipped."""
     mesh = scene.mesh
-    l = np.broadcast_to(np.asarray(scene.light.direction, dtype=np.float64), mesh.positions.shape)
+    l = np.broadcast_to(np.asarray(scene.vertex_light_direction(), dtype=np.float64), mesh.positions.shape)
     h = halfway(l, normalize(scene.camera.eye - mesh.positions))
     l_t, h_t = tbn_light_at_vertex(normalize(mesh.normals), tangents_for(mesh), l, h)
     corners, sign = mesh.indices[s.triangle], face_sign(s, scene)
