@@ -20,6 +20,8 @@ from polarbump_gl.formats.obj.mtl import BUMP_KINDS
 from polarbump_gl.gl.context import BACKENDS
 from polarbump_gl.gl.renderer import FILTERS, MAX_SIZE
 from polarbump_gl.methods.registry import METHODS
+from polarbump_gl.scene.light import LIGHT_SYNTAX, MAX_LIGHTS
+from polarbump_gl.shading.registry import CHOICES as SHADING_CHOICES
 
 PROG = "render.py"
 RENDER_DOC = """render.py: render normal-mapped meshes headlessly with the polar or the TBN method.
@@ -177,9 +179,32 @@ def add_scene_args(
     c.add_argument("--target", type=vec3, metavar="X,Y,Z", help="look-at point (default: bounds centre)")
     c.add_argument("--up", type=vec3, default=np.array([0.0, 1.0, 0.0]), metavar="X,Y,Z", help="(default 0,1,0)")
     c.add_argument("--fov", type=fov, help="vertical field of view in degrees (default 40)")
-    c.add_argument("--light-dir", type=vec3, metavar="X,Y,Z", help="direction towards the light")
+    c.add_argument(
+        "--light-dir",
+        type=vec3,
+        metavar="X,Y,Z",
+        help="direction towards the light: one directional light (replaces a file's lights and --light)",
+    )
+    c.add_argument(
+        "--light",
+        action="append",
+        metavar="SPEC",
+        help=f"a punctual light, repeatable, at most {MAX_LIGHTS} (replaces a file's KHR_lights_punctual): "
+        + LIGHT_SYNTAX.replace("%", "%%"),
+    )
+    c.add_argument(
+        "--shading",
+        choices=SHADING_CHOICES,
+        default="auto",
+        help="shading model: blinn-phong (the paper's), pbr (glTF 2.0 metallic-roughness), or auto "
+        "(the default: pbr for glTF files, blinn-phong for OBJ/MTL, PLY, OFF, STL and the built-in scenes)",
+    )
     c.add_argument("--light-intensity", type=non_negative, help="I_l (default 1)")
-    c.add_argument("--ambient", type=non_negative, help="I_a (default 0.08)")
+    c.add_argument(
+        "--ambient",
+        type=non_negative,
+        help="I_a, the constant ambient light (default 0.08): Blinn-Phong adds I_a C, pbr I_a C times the occlusion map",
+    )
     m = p.add_argument_group("material")
     m.add_argument("--kd", type=non_negative, help="diffuse coefficient k_d")
     m.add_argument("--ks", type=non_negative, help="specular coefficient k_s")

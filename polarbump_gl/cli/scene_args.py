@@ -11,7 +11,8 @@ from polarbump_gl.formats.loader import override_normal_map, scene_from_file
 from polarbump_gl.gl.context import create_context, describe
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.scene.camera import Camera
-from polarbump_gl.scene.light import Light
+from polarbump_gl.scene.light import Light, check_light_count, parse_light
+from polarbump_gl.shading.registry import resolve as resolve_shading
 
 
 def scene_from_args(args):
@@ -35,6 +36,9 @@ def scene_from_args(args):
             bump_kind=getattr(args, "bump_kind", None),
             smooth_normals=getattr(args, "smooth_normals", False),
         )
+    scene.shading = resolve_shading(
+        getattr(args, "shading", "auto"), None if args.scene else str(args.mesh or DEFAULT_MESH)
+    )
     light, cam = scene.light, scene.camera
     for key in ("kd", "ks", "shininess"):
         if getattr(args, key) is not None:
@@ -46,6 +50,18 @@ def scene_from_args(args):
             light.intensity if args.light_intensity is None else args.light_intensity,
             light.ambient if args.ambient is None else args.ambient,
         )
+        specs = getattr(args, "light", None) or []
+        if args.light_dir is not None and specs:
+            raise InputError("--light-dir", "is one directional light: give it or --light, not both")
+        if args.light_dir is not None:
+            scene.lights = ()  # the shorthand: its one directional light, whatever the file had
+        elif specs:
+            try:
+                lights = tuple(parse_light(spec) for spec in specs)
+                check_light_count(lights, "--light")
+            except ValueError as err:
+                raise InputError("--light", str(err)) from None
+            scene.lights = lights
         if any(x is not None for x in (args.eye, args.target, args.fov)):
             fov = args.fov if args.fov is not None else cam.fov_y
             target = args.target if args.target is not None else cam.target

@@ -26,6 +26,7 @@ from polarbump_gl.formats.obj.mtl import parse_mtl, parse_texture_statement
 from polarbump_gl.formats.sources import MaterialSource, MeshFile, checked
 from polarbump_gl.formats.trimesh_meshes import load_trimesh
 from polarbump_gl.progress import Stage
+from polarbump_gl.scene.light import MAX_LIGHTS
 from polarbump_gl.scene.scene import Scene
 
 __all__ = [
@@ -98,4 +99,8 @@ def scene_from_file(
             mf.flat_faces,
             len(mf.mesh.indices),
         )
-    return Scene(mf.mesh, mats[0], name=name or Path(path).stem, extra_materials=tuple(mats[1:]))
+    if len(mf.lights) > MAX_LIGHTS:
+        raise InputError(path, f"{len(mf.lights)} KHR_lights_punctual lights; one pass draws at most {MAX_LIGHTS}")
+    return Scene(
+        mf.mesh, mats[0], name=name or Path(path).stem, extra_materials=tuple(mats[1:]), lights=tuple(mf.lights)
+    )

@@ -138,6 +138,8 @@ def material_from(
     for key in ("kd", "ks", "shininess"):
         if getattr(src, key) is not None:
             setattr(mat, key, getattr(src, key))
+    if src.pbr is not None:
+        pbr_inputs(mat, src.pbr, owner)
     if src.alpha_cutoff is not None:
         mat.alpha_cutoff, mat.alpha = src.alpha_cutoff, src.alpha
         if src.alpha_map is not None:
@@ -145,6 +147,27 @@ def material_from(
             if texels.shape[2] in (2, 4):  # L+A or RGBA: alpha is the last channel, linear
                 mat.alpha_map = np.ascontiguousarray(texels[:, :, -1:], dtype=np.float32)
     return mat
+
+
+def pbr_inputs(mat: Material, pbr: dict, owner: str) -> None:
+    """The pbr model's factors and maps (formats/gltf/pbr.py read them) decoded into `mat`:
+    metallic-roughness and occlusion are linear data, the emissive map sRGB colour."""
+    mat.metallic, mat.roughness = pbr["metallic"], pbr["roughness"]
+    mat.emissive, mat.occlusion_strength = pbr["emissive"], pbr["occlusion_strength"]
+    mat.pbr_uv = dict(pbr.get("uv", {}))
+    for field_name in ("metallic_roughness_map", "occlusion_map", "emissive_map"):
+        if field_name not in pbr or pbr[field_name][0] is None:
+            continue
+        image, _, _, wrap = pbr[field_name]
+        texels = as_rgb(_texels(image, f"{owner} (material {mat.name!r}, {field_name.replace('_', ' ')})"))
+        if field_name == "emissive_map":
+            texels = srgb_to_linear(texels)
+        setattr(
+            mat,
+            field_name,
+            np.ascontiguousarray(texels[:, :, :1] if field_name == "occlusion_map" else texels, dtype=np.float32),
+        )
+        mat.pbr_wrap[field_name] = wrap
 
 
 def override_normal_map(

@@ -36,6 +36,7 @@ class MaterialSource:
     alpha_map: object = None  # MASK: the base-colour image (a PIL image) whose alpha is read
     normal_wrap: tuple[str, str] = ("repeat", "repeat")  # glTF sampler wrapS, wrapT (Material)
     base_wrap: tuple[str, str] = ("repeat", "repeat")
+    pbr: dict | None = None  # glTF metallic-roughness, occlusion, emissive (formats/gltf/pbr.py)
 
 
 @dataclass
@@ -45,6 +46,7 @@ class MeshFile:
     mesh: Mesh
     materials: list[MaterialSource] = field(default_factory=lambda: [MaterialSource()])
     flat_faces: int = 0  # OBJ without vn: triangles in no smoothing group, shaded flat
+    lights: tuple = ()  # glTF KHR_lights_punctual (scene/light.PunctualLight), world space
 
 
 def checked(mf: MeshFile, path) -> MeshFile:

@@ -95,3 +95,48 @@ class PunctualLight:
 def check_light_count(lights, where: str = "lights") -> None:
     if len(lights) > MAX_LIGHTS:
         raise ValueError(f"{len(lights)} lights; one pass draws at most {MAX_LIGHTS} ({where})")
+
+
+LIGHT_SYNTAX = (
+    "KIND[:KEY=VALUE]...: KIND directional, point or spot; keys pos=X,Y,Z (point, spot), "
+    "dir=X,Y,Z (the way the light shines: KHR_lights_punctual's -Z; directional and spot; "
+    "default 0,0,-1), color=R,G,B (linear, default 1,1,1), intensity=I (lux for directional, "
+    "candela for point and spot; default 1), range=R (point, spot; default none), "
+    "inner=DEG, outer=DEG (spot cone, default 0 and 45)"
+)
+_KEYS = {"pos", "dir", "color", "intensity", "range", "inner", "outer"}
+
+
+def parse_light(spec: str) -> PunctualLight:
+    """One --light value (LIGHT_SYNTAX), e.g. point:pos=1,2,3:color=1,1,1:intensity=10.
+    Raises ValueError with the problem on one line."""
+    kind, *fields = spec.strip().split(":")
+    if kind not in KINDS:
+        raise ValueError(f"light {spec!r}: type {kind!r} is not one of {', '.join(KINDS)}")
+    values: dict[str, list[float]] = {}
+    for f in fields:
+        key, eq, text = f.partition("=")
+        if not eq or key not in _KEYS:
+            raise ValueError(f"light {spec!r}: {f!r} is not KEY=VALUE with KEY one of {', '.join(sorted(_KEYS))}")
+        try:
+            values[key] = [float(x) for x in text.split(",")]
+        except ValueError:
+            raise ValueError(f"light {spec!r}: {key}={text!r} is not a number list") from None
+        want = 3 if key in ("pos", "dir", "color") else 1
+        if len(values[key]) != want or not all(math.isfinite(x) for x in values[key]):
+            raise ValueError(f"light {spec!r}: {key} takes {want} finite number{'s' if want > 1 else ''}")
+    if kind == "directional" and "pos" in values:
+        raise ValueError(f"light {spec!r}: a directional light has no pos")
+    if kind == "point" and "dir" in values:
+        raise ValueError(f"light {spec!r}: a point light has no dir")
+    colour = values.get("color", [1.0, 1.0, 1.0])
+    return PunctualLight(
+        kind,
+        (colour[0], colour[1], colour[2]),
+        values.get("intensity", [1.0])[0],
+        position=np.array(values.get("pos", [0.0, 0.0, 0.0])),
+        direction=np.array(values.get("dir", [0.0, 0.0, -1.0])),
+        range=values["range"][0] if "range" in values else None,
+        inner_cone=math.radians(values.get("inner", [0.0])[0]),
+        outer_cone=math.radians(values.get("outer", [45.0])[0]),
+    )

@@ -66,6 +66,9 @@ def item_argv(options: dict, base: Path, out: Path) -> list[str]:
         if value is True:
             argv.append(f"--{flag}")
             continue
+        if flag == "light":  # one spec or a list of them, each with commas of its own: repeated --light
+            argv += [f"--light={v}" for v in (value if isinstance(value, list) else [value])]
+            continue
         if isinstance(value, list):
             value = ",".join(str(v) for v in value)
         text = str(value)

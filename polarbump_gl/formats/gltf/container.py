@@ -17,6 +17,7 @@ from PIL import Image
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import check_input, check_name, parse_json, read_input
+from polarbump_gl.formats.gltf.pbr import read_pbr
 from polarbump_gl.formats.gltf.schema import GLTF
 from polarbump_gl.formats.gltf.texture_transform import alpha_mode, check_extensions, sampler_wrap, texture_transform
 from polarbump_gl.formats.maps.decode import open_image
@@ -47,6 +48,7 @@ class GltfMaterial:
     # each texture's sampler wrapS, wrapT as "repeat" or "clamp" (texture_transform.sampler_wrap)
     base_color_wrap: tuple[str, str] = ("repeat", "repeat")
     normal_wrap: tuple[str, str] = ("repeat", "repeat")
+    pbr: dict = field(default_factory=dict)  # metallic-roughness, occlusion, emissive (gltf/pbr.py)
 
 
 @dataclass
@@ -329,5 +331,6 @@ class Reader:
                 cutoff,
                 base_wrap,
                 normal_wrap,
+                read_pbr(self, mat, pbr, index),
             )
         return self._materials[index]

@@ -8,7 +8,8 @@ from pathlib import Path
 import numpy as np
 
 from polarbump_gl.errors import InputError
-from polarbump_gl.formats.gltf.reader import read_gltf
+from polarbump_gl.formats.gltf.pbr import TEXTURES as PBR_TEXTURES
+from polarbump_gl.formats.gltf.reader import read_gltf_scene
 from polarbump_gl.formats.gltf.texture_transform import in_our_uvs
 from polarbump_gl.formats.sources import MaterialSource, MeshFile
 from polarbump_gl.geometry.tangents import tangents_for
@@ -37,6 +38,11 @@ def _uv_sets(prim, mat, path: Path, where: str) -> tuple[np.ndarray, np.ndarray,
     """(uv, its transform in glTF UV space, base_uvs): uv is the normal map's coordinates (the
     tangent frame follows them), else the base colour's; base_uvs the base colour's where they
     differ (another TEXCOORD set or another transform), else None."""
+    pbr_maps = [mat.pbr[f] for f in PBR_TEXTURES if f in mat.pbr and mat.pbr[f][0] is not None]
+    if mat.normal_image is None and mat.base_color_image is None and pbr_maps:
+        # only pbr maps: the first one's coordinates (pbr_coordinates reads the rest by them)
+        first_map = pbr_maps[0]
+        return _texcoords(prim, first_map[1], first_map[2], mat, path, where), first_map[2], None
     if mat.normal_image is None and mat.base_color_image is None:
         # untextured: TEXCOORD_0 as it is, for a map given on the command line (--normal-map)
         uv = prim.texcoords[0] if prim.texcoords else np.zeros((len(prim.positions), 2))
@@ -49,6 +55,33 @@ def _uv_sets(prim, mat, path: Path, where: str) -> tuple[np.ndarray, np.ndarray,
     if base is None or (base[0] == first[0] and np.array_equal(base[1], first[1])):
         return uv, first[1], None
     return uv, first[1], _texcoords(prim, base[0], base[1], mat, path, where)
+
+
+def pbr_coordinates(mat, path: Path) -> dict[str, str]:
+    """For each pbr map, the coordinate set it reads: "uv" where its texCoord and transform are
+    the normal map's (the mesh's uv), else "base" (the base colour's, base_uvs where the mesh has
+    them). A map on a third set is read at the base colour's, with a warning: the mesh carries two."""
+    own = (mat.normal_texcoord, mat.normal_transform) if mat.normal_image is not None else None
+    base = (mat.base_color_texcoord, mat.base_color_transform) if mat.base_color_image is not None else None
+    out: dict[str, str] = {}
+    for field_name in PBR_TEXTURES:
+        if field_name not in mat.pbr or mat.pbr[field_name][0] is None:
+            continue
+        _, tc, matrix, _ = mat.pbr[field_name]
+        same = lambda ref: ref is not None and ref[0] == tc and np.array_equal(ref[1], matrix)  # noqa: E731
+        if same(own) or (own is None and base is None):
+            out[field_name] = "uv"
+        else:
+            out[field_name] = "base"
+            if not same(base) and base is not None:
+                log.warning(
+                    "%s: material %r: %s reads TEXCOORD_%d under its own transform; read at the base colour's",
+                    path,
+                    mat.name,
+                    PBR_TEXTURES[field_name],
+                    tc,
+                )
+    return out
 
 
 def transformed_tangents(normals: np.ndarray, tangents: np.ndarray, uv_matrix: np.ndarray) -> np.ndarray:
@@ -96,7 +129,7 @@ def _with_generated_tangents(m: Mesh) -> Mesh:
 
 
 def load_gltf(p: Path) -> MeshFile:
-    prims = read_gltf(p)
+    prims, lights = read_gltf_scene(p)
     if not prims:
         raise InputError(p, "the glTF scene holds no triangle primitives")
     gl_mats: list = []  # GltfMaterial objects, numbered in order of first use
@@ -125,5 +158,6 @@ def load_gltf(p: Path) -> MeshFile:
         if m.alpha_cutoff is not None:
             src.alpha_cutoff, src.alpha = m.alpha_cutoff, float(m.base_color_factor[3])
             src.alpha_map = m.base_color_image  # its alpha channel, if it has one (materials.py)
+        src.pbr = {**m.pbr, "uv": pbr_coordinates(m, p)}
         sources.append(src)
-    return MeshFile(merge(meshes, str(p)), sources)
+    return MeshFile(merge(meshes, str(p)), sources, lights=tuple(lights))

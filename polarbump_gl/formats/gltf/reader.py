@@ -27,7 +27,9 @@ import numpy as np
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.gltf.container import GltfMaterial, GltfPrimitive, Reader
+from polarbump_gl.formats.gltf.pbr import node_light
 from polarbump_gl.formats.gltf.writer import write_glb
+from polarbump_gl.scene.light import PunctualLight
 from polarbump_gl.vectors import unit_rows
 
 __all__ = ["GltfMaterial", "GltfPrimitive", "read_gltf", "write_glb"]
@@ -39,8 +41,14 @@ MAX_NODE_VISITS = 100_000  # node instances: a node may be the child of many
 
 def read_gltf(path) -> list[GltfPrimitive]:
     """Read every triangle primitive of the default scene, in world space."""
+    return read_gltf_scene(path)[0]
+
+
+def read_gltf_scene(path) -> tuple[list[GltfPrimitive], list[PunctualLight]]:
+    """Every triangle primitive of the default scene and its KHR_lights_punctual lights, in world space."""
     try:
-        return _SceneReader(Path(path)).primitives()
+        reader = _SceneReader(Path(path))
+        return reader.primitives(), reader.lights
     except KeyError as err:  # safety nets for structurally wrong JSON the checks above missed
         raise InputError(path, f"malformed glTF: missing {err}") from None
     except (TypeError, AttributeError, IndexError):
@@ -53,8 +61,10 @@ class _SceneReader(Reader):
     """The scene graph: nodes, meshes and primitives, in world space."""
 
     visits = 0
+    lights: list[PunctualLight]
 
     def primitives(self) -> list[GltfPrimitive]:
+        self.lights = []
         out: list[GltfPrimitive] = []
         nodes = self.list_(self.doc.get("nodes", []), "nodes")
         if self.doc.get("scenes"):
@@ -95,6 +105,9 @@ class _SceneReader(Reader):
                 continue  # a zero scale hides the node and its children (valid glTF): nothing to draw
             if "mesh" in node:
                 out += self.mesh_primitives(node["mesh"], world)
+            light = node_light(self, node, index, world)
+            if light is not None:
+                self.lights.append(light)
             children = self.list_(node.get("children", []), f"node {index} children")
             stack += [(c, world, (*above, index)) for c in reversed(children)]
 

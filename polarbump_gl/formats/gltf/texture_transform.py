@@ -19,17 +19,15 @@ log = logging.getLogger("polarbump_gl")
 
 TEXTURE_TRANSFORM = "KHR_texture_transform"
 # Extensions read here, so a file may require them.
-SUPPORTED = {"KHR_mesh_quantization", TEXTURE_TRANSFORM}
+SUPPORTED = {"KHR_mesh_quantization", TEXTURE_TRANSFORM, "KHR_lights_punctual", "KHR_materials_emissive_strength"}
 # Extensions whose data this renderer has no use for whether read or not: they change PBR
 # terms, lights, animation or metadata, never the geometry, the normal or base-colour map,
 # their coordinates or alpha. Any other unsupported extension in extensionsUsed is named in
 # a warning: it may change what the renderer reads.
 NO_EFFECT = {
-    "KHR_lights_punctual",
     "KHR_materials_anisotropy",
     "KHR_materials_clearcoat",
     "KHR_materials_dispersion",
-    "KHR_materials_emissive_strength",
     "KHR_materials_ior",
     "KHR_materials_iridescence",
     "KHR_materials_sheen",
