@@ -68,7 +68,9 @@ def pbr_coordinates(mat, path: Path) -> dict[str, str]:
         if field_name not in mat.pbr or mat.pbr[field_name][0] is None:
             continue
         _, tc, matrix, _ = mat.pbr[field_name]
-        same = lambda ref: ref is not None and ref[0] == tc and np.array_equal(ref[1], matrix)  # noqa: E731
+        def same(ref, tc=tc, matrix=matrix) -> bool:
+            return ref is not None and ref[0] == tc and np.array_equal(ref[1], matrix)
+
         if same(own) or (own is None and base is None):
             out[field_name] = "uv"
         else:
