@@ -18,7 +18,7 @@ from polarbump_gl.formats.files import check_name
 from polarbump_gl.formats.loader import mesh_formats
 from polarbump_gl.formats.obj.mtl import BUMP_KINDS
 from polarbump_gl.gl.context import BACKENDS
-from polarbump_gl.gl.renderer import FILTERS, MAX_SIZE
+from polarbump_gl.gl.renderer import FILTERS, MAX_SIZE, SAMPLE_COUNTS
 from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.scene.light import LIGHT_SYNTAX, MAX_LIGHTS
 from polarbump_gl.shading.registry import CHOICES as SHADING_CHOICES
@@ -67,6 +67,16 @@ def rgb01(text: str) -> np.ndarray:
     if v.min() < 0 or v.max() > 1:
         raise argparse.ArgumentTypeError(f"each channel must be in 0..1, got {text!r}")
     return v
+
+
+# MSAA samples of a written frame by default: chosen from its measured cost (docs/benchmark.md,
+# "Anti-aliasing")
+DEFAULT_SAMPLES = 1
+
+
+def background(text: str) -> np.ndarray | None:
+    """--background: an sRGB colour r,g,b, or `none` (RGBA PNGs, coverage as alpha)."""
+    return None if text.strip().lower() == "none" else rgb01(text)
 
 
 def size(text: str) -> tuple[int, int]:
@@ -254,10 +264,19 @@ def build_render_parser(subcommands: dict[str, str] | None = None) -> argparse.A
     )
     o.add_argument(
         "--background",
-        type=rgb01,
+        type=background,
         default=np.array([0.12, 0.12, 0.14]),
-        metavar="R,G,B",
-        help="background colour, sRGB 0..1 (default 0.12,0.12,0.14)",
+        metavar="R,G,B|none",
+        help="background colour, sRGB 0..1 (default 0.12,0.12,0.14); none: RGBA PNGs with coverage as alpha",
+    )
+    o.add_argument(
+        "--samples",
+        type=int,
+        choices=SAMPLE_COUNTS,
+        default=DEFAULT_SAMPLES,
+        metavar="N",
+        help=f"MSAA samples per pixel for the written frames, 1, 2, 4 or 8 (default {DEFAULT_SAMPLES}; "
+        "the GL may allow fewer: llvmpipe 4); compare, bench and the tests take one sample",
     )
     o.add_argument(
         "--time",

@@ -50,8 +50,8 @@ def _render_methods(args, renderer, scene, methods, pngs, floats, queue) -> tupl
     what = "steady frame (draw + finish)" if steady else "first frame (compile, upload, draw)"
     for m, png, npy in zip(methods, pngs, floats):
         if steady:  # a warm-up frame compiles and uploads, so the timed one is a steady one
-            renderer.render(scene, m, args.size, args.filter)
-        frame = renderer.render(scene, m, args.size, args.filter)
+            renderer.render(scene, m, args.size, args.filter, samples=args.samples)
+        frame = renderer.render(scene, m, args.size, args.filter, samples=args.samples)
         frames[m.name] = frame
         srgb[m.name] = save_frame(frame, png, npy, args.background, queue.put)
         also = f", {npy}" if npy else ""  # every path written is said

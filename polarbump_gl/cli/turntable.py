@@ -34,12 +34,14 @@ def frame_path(path: Path, index: int | None, frames: int) -> Path:
     return path.with_name(f"{path.stem}_{index:0{frame_digits(frames)}d}{path.suffix}")
 
 
-def render_frame(renderer, scene, method, size, filter: str, index: int | None = None, frames: int = 1):
+def render_frame(
+    renderer, scene, method, size, filter: str, index: int | None = None, frames: int = 1, samples: int = 1
+):
     """One frame, `scene` or its turntable frame `index` of `frames`, drawn with `method`: the
     render command's turntable and both batch engines render through this."""
     if index is not None:
         scene = scene.with_(camera=turntable_camera(scene.camera, index, frames))
-    return renderer.render(scene, method, size, filter)
+    return renderer.render(scene, method, size, filter, samples=samples)
 
 
 def check_turntable(n) -> int:
@@ -68,7 +70,7 @@ def render_turntable(args, scene, methods) -> int:
     start = time.perf_counter()
     with PngQueue() as queue:  # frame i's PNG written while frame i + 1 renders
         for m, i, png, npy in jobs:
-            frame = render_frame(renderer, scene, m, args.size, args.filter, i, n)
+            frame = render_frame(renderer, scene, m, args.size, args.filter, i, n, args.samples)
             save_frame(frame, png, npy, args.background, queue.put)
             progress.update()
     for m in methods:

@@ -17,6 +17,7 @@ import moderngl
 import numpy as np
 
 from polarbump_gl import budget
+from polarbump_gl.errors import InputError
 from polarbump_gl.gl import shaders
 from polarbump_gl.gl.context import create_context
 from polarbump_gl.gl.lights import light_uniforms
@@ -59,6 +60,10 @@ class Frame:
     mask: np.ndarray
     light_t: np.ndarray | None
     seconds: float
+    # an MSAA frame's (H, W) float32 fraction of covered samples; its color is then the resolved
+    # average over the samples with the background's at 0 (premultiplied by coverage), and mask
+    # is coverage > 0. None for a one-sample frame (coverage is the mask).
+    coverage: np.ndarray | None = None
 
     def with_background(self, value: float = np.nan) -> np.ndarray:
         out = self.color.copy()
@@ -99,7 +104,7 @@ class Renderer:
         self._programs: dict[tuple[str, str, tuple[str, ...]], moderngl.Program] = {}
         self._resources: dict[tuple[int, object], Any] = {}  # (id(owner), tag) -> GL object(s)
         self._orphans: list[Any] = []  # GL objects whose owner died; released with our context current
-        self._targets: dict[tuple[tuple[int, int], int], moderngl.Framebuffer] = {}
+        self._targets: dict[tuple[tuple[int, int], int, int], moderngl.Framebuffer] = {}
 
     def make_current(self) -> None:
         """Send GL calls to this renderer's context. Creating another context in the process
@@ -189,18 +194,32 @@ class Renderer:
             self._limits = Limits(self.ctx)
         return self._limits
 
-    def target(self, size: tuple[int, int], attachments: int) -> moderngl.Framebuffer:
-        key = (size, attachments)
+    def target(self, size: tuple[int, int], attachments: int, samples: int = 1) -> moderngl.Framebuffer:
+        """An offscreen float RGBA target; `samples` > 1: multisampled renderbuffers (MSAA),
+        resolved into the one-sample target of the same size by render()."""
+        key = (size, attachments, samples)
         if key not in self._targets:
             self.limits().check_target(size)  # what the context says it holds, before allocating
-            # float RGBA attachments and depth (host memory on llvmpipe), the read-back bytes and
-            # their float32 array, and the Frame's colour and mask
-            frame_bytes = size[0] * size[1] * (16 * attachments + 4 + 32 + 13)
+            # float RGBA attachments and depth (host memory on llvmpipe) per sample, the read-back
+            # bytes and their float32 array, and the Frame's colour and mask
+            frame_bytes = size[0] * size[1] * ((16 * attachments + 4) * samples + 32 + 13)
             budget.check(f"a {size[0]}x{size[1]} frame", frame_bytes, f"frame size {size[0]}x{size[1]}")
-            colors = [self.ctx.texture(size, 4, dtype="f4") for _ in range(attachments)]
-            depth = self.ctx.depth_renderbuffer(size)
+            if samples == 1:
+                colors: list = [self.ctx.texture(size, 4, dtype="f4") for _ in range(attachments)]
+            else:
+                colors = [self.ctx.renderbuffer(size, 4, samples=samples, dtype="f4") for _ in range(attachments)]
+            depth = self.ctx.depth_renderbuffer(size, samples=samples if samples > 1 else 0)
             self._targets[key] = self.ctx.framebuffer(color_attachments=colors, depth_attachment=depth)
         return self._targets[key]
+
+    def check_samples(self, samples: int) -> int:
+        """`samples` if this context draws that many per pixel (1, 2, 4 or 8), else one line."""
+        if samples not in SAMPLE_COUNTS:
+            raise InputError("--samples", f"{samples}: choose from {', '.join(map(str, SAMPLE_COUNTS))}")
+        if samples > self.ctx.max_samples:
+            gl = self.ctx.info["GL_RENDERER"]
+            raise InputError("--samples", f"{samples}: this OpenGL ({gl}) draws at most {self.ctx.max_samples}")
+        return samples
 
     def release_targets(self, keep_size: tuple[int, int] | None = None) -> None:
         """Release the cached offscreen targets, except those of `keep_size` (a window that
@@ -225,13 +244,15 @@ class Renderer:
         size: tuple[int, int] = (800, 600),
         filter: str = "trilinear",
         write_light_t: bool = False,
+        samples: int = 1,
     ) -> moderngl.Framebuffer:
-        """Draw into an offscreen float32 target and return it; no readback, no finish."""
+        """Draw into an offscreen float32 target (multisampled for `samples` > 1) and return it;
+        no readback, no finish."""
         method = get_method(method) if isinstance(method, str) else method
         size = check_size(size)
         self.make_current()
         self._release_orphans()
-        fbo = self.target(size, 2 if write_light_t else 1)
+        fbo = self.target(size, 2 if write_light_t else 1, samples)
         fbo.use()
         fbo.clear(0.0, 0.0, 0.0, 0.0, depth=1.0)
         self.ctx.enable(moderngl.DEPTH_TEST)
@@ -288,7 +309,13 @@ class Renderer:
         size: tuple[int, int] = (800, 600),
         filter: str = "trilinear",
         write_light_t: bool = False,
+        samples: int = 1,
     ) -> Frame:
+        """One frame. `samples` > 1 draws it with MSAA, resolved (averaged) before the readback:
+        for written frames only; the comparisons against the reference take one sample, for the
+        reference shades each pixel's centre."""
+        if samples != 1:
+            return self._render_msaa(scene, method, size, filter, self.check_samples(samples), write_light_t)
         start = time.perf_counter()
         fbo = self.draw(scene, method, size, filter, write_light_t)
         self.ctx.finish()
@@ -296,6 +323,23 @@ class Renderer:
         rgba = read_attachment(fbo, 0)
         light_t = read_attachment(fbo, 1)[:, :, :3] if write_light_t else None
         return Frame(rgba[:, :, :3].copy(), rgba[:, :, 3] > 0.5, light_t, seconds)
+
+
+    def _render_msaa(self, scene: Scene, method, size, filter: str, samples: int, write_light_t: bool) -> Frame:
+        if write_light_t:
+            raise ValueError("L'' is written for one-sample frames only (the reference comparisons)")
+        start = time.perf_counter()
+        ms = self.draw(scene, method, size, filter, samples=samples)
+        resolved = self.target(check_size(size), 1)
+        self.ctx.copy_framebuffer(resolved, ms)  # glBlitFramebuffer: the samples averaged
+        self.ctx.finish()
+        seconds = time.perf_counter() - start
+        rgba = read_attachment(resolved, 0)
+        coverage = np.clip(rgba[:, :, 3], 0.0, 1.0)  # alpha 1 where drawn, 0 cleared: the covered fraction
+        return Frame(rgba[:, :, :3].copy(), coverage > 0.0, None, seconds, coverage)
+
+
+SAMPLE_COUNTS = (1, 2, 4, 8)
 
 
 def _release(obj: Any) -> None:

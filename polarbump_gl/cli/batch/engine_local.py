@@ -55,7 +55,7 @@ def _render_task(task: Task) -> Result:
             args = _STATE["items"][task.item]
             scene = _STATE["scenes"].get(task.item, lambda: scene_from_args(args))
             frame = render_frame(
-                _STATE["renderer"], scene, task.method, args.size, args.filter, task.frame, task.frames
+                _STATE["renderer"], scene, task.method, args.size, args.filter, task.frame, task.frames, args.samples
             )
             save_frame(frame, task.png, task.npy, args.background)
             error = None

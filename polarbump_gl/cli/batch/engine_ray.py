@@ -35,7 +35,7 @@ from polarbump_gl.cli.scene_args import scene_from_args
 from polarbump_gl.cli.turntable import render_frame
 from polarbump_gl.errors import InputError, PolarbumpError
 from polarbump_gl.formats.files import write_atomic
-from polarbump_gl.formats.output.frame import PNG_LEVEL, to_srgb8
+from polarbump_gl.formats.output.frame import PNG_LEVEL, frame_srgb8
 from polarbump_gl.gl.context import describe
 from polarbump_gl.gl.renderer import Renderer
 
@@ -116,9 +116,16 @@ class FrameWorker:
             # boxed, so Ray hands over the ref, not a copy per call
             scene = self.scenes.get(job["item"], lambda: ray.get(boxed[0]))
             frame = render_frame(
-                self.renderer, scene, job["method"], job["size"], job["filter"], job["frame"], job["frames"]
+                self.renderer,
+                scene,
+                job["method"],
+                job["size"],
+                job["filter"],
+                job["frame"],
+                job["frames"],
+                job.get("samples", 1),
             )
-            png = encode_png(to_srgb8(frame.color, frame.mask, job["background"]))
+            png = encode_png(frame_srgb8(frame, job["background"]))
             npy = encode_npy(frame.with_background(np.nan)) if job["npy"] else None
             return png, npy, None
         except Exception as err:  # a failed frame must not stop the batch; report what it was
@@ -159,6 +166,7 @@ def _job(task, args) -> dict:
         "size": args.size,
         "filter": args.filter,
         "background": args.background,
+        "samples": args.samples,
         "npy": task.npy is not None,
         "frame": task.frame,
         "frames": task.frames,

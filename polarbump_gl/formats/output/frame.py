@@ -11,7 +11,7 @@ from PIL import Image
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import write_atomic
-from polarbump_gl.formats.srgb import CELL_LEVEL, ENCODE_CELLS, NEXT_EDGE, NEXT_EDGE32
+from polarbump_gl.formats.srgb import CELL_LEVEL, ENCODE_CELLS, NEXT_EDGE, NEXT_EDGE32, srgb_to_linear
 
 
 def to_srgb8(color: np.ndarray, mask: np.ndarray, background=(0.12, 0.12, 0.14)) -> np.ndarray:
@@ -22,6 +22,24 @@ def to_srgb8(color: np.ndarray, mask: np.ndarray, background=(0.12, 0.12, 0.14))
     out = encode_srgb8(color)
     out[~mask] = np.clip(np.rint(np.asarray(background, dtype=np.float64) * 255.0), 0, 255)
     return out
+
+
+def frame_srgb8(frame, background=(0.12, 0.12, 0.14)) -> np.ndarray:
+    """A Frame's 8-bit pixels: (H, W, 3) sRGB over `background` (sRGB, 0..1), or with
+    background None (--background none) (H, W, 4) RGBA with coverage as alpha (straight, not
+    premultiplied: a thumbnail over any page). A one-sample frame is to_srgb8 exactly; an MSAA
+    frame (frame.coverage) is blended in linear light, its colour being premultiplied."""
+    coverage = getattr(frame, "coverage", None)
+    if background is not None and coverage is None:
+        return to_srgb8(frame.color, frame.mask, background)
+    a = (frame.mask.astype(np.float32) if coverage is None else coverage)[..., None]
+    color = np.where(frame.mask[..., None], frame.color, 0.0)
+    if background is None:
+        straight = color / np.where(a > 0, a, 1.0) if coverage is not None else color
+        alpha = np.clip(np.rint(a * 255.0), 0, 255).astype(np.uint8)
+        return np.concatenate([encode_srgb8(straight.astype(np.float32)), alpha], axis=2)
+    bg = srgb_to_linear(np.asarray(background, dtype=np.float64)).astype(np.float32)
+    return encode_srgb8((color + (1.0 - a) * bg).astype(np.float32))
 
 
 def encode_srgb8(color: np.ndarray) -> np.ndarray:
@@ -58,15 +76,16 @@ def save_npy(path, array: np.ndarray) -> Path:
 def save_frame(
     frame, png, npy=None, background=(0.12, 0.12, 0.14), write_png: Callable[[Path, np.ndarray], object] = save_png
 ) -> np.ndarray:
-    """A rendered Frame as its 8-bit sRGB PNG and, when `npy` is given, its linear float32
-    frame with NaN background: what render.py, turntables and batches write per frame.
+    """A rendered Frame as its 8-bit sRGB PNG (RGBA with background None: frame_srgb8) and, when
+    `npy` is given, its linear float32 frame with NaN background (an MSAA frame's edge pixels
+    premultiplied by their coverage): what render.py, turntables and batches write per frame.
     Returns the PNG's pixels, for a caller that compares frames in 8-bit sRGB. `write_png`
     (path, pixels) writes the PNG: save_png by default, png_queue.PngQueue.put in the background.
 
     A frame whose covered pixels are not all finite is refused, not written: NaN or Inf there
     means a value (an option, a material's Kd/Ks/baseColorFactor) overflowed float32."""
     check_finite(frame, png)
-    pixels = to_srgb8(frame.color, frame.mask, background)
+    pixels = frame_srgb8(frame, background)
     write_png(png, pixels)
     if npy is not None:
         save_npy(npy, frame.with_background(np.nan))
