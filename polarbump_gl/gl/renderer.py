@@ -205,7 +205,7 @@ class Renderer:
             frame_bytes = size[0] * size[1] * ((16 * attachments + 4) * samples + 32 + 13)
             budget.check(f"a {size[0]}x{size[1]} frame", frame_bytes, f"frame size {size[0]}x{size[1]}")
             if samples == 1:
-                colors: list = [self.ctx.texture(size, 4, dtype="f4") for _ in range(attachments)]
+                colors: list[Any] = [self.ctx.texture(size, 4, dtype="f4") for _ in range(attachments)]
             else:
                 colors = [self.ctx.renderbuffer(size, 4, samples=samples, dtype="f4") for _ in range(attachments)]
             depth = self.ctx.depth_renderbuffer(size, samples=samples if samples > 1 else 0)
@@ -324,8 +324,9 @@ class Renderer:
         light_t = read_attachment(fbo, 1)[:, :, :3] if write_light_t else None
         return Frame(rgba[:, :, :3].copy(), rgba[:, :, 3] > 0.5, light_t, seconds)
 
-
-    def _render_msaa(self, scene: Scene, method, size, filter: str, samples: int, write_light_t: bool) -> Frame:
+    def _render_msaa(
+        self, scene: Scene, method: Method | str, size: tuple[int, int], filter: str, samples: int, write_light_t: bool
+    ) -> Frame:
         if write_light_t:
             raise ValueError("L'' is written for one-sample frames only (the reference comparisons)")
         start = time.perf_counter()

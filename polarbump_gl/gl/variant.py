@@ -104,7 +104,7 @@ def vertex_light_dir(method: Method, scene: Scene) -> np.ndarray:
             f"method {method.name} interpolates one directional light's L'' and H'' per vertex; "
             f"this scene has {len(lights)} light(s) ({', '.join(li.kind for li in lights)})",
         )
-    return scene.light.direction  # not read: the program has no u_light_dir
+    return np.asarray(scene.light.direction)  # not read: the program has no u_light_dir
 
 
 def material_runs(scene: Scene) -> list[tuple[Material, int, int]]:

@@ -33,7 +33,7 @@ class Light:
         self.direction = d / n
 
 
-def _unit(v, what: str) -> np.ndarray:
+def _unit(v: object, what: str) -> np.ndarray:
     d = np.asarray(v, dtype=np.float64).reshape(3)
     n = float(np.linalg.norm(d))
     if not np.isfinite(d).all() or n == 0:
@@ -92,7 +92,7 @@ class PunctualLight:
         return scale, -cos_outer * scale
 
 
-def check_light_count(lights, where: str = "lights") -> None:
+def check_light_count(lights: tuple[PunctualLight, ...] | list[PunctualLight], where: str = "lights") -> None:
     if len(lights) > MAX_LIGHTS:
         raise ValueError(f"{len(lights)} lights; one pass draws at most {MAX_LIGHTS} ({where})")
 

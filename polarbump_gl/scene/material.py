@@ -47,5 +47,5 @@ class Material:
     occlusion_strength: float = 1.0
     emissive: tuple[float, float, float] = (0.0, 0.0, 0.0)
     emissive_map: np.ndarray | None = None
-    pbr_wrap: dict = field(default_factory=dict)  # map name -> (u, v) wrap; missing: repeat
-    pbr_uv: dict = field(default_factory=dict)  # map name -> "uv" or "base"; missing: "base"
+    pbr_wrap: dict[str, tuple[str, str]] = field(default_factory=dict)  # map name -> (u, v) wrap; missing: repeat
+    pbr_uv: dict[str, str] = field(default_factory=dict)  # map name -> "uv" or "base"; missing: "base"

@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+import numpy as np
+
 from polarbump_gl.scene.camera import Camera
 from polarbump_gl.scene.light import Light, PunctualLight, check_light_count
 from polarbump_gl.scene.material import Material
@@ -37,7 +39,7 @@ class Scene:
             self.camera = Camera.framing(self.mesh.positions)
         check_light_count(self.lights, f"scene {self.name}")
 
-    def vertex_light_direction(self):
+    def vertex_light_direction(self) -> np.ndarray | None:
         """Towards the one directional light a vertex-lit method takes into tangent space per
         vertex (tbn-vertex, polar-vertex); None when the scene is lit otherwise."""
         lights = self.punctual_lights()

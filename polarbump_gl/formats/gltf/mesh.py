@@ -68,6 +68,7 @@ def pbr_coordinates(mat, path: Path) -> dict[str, str]:
         if field_name not in mat.pbr or mat.pbr[field_name][0] is None:
             continue
         _, tc, matrix, _ = mat.pbr[field_name]
+
         def same(ref, tc=tc, matrix=matrix) -> bool:
             return ref is not None and ref[0] == tc and np.array_equal(ref[1], matrix)
 

@@ -100,7 +100,7 @@ def node_light(reader, node: dict, index: int, world: np.ndarray) -> PunctualLig
     outer = reader.float_(spot.get("outerConeAngle", math.pi / 4), f"{what} outerConeAngle")
     direction = world[:3, :3] @ np.array([0.0, 0.0, -1.0])
     try:
-        return PunctualLight(
+        light = PunctualLight(
             kind,
             (colour[0], colour[1], colour[2]),
             intensity,
@@ -111,4 +111,5 @@ def node_light(reader, node: dict, index: int, world: np.ndarray) -> PunctualLig
             outer_cone=outer if kind == "spot" else math.pi / 4,
         )
     except ValueError as err:
-        reader.fail(f"{what}: {err}")
+        reader.fail(f"{what}: {err}")  # NoReturn
+    return light
