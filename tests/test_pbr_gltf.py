@@ -178,3 +178,13 @@ def test_light_options_on_the_command_line(tmp_path, capsys):
     assert code == 2 and err.strip().endswith("--light: 9 lights; one pass draws at most 8 (--light)")
     code, _, err = run_cli(capsys, *base, "-o", tmp_path / "c.png", "--light", "point:pos=1,2")
     assert code == 2 and "point:pos=1,2': pos takes 3 finite numbers" in err and "Traceback" not in err
+
+
+def test_batch_items_take_lights_and_shading(tmp_path):
+    from polarbump_gl.cli.batch.plan import item_argv, item_parser
+
+    argv = item_argv({"light": ["point:pos=1,2,3", "spot:pos=0,0,1:outer=30"], "shading": "pbr"}, tmp_path, tmp_path)
+    assert argv == ["--light=point:pos=1,2,3", "--light=spot:pos=0,0,1:outer=30", "--shading=pbr"]
+    args = item_parser().parse_args(argv)
+    assert args.light == ["point:pos=1,2,3", "spot:pos=0,0,1:outer=30"] and args.shading == "pbr"
+    assert item_argv({"light": "directional:dir=0,-1,0"}, tmp_path, tmp_path) == ["--light=directional:dir=0,-1,0"]
