@@ -152,8 +152,9 @@ def material_from(
 def pbr_inputs(mat: Material, pbr: dict, owner: str) -> None:
     """The pbr model's factors and maps (formats/gltf/pbr.py read them) decoded into `mat`:
     metallic-roughness and occlusion are linear data, the emissive map sRGB colour."""
-    mat.metallic, mat.roughness = pbr["metallic"], pbr["roughness"]
-    mat.emissive, mat.occlusion_strength = pbr["emissive"], pbr["occlusion_strength"]
+    # glTF's defaults where the file has no material (section 3.9.6: the default material)
+    mat.metallic, mat.roughness = pbr.get("metallic", 1.0), pbr.get("roughness", 1.0)
+    mat.emissive, mat.occlusion_strength = pbr.get("emissive", (0.0, 0.0, 0.0)), pbr.get("occlusion_strength", 1.0)
     mat.pbr_uv = dict(pbr.get("uv", {}))
     for field_name in ("metallic_roughness_map", "occlusion_map", "emissive_map"):
         if field_name not in pbr or pbr[field_name][0] is None:
