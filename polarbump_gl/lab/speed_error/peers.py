@@ -54,7 +54,9 @@ def unavailable() -> str | None:
     return None
 
 
-def _scene_arrays(scene, size) -> dict:
+def _scene_arrays(scene, size, pbr: bool = False) -> dict:
+    """With pbr, pyrender gets the material's own metallic and roughness and the light's own
+    intensity (lab/pbr_peer.py); without, the bench's fixed half-rough dielectric under 3 x I_l."""
     mat, cam, mesh = scene.material, scene.camera, scene.mesh
     near, far = cam.near_far(mesh.bounds)
     nmap = mat.normal_map if mat.normal_map is not None else np.array([[[0.0, 0.0, 1.0]]])
@@ -73,16 +75,20 @@ def _scene_arrays(scene, size) -> dict:
         light_dir=np.asarray(scene.light.direction, dtype=np.float64),
         light_intensity=np.float64(scene.light.intensity),
         size=np.array(size, dtype=np.int64),
+        metallic=np.float64(mat.metallic if pbr else 0.0),
+        roughness=np.float64(mat.roughness if pbr else 0.5),
+        light_scale=np.float64(1.0 if pbr else 3.0),
+        ambient=np.float64(scene.light.ambient),
     )
 
 
 class PyrenderPeer:
     """A running pyrender child for one scene: frame() -> seconds, image() -> (H, W, 3) uint8."""
 
-    def __init__(self, scene, size):
+    def __init__(self, scene, size, pbr: bool = False):
         self._dir = tempfile.TemporaryDirectory(prefix="polarbump-peer-")
         path = Path(self._dir.name) / "scene.npz"
-        np.savez(path, **_scene_arrays(scene, size))
+        np.savez(path, **_scene_arrays(scene, size, pbr))
         env = dict(os.environ, PYOPENGL_PLATFORM="egl")
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "polarbump_gl.lab.speed_error.peers", str(path)],
@@ -145,7 +151,10 @@ def _child(path: str) -> int:
     w, h = (int(x) for x in d["size"])
     texture = pyrender.Texture(source=d["normal_map"], source_channels="RGB")
     material = pyrender.MetallicRoughnessMaterial(
-        baseColorFactor=np.r_[d["base_color"], 1.0], metallicFactor=0.0, roughnessFactor=0.5, normalTexture=texture
+        baseColorFactor=np.r_[d["base_color"], 1.0],
+        metallicFactor=float(d["metallic"]),
+        roughnessFactor=float(d["roughness"]),
+        normalTexture=texture,
     )
     prim = pyrender.Primitive(
         positions=d["positions"],
@@ -154,7 +163,7 @@ def _child(path: str) -> int:
         indices=d["indices"].reshape(-1, 3),
         material=material,
     )
-    scene = pyrender.Scene(bg_color=np.zeros(4), ambient_light=np.full(3, 0.08))
+    scene = pyrender.Scene(bg_color=np.zeros(4), ambient_light=np.full(3, float(d["ambient"])))
     scene.add(pyrender.Mesh([prim]))
     cam = pyrender.PerspectiveCamera(
         yfov=np.radians(float(d["fov_y"])), aspectRatio=w / h, znear=float(d["near"]), zfar=float(d["far"])
@@ -165,7 +174,7 @@ def _child(path: str) -> int:
     x /= np.linalg.norm(x)
     pose = np.eye(4)
     pose[:3, :3] = np.column_stack([x, np.cross(z, x), z])
-    scene.add(pyrender.DirectionalLight(intensity=3.0 * float(d["light_intensity"])), pose=pose)
+    scene.add(pyrender.DirectionalLight(intensity=float(d["light_scale"]) * float(d["light_intensity"])), pose=pose)
     r = pyrender.OffscreenRenderer(w, h)
     inner = r._renderer  # pyrender's Renderer: its render() is the draw plus a read-back
 
