@@ -4,6 +4,9 @@
 // (clamp to 0..1, the sRGB curve, round to a level; alpha <= 0.5 is background).
 // DIFF_FRAME: two float targets -> the largest per-channel difference of their 8-bit sRGB
 // levels, coloured through a table that image.heatmap filled (no second copy of the ramp).
+// BLENDED_FRAME (with FLOAT_FRAME): an MSAA frame resolved, its colour premultiplied by its
+// alpha, the covered fraction: blended over the background in linear light, as
+// formats/output/frame.frame_srgb8 writes it.
 // Otherwise: an 8-bit RGBA picture (the help text, a label), shown as it is.
 
 uniform sampler2D u_image;
@@ -24,10 +27,16 @@ vec3 srgb_levels(vec3 c) {
     return floor(s * 255.0 + 0.5);
 }
 
+vec3 srgb_to_linear(vec3 s) {
+    return mix(pow((s + 0.055) / 1.055, vec3(2.4)), s / 12.92, lessThanEqual(s, vec3(0.04045)));
+}
+
 void main() {
     ivec2 p = ivec2(gl_FragCoord.xy) - u_origin;
     vec4 t = texelFetch(u_image, p, 0);
-#if defined(FLOAT_FRAME)
+#if defined(BLENDED_FRAME)
+    f_color = vec4(srgb_levels(t.rgb + (1.0 - clamp(t.a, 0.0, 1.0)) * srgb_to_linear(u_background)) / 255.0, 1.0);
+#elif defined(FLOAT_FRAME)
     // rounded here, so the 8-bit window buffer stores exactly this level
     f_color = vec4(t.a > 0.5 ? srgb_levels(t.rgb) / 255.0 : u_background, 1.0);
 #elif defined(DIFF_FRAME)

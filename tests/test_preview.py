@@ -401,3 +401,22 @@ def test_light_turns_towards_the_screen_direction(home):
     assert d == pytest.approx(right)
     d = orbit.turn_light(back, cam, 0.0, 90.0)
     assert d == pytest.approx(up)
+
+
+def test_msaa_view_equals_the_written_msaa_frame(display, renderer, tmp_path):
+    """--samples 4 in the window: its screenshot is render.py's --samples 4 PNG of the same
+    camera (the same resolve, blended over the background in linear light) to within a level."""
+    from polarbump_gl.builtin.scenes import builtin_scene
+    from polarbump_gl.formats.output.frame import frame_srgb8
+
+    shot = tmp_path / "msaa.png"
+    size = f"{SIZE[0]}x{SIZE[1]}"
+    r = _preview(
+        ["--scene", "torus", "--samples", "4", "--frames", "3", "--screenshot", shot, "--size", size],
+        _env(display),
+        tmp_path,
+    )
+    assert r.returncode == 0, r.stderr
+    expected = frame_srgb8(renderer.render(builtin_scene("torus"), "tbn", SIZE, samples=4)).astype(int)
+    diff = np.abs(_shot(tmp_path, "msaa") - expected)
+    assert diff.max() <= TOL  # the window rounds in float32 GLSL, the writer in NumPy

@@ -324,15 +324,25 @@ class Renderer:
         light_t = read_attachment(fbo, 1)[:, :, :3] if write_light_t else None
         return Frame(rgba[:, :, :3].copy(), rgba[:, :, 3] > 0.5, light_t, seconds)
 
+    def draw_resolved(
+        self, scene: Scene, method: Method | str, size: tuple[int, int], filter: str, samples: int
+    ) -> moderngl.Framebuffer:
+        """draw() with `samples` per pixel, resolved (glBlitFramebuffer averages the samples)
+        into the one-sample target, whose alpha is then the covered fraction; no finish."""
+        if samples == 1:
+            return self.draw(scene, method, size, filter)
+        ms = self.draw(scene, method, size, filter, samples=self.check_samples(samples))
+        resolved = self.target(check_size(size), 1)
+        self.ctx.copy_framebuffer(resolved, ms)
+        return resolved
+
     def _render_msaa(
         self, scene: Scene, method: Method | str, size: tuple[int, int], filter: str, samples: int, write_light_t: bool
     ) -> Frame:
         if write_light_t:
             raise ValueError("L'' is written for one-sample frames only (the reference comparisons)")
         start = time.perf_counter()
-        ms = self.draw(scene, method, size, filter, samples=samples)
-        resolved = self.target(check_size(size), 1)
-        self.ctx.copy_framebuffer(resolved, ms)  # glBlitFramebuffer: the samples averaged
+        resolved = self.draw_resolved(scene, method, size, filter, samples)
         self.ctx.finish()
         seconds = time.perf_counter() - start
         rgba = read_attachment(resolved, 0)

@@ -34,6 +34,14 @@ def add_arguments(p) -> None:
         metavar="LEVELS",
         help="the difference view's brightest colour, in 8-bit sRGB levels (default 32)",
     )
+    w.add_argument(
+        "--samples",
+        type=int,
+        choices=(1, 2, 4, 8),
+        default=1,
+        metavar="N",
+        help="MSAA samples of the plain view (default 1; the difference view takes one, as compare does)",
+    )
     w.add_argument("--frames", type=int, metavar="N", help="draw N frames, then exit")
     w.add_argument("--script", type=Path, metavar="FILE.json", help="replay timed key and mouse events")
     w.add_argument("--screenshot", type=Path, metavar="FILE.png", help="save the last frame on exit")

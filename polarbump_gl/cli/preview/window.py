@@ -73,6 +73,7 @@ class Preview:
         self.renderer = Renderer(ctx=self.ctx)  # the offscreen path's renderer, on the window's context
         self.scene, self.home = scene, scene.camera
         self.filter, self.diff_max = args.filter, float(args.diff_max)
+        self.samples = self.renderer.check_samples(getattr(args, "samples", 1))  # MSAA of the plain view
         self.background = np.rint(np.asarray(args.background, dtype=np.float64) * 255.0) / 255.0
         self.methods = list(METHODS.values())  # read now: other modules may register more
         self.method = [m.name for m in self.methods].index(args.method)
@@ -83,7 +84,12 @@ class Preview:
         self.frames = 0
         self._progs = {
             mode: self.renderer.program(defines, "present.vert", "present.frag")
-            for mode, defines in (("float", ("FLOAT_FRAME",)), ("diff", ("DIFF_FRAME",)), ("rgba", ()))
+            for mode, defines in (
+                ("float", ("FLOAT_FRAME",)),
+                ("blended", ("FLOAT_FRAME", "BLENDED_FRAME")),
+                ("diff", ("DIFF_FRAME",)),
+                ("rgba", ()),
+            )
         }
         self._vaos = {mode: self.ctx.vertex_array(p, []) for mode, p in self._progs.items()}
         self._colors = self._rgba_texture(None, diff_colors(self.diff_max)[None])
@@ -209,9 +215,9 @@ class Preview:
                 "label", [f"|{self.method_name} - {DIFF_REFERENCE}|  0..{self.diff_max:g} levels"], 0, size, pad=3
             )
         else:
-            fbo = self.renderer.draw(self.scene, self.methods[self.method], size, self.filter)
+            fbo = self.renderer.draw_resolved(self.scene, self.methods[self.method], size, self.filter, self.samples)
             self._present(
-                "float",
+                "float" if self.samples == 1 else "blended",
                 full,
                 {"u_image": fbo.color_attachments[0]},
                 u_background=tuple(float(c) for c in self.background),
