@@ -50,6 +50,11 @@ def main(argv=None) -> int:
             path = regress.golden_path(scene_name, method)
             Image.fromarray(regress.golden_render(renderer, scene_name, method)).save(path, optimize=True)
             print(f"wrote {path}")
+    for scene_name, method in regress.LIT_GOLDEN_CASES:
+        if method in chosen:
+            path = regress.golden_path(scene_name, method)
+            Image.fromarray(regress.golden_render(renderer, scene_name, method)).save(path, optimize=True)
+            print(f"wrote {path}")
     bounds = regress.load_bounds()
     for scene_name in regress.SCENES + regress.LIT_SCENES:
         for method in chosen:
@@ -70,6 +75,8 @@ def main(argv=None) -> int:
 
 
 def third_party_goldens(renderer) -> None:
+    Image.fromarray(regress.pbr_model_render(renderer)).save(regress.PBR_MODEL_GOLDEN, optimize=True)
+    print(f"wrote {regress.PBR_MODEL_GOLDEN}")
     errors = {}
     for name in third_party.ASSETS:
         path = third_party.golden_path(name)

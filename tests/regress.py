@@ -29,6 +29,28 @@ LIT_SCENES = [
     f"{b}-{sh}-{n}" for b, sh in (("default", "pbr"), ("torus", "pbr"), ("torus", "blinn-phong")) for n in (1, 3, 8)
 ]
 
+# golden frames under punctual lights: both models, a tangent-space and two world-space methods
+LIT_GOLDEN_CASES = [
+    (s, m)
+    for s in ("default-pbr-3", "torus-pbr-8", "torus-blinn-phong-3")
+    for m in ("tbn", "tbn-world", "polar-world-lean")
+]
+# Khronos' NormalTangentMirrorTest under pbr (its ORM map), tests/test_pbr_khronos.py
+PBR_MODEL = (
+    Path(__file__).resolve().parent.parent / "assets/third_party/NormalTangentMirrorTest/NormalTangentMirrorTest.gltf"
+)
+PBR_MODEL_GOLDEN = GOLDEN_DIR / "third_party_NormalTangentMirrorTest_pbr_tbn.png"
+
+
+def pbr_model_render(renderer) -> np.ndarray:
+    from polarbump_gl.formats.loader import scene_from_file
+
+    s = scene_from_file(PBR_MODEL)
+    s.shading = "pbr"
+    f = renderer.render(s, "tbn", SIZE)
+    return to_srgb8(f.color, f.mask)
+
+
 _scene_cache: dict = {}
 
 

@@ -3,7 +3,9 @@ its occlusion-roughness-metallic map read as glTF says (B = metallic, G = roughn
 occlusion), so its metal panel loses its diffuse term and its dielectric panel keeps it, and
 the frame stays within the GL-vs-float64 bound."""
 
+import numpy as np
 import pytest
+from PIL import Image
 
 from polarbump_gl.formats.loader import scene_from_file
 from polarbump_gl.formats.maps.decode import base_color_linear
@@ -11,6 +13,8 @@ from polarbump_gl.metrics import TOLERANCE, error_stats
 from polarbump_gl.reference import frame as reference
 from polarbump_gl.reference import shading
 from polarbump_gl.shading.pbr import kernels as pbr
+
+from . import regress
 
 pytestmark = pytest.mark.gl
 
@@ -43,3 +47,10 @@ def test_pbr_frame_is_within_the_bound(renderer, scene):
     ref = reference.render(renderer, scene, "tbn", SIZE)
     st = error_stats(gl, ref, TOLERANCE)
     assert st["interior"]["fraction_within_tolerance"] >= 0.999  # the issue's 2/255 on 99.9 %
+
+
+def test_pbr_golden_frame(renderer):
+    golden = np.asarray(Image.open(regress.PBR_MODEL_GOLDEN).convert("RGB")).astype(int)
+    diff = np.abs(regress.pbr_model_render(renderer).astype(int) - golden).max(axis=2)
+    # as tests/test_reference.py::test_golden_frames: 2 levels on 99.9 %, a cap of 8
+    assert np.mean(diff <= 2) >= 0.999 and diff.max() <= 8
