@@ -188,3 +188,23 @@ def test_batch_items_take_lights_and_shading(tmp_path):
     args = item_parser().parse_args(argv)
     assert args.light == ["point:pos=1,2,3", "spot:pos=0,0,1:outer=30"] and args.shading == "pbr"
     assert item_argv({"light": "directional:dir=0,-1,0"}, tmp_path, tmp_path) == ["--light=directional:dir=0,-1,0"]
+
+
+@pytest.mark.parametrize(
+    "argv,model",
+    [
+        (["--mesh", "assets/example.glb"], "pbr"),
+        (["--mesh", "assets/default.obj"], "blinn-phong"),
+        (["--scene", "torus"], "blinn-phong"),
+        ([], "blinn-phong"),  # the default run: assets/default.obj
+        (["--mesh", "assets/example.glb", "--shading", "blinn-phong"], "blinn-phong"),
+        (["--scene", "torus", "--shading", "pbr"], "pbr"),
+    ],
+)
+def test_auto_shading_is_pbr_for_gltf_only(argv, model):
+    from polarbump_gl.cli.options import build_render_parser
+    from polarbump_gl.cli.scene_args import scene_from_args
+    from polarbump_gl.resources import CHECKOUT_DIR
+
+    argv = [str(CHECKOUT_DIR / a) if a.startswith("assets/") else a for a in argv]
+    assert scene_from_args(build_render_parser().parse_args(argv)).shading == model
