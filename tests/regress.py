@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from polarbump_gl.builtin.lit_scenes import lit_scene
 from polarbump_gl.builtin.scenes import builtin_scene
 from polarbump_gl.formats.output.frame import save_png, to_srgb8
 from polarbump_gl.formats.output.heatmap import heatmap
@@ -22,13 +23,50 @@ SCENES = ["default", "sphere-equator", "sphere-pole", "plane", "torus", "mirrore
 GOLDEN_METHODS = ("tbn", "polar", "tbn-world", "tbn-vertex", "polar-world")
 GOLDEN_CASES = [(s, m) for s in ("default", "sphere-pole", "torus", "mirrored") for m in GOLDEN_METHODS]
 
+# Scenes under punctual lights (builtin/lit_scenes.py), named BASE-SHADING-COUNT: every method
+# under pbr with 1, 3 and 8 lights of all three kinds, and Blinn-Phong under the same lights
+LIT_SCENES = [
+    f"{b}-{sh}-{n}" for b, sh in (("default", "pbr"), ("torus", "pbr"), ("torus", "blinn-phong")) for n in (1, 3, 8)
+]
+
+# golden frames under punctual lights: both models, a tangent-space and two world-space methods
+LIT_GOLDEN_CASES = [
+    (s, m)
+    for s in ("default-pbr-3", "torus-pbr-8", "torus-blinn-phong-3")
+    for m in ("tbn", "tbn-world", "polar-world-lean")
+]
+# Khronos' NormalTangentMirrorTest under pbr (its ORM map), tests/test_pbr_khronos.py
+PBR_MODEL = (
+    Path(__file__).resolve().parent.parent / "assets/third_party/NormalTangentMirrorTest/NormalTangentMirrorTest.gltf"
+)
+PBR_MODEL_GOLDEN = GOLDEN_DIR / "third_party_NormalTangentMirrorTest_pbr_tbn.png"
+
+
+def pbr_model_render(renderer) -> np.ndarray:
+    from polarbump_gl.formats.loader import scene_from_file
+
+    s = scene_from_file(PBR_MODEL)
+    s.shading = "pbr"
+    f = renderer.render(s, "tbn", SIZE)
+    return to_srgb8(f.color, f.mask)
+
+
 _scene_cache: dict = {}
 
 
 def scene(name: str):
     if name not in _scene_cache:
-        _scene_cache[name] = builtin_scene(name)
+        if name in LIT_SCENES:
+            base, count = name.split("-", 1)[0], int(name.rsplit("-", 1)[1])
+            _scene_cache[name] = lit_scene(base, count, name[len(base) + 1 : name.rindex("-")])
+        else:
+            _scene_cache[name] = builtin_scene(name)
     return _scene_cache[name]
+
+
+def lights_fit(scene_name: str, method) -> bool:
+    """A vertex-lit method interpolates one directional light: it draws only the 1-light scenes."""
+    return not (method.has("vertex-lit") and scene(scene_name).vertex_light_direction() is None)
 
 
 def measure(renderer, scene_name: str, method: str) -> dict:

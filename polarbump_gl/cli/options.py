@@ -18,8 +18,10 @@ from polarbump_gl.formats.files import check_name
 from polarbump_gl.formats.loader import mesh_formats
 from polarbump_gl.formats.obj.mtl import BUMP_KINDS
 from polarbump_gl.gl.context import BACKENDS
-from polarbump_gl.gl.renderer import FILTERS, MAX_SIZE
+from polarbump_gl.gl.renderer import FILTERS, MAX_SIZE, SAMPLE_COUNTS
 from polarbump_gl.methods.registry import METHODS
+from polarbump_gl.scene.light import LIGHT_SYNTAX, MAX_LIGHTS
+from polarbump_gl.shading.registry import CHOICES as SHADING_CHOICES
 
 PROG = "render.py"
 RENDER_DOC = """render.py: render normal-mapped meshes headlessly with the polar or the TBN method.
@@ -65,6 +67,16 @@ def rgb01(text: str) -> np.ndarray:
     if v.min() < 0 or v.max() > 1:
         raise argparse.ArgumentTypeError(f"each channel must be in 0..1, got {text!r}")
     return v
+
+
+# MSAA samples of a written frame by default: chosen from its measured cost (docs/benchmark.md,
+# "Anti-aliasing")
+DEFAULT_SAMPLES = 1
+
+
+def background(text: str) -> np.ndarray | None:
+    """--background: an sRGB colour r,g,b, or `none` (RGBA PNGs, coverage as alpha)."""
+    return None if text.strip().lower() == "none" else rgb01(text)
 
 
 def size(text: str) -> tuple[int, int]:
@@ -177,9 +189,32 @@ def add_scene_args(
     c.add_argument("--target", type=vec3, metavar="X,Y,Z", help="look-at point (default: bounds centre)")
     c.add_argument("--up", type=vec3, default=np.array([0.0, 1.0, 0.0]), metavar="X,Y,Z", help="(default 0,1,0)")
     c.add_argument("--fov", type=fov, help="vertical field of view in degrees (default 40)")
-    c.add_argument("--light-dir", type=vec3, metavar="X,Y,Z", help="direction towards the light")
+    c.add_argument(
+        "--light-dir",
+        type=vec3,
+        metavar="X,Y,Z",
+        help="direction towards the light: one directional light (replaces a file's lights and --light)",
+    )
+    c.add_argument(
+        "--light",
+        action="append",
+        metavar="SPEC",
+        help=f"a punctual light, repeatable, at most {MAX_LIGHTS} (replaces a file's KHR_lights_punctual): "
+        + LIGHT_SYNTAX.replace("%", "%%"),
+    )
+    c.add_argument(
+        "--shading",
+        choices=SHADING_CHOICES,
+        default="auto",
+        help="shading model: blinn-phong (the paper's), pbr (glTF 2.0 metallic-roughness), or auto "
+        "(the default: pbr for glTF files, blinn-phong for OBJ/MTL, PLY, OFF, STL and the built-in scenes)",
+    )
     c.add_argument("--light-intensity", type=non_negative, help="I_l (default 1)")
-    c.add_argument("--ambient", type=non_negative, help="I_a (default 0.08)")
+    c.add_argument(
+        "--ambient",
+        type=non_negative,
+        help="I_a, the constant ambient light (default 0.08): Blinn-Phong adds I_a C, pbr I_a C times the occlusion map",
+    )
     m = p.add_argument_group("material")
     m.add_argument("--kd", type=non_negative, help="diffuse coefficient k_d")
     m.add_argument("--ks", type=non_negative, help="specular coefficient k_s")
@@ -229,10 +264,19 @@ def build_render_parser(subcommands: dict[str, str] | None = None) -> argparse.A
     )
     o.add_argument(
         "--background",
-        type=rgb01,
+        type=background,
         default=np.array([0.12, 0.12, 0.14]),
-        metavar="R,G,B",
-        help="background colour, sRGB 0..1 (default 0.12,0.12,0.14)",
+        metavar="R,G,B|none",
+        help="background colour, sRGB 0..1 (default 0.12,0.12,0.14); none: RGBA PNGs with coverage as alpha",
+    )
+    o.add_argument(
+        "--samples",
+        type=int,
+        choices=SAMPLE_COUNTS,
+        default=DEFAULT_SAMPLES,
+        metavar="N",
+        help=f"MSAA samples per pixel for the written frames, 1, 2, 4 or 8 (default {DEFAULT_SAMPLES}; "
+        "the GL may allow fewer: llvmpipe 4); compare, bench and the tests take one sample",
     )
     o.add_argument(
         "--time",
