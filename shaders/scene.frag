@@ -78,7 +78,7 @@ void main() {
 #endif
     vec3 c = ambient_term(m, u_ambient);
     vec3 l_first = vec3(0.0);  // the first light's L'' (WRITE_TANGENT_LIGHT)
-    for (int i = 0; i < u_light_count; ++i) {
+    for (int i = 0; i < LIGHT_COUNT; ++i) {
         vec3 l, radiance;
         light_at(i, v_position, l, radiance);
         vec3 h = halfway(l, v);

@@ -382,6 +382,9 @@ def set_uniforms(prog: moderngl.Program, values: dict[str, Any]) -> None:
     for name, u in active.items():
         v = values[name]
         if isinstance(v, np.ndarray):
-            u.write(np.ascontiguousarray(v.T if v.ndim == 2 else v, dtype=np.float32).tobytes())
+            data = np.ascontiguousarray(v.T if v.ndim == 2 else v, dtype=np.float32).tobytes()
+            # the linker may keep an array only up to its last index read (a light array a kind
+            # never reads: chunks/lights.glsl), so write the elements it kept
+            u.write(data[: u.array_length * u.dimension * 4])
         else:
             u.value = tuple(float(x) for x in v) if isinstance(v, (tuple, list)) else v

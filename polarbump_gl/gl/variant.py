@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from polarbump_gl.errors import InputError
+from polarbump_gl.gl.lights import light_defines
 from polarbump_gl.methods import attributes
 from polarbump_gl.methods.record import Method, TextureInput
 from polarbump_gl.scene.material import Material
@@ -85,6 +86,8 @@ def method_defines(
         defines.append("BASE_UV")
     if getattr(material, "double_sided", False):
         defines.append("DOUBLE_SIDED")
+    if scene is not None:
+        defines += light_defines(scene.punctual_lights())
     if write_light_t:
         defines.append("WRITE_TANGENT_LIGHT")
     return tuple(defines)

@@ -20,12 +20,13 @@ from pathlib import Path
 
 from polarbump_gl.builtin.lit_scenes import lit_scene
 from polarbump_gl.gl.renderer import Renderer
+from polarbump_gl.lab.method_roles import FETCH, WORLD_BASE, WORLD_POLAR
 from polarbump_gl.lab.timing import round_robin
 from polarbump_gl.methods.registry import METHODS
 
 COUNTS = (1, 2, 4, 8)
 MODELS = ("blinn-phong", "pbr")
-BASELINE = "tbn-world"
+BASELINE = WORLD_BASE  # the world-space matrix engines ship: every ratio is to it
 
 
 def measure(renderer: Renderer, base: str, size, rounds: int, reps: int) -> dict:
@@ -70,7 +71,7 @@ def report(res: dict, size, rounds: int, reps: int, renderer: Renderer, seconds:
         f"({seconds:.0f} s). Scene: the default mesh and map under 1, 2, 4 and 8 punctual lights (kinds cycling "
         "directional, point, spot: `builtin/lit_scenes.py`), metallic 0.35 and roughness 0.45 under pbr. "
         f"{size[0]}x{size[1]}, {rounds} rounds of {reps} frames, wall clock around draw + finish; "
-        f"x tbn-world is the median of per-round ratios. GL renderer `{gl}`, {platform.machine()}; the machine "
+        f"x {BASELINE} is the median of per-round ratios. GL renderer `{gl}`, {platform.machine()}; the machine "
         "was shared with other work (paired ratios, not absolute times, are the figures to read). "
         "Vertex-lit methods interpolate one directional light, so they have the 1-light column only.",
         "",
@@ -94,9 +95,9 @@ def report(res: dict, size, rounds: int, reps: int, renderer: Renderer, seconds:
         shares = []
         for c in COUNTS:
             r = res[(model, c)]
-            shares.append(f"{c}: {100 * (r[BASELINE]['ms'] - r['fetch']['ms']) / r[BASELINE]['ms']:.0f} %")
+            shares.append(f"{c}: {100 * (r[BASELINE]['ms'] - r[FETCH]['ms']) / r[BASELINE]['ms']:.0f} %")
         lines.append(
-            f"- **Share of a {model} frame the normal transform takes** (tbn-world against fetch, which reads the "
+            f"- **Share of a {model} frame the normal transform takes** ({BASELINE} against {FETCH}, which reads the "
             f"map's normal untransformed), by light count: {', '.join(shares)}."
         )
     for model in MODELS:
@@ -106,12 +107,13 @@ def report(res: dict, size, rounds: int, reps: int, renderer: Renderer, seconds:
             xs = ", ".join(f"{res[(model, c)][name]['x']:.2f}" for c in COUNTS if name in res[(model, c)])
             behind.append(f"{name} " + (f"from {first}" if first else "never (to 8)") + f" ({xs})")
         lines.append(
-            f"- **Where each tangent-space method falls behind tbn-world under {model}** (x tbn-world at "
+            f"- **Where each tangent-space method falls behind {BASELINE} under {model}** (x {BASELINE} at "
             f"1, 2, 4, 8 lights): " + "; ".join(behind) + "."
         )
     for model in MODELS:
-        xs = ", ".join(f"{res[(model, c)]['polar-world-lean']['x']:.2f}" for c in COUNTS)
-        lines.append(f"- **polar-world-lean against tbn-world under {model}** at 1, 2, 4, 8 lights: {xs}.")
+        for name in WORLD_POLAR:
+            xs = ", ".join(f"{res[(model, c)][name]['x']:.2f}" for c in COUNTS)
+            lines.append(f"- **{name} against {BASELINE} under {model}** at 1, 2, 4, 8 lights: {xs}.")
     return "\n".join(lines) + "\n"
 
 

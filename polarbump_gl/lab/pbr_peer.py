@@ -26,13 +26,15 @@ import numpy as np
 from polarbump_gl.formats.loader import scene_from_file
 from polarbump_gl.formats.output.frame import encode_srgb8, to_srgb8
 from polarbump_gl.gl.renderer import Renderer
+from polarbump_gl.lab.method_roles import BASELINE, DERIV_TBN
 from polarbump_gl.lab.speed_error.peers import PyrenderPeer, unavailable
 from polarbump_gl.resources import CHECKOUT_DIR
 
 DEFAULT_FILE = CHECKOUT_DIR / "assets" / "example.glb"
 
 
-def compare(path, size=(320, 240), methods=("tbn", "tbn-deriv")) -> dict:
+def compare(path, size=(320, 240), methods=(BASELINE, DERIV_TBN)) -> dict:
+    # the file's tangents, and the derivative frame pyrender builds (it ignores TANGENT)
     """{method: {"mean", "p99": levels, "mean_srgb", "p99_srgb": the same with pyrender's
     pow(1/2.2) output re-encoded with the sRGB curve, "pixels": n}} of ours against pyrender's."""
     scene = scene_from_file(path)

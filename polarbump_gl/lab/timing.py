@@ -59,7 +59,7 @@ class Variant:
         draw may have rebound the texture units since)."""
         self._fbo = self.renderer.draw(self.scene, self.method, self.size, self.filter)
         if self.replay and self._vao is None:
-            prog = self.renderer.program(method_defines(self.method, self.scene.material))
+            prog = self.renderer.program(method_defines(self.method, self.scene.material, scene=self.scene))
             self._vao = self.renderer.vertex_array(self.scene, self.method, prog)
 
     def frame(self) -> None:

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 MAX_LIGHTS = 8  # lights in one pass (chunks/lights.glsl's MAX_LIGHTS); more is an error, never a cut
-KINDS = ("directional", "point", "spot")
+KINDS = ("directional", "point", "spot")  # also the order a pass draws them in (Scene.punctual_lights)
 
 
 @dataclass

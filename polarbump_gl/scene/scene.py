@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from polarbump_gl.scene.camera import Camera
-from polarbump_gl.scene.light import Light, PunctualLight, check_light_count
+from polarbump_gl.scene.light import KINDS, Light, PunctualLight, check_light_count
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.tangent_split import split_for_tangents
@@ -46,8 +46,13 @@ class Scene:
         return -lights[0].direction if len(lights) == 1 and lights[0].kind == "directional" else None
 
     def punctual_lights(self) -> tuple[PunctualLight, ...]:
-        """The lights one pass draws: `lights`, or `light` as one directional light."""
-        return self.lights if self.lights else (PunctualLight.from_light(self.light),)
+        """The lights one pass draws: `lights`, or `light` as one directional light. Directional
+        lights first, then point, then spot lights (each kind in its given order): the shader's
+        variant counts each kind (gl/variant.py light_defines), so a light's kind is known when
+        it compiles, as three.js's NUM_DIR_LIGHTS and NUM_POINT_LIGHTS make it."""
+        if not self.lights:
+            return (PunctualLight.from_light(self.light),)
+        return tuple(sorted(self.lights, key=lambda li: KINDS.index(li.kind)))
 
     @property
     def materials(self) -> list[Material]:

@@ -6,16 +6,23 @@
 //   spot:        the point light's, times clamp(dot(d, -L) * scale + offset, 0, 1)^2 with
 //                scale = 1 / max(0.001, cos(inner) - cos(outer)), offset = -cos(outer) * scale
 // (d: the way the light shines, its node's -Z). At most MAX_LIGHTS in one pass (scene/light.py).
-#define MAX_LIGHTS 8
-uniform int u_light_count;
-uniform vec4 u_light_position[MAX_LIGHTS];  // xyz: q; w: 0 directional, 1 point, 2 spot
-uniform vec3 u_light_vector[MAX_LIGHTS];    // directional: L; spot: d
-uniform vec3 u_light_radiance[MAX_LIGHTS];  // colour times intensity
-uniform vec3 u_light_falloff[MAX_LIGHTS];   // 1 / range (0: none), spot scale, spot offset
+// The variant counts each kind (gl/lights.py light_defines; lights come directional, then point,
+// then spot): the loop over LIGHT_COUNT unrolls and light i's kind is known at compile time. A
+// variant without the counts (render.py isa's default) draws the paper's one directional light.
+#ifndef DIRECTIONAL_LIGHTS
+#define DIRECTIONAL_LIGHTS 1
+#define POINT_LIGHTS 0
+#define SPOT_LIGHTS 0
+#endif
+#define LIGHT_COUNT (DIRECTIONAL_LIGHTS + POINT_LIGHTS + SPOT_LIGHTS)
+uniform vec4 u_light_position[LIGHT_COUNT];  // xyz: q; w: 0 directional, 1 point, 2 spot
+uniform vec3 u_light_vector[LIGHT_COUNT];    // directional: L; spot: d
+uniform vec3 u_light_radiance[LIGHT_COUNT];  // colour times intensity
+uniform vec3 u_light_falloff[LIGHT_COUNT];   // 1 / range (0: none), spot scale, spot offset
 
 void light_at(int i, vec3 p, out vec3 l, out vec3 radiance) {
     vec4 q = u_light_position[i];
-    if (q.w == 0.0) {
+    if (i < DIRECTIONAL_LIGHTS) {
         l = u_light_vector[i];
         radiance = u_light_radiance[i];
         return;
@@ -26,7 +33,7 @@ void light_at(int i, vec3 p, out vec3 l, out vec3 radiance) {
     vec3 falloff = u_light_falloff[i];
     float r2 = dist2 * falloff.x * falloff.x;  // (|q - p| / range)^2
     float attenuation = clamp(1.0 - r2 * r2, 0.0, 1.0) / dist2;
-    if (q.w == 2.0) {
+    if (i >= DIRECTIONAL_LIGHTS + POINT_LIGHTS) {
         float a = clamp(dot(u_light_vector[i], -l) * falloff.y + falloff.z, 0.0, 1.0);
         attenuation *= a * a;
     }

@@ -7,6 +7,7 @@ from pathlib import Path
 from polarbump_gl.formats.files import write_atomic
 from polarbump_gl.lab.isa.report import LEVEL, NAMES, busiest, fronts, methods_of, worst_p99
 from polarbump_gl.lab.plot_style import method_legend, method_styles
+from polarbump_gl.metrics import ERROR_BASELINE
 
 
 def plot(isa: dict, bench: dict, drawn: dict, path: Path) -> bool:
