@@ -52,7 +52,7 @@ def scene_from_args(args):
             if args.eye is not None:
                 scene.camera = Camera(args.eye, target, args.up, fov)
             else:
-                framed = Camera.framing(scene.mesh.positions, fov_y=fov)
+                framed = Camera.framing(scene.given_mesh.positions, fov_y=fov)  # the split's bounds
                 eye = framed.eye - framed.target + target if args.target is not None else framed.eye
                 scene.camera = Camera(eye, target, args.up, fov)
         elif not np.allclose(args.up, cam.up):

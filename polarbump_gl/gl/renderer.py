@@ -30,7 +30,7 @@ from polarbump_gl.gl.variant import (
     reads_uv,
     vertex_layout,
 )
-from polarbump_gl.methods.registry import Method, TextureInput, get_method
+from polarbump_gl.methods.registry import Method, TextureInput, get_method, reads_tangents
 from polarbump_gl.progress import Stage
 from polarbump_gl.scene.scene import Scene
 
@@ -224,6 +224,7 @@ class Renderer:
     ) -> moderngl.Framebuffer:
         """Draw into an offscreen float32 target and return it; no readback, no finish."""
         method = get_method(method) if isinstance(method, str) else method
+        scene = scene.for_method(reads_tangents(method))  # no tangents built for a method without them
         size = check_size(size)
         self.make_current()
         self._release_orphans()

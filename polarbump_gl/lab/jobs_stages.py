@@ -24,7 +24,7 @@ from polarbump_gl.formats import loader  # noqa: E402
 from polarbump_gl.formats.image import save_frame  # noqa: E402
 from polarbump_gl.geometry.tangents import tangents_for  # noqa: E402
 from polarbump_gl.gl.renderer import Renderer  # noqa: E402
-from polarbump_gl.methods.registry import get_method  # noqa: E402
+from polarbump_gl.methods.registry import get_method, reads_tangents  # noqa: E402
 
 
 def _cpu() -> float:
@@ -71,7 +71,7 @@ def measure(mesh: str, method: str, size: tuple[int, int], out: str, started: fl
     m = get_method(method)
     with st.stage("context"):
         renderer = Renderer()
-    if "tangent" in m.attributes:
+    if reads_tangents(m):  # a method without them builds none (Scene.for_method)
         with st.stage("tangents"):
             tangents_for(scene.mesh)  # cached on the mesh: the frame below reuses it
     with st.stage("textures"):

@@ -21,14 +21,15 @@ class Attribute:
     glsl_name: str
     fmt: str  # e.g. "4f"
     compute: Callable[[Mesh], np.ndarray]
+    reads_tangents: bool  # compute() reads tangents_for(mesh): drawing it needs Scene's vertex split
 
 
 ATTRIBUTES: dict[str, Attribute] = {
-    "tangent": Attribute("in_tangent", "4f", tangents_for),
+    "tangent": Attribute("in_tangent", "4f", tangents_for, True),
     # polar-twist (polar_frame.py): the UV tangent's twist in two polar charts, and w
-    "twist": Attribute("in_twist", "4f", vertex_twist),
-    "handedness": Attribute("in_handedness", "1f", vertex_handedness),
-    "packed_twist": Attribute("in_packed_twist", "2f", packed_twist),
+    "twist": Attribute("in_twist", "4f", vertex_twist, True),
+    "handedness": Attribute("in_handedness", "1f", vertex_handedness, True),
+    "packed_twist": Attribute("in_packed_twist", "2f", packed_twist, True),
 }
 BASE = (("in_position", "3f"), ("in_normal", "3f"))
 UV = ("in_uv", "2f")  # only when a texture is read: flat without a base-colour map needs none

@@ -19,6 +19,7 @@ import numpy as np
 from polarbump_gl.errors import InputError
 from polarbump_gl.geometry import trig_table
 from polarbump_gl.geometry.polar_frame import polar_axis
+from polarbump_gl.methods.attributes import ATTRIBUTES
 from polarbump_gl.mirror import polar_world_lean, shading, shading_world
 from polarbump_gl.scene.scene import Scene
 
@@ -68,6 +69,12 @@ class Method:
     @property
     def shades_in_world(self) -> bool:
         return "SHADE_IN_WORLD" in self.flags
+
+
+def reads_tangents(method: Method) -> bool:
+    """The method reads the mesh's tangents, so its Scene builds them and the vertex split
+    (Scene.for_method): derived from the vertex attributes its record declares."""
+    return any(ATTRIBUTES[name].reads_tangents for name in method.attributes)
 
 
 def _trig_table_uniform(size: int, filter: str) -> Callable[[Scene], Uniforms]:

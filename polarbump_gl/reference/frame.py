@@ -25,7 +25,7 @@ from polarbump_gl.formats.textures import base_color_linear
 from polarbump_gl.gl.renderer import Frame, Renderer, bind_texture, check_size, read_attachment, set_uniforms
 from polarbump_gl.gl.variant import alpha_defines, material_runs, material_uniforms
 from polarbump_gl.methods.attributes import ATTRIBUTES
-from polarbump_gl.methods.registry import Method, get_method
+from polarbump_gl.methods.registry import Method, get_method, reads_tangents
 from polarbump_gl.mirror import shading
 from polarbump_gl.reference import kernels
 from polarbump_gl.scene.scene import Scene
@@ -153,6 +153,7 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
 def render(renderer: Renderer, scene: Scene, method: Method | str = "tbn", size=(800, 600)) -> Frame:
     """The reference frame: color and light_t are float64, background pixels zero."""
     method = get_method(method) if isinstance(method, str) else method
+    scene = scene.for_method(reads_tangents(method))  # as the renderer draws it
     start = time.perf_counter()
     s = visible_surface(renderer, scene, size, method.attributes)
     color, l_t = shade(method, scene, s)

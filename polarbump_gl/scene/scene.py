@@ -14,6 +14,9 @@ from polarbump_gl.scene.tangent_split import split_for_tangents
 
 @dataclass
 class Scene:
+    # Reading `mesh` gives the mesh split where MikkTSpace gives a vertex's corners different
+    # frames (scene/tangent_split.py), built on first read and cached per mesh; a method that
+    # reads no tangent is drawn on `given_mesh` (for_method), and builds none.
     mesh: Mesh
     material: Material = field(default_factory=Material)
     light: Light = field(default_factory=Light)
@@ -23,18 +26,46 @@ class Scene:
     name: str = "scene"
     # Materials 1, 2, ... for a mesh with face_materials; `material` is number 0.
     extra_materials: tuple[Material, ...] = ()
+    # True on the view for_method(False) gives: `mesh` is then the mesh as given, unsplit
+    tangent_free: bool = field(default=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        # every consumer (renderer, reference, methods) draws the mesh split where MikkTSpace
-        # gives a vertex's corners different frames (scene/tangent_split.py); cached per mesh
-        self.mesh = split_for_tangents(self.mesh)
-        if self.camera is None:
-            self.camera = Camera.framing(self.mesh.positions)
+        if self.camera is None:  # the split only copies vertices: the same bounds
+            self.camera = Camera.framing(self.given_mesh.positions)
+
+    @property
+    def given_mesh(self) -> Mesh:
+        """The mesh as the Scene was given it, never split."""
+        mesh: Mesh = self.__dict__["_given_mesh"]
+        return mesh
 
     @property
     def materials(self) -> list[Material]:
         """Every material, numbered as mesh.face_materials numbers them."""
         return [self.material, *self.extra_materials]
 
+    def for_method(self, reads_tangents: bool) -> Scene:
+        """The scene a method draws: itself for one that reads tangents (the split mesh, one
+        exact tangent per vertex), else a view on the given mesh, whose vertices hold the same
+        values (a split only copies them), so the frame is the same without the tangents."""
+        if reads_tangents or self.tangent_free or self.given_mesh.tangents is not None:
+            return self
+        return self.with_(tangent_free=True)
+
     def with_(self, **changes: Any) -> Scene:
-        return replace(self, **changes)
+        # the given mesh, not the split one: replace() reading `mesh` would build the split
+        return replace(self, **{"mesh": self.given_mesh, **changes})
+
+
+def _mesh(scene: Scene) -> Mesh:
+    given: Mesh = scene.__dict__["_given_mesh"]
+    return given if scene.tangent_free else split_for_tangents(given)
+
+
+def _set_mesh(scene: Scene, mesh: Mesh) -> None:
+    scene.__dict__["_given_mesh"] = mesh
+
+
+# a property over the dataclass field (set after the class: a property in the class body would
+# be taken for the field's default), so every reader of scene.mesh gets the split mesh lazily
+Scene.mesh = property(_mesh, _set_mesh)  # type: ignore[assignment]

@@ -1,8 +1,9 @@
 """The mesh every consumer draws: vertices split where MikkTSpace gives one vertex's corners
 different frames, so that one tangent per vertex is exact.
 
-Scene.__post_init__ passes its mesh through split_for_tangents, so the renderer, the float64
-reference and every method read the same split mesh and the same per-vertex tangents. A mesh
+A Scene's `mesh` passes through split_for_tangents on first read, so the renderer, the float64
+reference and every method that reads tangents read the same split mesh and the same per-vertex
+tangents; a method that reads none draws the mesh as given (Scene.for_method), and builds none. A mesh
 with supplied tangents, or whose corners agree at every vertex (most meshes), is returned
 as it is. Split copies are appended after the original vertices; the faces keep their order.
 """

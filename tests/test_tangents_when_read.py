@@ -1,0 +1,69 @@
+"""A Scene builds MikkTSpace tangents and the vertex split only for a method that reads them
+(methods/registry.reads_tangents, Scene.for_method): the others draw the mesh as given, and
+their frames equal those on the split mesh, whose split copies hold the same values."""
+
+import numpy as np
+import pytest
+
+from polarbump_gl.builtin.scenes import builtin_scene
+from polarbump_gl.methods.registry import METHODS, reads_tangents
+from polarbump_gl.reference import frame as reference
+from polarbump_gl.scene import tangent_split
+from polarbump_gl.scene.scene import Scene
+
+from .mikk_meshes import mirror_line
+
+pytestmark = pytest.mark.gl
+
+SIZE = (96, 72)
+# the methods whose vertex attributes are computed from tangents_for (methods/attributes.py)
+READERS = {"tbn", "polar-twist", "tbn-world", "tbn-vertex", "polar-world", "polar-world-lean"}
+
+
+def test_reads_tangents_follows_the_vertex_attributes():
+    assert {m.name for m in METHODS.values() if reads_tangents(m)} == READERS
+
+
+@pytest.fixture
+def generator_calls(monkeypatch):
+    calls: list[int] = []
+    real = tangent_split.corner_tangents
+
+    def counted(*args):
+        calls.append(len(args[3]))  # the faces it was asked for (the 4 x 2 cell plane: 16)
+        return real(*args)
+
+    monkeypatch.setattr(tangent_split, "corner_tangents", counted)
+    return calls
+
+
+def test_a_method_without_tangents_builds_none_and_draws_the_same_frame(renderer, generator_calls):
+    material = builtin_scene("default").material  # a normal map, so every method reads its uv
+    scene = Scene(mirror_line(), material)
+    free = [m for m in METHODS.values() if not reads_tangents(m)]
+    frames = {
+        m.name: (renderer.render(scene, m, SIZE, "bilinear"), reference.render(renderer, scene, m, SIZE)) for m in free
+    }
+    assert generator_calls == []  # MikkTSpace never ran
+    assert "tangents" not in scene.given_mesh.__dict__.get("_derived", {})
+
+    # the same methods on the split mesh (15 vertices + 3 on the mirror line), as before
+    split = Scene(mirror_line(), material).mesh
+    assert len(split.positions) == 18 and generator_calls == [16]
+    on_split = Scene(split, material)
+    for m in free:
+        gl, ref = frames[m.name]
+        # bit-equal: the split copies hold the same position, normal and uv, faces in order
+        assert np.array_equal(gl.color, renderer.render(on_split, m, SIZE, "bilinear").color), m.name
+        assert np.array_equal(ref.color, reference.render(renderer, on_split, m, SIZE).color), m.name
+        assert gl.mask.sum() > 1000, m.name  # the plane covers the frame's middle
+
+
+def test_a_method_reading_tangents_builds_them_once(renderer, generator_calls):
+    scene = Scene(mirror_line(), builtin_scene("default").material)
+    renderer.render(scene, "flat", SIZE)
+    assert generator_calls == []
+    renderer.render(scene, "tbn", SIZE)
+    reference.render(renderer, scene, "tbn-vertex", SIZE)
+    assert generator_calls == [16]  # once per mesh: the reference reuses the renderer's
+    assert len(scene.mesh.positions) == 18
