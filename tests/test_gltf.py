@@ -315,7 +315,8 @@ def test_unsupported_mode_and_sparse(tmp_path):
     doc, binary = scene(lambda d, b: d["meshes"][0]["primitives"][0].__setitem__("mode", 1))
     expect_error(write(tmp_path, doc, binary), "mode 1", "LINES")
     doc, binary = scene(lambda d, b: d["accessors"][0].__setitem__("sparse", {"count": 1}))
-    expect_error(write(tmp_path, doc, binary, "s.glb"), "sparse accessors are not supported")
+    # read since gltf_sparse.py (tests/test_gltf_compressed.py); one without its indices is one line
+    expect_error(write(tmp_path, doc, binary, "s.glb"), "accessor 0 sparse indices must be a JSON object")
 
 
 def test_missing_file(tmp_path):

@@ -294,10 +294,12 @@ def test_an_unsupported_used_extension_that_changes_what_is_read_is_named(tmp_pa
 
 def test_a_required_unsupported_extension_is_still_refused(tmp_path):
     def change(doc, _):
-        doc["extensionsUsed"] = doc["extensionsRequired"] = ["KHR_draco_mesh_compression"]
+        doc["extensionsUsed"] = doc["extensionsRequired"] = [
+            "EXT_mesh_gpu_instancing"
+        ]  # Draco is read since gltf_draco.py
 
-    with pytest.raises(InputError, match="requires unsupported extension KHR_draco_mesh_compression"):
-        scene_from_file(_glb(tmp_path, "draco.glb", plane(2.0, 2), change))
+    with pytest.raises(InputError, match="requires unsupported extension EXT_mesh_gpu_instancing"):
+        scene_from_file(_glb(tmp_path, "instancing.glb", plane(2.0, 2), change))
 
 
 # -- samplers --------------------------------------------------------------------------------

@@ -6,8 +6,10 @@ rows on GPU upload, so that bitangent points towards +v', which is our OpenGL
 convention: tangents need only the node transform (and a handedness flip for
 mirroring transforms), never a UV-related sign change.
 
-Not supported: sparse accessors, MAT accessors, skins, morph targets,
-texture transforms and texture extensions.  Images are what Pillow gives
+Read beside the core: sparse accessors (gltf_sparse.py) and KHR_draco_mesh_compression
+(gltf_draco.py, the `draco` extra). Not supported: MAT accessors, skins, morph targets and
+texture extensions (EXT_meshopt_compression and KHR_texture_basisu get a line naming a
+converter, gltf_converters.py).  Images are what Pillow gives
 (a 16-bit RGB PNG arrives as 8-bit).  A zero-length NORMAL/TANGENT stays zero
 rather than NaN.
 
@@ -27,6 +29,7 @@ import numpy as np
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.gltf_data import GltfMaterial, GltfPrimitive, Reader
+from polarbump_gl.formats.gltf_draco import decode_primitive as decode_draco
 from polarbump_gl.formats.gltf_write import write_glb
 from polarbump_gl.vectors import unit_rows
 
@@ -111,6 +114,7 @@ class _SceneReader(Reader):
         if mode != 4:
             self.fail(f"{where} uses mode {mode} ({_MODES.get(mode, '?')}); only TRIANGLES (4) is supported")
         attrs = self.dict_(prim.get("attributes"), f"{where} attributes")
+        decode_draco(self, prim, where)  # KHR_draco_mesh_compression: fills the accessors it stands for
         if "POSITION" not in attrs:
             self.fail(f"{where} has no POSITION attribute")
         pos = self.attribute(attrs, "POSITION", 3, where, None)

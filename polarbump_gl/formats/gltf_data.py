@@ -17,7 +17,9 @@ from PIL import Image
 
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import check_input, check_name, parse_json, read_input
+from polarbump_gl.formats.gltf_converters import CONVERTERS, unsupported
 from polarbump_gl.formats.gltf_schema import GLTF
+from polarbump_gl.formats.gltf_sparse import apply_sparse
 from polarbump_gl.formats.gltf_texture import alpha_mode, check_extensions, sampler_wrap, texture_transform
 from polarbump_gl.formats.schema import validate
 from polarbump_gl.formats.textures import open_image
@@ -204,8 +206,6 @@ class Reader:
         if index in self._accessors:
             return self._accessors[index]
         acc = self.item("accessors", index, "accessor")
-        if "sparse" in acc:
-            self.fail("sparse accessors are not supported")
         ctype, atype = acc.get("componentType"), acc.get("type")
         count = self.int_(acc.get("count"), f"accessor {index} count", 1, 1 << 32)
         if not isinstance(ctype, int) or ctype not in _COMPONENTS:
@@ -232,6 +232,8 @@ class Reader:
                     f"buffer of {len(data)} bytes)"
                 )
             arr = np.ndarray((count, ncomp), dtype, buffer=data, offset=start, strides=(stride, dtype.itemsize)).copy()
+        if "sparse" in acc:
+            arr = apply_sparse(self, index, acc, arr)  # on a copy or on zeros: writable
         if dtype.kind == "f":
             out = arr.astype(np.float64)  # NaN/Inf in an attribute are refused by attribute()
         elif acc.get("normalized", False):
@@ -288,6 +290,9 @@ class Reader:
         info = self.dict_(info, f"{what}Texture")
         tex = self.item("textures", info.get("index"), f"{what} texture")
         if "source" not in tex:
+            exts = [e for e in self.dict_(tex.get("extensions", {}), "texture extensions") if e in CONVERTERS]
+            if exts:  # a KTX2 texture without a PNG/JPEG fallback
+                self.fail(f"texture {info['index']}: {unsupported(exts[0], self.path)}")
             self.fail(f"texture {info['index']} has no image source (texture extensions are not supported)")
         matrix, override = texture_transform(self, info, what)
         tc = self.int_(info.get("texCoord", 0), f"{what}Texture texCoord", 0, 31) if override is None else override

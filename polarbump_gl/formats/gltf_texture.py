@@ -15,11 +15,13 @@ import logging
 
 import numpy as np
 
+from polarbump_gl.formats.gltf_converters import unsupported
+
 log = logging.getLogger("polarbump_gl")
 
 TEXTURE_TRANSFORM = "KHR_texture_transform"
 # Extensions read here, so a file may require them.
-SUPPORTED = {"KHR_mesh_quantization", TEXTURE_TRANSFORM}
+SUPPORTED = {"KHR_mesh_quantization", TEXTURE_TRANSFORM, "KHR_draco_mesh_compression"}  # Draco: gltf_draco.py
 # Extensions whose data this renderer has no use for whether read or not: they change PBR
 # terms, lights, animation or metadata, never the geometry, the normal or base-colour map,
 # their coordinates or alpha. Any other unsupported extension in extensionsUsed is named in
@@ -51,7 +53,7 @@ def check_extensions(reader) -> None:
     required = reader.list_(doc.get("extensionsRequired", []), "extensionsRequired")
     for ext in required:
         if ext not in SUPPORTED:
-            reader.fail(f"requires unsupported extension {ext}")
+            reader.fail(unsupported(ext, reader.path))  # with the converting command, where one is known
     used = reader.list_(doc.get("extensionsUsed", []), "extensionsUsed")
     ignored = [str(e) for e in used if e not in SUPPORTED and e not in NO_EFFECT]
     if ignored:
