@@ -89,3 +89,24 @@ def test_srgb_mipmaps_average_in_linear_light(ctx):
         tex.release()
     # level 1 stores rint(255 * srgb(0.5)) = 188, which decodes to 0.5029 (+- the GPU's decode)
     np.testing.assert_allclose(got, SRGB8_LINEAR[188], rtol=0, atol=SRGB_DECODE_TOLERANCE)
+
+
+def test_a_large_srgb_map_gets_glgeneratemipmap_within_an_8bit_level(renderer, monkeypatch):
+    """build_mipmaps' choice (gl/mipmaps.GPU_MIN_TEXELS, lowered here so a small map takes the
+    large maps' path): the blit averages sRGB texels in linear light as the CPU pyramid does, to
+    within one 8-bit level of rounding (its rounding differs: measured 1 at 4096^2, docs/jobs.md)."""
+    texels = np.random.default_rng(3).integers(0, 256, (64, 64, 3), dtype=np.uint8)
+    calls: list[int] = []
+    real = moderngl.Texture.build_mipmaps
+    monkeypatch.setattr(moderngl.Texture, "build_mipmaps", lambda self, *a: calls.append(1) or real(self, *a))
+    monkeypatch.setattr(mipmaps, "GPU_MIN_TEXELS", 64 * 64)
+    tex = renderer.texture(texels)  # uploads and builds the levels, as a trilinear draw does
+    assert calls == [1]
+    cpu = mipmaps.pyramid(texels, mipmaps.SRGB8_TO_LINEAR.__getitem__)
+    for k in (1, 2, 3):
+        got = np.frombuffer(tex.read(level=k, alignment=1), np.uint8).reshape(64 >> k, 64 >> k, 3)[::-1]
+        assert np.abs(got.astype(int) - encode_srgb8(cpu[k - 1]).astype(int)).max() <= 1, k
+    monkeypatch.setattr(mipmaps, "GPU_MIN_TEXELS", 1 << 23)
+    small = np.ascontiguousarray(texels[:32])
+    renderer.texture(small)
+    assert calls == [1]  # below the threshold: the CPU pyramid, no glGenerateMipmap

@@ -1,4 +1,5 @@
-"""Textures with their mipmap levels built on the CPU, in float32, and uploaded level by level.
+"""Textures with their mipmap levels built on the CPU, in float32, and uploaded level by level;
+a map of GPU_MIN_TEXELS or more gets glGenerateMipmap instead (build_mipmaps).
 
 glGenerateMipmap costs llvmpipe a blit-shader compile on its first call in a process (0.17 s
 on a 256^2 map, measured) and then runs the blit on the CPU anyway (0.8 s per 4096^2 float
@@ -8,6 +9,13 @@ new texel's centre (within 1 float32 ulp on even sides and 1.1e-5 on odd ones ag
 glGenerateMipmap, measured: far below one 8-bit level). moderngl allocates level 0 only, so the
 other levels are defined with glTexImage2D, called through the context's own function loader;
 a context without one gets glGenerateMipmap.
+
+From GPU_MIN_TEXELS texels the blit is the faster (measured at 4096^2 in one process on 2
+loaded cores, lab/jobs_mipmaps.py, docs/jobs.md: 0.51 s against the CPU pyramid's 2.0 s for an
+8-bit sRGB map, 0.94 against 1.19 s for a float32 one), and its compile is paid back; its levels
+are within 1 8-bit level of the CPU's on sRGB maps (the blit averages in linear light too) and
+1.2e-7 on float ones. Maps up to 2048^2 (the default scene's 256^2, the third-party assets'
+2048^2) stay on the CPU, so the goldens are unchanged.
 
 sRGB colour maps (uint8 texels) are stored as GL_SRGB8 / GL_SRGB8_ALPHA8, which the GPU decodes
 to linear before filtering; their levels are averaged in linear light and encoded back to sRGB.
@@ -30,6 +38,7 @@ PIXEL_FORMAT = {1: 0x1903, 2: 0x8227, 3: 0x1907, 4: 0x1908}  # RED, RG, RGB, RGB
 FLOAT_INTERNAL = {1: 0x822E, 2: 0x8230, 3: 0x8815, 4: 0x8814}  # R32F, RG32F, RGB32F, RGBA32F
 SRGB_INTERNAL = {3: 0x8C41, 4: 0x8C43}  # SRGB8, SRGB8_ALPHA8
 SRGB8_TO_LINEAR = srgb_to_linear(np.arange(256) / 255.0).astype(np.float32)
+GPU_MIN_TEXELS = 1 << 23  # 4096 x 2048 and up: glGenerateMipmap (module docstring)
 
 
 def _halve_axis(a: np.ndarray, axis: int) -> np.ndarray:
@@ -148,3 +157,14 @@ def build_srgb_mipmaps(tex: moderngl.Texture, texels: np.ndarray) -> None:
         levels = [np.dstack([lv, np.rint(a * 255.0).astype(np.uint8)]) for lv, a in zip(levels, alpha)]
     if not _upload_levels(tex, levels, SRGB_INTERNAL[c], GL_UNSIGNED_BYTE):
         tex.build_mipmaps()
+
+
+def build_mipmaps(tex: moderngl.Texture, level0: np.ndarray) -> None:
+    """Levels 1.. of `tex` (level 0 `level0`, uint8 sRGB or float32): glGenerateMipmap for a
+    map of GPU_MIN_TEXELS or more, else the CPU pyramid."""
+    if level0.shape[0] * level0.shape[1] >= GPU_MIN_TEXELS:
+        tex.build_mipmaps()
+    elif level0.dtype == np.uint8:
+        build_srgb_mipmaps(tex, level0)
+    else:
+        build_float_mipmaps(tex, level0)

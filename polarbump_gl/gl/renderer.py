@@ -20,7 +20,7 @@ from polarbump_gl import budget
 from polarbump_gl.gl import shaders
 from polarbump_gl.gl.context import create_context
 from polarbump_gl.gl.limits import Limits
-from polarbump_gl.gl.mipmaps import build_float_mipmaps, build_srgb_mipmaps, srgb_texture
+from polarbump_gl.gl.mipmaps import build_mipmaps, srgb_texture
 from polarbump_gl.gl.variant import (
     interleaved,
     material_runs,
@@ -136,8 +136,8 @@ class Renderer:
 
     def texture(self, array: np.ndarray, mipmaps: bool = True) -> moderngl.Texture:
         """(H, W, C) float32, row 0 = top of the image (GL's row 0 is v = 0, the bottom), or
-        uint8 sRGB-encoded colour, which the GPU decodes. Its mipmaps are built on the CPU
-        (gl/mipmaps.py) the first time a draw filters with them."""
+        uint8 sRGB-encoded colour, which the GPU decodes. Its mipmaps are built (gl/mipmaps.py: on
+        the CPU, or by glGenerateMipmap for a large map) the first time a draw filters with them."""
 
         def make() -> moderngl.Texture:
             h, w = array.shape[:2]
@@ -155,10 +155,7 @@ class Renderer:
         tex = self.cached(array, "texture", make)
         if mipmaps and tex.extra != "mipmaps":
             with Stage(f"mipmaps of a {array.shape[1]}x{array.shape[0]} map"):
-                if array.dtype == np.uint8:
-                    build_srgb_mipmaps(tex, array)
-                else:
-                    build_float_mipmaps(tex, array)
+                build_mipmaps(tex, array)  # on the CPU, or glGenerateMipmap for a large map
             tex.extra = "mipmaps"
         return tex
 

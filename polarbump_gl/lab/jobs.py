@@ -39,6 +39,7 @@ GOALS = {
     "tbn-800": ("`--method tbn --size 800x600` <= 0.25x pyrender's job", "pyrender-800", 0.25),
     "tbn-1080": ("`--method tbn --size 1920x1080` beside pyrender's job", "pyrender-1080", None),
     "obj-1M": ("1M-triangle OBJ (vt + vn), tbn, 1920x1080 <= 3.0 s", None, 3.0),
+    "obj-1M-flat": ("the same OBJ, flat (no tangents built), 1920x1080 <= 2.0 s", None, 2.0),
     "gltf-4096": ("glTF with three 4096^2 JPEG maps, tbn, 800x600 <= 1.5 s", None, 1.5),
 }
 
@@ -86,6 +87,8 @@ def job_commands(work: Path, peers: bool, big: bool) -> dict[str, list[str]]:
         obj, gltf = big_obj(work), big_gltf(work)
         jobs["obj-1M"] = RENDER + ["--mesh", str(obj), "--method", "tbn", "--size", "1920x1080"]
         jobs["obj-1M"] += ["-o", str(out / "obj.png")]
+        jobs["obj-1M-flat"] = RENDER + ["--mesh", str(obj), "--method", "flat", "--size", "1920x1080"]
+        jobs["obj-1M-flat"] += ["-o", str(out / "obj_flat.png")]
         jobs["gltf-4096"] = RENDER + ["--mesh", str(gltf), "--method", "tbn", "-o", str(out / "gltf.png")]
     return jobs
 
@@ -109,18 +112,19 @@ def _child_json(cmd: list[str], timeout: float) -> dict:
 
 def stages(work: Path, big: bool, timeout: float) -> dict[str, dict]:
     """Each big job's stages (lab/jobs_stages.py), in a process of its own, once."""
-    cases = {"tbn-800": (str(DEFAULT_MESH), "800x600")}
+    cases = {"tbn-800": (str(DEFAULT_MESH), "tbn", "800x600")}
     if big:
-        cases["obj-1M"] = (str(big_obj(work)), "1920x1080")
-        cases["gltf-4096"] = (str(big_gltf(work)), "800x600")
+        cases["obj-1M"] = (str(big_obj(work)), "tbn", "1920x1080")
+        cases["obj-1M-flat"] = (str(big_obj(work)), "flat", "1920x1080")
+        cases["gltf-4096"] = (str(big_gltf(work)), "tbn", "800x600")
     out = {}
-    for name, (mesh, size) in cases.items():
+    for name, (mesh, method, size) in cases.items():
         cmd = [
             sys.executable,
             "-m",
             "polarbump_gl.lab.jobs_stages",
             mesh,
-            "tbn",
+            method,
             size,
             str(work / f"stages_{name}.png"),
             repr(time.time()),  # the stages' clock starts before the interpreter does

@@ -115,13 +115,13 @@ def _mipmap_table(result: dict) -> list[str]:
     if "error" in mm or not mm:
         return [f"(not measured: {mm.get('error', 'no figures')})"]
     lines = [
-        "| map (float32 RGB) | glGenerateMipmap, first map (ms) | glGenerateMipmap, next map (ms) | "
+        "| map (RGB) | glGenerateMipmap, first map (ms) | glGenerateMipmap, next map (ms) | "
         "CPU pyramid + upload (ms) | largest level difference |",
         "| --- | ---: | ---: | ---: | ---: |",
     ]
     for side, r in mm.items():
         lines.append(
-            f"| {side}^2 | {r['gl_first_s'] * 1e3:.1f} | {r['gl_again_s'] * 1e3:.1f} | {r['cpu_s'] * 1e3:.1f} | "
+            f"| {side if '^' in side else side + '^2'} | {r['gl_first_s'] * 1e3:.1f} | {r['gl_again_s'] * 1e3:.1f} | {r['cpu_s'] * 1e3:.1f} | "
             f"{r['max_level_difference']:.2g} |"
         )
     return lines
@@ -168,9 +168,11 @@ def write_report(result: dict, path: Path) -> None:
         "",
         "Measured in a fresh process (lab/jobs_mipmaps.py), the 256^2 map first: its first",
         "glGenerateMipmap is the process's first, when llvmpipe compiles its blit shader. The",
-        "renderer builds the levels on the CPU (gl/mipmaps.py) and defines them with glTexImage2D;",
-        "the golden frames (tests/goldens) come out byte-identical that way, and",
-        "tests/test_textures_gpu.py holds the levels to glGenerateMipmap's.",
+        "renderer builds the levels on the CPU (gl/mipmaps.py) and defines them with glTexImage2D",
+        "up to 2048^2 (the golden frames in tests/goldens come out byte-identical that way, and",
+        "tests/test_textures_gpu.py holds the levels to glGenerateMipmap's); from 4096 x 2048",
+        "(gl/mipmaps.GPU_MIN_TEXELS) it calls glGenerateMipmap, faster there by the rows below.",
+        "Level differences: float32 values, and 8-bit levels for the sRGB map (levels 1-3).",
         "",
     ]
     parts += _mipmap_table(result)
