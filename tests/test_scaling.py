@@ -68,7 +68,7 @@ def test_report_names_the_dominant_stage_and_the_goals(tmp_path):
     ]
     assert "3.50 s median (goal <= 3.0 s): **not met**; baseline 14.00 s. Stages at 1M" in text
     assert "tangents 2.00 s, parse/read 1.00 s" in text
-    assert "Peak memory <= 4x the mesh's own arrays at 1M and 4M: worst 2.8x" in text
+    assert "Peak memory <= 3x the mesh's own arrays at 1M and 4M: worst 2.8x" in text
     assert "1.0x: **met**" in text  # the steady frame did not grow
 
 

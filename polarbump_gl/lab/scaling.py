@@ -62,7 +62,8 @@ def cmd_run(args) -> int:
     for size in sizes:
         files = make_meshes(work, SIZES[size], kinds)
         for kind in kinds:
-            res = _child({"kind": "mesh", "path": str(files[kind])}, args.timeout)
+            base, _, method = kind.partition(":")
+            res = _child({"kind": "mesh", "path": str(files[base]), "method": method or "tbn"}, args.timeout)
             results["meshes"].append({"size": size, "kind": kind, **res})
             bar.update(1, f"{size} {kind}")
     for side, bits in MAPS:
@@ -268,6 +269,10 @@ def cmd_goals(args) -> int:
             ["render.py", "--mesh", str(obj), "--method", "tbn", "--size", "1920x1080", "-o", str(outdir / "o.png")],
             args.big_repeats,
         ),
+        "1M-triangle OBJ flat (vt + vn), no tangents, at 1920x1080": (
+            ["render.py", "--mesh", str(obj), "--method", "flat", "--size", "1920x1080", "-o", str(outdir / "f.png")],
+            args.big_repeats,
+        ),
         "1M-triangle GLB (NORMAL), tbn at 1920x1080": (
             ["render.py", "--mesh", str(glb), "--method", "tbn", "--size", "1920x1080", "-o", str(outdir / "g.png")],
             args.big_repeats,
@@ -282,7 +287,9 @@ def cmd_goals(args) -> int:
         res.append({"job": label, **{k: float(np.median(v)) for k, v in times.items()}, "runs": times})
         print(f"{label}: new {np.median(times['new']):.2f} s, baseline {np.median(times['baseline']):.2f} s")
     Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.json).write_text(json.dumps({"goals": res, "triangles_1M": 2 * (side_for(1e6) - 1) ** 2}, indent=1))
+    head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=base, capture_output=True, text=True)
+    out = {"goals": res, "triangles_1M": 2 * (side_for(1e6) - 1) ** 2, "baseline_commit": head.stdout.strip()}
+    Path(args.json).write_text(json.dumps(out, indent=1))
     print(f"wrote {args.json}")
     return 0
 

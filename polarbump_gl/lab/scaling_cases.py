@@ -27,7 +27,7 @@ from polarbump_gl.geometry.tangents import compute_tangents, tangents_for
 from polarbump_gl.gl.mipmaps import build_float_mipmaps
 from polarbump_gl.gl.renderer import Renderer, upload_texture
 from polarbump_gl.gl.variant import interleaved, vertex_layout
-from polarbump_gl.methods.registry import get_method
+from polarbump_gl.methods.registry import get_method, reads_tangents
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.mesh import Mesh, angle_weighted_normals
 from polarbump_gl.scene.scene import Scene
@@ -114,12 +114,15 @@ MESH_KINDS = {
     "glb+n": "GLB, NORMAL",
     "glb+nt": "GLB, NORMAL + TANGENT",
     "glb": "GLB, no NORMAL (flat)",
+    # the first OBJ drawn with `flat`, which reads no tangent: the Scene builds none (Scene.for_method)
+    "obj+vn:flat": "OBJ, vt + vn, method flat (no tangents built)",
 }
 
 
 def make_meshes(work: Path, triangles: int, kinds) -> dict[str, Path]:
     """The files of one size (written once into `work`, reused by later runs)."""
     n = side_for(triangles)
+    kinds = list(dict.fromkeys(k.split(":")[0] for k in kinds))  # "KIND:METHOD" draws KIND's file
     out = {k: work / f"grid{n}_{k.replace('+', '_')}.{k[:3]}" for k in kinds}
     if all(p.is_file() for p in out.values()):
         return out
@@ -172,11 +175,11 @@ def measure_mesh(path: Path, size=(1920, 1080), frames: int = 5, method: str = "
         angle_weighted_normals(mesh.positions, mesh.indices)  # once more, on its own, for its time
         res["normals_s"] = el()
     had_tangents = mesh.tangents is not None
-    el = _clock()
-    tan = tangents_for(mesh)
-    res["tangents_s"] = 0.0 if had_tangents else el()
-    scene = Scene(mesh, material)
     m = get_method(method)
+    el = _clock()
+    tan = tangents_for(mesh) if reads_tangents(m) else None  # a method without them builds none
+    res["tangents_s"] = 0.0 if had_tangents or tan is None else el()
+    scene = Scene(mesh, material)
     el = _clock()
     data = interleaved(mesh, m.attributes, True)
     vbo, ibo = renderer.ctx.buffer(data), renderer.ctx.buffer(mesh.indices.astype(np.uint32))
@@ -192,7 +195,9 @@ def measure_mesh(path: Path, size=(1920, 1080), frames: int = 5, method: str = "
     renderer.render(scene, m, size)
     res["first_frame_s"] = el()
     res["frame_s"] = float(np.median([renderer.render(scene, m, size).seconds for _ in range(frames)]))
-    res["mesh_bytes"] = int(sum(a.nbytes for a in (mesh.positions, mesh.normals, mesh.uvs, mesh.indices, tan)))
+    arrays = (mesh.positions, mesh.normals, mesh.uvs, mesh.indices) + (() if tan is None else (tan,))
+    res["mesh_bytes"] = int(sum(a.nbytes for a in arrays))
+    res["method"] = method
     res["layout"] = vertex_layout(m, material)[0]
     res["frame_peak_bytes"] = int(tracemalloc.get_traced_memory()[1])  # the frames' readback
     return res
@@ -236,7 +241,7 @@ def peak_rss() -> int:
 def main(argv: list[str]) -> int:
     case = json.loads(Path(argv[0]).read_text())
     path = Path(case["path"])
-    res = measure_map(path) if case["kind"] == "map" else measure_mesh(path)
+    res = measure_map(path) if case["kind"] == "map" else measure_mesh(path, method=case.get("method", "tbn"))
     res["maxrss_bytes"] = peak_rss()
     print(json.dumps(res))
     return 0

@@ -155,7 +155,7 @@ def compare_section(data: dict) -> list[str]:
 
 
 def goals_section(data: dict) -> list[str]:
-    out = ["| job | baseline (01b9536) | now | speed-up |", "|---|---|---|---|"]
+    out = [f"| job | baseline ({data.get('baseline_commit') or '01b9536'}) | now | speed-up |", "|---|---|---|---|"]
     for g in data["goals"]:
         out.append(f"| {g['job']} | {_s(g['baseline'])} | {_s(g['new'])} | {g['baseline'] / g['new']:.1f}x |")
     return out + [""]
@@ -183,7 +183,12 @@ def goals_verdicts(data: dict) -> list[str]:
     """Each goal: met or not, from the figures, and what stops it (the child-process stages)."""
     out = []
     goals = {g["job"].split(" (")[0].split(",")[0]: g for g in data.get("goals", [])}
-    limits = [("default run", 0.6, None), ("1M-triangle OBJ", 3.0, "obj+vn"), ("1M-triangle GLB", 1.5, "glb+n")]
+    limits = [
+        ("default run", 0.6, None),
+        ("1M-triangle OBJ", 3.0, "obj+vn"),
+        ("1M-triangle OBJ flat", 2.0, "obj+vn:flat"),
+        ("1M-triangle GLB", 1.5, "glb+n"),
+    ]
     for key, limit, kind in limits:
         g = next((v for k, v in goals.items() if k.startswith(key)), None)
         if g is None:
@@ -204,8 +209,8 @@ def goals_verdicts(data: dict) -> list[str]:
     if worst:
         ratio = worst["traced_peak_bytes"] / worst["mesh_bytes"]
         out.append(
-            f"- Peak memory <= 4x the mesh's own arrays at 1M and 4M: worst {ratio:.1f}x ({MESH_KINDS[worst['kind']]}, "
-            f"{worst['size']}): **{'met' if ratio <= 4 else 'not met'}**."
+            f"- Peak memory <= 3x the mesh's own arrays at 1M and 4M: worst {ratio:.1f}x ({MESH_KINDS[worst['kind']]}, "
+            f"{worst['size']}): **{'met' if ratio <= 3 else 'not met'}**."
         )
     for kind in MESH_KINDS:
         a, b = _row(data, "100k", kind), _row(data, "1M", kind)
