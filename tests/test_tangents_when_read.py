@@ -67,3 +67,18 @@ def test_a_method_reading_tangents_builds_them_once(renderer, generator_calls):
     reference.render(renderer, scene, "tbn-vertex", SIZE)
     assert generator_calls == [16]  # once per mesh: the reference reuses the renderer's
     assert len(scene.mesh.positions) == 18
+
+
+def test_the_render_command_with_flat_builds_no_tangents(capsys, tmp_path, generator_calls):
+    """The whole command, as on the 1M OBJ of docs/jobs.md: an OBJ with vt and vn drawn with flat."""
+    from polarbump_gl.lab.scaling_cases import write_obj
+
+    from .cli_run import run_cli
+
+    m = mirror_line()
+    obj = tmp_path / "mirror.obj"
+    write_obj(obj, m.positions, m.normals, m.uvs, m.indices, True)
+    code, _, err = run_cli(capsys, "--mesh", obj, "--method", "flat", "-o", tmp_path / "f.png", "--size", "64x48")
+    assert code == 0 and generator_calls == [], err
+    code, _, err = run_cli(capsys, "--mesh", obj, "--method", "flat,tbn", "-o", tmp_path / "t.png", "--size", "64x48")
+    assert code == 0 and generator_calls == [16], err  # tbn reads them: built once, for its draw
