@@ -50,7 +50,7 @@ def neighbours(w: np.ndarray) -> np.ndarray:
     same = ks[1:] == ks[:-1]  # same[i]: sorted edges i and i + 1 share their ends
     before = np.r_[False, same[:-1]] if len(same) else same
     after = np.r_[same[1:], False] if len(same) else same
-    nb = np.full(len(a), -1, np.int64)
+    nb = np.full(len(a), -1, np.int32 if m < 2**31 else np.int64)  # face ids: int32 halves the grouping's arrays
     first = np.flatnonzero(same & ~before & ~after)  # runs of exactly two edges
     e1, e2 = order[first], order[first + 1]
     opposite = a[e1] == b[e2]
@@ -82,7 +82,7 @@ def fan_links(w: np.ndarray, nb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         tt = np.where(ok, t, 0)
         wt = np.take(w, tt, axis=0)
         j = np.where(wt[:, 0] == v, 0, np.where(wt[:, 1] == v, 1, 2))  # the shared edge holds v
-        return np.where(ok, 3 * tt + j, -1)
+        return np.where(ok, 3 * tt + j.astype(tt.dtype), -1).astype(t.dtype)  # corner ids, in nb's type
 
     return corner_in(lead), corner_in(trail)
 
@@ -90,7 +90,7 @@ def fan_links(w: np.ndarray, nb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _components(lead: np.ndarray, trail: np.ndarray, usable: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
     """(N,) lowest corner index of each corner's connected component over the usable links:
     min-label propagation with pointer jumping (fans are short paths or cycles)."""
-    self_ = np.arange(len(lead))
+    self_ = np.arange(len(lead), dtype=lead.dtype)
     nl, nr = np.where(usable[0], lead, self_), np.where(usable[1], trail, self_)
     lab = self_
     while True:

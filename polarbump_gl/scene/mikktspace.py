@@ -28,6 +28,7 @@ from polarbump_gl.scene.mikk_groups import corner_groups, neighbours, weld_ids
 from polarbump_gl.vectors import any_perpendicular, unit_rows
 
 FLT_MIN = float(np.finfo(np.float32).tiny)  # the reference's "not zero" threshold
+FACES_PER_CHUNK = 1 << 16  # faces per chunk of the elementwise steps: bounded temporaries
 
 
 @dataclass
@@ -85,6 +86,54 @@ def _corner_contribution(
     return out
 
 
+def _edges(pt: np.ndarray, cols: list[np.ndarray]) -> list[np.ndarray]:
+    """p1 - p0, p2 - p1, p0 - p2 as (3, G), with at most two corners' positions held at once."""
+    p0, p1 = (np.take(pt, c, axis=1) for c in cols[:2])
+    e0 = p1 - p0
+    p2 = np.take(pt, cols[2], axis=1)
+    p1 = np.subtract(p2, p1, out=p1)
+    return [e0, p1, np.subtract(p0, p2, out=p0)]
+
+
+def _gather_rows(unit: np.ndarray, ids: np.ndarray) -> np.ndarray:
+    """(len(ids), 3): unit's columns at ids, one component at a time (no (3, N) temporary)."""
+    out = np.empty((len(ids), 3))
+    for c in range(3):
+        out[:, c] = np.take(unit[c], ids)
+    return out
+
+
+def _chunks(n: int):
+    """Slices of FACES_PER_CHUNK faces: elementwise steps run on each, so their temporaries are
+    bounded and every element is computed as it would be on the whole array."""
+    return (slice(s, min(s + FACES_PER_CHUNK, n)) for s in range(0, n, FACES_PER_CHUNK))
+
+
+def _derivatives_by_chunk(
+    e: list[np.ndarray], ut: np.ndarray, cols: list[np.ndarray]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """face_derivatives over chunks of faces, the UVs gathered per chunk."""
+    n = len(cols[0])
+    vos, orient, any_ = np.empty((3, n)), np.empty(n, bool), np.empty(n, bool)
+    for sl in _chunks(n):
+        t = [np.take(ut, c[sl], axis=1) for c in cols]
+        vos[:, sl], orient[sl], any_[sl] = face_derivatives([q[:, sl] for q in e], t)
+    return vos, orient, any_
+
+
+def _contributions_by_chunk(
+    e: list[np.ndarray], ee: list[np.ndarray], nt: np.ndarray, cols: list[np.ndarray], vos: np.ndarray
+) -> list[np.ndarray]:
+    """The three corners' _corner_contribution over chunks of faces, the normals gathered per chunk."""
+    n = len(cols[0])
+    out = [np.empty((3, n)) for _ in range(3)]
+    for sl in _chunks(n):
+        es, ees = [q[:, sl] for q in e], [q[sl] for q in ee]
+        for k in range(3):
+            out[k][:, sl] = _corner_contribution(es, ees, np.take(nt, cols[k][sl], axis=1), vos[:, sl], k)
+    return out
+
+
 def _accumulate(group: np.ndarray, any_: np.ndarray, contrib: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
     """(3, N) the summed contributions per group id and (N,) whether the sum is non-zero."""
     n_corner = len(group)
@@ -98,7 +147,8 @@ def _accumulate(group: np.ndarray, any_: np.ndarray, contrib: list[np.ndarray]) 
         wts = np.concatenate([q[c] for q in contrib])
         acc[c] = np.bincount(gs if full else gs[use], weights=wts if full else wts[use], minlength=n_corner)
     length = np.sqrt(_dot(acc, acc))
-    return acc / np.where(length > 0.0, length, 1.0), length > 0.0
+    acc /= np.where(length > 0.0, length, 1.0)  # in place: no second (3, 3F) array at the peak
+    return acc, length > 0.0
 
 
 def corner_tangents(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray, indices: np.ndarray) -> CornerTangents:
@@ -111,19 +161,21 @@ def corner_tangents(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray,
     wid = weld_ids(positions, nrm, uvs)
     pt, nt, ut = (np.ascontiguousarray(a.T) for a in (positions, nrm, uvs))
     cols = [np.ascontiguousarray(indices[:, k]) for k in range(3)]
-    p = [np.take(pt, c, axis=1) for c in cols]  # np.take: several times faster than pt[:, c]
-    e = [p[1] - p[0], p[2] - p[1], p[0] - p[2]]
-    del p
+    e = _edges(pt, cols)  # np.take: several times faster than pt[:, c]
     good_face = _same_position_free(e, pt, cols)
     all_good = bool(good_face.all())
     gf = np.arange(nf) if all_good else np.flatnonzero(good_face)
     if not all_good:
         cols, e = [c[gf] for c in cols], [q[:, gf] for q in e]
-    ee = [_dot(q, q) for q in e]
+    vos, orient, any_ = _derivatives_by_chunk(e, ut, cols)
+    del e, ut  # not held through the grouping, whose temporaries peak: e is gathered again below
     w = np.column_stack([np.take(wid, c) for c in cols])
-    vos, orient, any_ = face_derivatives(e, [np.take(ut, c, axis=1) for c in cols])
     group = corner_groups(w, neighbours(w), any_, orient)
-    contrib = [_corner_contribution(e, ee, np.take(nt, cols[k], axis=1), vos, k) for k in range(3)]
+    if all_good:
+        del w  # only the degenerate faces' copy reads it
+    e = _edges(pt, cols)  # the same differences of the same values as above: bit-equal
+    ee = [_dot(q, q) for q in e]
+    contrib = _contributions_by_chunk(e, ee, nt, cols, vos)
     del e, ee
     unit, nonzero = _accumulate(group, any_, contrib)
     del contrib
@@ -134,13 +186,14 @@ def corner_tangents(positions: np.ndarray, normals: np.ndarray, uvs: np.ndarray,
     w_g = np.where(grouped, np.where(orient[gsafe // 3], 1.0, -1.0), -1.0)
     frame_g = np.where(grouped, group, -1)
     if all_good:
-        tangent = np.take(unit, gsafe, axis=1).T.copy()
+        tangent = _gather_rows(unit, gsafe)
+        del unit
         w_out, defined, frame = w_g, defined_g, frame_g
     else:
         tangent = np.empty((3 * nf, 3))
         w_out, defined, frame = np.full(3 * nf, -1.0), np.zeros(3 * nf, bool), np.full(3 * nf, -1, np.int64)
         gc = (3 * gf[:, None] + np.arange(3)).reshape(-1)
-        tangent[gc] = np.take(unit, gsafe, axis=1).T
+        tangent[gc] = _gather_rows(unit, gsafe)
         w_out[gc], defined[gc], frame[gc] = w_g, defined_g, frame_g
         bad = np.flatnonzero(~good_face)
         _copy_to_degenerate(bad, indices, wid, gc, w.reshape(-1), (tangent, w_out, defined, frame))

@@ -42,7 +42,8 @@ def split_for_tangents(mesh: Mesh) -> Mesh:
 
 def tangent_bytes(vertices: int, faces: int) -> int:
     """The peak of generating a mesh's tangents (corner frames, the split, the per-vertex gather):
-    473-476 B per face measured with tracemalloc on grids and spheres of 7k to 2M faces; an
+    473-476 B per face measured with tracemalloc on grids and spheres of 7k to 2M faces, 360 on
+    the 977k-face grid since the grouping's int32 ids and chunked steps (lab/mikk_memory.py); an
     upper bound with room for the vertex arrays a split copies."""
     return 560 * faces + 64 * vertices
 
@@ -101,9 +102,11 @@ def _vertex_tangents(mesh: Mesh, ct: CornerTangents) -> np.ndarray:
     vtx = mesh.indices.reshape(-1)
     corner = np.full(len(mesh.positions), -1, np.int64)
     corner[vtx] = np.arange(len(vtx))  # one corner per vertex: a gather, cheaper than scattering all
-    flat = np.column_stack([ct.tangent.reshape(-1, 3), ct.w.reshape(-1)])
     unused = corner < 0
-    out = np.take(flat, np.where(unused, 0, corner), axis=0)
+    pick = np.where(unused, 0, corner)
+    out = np.empty((len(pick), 4))  # gathered column by column: no (3F, 4) copy of every corner
+    out[:, :3] = np.take(ct.tangent.reshape(-1, 3), pick, axis=0)
+    out[:, 3] = np.take(ct.w.reshape(-1), pick)
     if unused.any():
         out[unused, :3] = any_perpendicular(unit_rows(mesh.normals[unused], 0.0)[0])
         out[unused, 3] = 1.0
