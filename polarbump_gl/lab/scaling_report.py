@@ -179,6 +179,26 @@ def _stages(r: dict) -> str:
     return ", ".join(f"{k} {_s(v)}" for k, v in sorted(parts.items(), key=lambda kv: -kv[1]) if v > 0)
 
 
+def _peak_holders(data: dict, ratio: float) -> str:
+    """What holds the peak above the goal: MikkTSpace's own working set, and the OBJ reader's,
+    which the flat case (no tangents built) shows alone."""
+    if ratio <= 3:
+        return ""
+    out = (
+        " What holds it: MikkTSpace's working set, 360 bytes a face at its peak on the 1M grid"
+        " (`python -m polarbump_gl.lab.mikk_memory 700`: the edge keys `neighbours` sorts, 3 x 24 B a face,"
+        " and `_accumulate`'s (3, 3F) float64 sums beside the corner contributions, 72 + 72 B a face)"
+    )
+    flat = _row(data, "1M", "obj+vn:flat")
+    if flat:
+        out += (
+            f"; and the OBJ reader: drawn with flat, which builds no tangents, the 1M OBJ still peaks at "
+            f"{flat['traced_peak_bytes'] / flat['mesh_bytes']:.1f}x its mesh ({_mb(flat['traced_peak_bytes'])} MB),"
+            " in its parse"
+        )
+    return out + "."
+
+
 def goals_verdicts(data: dict) -> list[str]:
     """Each goal: met or not, from the figures, and what stops it (the child-process stages)."""
     out = []
@@ -210,7 +230,7 @@ def goals_verdicts(data: dict) -> list[str]:
         ratio = worst["traced_peak_bytes"] / worst["mesh_bytes"]
         out.append(
             f"- Peak memory <= 3x the mesh's own arrays at 1M and 4M: worst {ratio:.1f}x ({MESH_KINDS[worst['kind']]}, "
-            f"{worst['size']}): **{'met' if ratio <= 3 else 'not met'}**."
+            f"{worst['size']}): **{'met' if ratio <= 3 else 'not met'}**." + _peak_holders(data, ratio)
         )
     for kind in MESH_KINDS:
         a, b = _row(data, "100k", kind), _row(data, "1M", kind)
