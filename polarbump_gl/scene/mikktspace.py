@@ -20,6 +20,7 @@ projected tangents are exactly opposite in float32; quads (a Mesh holds triangle
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -103,7 +104,7 @@ def _gather_rows(unit: np.ndarray, ids: np.ndarray) -> np.ndarray:
     return out
 
 
-def _chunks(n: int):
+def _chunks(n: int) -> Iterator[slice]:
     """Slices of FACES_PER_CHUNK faces: elementwise steps run on each, so their temporaries are
     bounded and every element is computed as it would be on the whole array."""
     return (slice(s, min(s + FACES_PER_CHUNK, n)) for s in range(0, n, FACES_PER_CHUNK))
