@@ -150,12 +150,12 @@ def test_every_attribute_is_read_by_some_vertex_hook():
 
 
 @pytest.mark.parametrize("name", list(METHODS))
-def test_reads_tangents_is_what_the_vertex_hook_reads(name):
-    """reads_tangents (what tangent generation is skipped on) is whether the GLSL reads in_tangent."""
+def test_reads_tangent_attribute_is_what_the_vertex_hook_reads(name):
+    """reads_tangent_attribute is whether the GLSL reads in_tangent."""
     m = METHODS[name]
     hooks = stage_hooks(Path(m.chunk).read_text())
     assert hooks is not None
-    assert m.reads_tangents == ("in_tangent" in _declared("in", hooks[0]))
+    assert m.reads_tangent_attribute == ("in_tangent" in _declared("in", hooks[0]))
 
 
 def test_the_check_catches_a_missing_part(tmp_path):

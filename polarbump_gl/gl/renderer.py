@@ -22,7 +22,7 @@ from polarbump_gl.gl import shaders
 from polarbump_gl.gl.context import create_context
 from polarbump_gl.gl.lights import light_uniforms
 from polarbump_gl.gl.limits import Limits
-from polarbump_gl.gl.mipmaps import build_float_mipmaps, build_srgb_mipmaps, srgb_texture
+from polarbump_gl.gl.mipmaps import build_mipmaps, srgb_texture
 from polarbump_gl.gl.variant import (
     interleaved,
     material_runs,
@@ -145,8 +145,8 @@ class Renderer:
 
     def texture(self, array: np.ndarray, mipmaps: bool = True) -> moderngl.Texture:
         """(H, W, C) float32, row 0 = top of the image (GL's row 0 is v = 0, the bottom), or
-        uint8 sRGB-encoded colour, which the GPU decodes. Its mipmaps are built on the CPU
-        (gl/mipmaps.py) the first time a draw filters with them."""
+        uint8 sRGB-encoded colour, which the GPU decodes. Its mipmaps are built (gl/mipmaps.py: on
+        the CPU, or by glGenerateMipmap for a large map) the first time a draw filters with them."""
 
         def make() -> moderngl.Texture:
             h, w = array.shape[:2]
@@ -164,10 +164,7 @@ class Renderer:
         tex = self.cached(array, "texture", make)
         if mipmaps and tex.extra != "mipmaps":
             with Stage(f"mipmaps of a {array.shape[1]}x{array.shape[0]} map"):
-                if array.dtype == np.uint8:
-                    build_srgb_mipmaps(tex, array)
-                else:
-                    build_float_mipmaps(tex, array)
+                build_mipmaps(tex, array)  # on the CPU, or glGenerateMipmap for a large map
             tex.extra = "mipmaps"
         return tex
 
@@ -249,6 +246,7 @@ class Renderer:
         """Draw into an offscreen float32 target (multisampled for `samples` > 1) and return it;
         no readback, no finish."""
         method = get_method(method) if isinstance(method, str) else method
+        scene = scene.for_method(method.reads_tangents)  # no tangents built for a method without them
         size = check_size(size)
         self.make_current()
         self._release_orphans()

@@ -32,13 +32,17 @@ STABLE_POLAR = _first([m for m in _polar_rewrites("implied-frame") if not m.has(
 SAFE_POLAR = _first(_polar_rewrites("implied-frame", "mesh-axis"))  # about a per-mesh axis
 TWIST_POLAR = _first(_polar_rewrites("uv-frame"))  # turned onto the UV frame
 VERTEX_POLAR = _first(tagged("vertex-lit", "polar-family"))  # eq. 5 on angles interpolated from the vertices
-WORLD_BASE = _first([m for m in tagged("world-space", "tbn-family") if m.reads_tangents])  # what engines ship
+WORLD_BASE = _first([m for m in tagged("world-space", "tbn-family") if m.reads_tangent_attribute])  # what engines ship
 DERIV_TBN = _first(  # a UV frame without the tangent attribute
-    [m for m in tagged("tangent-space", "uv-frame", "tbn-family") if not (m.reads_tangents or m.has("vertex-lit"))]
+    [
+        m
+        for m in tagged("tangent-space", "uv-frame", "tbn-family")
+        if not (m.reads_tangent_attribute or m.has("vertex-lit"))
+    ]
 )
-VERTEX_BASE = _first([m for m in tagged("vertex-lit", "tbn-family") if m.reads_tangents])  # lit per vertex
+VERTEX_BASE = _first([m for m in tagged("vertex-lit", "tbn-family") if m.reads_tangent_attribute])  # lit per vertex
 WORLD_POLAR = tuple(m.name for m in tagged("world-space", "polar-family"))  # built to beat WORLD_BASE
-TANGENT_READERS = tuple(m.name for m in METHODS.values() if m.reads_tangents)
+TANGENT_READERS = tuple(m.name for m in METHODS.values() if m.reads_tangent_attribute)
 
 
 def in_family(name: str, family: str) -> bool:

@@ -83,9 +83,19 @@ class Method:
         return "SHADE_IN_WORLD" in self.flags
 
     @property
-    def reads_tangents(self) -> bool:
-        """Whether the method reads the mesh's per-vertex tangents (the `tangent` attribute)."""
+    def reads_tangent_attribute(self) -> bool:
+        """Whether the vertex hook reads the tangent itself (the `tangent` attribute, in_tangent):
+        the lab's roles of the methods engines ship (lab/method_roles.py)."""
         return "tangent" in self.attributes
+
+    @property
+    def reads_tangents(self) -> bool:
+        """Whether any attribute the method reads is built from the mesh's tangents (the tangent,
+        or polar-twist's and polar-world's twists): only then does a Scene build MikkTSpace
+        tangents and their vertex split for it (Scene.for_method)."""
+        from polarbump_gl.methods.attributes import ATTRIBUTES  # attributes -> geometry: kept out of import time
+
+        return any(ATTRIBUTES[name].reads_tangents for name in self.attributes)
 
     def has(self, *tags: str) -> bool:
         """Whether the record carries every one of `tags` (names from TAGS)."""

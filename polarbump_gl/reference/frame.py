@@ -167,6 +167,7 @@ def fragment(method: Method, scene: Scene, s: Surface) -> tuple[np.ndarray, np.n
 def render(renderer: Renderer, scene: Scene, method: Method | str = "tbn", size=(800, 600)) -> Frame:
     """The reference frame: color and light_t are float64, background pixels zero."""
     method = get_method(method) if isinstance(method, str) else method
+    scene = scene.for_method(method.reads_tangents)  # as the renderer draws it
     start = time.perf_counter()
     s = visible_surface(renderer, scene, size, method.attributes)
     color, l_t = shade(method, scene, s)

@@ -71,7 +71,7 @@ def measure(mesh: str, method: str, size: tuple[int, int], out: str, started: fl
     m = get_method(method)
     with st.stage("context"):
         renderer = Renderer()
-    if "tangent" in m.attributes:
+    if m.reads_tangents:  # a method without them builds none (Scene.for_method)
         with st.stage("tangents"):
             tangents_for(scene.mesh)  # cached on the mesh: the frame below reuses it
     with st.stage("textures"):
