@@ -57,6 +57,8 @@ def scene_from_args(args):
                 scene.camera = Camera(eye, target, args.up, fov)
         elif not np.allclose(args.up, cam.up):
             scene.camera = Camera(cam.eye, cam.target, args.up, cam.fov_y)
+    except InputError:  # a CameraError names its value already
+        raise
     except ValueError as err:
         raise InputError("camera/light options", str(err)) from None
     return scene

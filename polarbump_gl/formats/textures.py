@@ -27,10 +27,20 @@ FLAT_NORMAL = np.array([0.0, 0.0, 1.0])
 NOT_A_NORMAL = 0.5  # decoded length below which a texel holds no direction
 
 
+def depalette(img: Image.Image, source) -> Image.Image:
+    """A palette image as RGB (RGBA with a tRNS chunk); a broken palette or tRNS (more alphas
+    than palette entries: Pillow's "palette index out of range") is one InputError."""
+    if img.mode != "P":
+        return img
+    try:
+        return img.convert("RGBA" if "transparency" in img.info else "RGB")
+    except (ValueError, OSError) as err:
+        raise InputError(source, f"cannot decode palette image ({err}; a broken PLTE or tRNS chunk)") from None
+
+
 def image_to_array(img: Image.Image, source) -> np.ndarray:
     """(H, W, C) float64 in [0, 1], row 0 = top, values untouched (no sRGB decode)."""
-    if img.mode == "P":
-        img = img.convert("RGBA" if "transparency" in img.info else "RGB")
+    img = depalette(img, source)
     if img.mode in ("I;16", "I;16B", "I;16L", "I;16N"):
         return np.asarray(img, dtype=np.float64)[:, :, None] / 65535.0
     if img.mode in ("I", "F"):
@@ -130,9 +140,8 @@ def load_image(path) -> np.ndarray:
         return image_bytes_to_array(read_input(path, "image file"), path)
 
 
-def _texels8(img: Image.Image) -> np.ndarray | None:
-    if img.mode == "P":
-        img = img.convert("RGBA" if "transparency" in img.info else "RGB")
+def _texels8(img: Image.Image, source) -> np.ndarray | None:
+    img = depalette(img, source)
     if img.mode not in ("L", "LA", "RGB", "RGBA"):
         return None
     a = np.asarray(img)
@@ -143,7 +152,7 @@ def load_texels8(source, label) -> np.ndarray | None:
     """(H, W, C) uint8 stored texels of an 8-bit image (a path, or a PIL image from a glTF),
     undecoded; None for any other depth (16-bit, float), which load_image reads."""
     if not isinstance(source, (str, Path)):
-        return _texels8(source)
+        return _texels8(source, label)
     with Stage(f"reading {Path(source).name}"):
         raw = read_input(source, "image file")
         try:
@@ -159,7 +168,7 @@ def load_texels8(source, label) -> np.ndarray | None:
             raise
         except _DECODE_ERRORS as err:
             raise InputError(source, f"cannot decode image ({type(err).__name__}: {err})") from None
-        return _texels8(open_image(raw, label))
+        return _texels8(open_image(raw, label), label)
 
 
 def as_rgb(texels: np.ndarray) -> np.ndarray:
