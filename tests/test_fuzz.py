@@ -11,12 +11,12 @@ import os
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from tests.fuzz import limits, strategies
+from tests.fuzz import extremes, limits, strategies
 from tests.fuzz.contract import violations
 
 pytestmark = pytest.mark.gl
 
-QUICK = {"obj": 25, "ply": 15, "gltf": 40, "image": 25, "options": 30, "batch": 15, **limits.QUICK}
+QUICK = {"obj": 25, "ply": 15, "gltf": 40, "image": 25, "options": 30, "batch": 15, **limits.QUICK, **extremes.QUICK}
 LONG = int(os.environ.get("POLARBUMP_FUZZ_EXAMPLES", "500"))
 
 

@@ -21,6 +21,7 @@ import hashlib
 import io
 import os
 import re
+import resource
 import signal
 import sys
 import tempfile
@@ -34,6 +35,7 @@ import numpy as np
 FIFO, DIR = "<fifo>", "<dir>"
 HANG_SECONDS = float(os.environ.get("POLARBUMP_FUZZ_HANG_S", "30"))  # the contract: 30 s at 64x48
 TEMP_MARKS = (".pb-", ".tmp")
+PROGRESS = re.compile(r"\[\s*\d+%\] ")  # progress.py's line per tenth (not a terminal): not an error line
 RAW_REASON = re.compile(r"failed: item \d+ \(.*?\): [A-Z]\w*(Error|Exception): ")  # a bare exception
 
 
@@ -72,7 +74,11 @@ def snapshot(root: Path) -> dict[str, str]:
 
 class _Frames:
     """Records every frame Renderer.render returns, and shares one Renderer per backend so ten
-    thousand runs do not make ten thousand GL contexts."""
+    thousand runs do not make ten thousand GL contexts. A context is never freed by the garbage
+    collector (moderngl needs ctx.release()), so each one a command made for itself stayed: 1-2 MB
+    of llvmpipe state a case, the runner's RSS growth to several GB on a long run. Every command's
+    create_context is therefore replaced by a token naming the backend (make() turns it into the
+    shared Renderer), and every Renderer() a command makes is the shared one."""
 
     def __init__(self):
         from polarbump_gl.gl.renderer import Renderer
@@ -90,9 +96,22 @@ class _Frames:
         Renderer.render = render
 
     def make(self, ctx=None, backend="auto"):
-        if backend not in self.cache:
-            self.cache[backend] = self.Renderer(backend=backend)
-        return self.cache[backend]
+        key = ctx if isinstance(ctx, str) else backend  # a token from context_token()
+        if key not in self.cache:
+            self.cache[key] = self.Renderer(backend=key)
+        return self.cache[key]
+
+
+def context_token(backend="auto", device=None):
+    """Stands in for gl.context.create_context in the commands: what make() is to share. An
+    unknown backend is refused as create_context would refuse it (before any context is made)."""
+    from polarbump_gl.gl.context import BACKENDS
+
+    if backend not in BACKENDS:
+        from polarbump_gl.gl.context import create_context
+
+        create_context(backend, device)  # raises its own one-line error
+    return backend
 
 
 _STATE: dict = {}
@@ -100,12 +119,14 @@ _STATE: dict = {}
 
 def _install():
     if "frames" not in _STATE:
-        from polarbump_gl.cli import scene_args
-        from polarbump_gl.cli.batch import engine_local
+        import importlib
 
         fr = _Frames()
-        scene_args.Renderer = fr.make
-        engine_local.Renderer = fr.make
+        for name in ("scene_args", "batch.engine_local", "batch.bench", "validate", "bench", "hard_cases"):
+            module = importlib.import_module(f"polarbump_gl.cli.{name}")
+            module.Renderer = fr.make
+            if hasattr(module, "create_context"):
+                module.create_context = context_token
         _STATE["frames"] = fr
     return _STATE["frames"]
 
@@ -120,9 +141,13 @@ def run_case(case: dict, root: Path) -> tuple[int | None, str, str, BaseExceptio
     signal.setitimer(signal.ITIMER_REAL, HANG_SECONDS)
     code, exc = None, None
     saved_env = {k: os.environ.get(k) for k in case.get("env", {})}  # e.g. POLARBUMP_MEMORY_BUDGET
+    fsize = resource.getrlimit(resource.RLIMIT_FSIZE)
+    old_xfsz = signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write past the limit: EFBIG, not death
     try:
         os.environ.update(case.get("env", {}))
         os.chdir(root)
+        if case.get("fsize") is not None:  # the soft limit only, so it can be lifted again below
+            resource.setrlimit(resource.RLIMIT_FSIZE, (case["fsize"], fsize[1]))
         with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
             try:
                 code = cli_main(prefix + list(case["argv"]))
@@ -131,6 +156,8 @@ def run_case(case: dict, root: Path) -> tuple[int | None, str, str, BaseExceptio
     except BaseException as e:  # noqa: B036 - an escaping exception is what the fuzz looks for
         exc = e
     finally:
+        resource.setrlimit(resource.RLIMIT_FSIZE, fsize)
+        signal.signal(signal.SIGXFSZ, old_xfsz)
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, old)
         os.chdir(old_cwd)
@@ -173,7 +200,7 @@ def violations(case: dict) -> list[str]:
     if code == 1 and case.get("program") != "batch":
         bad.append("exit code 1 outside batch")
     if code == 2:
-        lines = [ln for ln in err.strip().splitlines() if ": warning: " not in ln]
+        lines = [ln for ln in err.strip().splitlines() if ": warning: " not in ln and not PROGRESS.match(ln)]
         if len(lines) != 1:
             bad.append(f"{len(lines)} error lines")
         elif ": error: " not in lines[0] or not lines[0].split(": error: ", 1)[1].strip():
@@ -184,11 +211,12 @@ def violations(case: dict) -> list[str]:
                 bad.append("raw exception text in a batch report")
                 break
     if code in (0, 1):
-        for f in frames.frames:
-            covered = np.asarray(f.color)[np.asarray(f.mask)]
-            if not np.isfinite(covered).all():
-                bad.append("non-finite frame written")
-                break
+        # a batch reports the items whose frames it refused as NaN/Inf (one line an item, whatever
+        # its frame count) among its failures: those frames were not written
+        refused = 1 << 30 if code == 1 and "came out NaN or Inf" in err else 0
+        non_finite = sum(not np.isfinite(np.asarray(f.color)[np.asarray(f.mask)]).all() for f in frames.frames)
+        if non_finite > refused:
+            bad.append("non-finite frame written")
     if left:
         bad.append("temporary file left")
     inputs = case.get("inputs")  # the files the run reads; None: every file of the case

@@ -408,5 +408,9 @@ ALL = {
 from tests.fuzz import limits  # noqa: E402 - registered after the base kinds
 
 ALL.update(limits.KINDS)
+# numbers at the float32 limits in every place one enters, and writes under RLIMIT_FSIZE
+from tests.fuzz import extremes  # noqa: E402 - registered after the base kinds
+
+ALL.update(extremes.KINDS)
 # In the long run only, a few cases each (a 40,000-vertex mesh takes seconds to load)
 LARGE = {"large": large_cases()}
