@@ -248,7 +248,14 @@ def _run_kind(name, strategy, examples, counts, found, first) -> None:
     _STATE["codes"] = Counter()
     run()
     codes = ", ".join(f"exit {k}: {v}" for k, v in sorted(_STATE["codes"].items(), key=str))
-    print(f"{name:<10} {counts[name]:6d} cases {time.perf_counter() - t:8.1f} s   ({codes})", flush=True)
+    rss = f"rss {rss_mb():.0f} MB (peak {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f})"
+    print(f"{name:<10} {counts[name]:6d} cases {time.perf_counter() - t:8.1f} s   {rss}   ({codes})", flush=True)
+
+
+def rss_mb() -> float:
+    """This process's resident memory now, MB (Linux /proc)."""
+    with open("/proc/self/status") as f:
+        return next(int(ln.split()[1]) / 1024 for ln in f if ln.startswith("VmRSS:"))
 
 
 def main(argv=None) -> int:
