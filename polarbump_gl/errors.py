@@ -14,6 +14,10 @@ class InputError(PolarbumpError):
         super().__init__(f"{self.source}: {problem}")
 
 
+class OutOfMemory(PolarbumpError):
+    """A MemoryError turned into one line naming the stage that ran out (budget.out_of_memory)."""
+
+
 class ContextError(PolarbumpError):
     """No OpenGL context could be created with any backend."""
 

@@ -7,6 +7,8 @@ import sys
 import threading
 import time
 
+from polarbump_gl import budget
+
 
 class Progress:
     def __init__(self, total: int, unit: str = "", stream=None, width: int = 28):
@@ -42,7 +44,8 @@ class Progress:
 class Stage:
     """`with Stage("reading m.obj"):` around work of unknown length. On a terminal, once the work
     has run for `after` seconds, a line shows what is running and for how long (refreshed every
-    half second) and ends with the total; quick work and non-terminal streams print nothing."""
+    half second) and ends with the total; quick work and non-terminal streams print nothing.
+    A MemoryError inside becomes budget.out_of_memory(label): one line naming this stage."""
 
     def __init__(self, label: str, stream=None, after: float = 1.0):
         self.label, self.after = label, after
@@ -68,10 +71,12 @@ class Stage:
             if self._stop.wait(0.5):
                 return
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, kind, value, tb) -> None:
         if self.tty:
             self._stop.set()
             self._thread.join()
             if self._shown:
                 self.stream.write(f"\r{self.label} ... {time.perf_counter() - self.start:5.1f}s, done\n")
                 self.stream.flush()
+        if kind is not None and issubclass(kind, MemoryError):
+            raise budget.out_of_memory(self.label) from None

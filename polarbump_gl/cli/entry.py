@@ -7,10 +7,13 @@ from __future__ import annotations
 
 import logging
 import os
+import signal
 import sys
+import threading
 import warnings
 from collections.abc import Callable, Sequence
 
+from polarbump_gl.budget import out_of_memory
 from polarbump_gl.errors import PolarbumpError, one_line
 
 
@@ -35,6 +38,10 @@ def run_entry(prog: str, body: Callable[[list[str]], int], argv: Sequence[str] |
     handler.setFormatter(_OneLine(f"{prog}: warning: %(message)s"))
     logging.basicConfig(handlers=[handler], level=logging.WARNING)
     logging.getLogger("trimesh").setLevel(logging.ERROR)  # its fallbacks log tracebacks as warnings
+    # a write past RLIMIT_FSIZE (ulimit -f) fails with EFBIG, one line from files.write_atomic,
+    # instead of the signal killing the process with its temporary file left
+    if hasattr(signal, "SIGXFSZ") and threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
     try:
         with warnings.catch_warnings():
             warnings.showwarning = _warn
@@ -44,6 +51,9 @@ def run_entry(prog: str, body: Callable[[list[str]], int], argv: Sequence[str] |
             return body(list(sys.argv[1:] if argv is None else argv))
     except PolarbumpError as err:
         _say(prog, f"error: {err}")
+        return 2
+    except MemoryError:  # the last resort: outside every Stage (which names its own)
+        _say(prog, f"error: {out_of_memory(None)}")
         return 2
     except KeyboardInterrupt:
         _say(prog, "interrupted")

@@ -8,9 +8,11 @@ from pathlib import Path
 import numpy as np
 from PIL import Image, ImageDraw, ImageFont
 
+from polarbump_gl import budget
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import save_npy, write_atomic
 from polarbump_gl.formats.textures import srgb_to_linear
+from polarbump_gl.progress import Stage
 
 # The linear value at which each 8-bit sRGB level k = 1..255 starts: rint(srgb(c) * 255) is
 # the number of edges <= c. A table over 2**16 equal cells of [0, 1] gives the level at each
@@ -59,7 +61,10 @@ PNG_LEVEL = 2
 
 def save_png(path, pixels: np.ndarray) -> Path:
     """Write an 8-bit PNG atomically (files.write_atomic: never over an input file)."""
-    return write_atomic(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG", compress_level=PNG_LEVEL))
+    try:
+        return write_atomic(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG", compress_level=PNG_LEVEL))
+    except MemoryError:  # on PngQueue's thread too, where no Stage is open
+        raise budget.out_of_memory(f"writing {Path(path).name}") from None
 
 
 def save_frame(
@@ -72,11 +77,13 @@ def save_frame(
 
     A frame whose covered pixels are not all finite is refused, not written: NaN or Inf there
     means a value (an option, a material's Kd/Ks/baseColorFactor) overflowed float32."""
-    check_finite(frame, png)
-    pixels = to_srgb8(frame.color, frame.mask, background)
-    write_png(png, pixels)
-    if npy is not None:
-        save_npy(npy, frame.with_background(np.nan))
+    h, w = frame.mask.shape
+    with Stage(f"encoding and writing a {w}x{h} frame"):  # names the stage of a MemoryError
+        check_finite(frame, png)
+        pixels = to_srgb8(frame.color, frame.mask, background)
+        write_png(png, pixels)
+        if npy is not None:
+            save_npy(npy, frame.with_background(np.nan))
     return pixels
 
 

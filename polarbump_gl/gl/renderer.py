@@ -189,9 +189,12 @@ class Renderer:
         key = (size, attachments)
         if key not in self._targets:
             self.limits().check_target(size)  # what the context says it holds, before allocating
-            # float RGBA attachments and depth (host memory on llvmpipe), the read-back bytes and
-            # their float32 array, and the Frame's colour and mask
-            frame_bytes = size[0] * size[1] * (16 * attachments + 4 + 32 + 13)
+            # the frame's whole path, per pixel: float RGBA attachments and depth (host memory on
+            # llvmpipe), the Frame's colour and mask (and L'' with a second attachment), and the
+            # largest step after it: the sRGB encode's float32 copy, int32 cells, float32 edges,
+            # uint8 levels and bool (42 B; the read-back bytes, 17 B, and the PNG's Pillow image and
+            # zlib output, 10 B, are smaller), plus the two frames of 8-bit pixels a PngQueue holds
+            frame_bytes = size[0] * size[1] * (16 * attachments + 4 + 13 + 12 * (attachments - 1) + 42 + 6)
             budget.check(f"a {size[0]}x{size[1]} frame", frame_bytes, f"frame size {size[0]}x{size[1]}")
             colors = [self.ctx.texture(size, 4, dtype="f4") for _ in range(attachments)]
             depth = self.ctx.depth_renderbuffer(size)
@@ -287,13 +290,14 @@ class Renderer:
         filter: str = "trilinear",
         write_light_t: bool = False,
     ) -> Frame:
-        start = time.perf_counter()
-        fbo = self.draw(scene, method, size, filter, write_light_t)
-        self.ctx.finish()
-        seconds = time.perf_counter() - start
-        rgba = read_attachment(fbo, 0)
-        light_t = read_attachment(fbo, 1)[:, :, :3] if write_light_t else None
-        return Frame(rgba[:, :, :3].copy(), rgba[:, :, 3] > 0.5, light_t, seconds)
+        with Stage(f"rendering a {size[0]}x{size[1]} frame"):  # names the stage of a MemoryError
+            start = time.perf_counter()
+            fbo = self.draw(scene, method, size, filter, write_light_t)
+            self.ctx.finish()
+            seconds = time.perf_counter() - start
+            rgba = read_attachment(fbo, 0)
+            light_t = read_attachment(fbo, 1)[:, :, :3] if write_light_t else None
+            return Frame(rgba[:, :, :3].copy(), rgba[:, :, 3] > 0.5, light_t, seconds)
 
 
 def _release(obj: Any) -> None:

@@ -13,6 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from polarbump_gl import budget
 from polarbump_gl.cli.batch.plan import Item, Task, plan
 from polarbump_gl.errors import PolarbumpError
 from polarbump_gl.progress import Progress
@@ -29,6 +30,8 @@ class Result:
 
 def describe_error(err: BaseException) -> str:
     """The one line a failed frame is reported with, whichever engine rendered it."""
+    if isinstance(err, MemoryError):  # outside every Stage (which names its own)
+        err = budget.out_of_memory(None)
     return str(err) if isinstance(err, PolarbumpError) else f"{type(err).__name__}: {err}"
 
 
