@@ -92,6 +92,16 @@ def test_a_batch_mesh_near_1e_30_beside_node_scales_of_1000_renders(tmp_path, ca
     assert np.abs(framed - same).max() <= 1  # scale-free shading; 1 level: float32 rounding at 1e-30
 
 
+def test_a_mesh_below_float32s_reach_is_one_line(tmp_path, capsys):
+    """1e-34 across, the quad's pixels differ from the unit quad's by up to 141 levels on llvmpipe:
+    refused, where 1e-30 (above) renders as the unit quad does."""
+    tiny = _tiny_obj(tmp_path, 1e-34)
+    code, _, err = run_cli(capsys, "--mesh", tiny, "--size", "32x24", "-o", tmp_path / "o.png")
+    assert one_line(code, err) == (
+        f"render.py: error: {tiny}: the mesh is 1e-34 across; the limit is 1e-30 (float32 on the GPU loses smaller shapes)"
+    )
+
+
 # -- 3. a palette PNG with a broken tRNS chunk as map_Kd ----------------------------------------------
 def _chunk(kind: bytes, body: bytes) -> bytes:
     return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", zlib.crc32(kind + body))

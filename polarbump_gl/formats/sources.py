@@ -13,6 +13,9 @@ from polarbump_gl.scene.mesh import Mesh
 
 # Coordinates beyond this overflow float32 once projected (the GPU computes in float32).
 MAX_COORDINATE = 1e18
+# A mesh smaller than this across loses its shape on the GPU: measured on llvmpipe, a quad 1e-30
+# across renders the pixels it does 1 across, one 1e-34 across does not (float32 flushes subnormals).
+MIN_EXTENT = 1e-30
 
 
 @dataclass
@@ -62,6 +65,11 @@ def checked(mf: MeshFile, path) -> MeshFile:
     if span <= 1e-12 * max(big, 1e-300):  # no camera distance can be told apart from the point
         raise InputError(
             path, f"all {len(pos)} vertices are at one point ({', '.join(f'{x:g}' for x in lo)}): nothing to draw"
+        )
+    if span < MIN_EXTENT:
+        raise InputError(
+            path,
+            f"the mesh is {span:.3g} across; the limit is {MIN_EXTENT:g} (float32 on the GPU loses smaller shapes)",
         )
     for i, m in enumerate(mf.materials):
         if m.base_color is not None and not np.isfinite(m.base_color).all():

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
+import functools
 
 import moderngl
 
@@ -72,16 +73,25 @@ class Limits:
             )
 
 
+@functools.cache
+def _library(soname: str) -> ctypes.CDLL | None:
+    """The library, loaded once: find_library runs ldconfig (6 ms a call), once per texture before."""
+    try:
+        return ctypes.CDLL(ctypes.util.find_library(soname) or f"lib{soname}.so.1")
+    except OSError:
+        return None
+
+
 def _current_proc_address():
     """GetProcAddress of the backend whose context is current (EGL, else OSMesa), or None."""
     for soname, current, gpa in (
         ("EGL", "eglGetCurrentContext", "eglGetProcAddress"),
         ("OSMesa", "OSMesaGetCurrentContext", "OSMesaGetProcAddress"),
     ):
+        lib = _library(soname)
         try:
-            lib = ctypes.CDLL(ctypes.util.find_library(soname) or f"lib{soname}.so.1")
             get_current, proc = getattr(lib, current), getattr(lib, gpa)
-        except (OSError, AttributeError):
+        except AttributeError:  # None included: the library is not there
             continue
         get_current.restype = ctypes.c_void_p
         if get_current():

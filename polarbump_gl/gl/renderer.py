@@ -42,6 +42,7 @@ FILTERS = {
     "nearest": (moderngl.NEAREST, moderngl.NEAREST),
 }
 MAX_SIZE = 16384
+MAX_TARGETS = 4  # offscreen targets a Renderer keeps (Renderer.target)
 _UPLOAD_TEXELS = 1 << 21  # texels per band of a texture upload
 _FLAT_MAP = np.array([[[0.0, 0.0, 1.0]]], dtype=np.float32)
 
@@ -186,8 +187,14 @@ class Renderer:
         return self._limits
 
     def target(self, size: tuple[int, int], attachments: int) -> moderngl.Framebuffer:
+        """The offscreen target of `size`, cached: the MAX_TARGETS used last are kept, so a
+        long-lived renderer drawing many sizes (a batch worker, the fuzz run) holds a bounded set."""
         key = (size, attachments)
-        if key not in self._targets:
+        if key in self._targets:
+            self._targets[key] = self._targets.pop(key)  # the most recently used last
+        else:
+            while len(self._targets) >= MAX_TARGETS:
+                _release(self._targets.pop(next(iter(self._targets))))
             self.limits().check_target(size)  # what the context says it holds, before allocating
             # the frame's whole path, per pixel: float RGBA attachments and depth (host memory on
             # llvmpipe), the Frame's colour and mask (and L'' with a second attachment), and the

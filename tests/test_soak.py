@@ -1,0 +1,109 @@
+"""The soak test: one Renderer in one process draws frames of varied scenes, sizes and methods, a
+new Scene read from a file every third frame, as a batch worker or a Ray actor does; its RSS after
+the warm-up must stay within a bound. `-m slow` runs 5,000 frames; the default run (and so
+.ci/run) 1,000.
+
+The bound, SOAK_GROWTH_MB: after the warm-up (every file, method and size drawn once: each shader
+variant compiled, the targets and NumPy's pools at their working size) nothing the renderer holds
+should grow. What may still move is the allocator's fragmentation and a scene's GL objects
+waiting for the next draw to be released: on this machine's runs of 1,000 and 5,000 frames the
+RSS after the warm-up moved by at most 3 MB (see the commit). 32 MB is ten times that, and
+less than what a leak of one 64x48 float target (49 kB), one scene's buffers and maps (~100 kB) or
+one GL context (~1-2 MB) a frame would add over 800 frames (39 MB at the least).
+"""
+
+from __future__ import annotations
+
+import gc
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from polarbump_gl import METHODS, Renderer, builtin_scene, scene_from_file
+from polarbump_gl.builtin.primitives import plane, torus
+from polarbump_gl.formats.gltf import write_glb
+from polarbump_gl.formats.obj import write_obj
+
+pytestmark = pytest.mark.gl
+
+ROOT = Path(__file__).parents[1]
+SOAK_GROWTH_MB = 32.0
+WARMUP = 200
+SIZES = [(64, 48), (32, 24), (80, 60), (48, 48), (17, 9), (96, 72)]  # more than Renderer keeps targets for
+BUILTIN = ["sphere-pole", "plane"]  # small ones: the run's time goes to drawing, not to 100k-vertex meshes
+
+
+def rss_mb() -> float:
+    with open("/proc/self/status") as f:
+        return next(int(ln.split()[1]) / 1024 for ln in f if ln.startswith("VmRSS:"))
+
+
+def soak_files(folder: Path) -> list[Path]:
+    """The files a new Scene is read from: the shipped GLB (with its TANGENT attribute), a torus
+    OBJ with a normal map and a colour map, and a plane GLB written here."""
+    from PIL import Image
+
+    rng = np.random.default_rng(7)
+    normal = np.full((32, 32, 3), (128, 128, 255), np.uint8)
+    normal[:, ::4] = (170, 128, 235)
+    Image.fromarray(normal).save(folder / "n.png")
+    Image.fromarray(rng.integers(0, 256, (16, 16, 3), dtype=np.uint8)).save(folder / "c.png")
+    write_obj(folder / "t.obj", [torus(1.0, 0.35, 24, 12)], "t.mtl", "mat")
+    (folder / "t.mtl").write_text("newmtl mat\nKd 0.8 0.8 0.8\nnorm n.png\nmap_Kd c.png\n")
+    write_glb(folder / "p.glb", [(plane(2.0, 4), 0)], [{"name": "m", "normal_png": (folder / "n.png").read_bytes()}])
+    return [ROOT / "assets/example.glb", folder / "t.obj", folder / "p.glb"]
+
+
+def soak(frames: int, folder: Path) -> tuple[list[float], dict]:
+    """Draw `frames` frames; RSS after each frame from WARMUP on, and the first frame of each
+    (file, method, size) drawn twice, for the determinism check."""
+    files = soak_files(folder)
+    methods = list(METHODS)
+    renderer = Renderer()
+    scene = builtin_scene("default")
+    rss, seen, again = [], {}, {}
+    for i in range(frames):
+        if i % 3 == 0:  # a new Scene from a file, as a batch item brings
+            path = files[(i // 3) % len(files)]
+            scene, key_scene = scene_from_file(path), path.name
+        elif i % 3 == 1:
+            name = BUILTIN[(i // 3) % len(BUILTIN)]
+            scene, key_scene = builtin_scene(name), name
+        method, size = methods[(i * 7) % len(methods)], SIZES[(i * 5) % len(SIZES)]
+        frame = renderer.render(scene, method, size, "trilinear" if i % 2 else "bilinear")
+        covered = frame.color[frame.mask]
+        assert frame.color.shape == (size[1], size[0], 3) and np.isfinite(covered).all(), (i, key_scene, method)
+        key = (key_scene, method, size, i % 2)
+        if key not in seen:
+            seen[key] = frame.color.copy()
+        elif key not in again:
+            again[key] = (seen[key], frame.color)
+        if i >= WARMUP:
+            if i == WARMUP:
+                gc.collect()
+            rss.append(rss_mb())
+    return rss, again
+
+
+def _check(frames: int, tmp_path: Path) -> None:
+    rss, again = soak(frames, tmp_path)
+    growth = max(rss) - rss[0]
+    print(f"soak {frames} frames: RSS {rss[0]:.1f} MB after the warm-up, at most {max(rss):.1f} MB (+{growth:.1f})")
+    assert growth <= SOAK_GROWTH_MB, f"RSS grew {growth:.1f} MB after the warm-up (bound {SOAK_GROWTH_MB} MB)"
+    assert len(again) >= 20  # enough repeats to mean something
+    for first, later in again.values():  # the same draw later in the run: state left by others changed nothing
+        # the same inputs on the same renderer: equal but for a float32 ulp of slack (1e-6 of a unit value)
+        assert np.abs(first - later).max() <= 1e-6
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="RSS is read from Linux /proc")
+def test_soak_1000_frames_hold_rss(tmp_path):
+    _check(1000, tmp_path)
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="RSS is read from Linux /proc")
+def test_soak_5000_frames_hold_rss(tmp_path):
+    _check(5000, tmp_path)
