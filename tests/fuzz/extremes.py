@@ -183,7 +183,7 @@ def file_size_cases(draw) -> dict:
     exit 2 (a batch: exit 1 with its items failed), no temporary file left, no input touched."""
     b = base_files()
     files = {k: b[k] for k in ("m.obj", "m.mtl", "n.png", "c.png")}
-    limit = draw(st.sampled_from([0, 1, 100, 1000, 4096, 20000, 1 << 20]))
+    limit = draw(st.one_of(st.sampled_from([0, 1, 100, 1000, 4096, 20000, 1 << 20]), st.integers(0, 60000)))
     what = draw(st.sampled_from(["render", "render-all", "float", "batch", "turntable", "heightmap"]))
     size = draw(st.sampled_from(["64x48", "160x120"]))
     if what == "heightmap":
