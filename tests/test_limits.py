@@ -206,24 +206,31 @@ def _env() -> dict:
     return dict(os.environ)
 
 
-def test_the_budget_is_the_smallest_limit_less_what_is_mapped():
-    """RLIMIT_AS less VmSize (the limit is on the whole address space), beside physical memory."""
+@pytest.mark.parametrize(
+    ("limit", "in_use", "what"),
+    [
+        (resource.RLIMIT_AS, "VmSize", "the address space RLIMIT_AS (ulimit -v) leaves"),
+        (resource.RLIMIT_DATA, "VmData", "the data RLIMIT_DATA (ulimit -d) leaves"),
+    ],
+)
+def test_the_budget_is_the_smallest_limit_less_what_is_mapped(limit, in_use, what):
+    """RLIMIT_AS less VmSize (the limit is on the whole address space), RLIMIT_DATA less VmData."""
     code = (
         "from polarbump_gl import budget; import resource; "
-        "left, what = budget.memory_limits()[0]; soft = resource.getrlimit(resource.RLIMIT_AS)[0]; "
-        "size = budget._status_bytes('VmSize'); print(what, left, soft - size, budget.budget_bytes())"
+        f"left, what = budget.memory_limits()[0]; soft = resource.getrlimit({limit})[0]; "
+        f"used = budget._status_bytes({in_use!r}); print(left, soft - used, budget.budget_bytes(), what)"
     )
     proc = subprocess.run(
         [sys.executable, "-c", code],
-        preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_AS, (AS_LIMIT, AS_LIMIT)),
+        preexec_fn=lambda: resource.setrlimit(limit, (AS_LIMIT, AS_LIMIT)),
         capture_output=True,
         text=True,
         timeout=60,
         cwd=ROOT,
     )
-    *what, left, expect, total = proc.stdout.split()
-    assert " ".join(what) == "the address space RLIMIT_AS (ulimit -v) leaves", proc.stderr
-    # the two reads of VmSize are a few lines apart: within 1 MiB of each other
+    left, expect, total, *said = proc.stdout.split()
+    assert " ".join(said) == what, proc.stderr
+    # the two reads of /proc/self/status are a few lines apart: within 1 MiB of each other
     assert abs(int(left) - int(expect)) < 1 << 20 and 0 < int(left) < AS_LIMIT
     assert abs(int(total) - int(left) // 2) < 1 << 20  # DEFAULT_FRACTION of it
 

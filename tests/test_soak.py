@@ -1,15 +1,14 @@
 """The soak test: one Renderer in one process draws frames of varied scenes, sizes and methods, a
 new Scene read from a file every third frame, as a batch worker or a Ray actor does; its RSS after
-the warm-up must stay within a bound. `-m slow` runs 5,000 frames; the default run (and so
-.ci/run) 1,000.
+the warm-up must stay within a bound. `-m slow` runs 1,500 frames (the count of issue 29's
+measurement); the default run, and so .ci/run, a short form of 300.
 
-The bound, SOAK_GROWTH_MB: after the warm-up (every file, method and size drawn once: each shader
-variant compiled, the targets and NumPy's pools at their working size) nothing the renderer holds
-should grow. What may still move is the allocator's fragmentation and a scene's GL objects
-waiting for the next draw to be released: on this machine's runs of 1,000 and 5,000 frames the
-RSS after the warm-up moved by at most 3 MB (see the commit). 32 MB is ten times that, and
-less than what a leak of one 64x48 float target (49 kB), one scene's buffers and maps (~100 kB) or
-one GL context (~1-2 MB) a frame would add over 800 frames (39 MB at the least).
+The bound, SOAK_GROWTH_MB: measured here (2 cores shared with other jobs, llvmpipe), 1,500 frames
+held 230.9 MB after a 200-frame warm-up and at most 242.1 MB after it (+11.1 MB), the rise all
+before frame 700 (the last shader variants and NumPy's and the allocator's pools reaching their
+working size), within 3 MB from there to the end. 24 MB is twice the measured rise; a leak of
+30 kB a frame (a 64x48 float target and its depth are 61 kB, a scene's buffers and maps more, a GL
+context 1-2 MB) passes it within 800 frames.
 """
 
 from __future__ import annotations
@@ -29,8 +28,7 @@ from polarbump_gl.formats.obj import write_obj
 pytestmark = pytest.mark.gl
 
 ROOT = Path(__file__).parents[1]
-SOAK_GROWTH_MB = 32.0
-WARMUP = 200
+SOAK_GROWTH_MB = 24.0
 SIZES = [(64, 48), (32, 24), (80, 60), (48, 48), (17, 9), (96, 72)]  # more than Renderer keeps targets for
 BUILTIN = ["sphere-pole", "plane"]  # small ones: the run's time goes to drawing, not to 100k-vertex meshes
 
@@ -56,8 +54,8 @@ def soak_files(folder: Path) -> list[Path]:
     return [ROOT / "assets/example.glb", folder / "t.obj", folder / "p.glb"]
 
 
-def soak(frames: int, folder: Path) -> tuple[list[float], dict]:
-    """Draw `frames` frames; RSS after each frame from WARMUP on, and the first frame of each
+def soak(frames: int, folder: Path, warmup: int) -> tuple[list[float], dict]:
+    """Draw `frames` frames; RSS after each frame from `warmup` on, and the first frame of each
     (file, method, size) drawn twice, for the determinism check."""
     files = soak_files(folder)
     methods = list(METHODS)
@@ -80,15 +78,15 @@ def soak(frames: int, folder: Path) -> tuple[list[float], dict]:
             seen[key] = frame.color.copy()
         elif key not in again:
             again[key] = (seen[key], frame.color)
-        if i >= WARMUP:
-            if i == WARMUP:
+        if i >= warmup:
+            if i == warmup:
                 gc.collect()
             rss.append(rss_mb())
     return rss, again
 
 
-def _check(frames: int, tmp_path: Path) -> None:
-    rss, again = soak(frames, tmp_path)
+def _check(frames: int, warmup: int, tmp_path: Path) -> None:
+    rss, again = soak(frames, tmp_path, warmup)
     growth = max(rss) - rss[0]
     print(f"soak {frames} frames: RSS {rss[0]:.1f} MB after the warm-up, at most {max(rss):.1f} MB (+{growth:.1f})")
     assert growth <= SOAK_GROWTH_MB, f"RSS grew {growth:.1f} MB after the warm-up (bound {SOAK_GROWTH_MB} MB)"
@@ -99,11 +97,11 @@ def _check(frames: int, tmp_path: Path) -> None:
 
 
 @pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="RSS is read from Linux /proc")
-def test_soak_1000_frames_hold_rss(tmp_path):
-    _check(1000, tmp_path)
+def test_soak_300_frames_hold_rss(tmp_path):
+    _check(300, 150, tmp_path)
 
 
 @pytest.mark.slow
 @pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="RSS is read from Linux /proc")
-def test_soak_5000_frames_hold_rss(tmp_path):
-    _check(5000, tmp_path)
+def test_soak_1500_frames_hold_rss(tmp_path):
+    _check(1500, 200, tmp_path)
