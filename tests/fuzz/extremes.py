@@ -14,7 +14,21 @@ import struct
 import numpy as np
 from hypothesis import strategies as st
 
-from tests.fuzz.strategies import SIZE, _gltf_doc, base_files
+SIZE = ["--size", "64x48"]
+
+
+def base_files() -> dict:
+    # strategies.py imports this module to register its kinds: its helpers are looked up when drawn
+    from tests.fuzz import strategies
+
+    return strategies.base_files()
+
+
+def _gltf_doc() -> tuple[dict, bytes]:
+    from tests.fuzz import strategies
+
+    return strategies._gltf_doc()
+
 
 # the float32 limits and what lies just past them, zero where a length is meant, float64 subnormals
 EXTREME = [
