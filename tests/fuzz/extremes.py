@@ -128,6 +128,12 @@ def extreme_mesh_cases(draw) -> dict:
     offset = draw(st.sampled_from([(0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (1.0, 2.0, 3.0), (1e18, 0.0, 0.0), (1e-30,) * 3]))
     b = base_files()
     files = {"g.obj": scaled_obj(scale, offset), "m.mtl": b["m.mtl"], "n.png": b["n.png"], "c.png": b["c.png"]}
+    if draw(st.booleans()):  # the MTL's material factors at the limits too
+        x = [draw(st.sampled_from(EXTREME_TEXT)) for _ in range(4)]
+        files["m.mtl"] = (
+            f"newmtl mat\nKd {x[0]} {x[0]} 1\nKs {x[1]} 0.2 0.2\nNs {x[2]}\nnorm n.png\nmap_Kd c.png\n"
+            f"map_Bump -bm {x[3]} n.png\n"
+        ).encode()
     method = draw(st.sampled_from(["tbn", "polar", "tbn-deriv", "polar-vertex", "tbn-world"]))
     argv = ["--mesh", "g.obj", *SIZE, "--method", method, "-o", "o.png"]
     if draw(st.integers(0, 3)) == 0:  # an eye given beside the mesh: its depth range must hold too
