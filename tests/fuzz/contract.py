@@ -81,6 +81,8 @@ class _Frames:
     shared Renderer), and every Renderer() a command makes is the shared one."""
 
     def __init__(self):
+        import importlib
+
         from polarbump_gl.gl.renderer import Renderer
 
         self.Renderer = Renderer
@@ -93,25 +95,39 @@ class _Frames:
             self.frames.append(f)
             return f
 
-        Renderer.render = render
+        self.patches = [(Renderer, "render", render)]
+        for name in ("scene_args", "batch.engine_local", "batch.bench", "validate", "bench", "hard_cases"):
+            module = importlib.import_module(f"polarbump_gl.cli.{name}")
+            self.patches.append((module, "Renderer", self.make))
+            if hasattr(module, "create_context"):
+                self.patches.append((module, "create_context", context_token))
+
+    @contextlib.contextmanager
+    def applied(self):
+        """The patches, for one case only: the tests that run after the fuzz in the same process
+        see the commands as they are."""
+        saved = [(obj, name, getattr(obj, name)) for obj, name, _ in self.patches]
+        for obj, name, value in self.patches:
+            setattr(obj, name, value)
+        try:
+            yield
+        finally:
+            for obj, name, value in saved:
+                setattr(obj, name, value)
 
     def make(self, ctx=None, backend="auto"):
-        key = ctx if isinstance(ctx, str) else backend  # a token from context_token()
+        key = ctx if isinstance(ctx, tuple) else (backend, None)  # a token from context_token()
         if key not in self.cache:
-            self.cache[key] = self.Renderer(backend=key)
+            from polarbump_gl.gl.context import create_context
+
+            self.cache[key] = self.Renderer(create_context(*key))  # a bad backend or device: its one line
         return self.cache[key]
 
 
-def context_token(backend="auto", device=None):
-    """Stands in for gl.context.create_context in the commands: what make() is to share. An
-    unknown backend is refused as create_context would refuse it (before any context is made)."""
-    from polarbump_gl.gl.context import BACKENDS
-
-    if backend not in BACKENDS:
-        from polarbump_gl.gl.context import create_context
-
-        create_context(backend, device)  # raises its own one-line error
-    return backend
+def context_token(backend="auto", device=None) -> tuple:
+    """Stands in for gl.context.create_context in the commands: what make() is to share (it makes
+    the context, once per backend and EGL device, and so raises create_context's own errors)."""
+    return (backend, device)
 
 
 _STATE: dict = {}
@@ -119,15 +135,7 @@ _STATE: dict = {}
 
 def _install():
     if "frames" not in _STATE:
-        import importlib
-
-        fr = _Frames()
-        for name in ("scene_args", "batch.engine_local", "batch.bench", "validate", "bench", "hard_cases"):
-            module = importlib.import_module(f"polarbump_gl.cli.{name}")
-            module.Renderer = fr.make
-            if hasattr(module, "create_context"):
-                module.create_context = context_token
-        _STATE["frames"] = fr
+        _STATE["frames"] = _Frames()
     return _STATE["frames"]
 
 
@@ -148,7 +156,7 @@ def run_case(case: dict, root: Path) -> tuple[int | None, str, str, BaseExceptio
         os.chdir(root)
         if case.get("fsize") is not None:  # the soft limit only, so it can be lifted again below
             resource.setrlimit(resource.RLIMIT_FSIZE, (case["fsize"], fsize[1]))
-        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), _install().applied():
             try:
                 code = cli_main(prefix + list(case["argv"]))
             except SystemExit as e:  # argparse's --help and usage errors
