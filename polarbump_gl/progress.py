@@ -47,10 +47,11 @@ class Stage:
     half second) and ends with the total; quick work and non-terminal streams print nothing.
     A MemoryError inside becomes budget.out_of_memory(label): one line naming this stage."""
 
-    def __init__(self, label: str, stream=None, after: float = 1.0):
+    def __init__(self, label: str, stream=None, after: float = 1.0, show: bool = True):
         self.label, self.after = label, after
         self.stream = stream or sys.stderr
-        self.tty = getattr(self.stream, "isatty", lambda: False)()
+        # show=False: only the MemoryError's name (a frame's stages: no ticker thread per frame)
+        self.tty = show and getattr(self.stream, "isatty", lambda: False)()
         self._shown = False
 
     def __enter__(self):

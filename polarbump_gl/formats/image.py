@@ -78,7 +78,7 @@ def save_frame(
     A frame whose covered pixels are not all finite is refused, not written: NaN or Inf there
     means a value (an option, a material's Kd/Ks/baseColorFactor) overflowed float32."""
     h, w = frame.mask.shape
-    with Stage(f"encoding and writing a {w}x{h} frame"):  # names the stage of a MemoryError
+    with Stage(f"encoding and writing a {w}x{h} frame", show=False):  # names the stage of a MemoryError
         check_finite(frame, png)
         pixels = to_srgb8(frame.color, frame.mask, background)
         write_png(png, pixels)

@@ -297,7 +297,7 @@ class Renderer:
         filter: str = "trilinear",
         write_light_t: bool = False,
     ) -> Frame:
-        with Stage(f"rendering a {size[0]}x{size[1]} frame"):  # names the stage of a MemoryError
+        with Stage(f"rendering a {size[0]}x{size[1]} frame", show=False):  # names the stage of a MemoryError
             start = time.perf_counter()
             fbo = self.draw(scene, method, size, filter, write_light_t)
             self.ctx.finish()
