@@ -274,3 +274,18 @@ def test_a_batch_past_ulimit_f_records_the_item_and_resume_completes_it(tmp_path
     assert "2 frames written, 1 skipped" in again.stdout, again.stdout
     for name in ("torus_tbn.png", "torus_polar.png"):
         assert png_complete(out / name, (160, 120))
+
+
+def test_a_full_disk_is_one_line_and_leaves_nothing(tmp_path, capsys, monkeypatch):
+    """ENOSPC, simulated (no small file system to fill here): the PNG writer writes part of the
+    file and fails as a full disk makes it; the temporary file goes, nothing else is written."""
+    import errno
+
+    def full(self, fp, *args, **kwargs):
+        Path(fp).write_bytes(b"\x89PNG partial")
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(Image.Image, "save", full)
+    code, _, err = run_cli(capsys, "--scene", "plane", "--size", "32x24", "--method", "tbn", "-o", tmp_path / "o.png")
+    assert one_line(code, err) == f"render.py: error: {tmp_path / 'o.png'}: cannot write (No space left on device)"
+    assert list(tmp_path.iterdir()) == []
