@@ -47,6 +47,7 @@ FILTERS = {
     "nearest": (moderngl.NEAREST, moderngl.NEAREST),
 }
 MAX_SIZE = 16384
+MAX_TARGETS = 4  # offscreen targets a Renderer keeps (Renderer.target)
 _UPLOAD_TEXELS = 1 << 21  # texels per band of a texture upload
 _FLAT_MAP = np.array([[[0.0, 0.0, 1.0]]], dtype=np.float32)
 
@@ -192,14 +193,23 @@ class Renderer:
         return self._limits
 
     def target(self, size: tuple[int, int], attachments: int, samples: int = 1) -> moderngl.Framebuffer:
-        """An offscreen float RGBA target; `samples` > 1: multisampled renderbuffers (MSAA),
-        resolved into the one-sample target of the same size by render()."""
+        """The offscreen float RGBA target of `size`, cached: the MAX_TARGETS used last are kept, so a
+        long-lived renderer drawing many sizes (a batch worker, the fuzz run) holds a bounded set.
+        `samples` > 1: multisampled renderbuffers (MSAA), resolved into the one-sample target of
+        the same size by render()."""
         key = (size, attachments, samples)
-        if key not in self._targets:
+        if key in self._targets:
+            self._targets[key] = self._targets.pop(key)  # the most recently used last
+        else:
+            while len(self._targets) >= MAX_TARGETS:
+                _release(self._targets.pop(next(iter(self._targets))))
             self.limits().check_target(size)  # what the context says it holds, before allocating
-            # float RGBA attachments and depth (host memory on llvmpipe) per sample, the read-back
-            # bytes and their float32 array, and the Frame's colour and mask
-            frame_bytes = size[0] * size[1] * ((16 * attachments + 4) * samples + 32 + 13)
+            # the frame's whole path, per pixel: float RGBA attachments and depth (host memory on
+            # llvmpipe) per sample, the Frame's colour and mask (and L'' with a second attachment), and the
+            # largest step after it: the sRGB encode's float32 copy, int32 cells, float32 edges,
+            # uint8 levels and bool (42 B; the read-back bytes, 17 B, and the PNG's Pillow image and
+            # zlib output, 10 B, are smaller), plus the two frames of 8-bit pixels a PngQueue holds
+            frame_bytes = size[0] * size[1] * ((16 * attachments + 4) * samples + 13 + 12 * (attachments - 1) + 42 + 6)
             budget.check(f"a {size[0]}x{size[1]} frame", frame_bytes, f"frame size {size[0]}x{size[1]}")
             if samples == 1:
                 colors: list[Any] = [self.ctx.texture(size, 4, dtype="f4") for _ in range(attachments)]
@@ -312,15 +322,16 @@ class Renderer:
         """One frame. `samples` > 1 draws it with MSAA, resolved (averaged) before the readback:
         for written frames only; the comparisons against the reference take one sample, for the
         reference shades each pixel's centre."""
-        if samples != 1:
-            return self._render_msaa(scene, method, size, filter, self.check_samples(samples), write_light_t)
-        start = time.perf_counter()
-        fbo = self.draw(scene, method, size, filter, write_light_t)
-        self.ctx.finish()
-        seconds = time.perf_counter() - start
-        rgba = read_attachment(fbo, 0)
-        light_t = read_attachment(fbo, 1)[:, :, :3] if write_light_t else None
-        return Frame(rgba[:, :, :3].copy(), rgba[:, :, 3] > 0.5, light_t, seconds)
+        with Stage(f"rendering a {size[0]}x{size[1]} frame", show=False):  # names the stage of a MemoryError
+            if samples != 1:
+                return self._render_msaa(scene, method, size, filter, self.check_samples(samples), write_light_t)
+            start = time.perf_counter()
+            fbo = self.draw(scene, method, size, filter, write_light_t)
+            self.ctx.finish()
+            seconds = time.perf_counter() - start
+            rgba = read_attachment(fbo, 0)
+            light_t = read_attachment(fbo, 1)[:, :, :3] if write_light_t else None
+            return Frame(rgba[:, :, :3].copy(), rgba[:, :, 3] > 0.5, light_t, seconds)
 
     def draw_resolved(
         self, scene: Scene, method: Method | str, size: tuple[int, int], filter: str, samples: int

@@ -21,6 +21,7 @@ import hashlib
 import io
 import os
 import re
+import resource
 import signal
 import sys
 import tempfile
@@ -34,6 +35,7 @@ import numpy as np
 FIFO, DIR = "<fifo>", "<dir>"
 HANG_SECONDS = float(os.environ.get("POLARBUMP_FUZZ_HANG_S", "30"))  # the contract: 30 s at 64x48
 TEMP_MARKS = (".pb-", ".tmp")
+PROGRESS = re.compile(r"\[\s*\d+%\] ")  # progress.py's line per tenth (not a terminal): not an error line
 RAW_REASON = re.compile(r"failed: item \d+ \(.*?\): [A-Z]\w*(Error|Exception): ")  # a bare exception
 
 
@@ -72,9 +74,15 @@ def snapshot(root: Path) -> dict[str, str]:
 
 class _Frames:
     """Records every frame Renderer.render returns, and shares one Renderer per backend so ten
-    thousand runs do not make ten thousand GL contexts."""
+    thousand runs do not make ten thousand GL contexts. A context is never freed by the garbage
+    collector (moderngl needs ctx.release()), so each one a command made for itself stayed: 1-2 MB
+    of llvmpipe state a case, the runner's RSS growth to several GB on a long run. Every command's
+    create_context is therefore replaced by a token naming the backend (make() turns it into the
+    shared Renderer), and every Renderer() a command makes is the shared one."""
 
     def __init__(self):
+        import importlib
+
         from polarbump_gl.gl.renderer import Renderer
 
         self.Renderer = Renderer
@@ -87,12 +95,39 @@ class _Frames:
             self.frames.append(f)
             return f
 
-        Renderer.render = render
+        self.patches = [(Renderer, "render", render)]
+        for name in ("scene_args", "batch.engine_local", "batch.bench", "validate", "bench", "hard_cases"):
+            module = importlib.import_module(f"polarbump_gl.cli.{name}")
+            self.patches.append((module, "Renderer", self.make))
+            if hasattr(module, "create_context"):
+                self.patches.append((module, "create_context", context_token))
+
+    @contextlib.contextmanager
+    def applied(self):
+        """The patches, for one case only: the tests that run after the fuzz in the same process
+        see the commands as they are."""
+        saved = [(obj, name, getattr(obj, name)) for obj, name, _ in self.patches]
+        for obj, name, value in self.patches:
+            setattr(obj, name, value)
+        try:
+            yield
+        finally:
+            for obj, name, value in saved:
+                setattr(obj, name, value)
 
     def make(self, ctx=None, backend="auto"):
-        if backend not in self.cache:
-            self.cache[backend] = self.Renderer(backend=backend)
-        return self.cache[backend]
+        key = ctx if isinstance(ctx, tuple) else (backend, None)  # a token from context_token()
+        if key not in self.cache:
+            from polarbump_gl.gl.context import create_context
+
+            self.cache[key] = self.Renderer(create_context(*key))  # a bad backend or device: its one line
+        return self.cache[key]
+
+
+def context_token(backend="auto", device=None) -> tuple:
+    """Stands in for gl.context.create_context in the commands: what make() is to share (it makes
+    the context, once per backend and EGL device, and so raises create_context's own errors)."""
+    return (backend, device)
 
 
 _STATE: dict = {}
@@ -100,13 +135,7 @@ _STATE: dict = {}
 
 def _install():
     if "frames" not in _STATE:
-        from polarbump_gl.cli import scene_args
-        from polarbump_gl.cli.batch import engine_local
-
-        fr = _Frames()
-        scene_args.Renderer = fr.make
-        engine_local.Renderer = fr.make
-        _STATE["frames"] = fr
+        _STATE["frames"] = _Frames()
     return _STATE["frames"]
 
 
@@ -120,10 +149,14 @@ def run_case(case: dict, root: Path) -> tuple[int | None, str, str, BaseExceptio
     signal.setitimer(signal.ITIMER_REAL, HANG_SECONDS)
     code, exc = None, None
     saved_env = {k: os.environ.get(k) for k in case.get("env", {})}  # e.g. POLARBUMP_MEMORY_BUDGET
+    fsize = resource.getrlimit(resource.RLIMIT_FSIZE)
+    old_xfsz = signal.signal(signal.SIGXFSZ, signal.SIG_IGN)  # a write past the limit: EFBIG, not death
     try:
         os.environ.update(case.get("env", {}))
         os.chdir(root)
-        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        if case.get("fsize") is not None:  # the soft limit only, so it can be lifted again below
+            resource.setrlimit(resource.RLIMIT_FSIZE, (case["fsize"], fsize[1]))
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err), _install().applied():
             try:
                 code = cli_main(prefix + list(case["argv"]))
             except SystemExit as e:  # argparse's --help and usage errors
@@ -131,6 +164,8 @@ def run_case(case: dict, root: Path) -> tuple[int | None, str, str, BaseExceptio
     except BaseException as e:  # noqa: B036 - an escaping exception is what the fuzz looks for
         exc = e
     finally:
+        resource.setrlimit(resource.RLIMIT_FSIZE, fsize)
+        signal.signal(signal.SIGXFSZ, old_xfsz)
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, old)
         os.chdir(old_cwd)
@@ -173,7 +208,7 @@ def violations(case: dict) -> list[str]:
     if code == 1 and case.get("program") != "batch":
         bad.append("exit code 1 outside batch")
     if code == 2:
-        lines = [ln for ln in err.strip().splitlines() if ": warning: " not in ln]
+        lines = [ln for ln in err.strip().splitlines() if ": warning: " not in ln and not PROGRESS.match(ln)]
         if len(lines) != 1:
             bad.append(f"{len(lines)} error lines")
         elif ": error: " not in lines[0] or not lines[0].split(": error: ", 1)[1].strip():
@@ -184,11 +219,12 @@ def violations(case: dict) -> list[str]:
                 bad.append("raw exception text in a batch report")
                 break
     if code in (0, 1):
-        for f in frames.frames:
-            covered = np.asarray(f.color)[np.asarray(f.mask)]
-            if not np.isfinite(covered).all():
-                bad.append("non-finite frame written")
-                break
+        # a batch reports the items whose frames it refused as NaN/Inf (one line an item, whatever
+        # its frame count) among its failures: those frames were not written
+        refused = 1 << 30 if code == 1 and "came out NaN or Inf" in err else 0
+        non_finite = sum(not np.isfinite(np.asarray(f.color)[np.asarray(f.mask)]).all() for f in frames.frames)
+        if non_finite > refused:
+            bad.append("non-finite frame written")
     if left:
         bad.append("temporary file left")
     inputs = case.get("inputs")  # the files the run reads; None: every file of the case
@@ -220,7 +256,14 @@ def _run_kind(name, strategy, examples, counts, found, first) -> None:
     _STATE["codes"] = Counter()
     run()
     codes = ", ".join(f"exit {k}: {v}" for k, v in sorted(_STATE["codes"].items(), key=str))
-    print(f"{name:<10} {counts[name]:6d} cases {time.perf_counter() - t:8.1f} s   ({codes})", flush=True)
+    rss = f"rss {rss_mb():.0f} MB (peak {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f})"
+    print(f"{name:<10} {counts[name]:6d} cases {time.perf_counter() - t:8.1f} s   {rss}   ({codes})", flush=True)
+
+
+def rss_mb() -> float:
+    """This process's resident memory now, MB (Linux /proc)."""
+    with open("/proc/self/status") as f:
+        return next(int(ln.split()[1]) / 1024 for ln in f if ln.startswith("VmRSS:"))
 
 
 def main(argv=None) -> int:

@@ -9,9 +9,11 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from polarbump_gl import budget
 from polarbump_gl.errors import InputError
 from polarbump_gl.formats.files import write_atomic
 from polarbump_gl.formats.srgb import CELL_LEVEL, ENCODE_CELLS, NEXT_EDGE, NEXT_EDGE32, srgb_to_linear
+from polarbump_gl.progress import Stage
 
 
 def to_srgb8(color: np.ndarray, mask: np.ndarray, background=(0.12, 0.12, 0.14)) -> np.ndarray:
@@ -65,7 +67,10 @@ PNG_LEVEL = 2
 
 def save_png(path, pixels: np.ndarray) -> Path:
     """Write an 8-bit PNG atomically (files.write_atomic: never over an input file)."""
-    return write_atomic(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG", compress_level=PNG_LEVEL))
+    try:
+        return write_atomic(path, lambda tmp: Image.fromarray(pixels).save(tmp, format="PNG", compress_level=PNG_LEVEL))
+    except MemoryError:  # on PngQueue's thread too, where no Stage is open
+        raise budget.out_of_memory(f"writing {Path(path).name}") from None
 
 
 def save_npy(path, array: np.ndarray) -> Path:
@@ -84,11 +89,13 @@ def save_frame(
 
     A frame whose covered pixels are not all finite is refused, not written: NaN or Inf there
     means a value (an option, a material's Kd/Ks/baseColorFactor) overflowed float32."""
-    check_finite(frame, png)
-    pixels = frame_srgb8(frame, background)
-    write_png(png, pixels)
-    if npy is not None:
-        save_npy(npy, frame.with_background(np.nan))
+    h, w = frame.mask.shape
+    with Stage(f"encoding and writing a {w}x{h} frame", show=False):  # names the stage of a MemoryError
+        check_finite(frame, png)
+        pixels = frame_srgb8(frame, background)
+        write_png(png, pixels)
+        if npy is not None:
+            save_npy(npy, frame.with_background(np.nan))
     return pixels
 
 
