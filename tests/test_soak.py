@@ -22,7 +22,7 @@ import pytest
 
 from polarbump_gl import METHODS, Renderer, builtin_scene, scene_from_file
 from polarbump_gl.builtin.primitives import plane, torus
-from polarbump_gl.formats.gltf.reader import write_glb
+from polarbump_gl.formats.gltf.writer import write_glb
 from polarbump_gl.formats.obj.writer import write_obj
 
 pytestmark = pytest.mark.gl

@@ -96,7 +96,7 @@ class _Frames:
             return f
 
         self.patches = [(Renderer, "render", render)]
-        for name in ("scene_args", "batch.engine_local", "batch.bench", "validate", "bench", "hard_cases"):
+        for name in ("scene_args", "batch.engine_local", "batch.throughput", "validate", "bench", "hard_cases"):
             module = importlib.import_module(f"polarbump_gl.cli.{name}")
             self.patches.append((module, "Renderer", self.make))
             if hasattr(module, "create_context"):
