@@ -229,15 +229,8 @@ def test_method_folders_are_self_contained():
 # --method values. The lab and the CLI choose methods by their records' tags (methods/record.py
 # TAGS; methods.registry.tagged), so a new method reaches them without an edit there.
 DEFAULT_METHOD_OPTIONS = ("default",)  # add_argument(..., default="tbn,polar")
-# Modules of lab/ and cli/ that still name methods, and why (issue 26: to move to tags).
-NAMES_PENDING: dict[str, str] = {
-    "polarbump_gl.lab.speed_error.tables": "the bench tables' grouping shows one table variant by name (polar-lut1024-linear)",
-    "polarbump_gl.lab.isa.report": "the ISA page's fixed prose cites docs/isa.md's breakdown of polar-world-lean against tbn-world",
-    "polarbump_gl.lab.jobs.run": "the whole-job cases render tbn (lab/jobs*: issue 26b reorganises them)",
-    "polarbump_gl.lab.scaling.run": "the scaling cases render tbn (lab/scaling*: issue 26b reorganises them)",
-    "polarbump_gl.lab.scaling.cases": "the scaling cases render tbn (issue 26b)",
-    "polarbump_gl.lab.scaling.report": "the scaling page names tbn (issue 26b)",
-}
+# Modules of lab/ and cli/ that still name methods, and why: none (issue 26 moved them to roles, lab/method_roles.py).
+NAMES_PENDING: dict[str, str] = {}
 
 
 def _named_methods(path: Path, names: set[str]) -> list[str]:

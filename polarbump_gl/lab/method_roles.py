@@ -4,6 +4,7 @@ role by its tags, and a role with several candidates takes the first in list ord
 
 from __future__ import annotations
 
+from polarbump_gl.geometry.trig_table import FILTERS, SIZES, variant_name
 from polarbump_gl.methods.record import Method
 from polarbump_gl.methods.registry import METHODS, tagged
 from polarbump_gl.metrics import ERROR_BASELINE
@@ -31,6 +32,8 @@ PAPER_POLAR = _first(tagged("paper", "polar-family"))  # eq. 5 as the paper writ
 STABLE_POLAR = _first([m for m in _polar_rewrites("implied-frame") if not m.has("mesh-axis")])  # no asin/atan2
 SAFE_POLAR = _first(_polar_rewrites("implied-frame", "mesh-axis"))  # about a per-mesh axis
 TWIST_POLAR = _first(_polar_rewrites("uv-frame"))  # turned onto the UV frame
+# the table the bench's op-count table shows for the family: the middle size, interpolated
+TABLE_POLAR = variant_name(SIZES[len(SIZES) // 2], FILTERS[-1])
 VERTEX_POLAR = _first(tagged("vertex-lit", "polar-family"))  # eq. 5 on angles interpolated from the vertices
 WORLD_BASE = _first([m for m in tagged("world-space", "tbn-family") if m.reads_tangent_attribute])  # what engines ship
 DERIV_TBN = _first(  # a UV frame without the tangent attribute

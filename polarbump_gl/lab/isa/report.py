@@ -44,8 +44,8 @@ MODEL = (
     "of a separate unit; on GCN every VALU instruction takes four cycles and a transcendental sixteen. Code under a "
     "divergent branch is weighted 0.75 (lanes assumed to skip it a quarter of the time), its else-only part 0.25 "
     "of that. Every fragment shader here is VALU-bound, so its busy cycles are close to twice (RDNA) or four times "
-    "(GCN) its weighted VALU instruction count. docs/isa.md breaks `polar-world-lean` against `tbn-world` down "
-    "instruction by instruction."
+    "(GCN) its weighted VALU instruction count. docs/isa.md breaks the folded world-space polar method down "
+    "instruction by instruction against the world-space matrix."
 )
 MODEL_WRONG = (
     "Where this model is known to be wrong: (1) **texture latency**: a sample takes hundreds of cycles, hidden only "

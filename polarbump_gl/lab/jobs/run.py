@@ -29,6 +29,7 @@ from PIL import Image
 from polarbump_gl.builtin.scenes import DEFAULT_MESH
 from polarbump_gl.formats.loader import scene_from_file
 from polarbump_gl.lab.jobs.inputs import big_gltf, big_obj
+from polarbump_gl.lab.method_roles import BASELINE, FLAT
 from polarbump_gl.resources import CHECKOUT_DIR
 
 SCRIPTS = Path(__file__).resolve().parent / "scripts"
@@ -77,19 +78,19 @@ def job_commands(work: Path, peers: bool, big: bool) -> dict[str, list[str]]:
     jobs = {
         "floor-800": [sys.executable, str(SCRIPTS / "floor.py"), "800", "600"],
         "default": RENDER + ["-o", f"{out}/"],
-        "tbn-800": RENDER + ["--method", "tbn", "--size", "800x600", "-o", str(out / "tbn_800.png")],
-        "tbn-1080": RENDER + ["--method", "tbn", "--size", "1920x1080", "-o", str(out / "tbn_1080.png")],
+        "tbn-800": RENDER + ["--method", BASELINE, "--size", "800x600", "-o", str(out / "tbn_800.png")],
+        "tbn-1080": RENDER + ["--method", BASELINE, "--size", "1920x1080", "-o", str(out / "tbn_1080.png")],
     }
     if peers:
         for size, name in (((800, 600), "pyrender-800"), ((1920, 1080), "pyrender-1080")):
             jobs[name] = [sys.executable, str(SCRIPTS / "pyrender_job.py"), str(_pyrender_spec(work, size))]
     if big:
         obj, gltf = big_obj(work), big_gltf(work)
-        jobs["obj-1M"] = RENDER + ["--mesh", str(obj), "--method", "tbn", "--size", "1920x1080"]
+        jobs["obj-1M"] = RENDER + ["--mesh", str(obj), "--method", BASELINE, "--size", "1920x1080"]
         jobs["obj-1M"] += ["-o", str(out / "obj.png")]
-        jobs["obj-1M-flat"] = RENDER + ["--mesh", str(obj), "--method", "flat", "--size", "1920x1080"]
+        jobs["obj-1M-flat"] = RENDER + ["--mesh", str(obj), "--method", FLAT, "--size", "1920x1080"]
         jobs["obj-1M-flat"] += ["-o", str(out / "obj_flat.png")]
-        jobs["gltf-4096"] = RENDER + ["--mesh", str(gltf), "--method", "tbn", "-o", str(out / "gltf.png")]
+        jobs["gltf-4096"] = RENDER + ["--mesh", str(gltf), "--method", BASELINE, "-o", str(out / "gltf.png")]
     return jobs
 
 
@@ -112,11 +113,11 @@ def _child_json(cmd: list[str], timeout: float) -> dict:
 
 def stages(work: Path, big: bool, timeout: float) -> dict[str, dict]:
     """Each big job's stages (lab/jobs/stages.py), in a process of its own, once."""
-    cases = {"tbn-800": (str(DEFAULT_MESH), "tbn", "800x600")}
+    cases = {"tbn-800": (str(DEFAULT_MESH), BASELINE, "800x600")}
     if big:
-        cases["obj-1M"] = (str(big_obj(work)), "tbn", "1920x1080")
-        cases["obj-1M-flat"] = (str(big_obj(work)), "flat", "1920x1080")
-        cases["gltf-4096"] = (str(big_gltf(work)), "tbn", "800x600")
+        cases["obj-1M"] = (str(big_obj(work)), BASELINE, "1920x1080")
+        cases["obj-1M-flat"] = (str(big_obj(work)), FLAT, "1920x1080")
+        cases["gltf-4096"] = (str(big_gltf(work)), BASELINE, "800x600")
     out = {}
     for name, (mesh, method, size) in cases.items():
         cmd = [

@@ -27,6 +27,7 @@ from polarbump_gl.geometry.tangents import compute_tangents, tangents_for
 from polarbump_gl.gl.mipmaps import build_float_mipmaps
 from polarbump_gl.gl.renderer import Renderer, upload_texture
 from polarbump_gl.gl.variant import interleaved, vertex_layout
+from polarbump_gl.lab.method_roles import BASELINE
 from polarbump_gl.methods.registry import get_method
 from polarbump_gl.scene.material import Material
 from polarbump_gl.scene.mesh import Mesh, angle_weighted_normals
@@ -160,7 +161,7 @@ def _clock():
     return lambda: time.perf_counter() - t
 
 
-def measure_mesh(path: Path, size=(1920, 1080), frames: int = 5, method: str = "tbn") -> dict:
+def measure_mesh(path: Path, size=(1920, 1080), frames: int = 5, method: str = BASELINE) -> dict:
     res: dict = {}
     renderer = Renderer()
     material = Material(normal_map=bump_map())
@@ -241,7 +242,7 @@ def peak_rss() -> int:
 def main(argv: list[str]) -> int:
     case = json.loads(Path(argv[0]).read_text())
     path = Path(case["path"])
-    res = measure_map(path) if case["kind"] == "map" else measure_mesh(path, method=case.get("method", "tbn"))
+    res = measure_map(path) if case["kind"] == "map" else measure_mesh(path, method=case.get("method", BASELINE))
     res["maxrss_bytes"] = peak_rss()
     print(json.dumps(res))
     return 0

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from polarbump_gl.lab.method_roles import BASELINE
 from polarbump_gl.lab.scaling.cases import MESH_KINDS
 
 MESH_STAGES = [
@@ -258,7 +259,7 @@ def write_report(data: dict, path: Path) -> None:
         "do not edit by hand. Every figure is a measurement on the machine named below: Mesa llvmpipe",
         "(OpenGL on the CPU) over EGL, 2 cores, **shared with other jobs while it ran**, so single figures",
         "are noisy by tens of percent; the exponents and the ratios between interleaved runs are the",
-        "figures to trust. Frames are 1920x1080, method `tbn` (it reads the tangent buffer: the widest",
+        f"figures to trust. Frames are 1920x1080, method `{BASELINE}` (it reads the tangent buffer: the widest",
         "vertex layout), the committed bump map, trilinear filtering.",
         "",
         "The exponent b is the least-squares slope of log(time) over log(triangles) (or texels): 1 is",

@@ -24,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from polarbump_gl.lab.method_roles import BASELINE, FLAT
 from polarbump_gl.lab.scaling.cases import MESH_KINDS, make_map, make_meshes, side_for
 from polarbump_gl.lab.scaling.report import write_report
 from polarbump_gl.progress import Progress
@@ -63,7 +64,7 @@ def cmd_run(args) -> int:
         files = make_meshes(work, SIZES[size], kinds)
         for kind in kinds:
             base, _, method = kind.partition(":")
-            res = _child({"kind": "mesh", "path": str(files[base]), "method": method or "tbn"}, args.timeout)
+            res = _child({"kind": "mesh", "path": str(files[base]), "method": method or BASELINE}, args.timeout)
             results["meshes"].append({"size": size, "kind": kind, **res})
             bar.update(1, f"{size} {kind}")
     for side, bits in MAPS:
@@ -266,15 +267,15 @@ def cmd_goals(args) -> int:
             args.repeats,
         ),
         "1M-triangle OBJ (vt + vn), tbn at 1920x1080": (
-            ["render.py", "--mesh", str(obj), "--method", "tbn", "--size", "1920x1080", "-o", str(outdir / "o.png")],
+            ["render.py", "--mesh", str(obj), "--method", BASELINE, "--size", "1920x1080", "-o", str(outdir / "o.png")],
             args.big_repeats,
         ),
         "1M-triangle OBJ flat (vt + vn), no tangents, at 1920x1080": (
-            ["render.py", "--mesh", str(obj), "--method", "flat", "--size", "1920x1080", "-o", str(outdir / "f.png")],
+            ["render.py", "--mesh", str(obj), "--method", FLAT, "--size", "1920x1080", "-o", str(outdir / "f.png")],
             args.big_repeats,
         ),
         "1M-triangle GLB (NORMAL), tbn at 1920x1080": (
-            ["render.py", "--mesh", str(glb), "--method", "tbn", "--size", "1920x1080", "-o", str(outdir / "g.png")],
+            ["render.py", "--mesh", str(glb), "--method", BASELINE, "--size", "1920x1080", "-o", str(outdir / "g.png")],
             args.big_repeats,
         ),
     }

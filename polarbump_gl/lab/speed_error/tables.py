@@ -17,6 +17,7 @@ from polarbump_gl.lab.method_roles import (
     PAPER_POLAR,
     SAFE_POLAR,
     STABLE_POLAR,
+    TABLE_POLAR,
     TWIST_POLAR,
     VERTEX_POLAR,
 )
@@ -198,7 +199,7 @@ def paper_table(result: dict) -> str:
     for n in m:
         if not m[n]["ops"] or not (
             n in (BASELINE, PAPER_POLAR, DERIV_TBN, VERTEX_POLAR)
-            or n.startswith(("polar-lut1024-linear", STABLE_POLAR, TWIST_POLAR, SAFE_POLAR))
+            or n.startswith((TABLE_POLAR, STABLE_POLAR, TWIST_POLAR, SAFE_POLAR))
         ):
             continue
         f = m[n]["ops"]["fragment"]
