@@ -218,6 +218,16 @@ def check_isa(res, cwd):  # each method's fragment and vertex cost on RDNA2, fro
     assert busy["polar-world-lean"] < busy["tbn-world"] < busy["tbn"]  # what the README's findings say
 
 
+def check_lit_rgba(res, cwd):  # a point light, 4x MSAA, coverage as alpha
+    for m in ("tbn", "polar"):
+        frame_line(res.stdout, m, f"out/example_{m}.png")
+        rgba = np.asarray(Image.open(cwd / f"out/example_{m}.png"))
+        assert rgba.shape == (SMALL[1], SMALL[0], 4)  # RGBA: --background none
+        alpha = rgba[..., 3]
+        assert (alpha == 0).any() and (alpha == 255).any()  # background and covered pixels
+        assert ((alpha > 0) & (alpha < 255)).sum() > SMALL[0] // 2  # MSAA: partly covered silhouette pixels
+
+
 def check_asset_check(res, cwd):  # the asset checker on the shipped GLB: clean, exit code 0
     assert res.stdout.strip() == "assets/example.glb: clean (1 normal-mapped material(s) checked)"
 
@@ -229,6 +239,7 @@ CHECKS = {
     "python render.py --scene sphere-pole --method all": check_all_methods,
     "python render.py --mesh assets/default.obj --height-map assets/bumps_height.png --bump-strength 2": check_height_map,
     "python render.py --mesh assets/example.glb --turntable 36": check_turntable,
+    "python render.py --mesh assets/example.glb --light point:pos=1,2,3:intensity=10 --samples 4 --background none": check_lit_rgba,
     "python render.py compare": check_compare,
     "python render.py bench --quick": check_bench,
     "python render.py preview": check_preview("default"),
