@@ -17,7 +17,8 @@ MAX_ELEVATION = 89.0  # degrees from the horizon; stops short of the up axis (Ca
 
 def rotate(v: np.ndarray, axis: np.ndarray, degrees: float) -> np.ndarray:
     """Rodrigues: `v` turned by `degrees` about `axis` (right-handed)."""
-    return rotation(axis, degrees) @ np.asarray(v, dtype=np.float64)
+    turned: np.ndarray = rotation(axis, degrees) @ np.asarray(v, dtype=np.float64)  # matmul's type is Any to mypy 2.5
+    return turned
 
 
 def view_axes(camera: Camera) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
