@@ -9,6 +9,7 @@ variants are what their GLSL says.
 import csv
 import io
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -244,6 +245,10 @@ def test_every_key_the_readers_read_is_declared(quick, tmp_path, monkeypatch, ca
     tables.markdown_tables(result), tables.csv_rows(result), bench_cli.summary(result)
     monkeypatch.chdir(tmp_path)
     bench_report.write(result, tmp_path / "benchmark.md", tmp_path / "img")
+    # the light-count page's link is the generator's, and the committed page carries the same text
+    link = f"## The light-count axis\n\n{bench_report.LIGHT_COUNT_SECTION}\n\n## GPU code"
+    assert link in (tmp_path / "benchmark.md").read_text()
+    assert link in (Path(__file__).resolve().parents[1] / "docs" / "benchmark.md").read_text()
     read = {p for p in log if p[0] != "analysis"}  # analysis is recomputed, never read from the file
     assert ("meta", "wall_s") in read and ("meta", "config", "size") in read  # the recorder saw the report
     missing = sorted({p[:1] + p[2:] if p[0] == "scenes" else p for p in read if not declares(RESULT, p)})

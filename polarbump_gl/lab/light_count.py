@@ -6,6 +6,9 @@ whether polar-world-lean's lead survives under pbr.
 
     python -m polarbump_gl.lab.light_count [--size 320x240] [--rounds 7] [--docs docs/light_count.md]
 
+The page also gets ACO's busy cycles for the same variants (lab/isa/light_axis.py) where RADV's
+null device and glslangValidator are installed (`render.py isa`'s tools), and says so where not.
+
 Every (model, count) scene's methods are timed round-robin in the same rounds (lab/timing.py),
 wall clock around draw + finish, `reps` frames a sample; ratios are medians of per-round ratios.
 """
@@ -13,19 +16,21 @@ wall clock around draw + finish, `reps` frames a sample; ratios are medians of p
 from __future__ import annotations
 
 import argparse
+import os
 import platform
 import statistics
+import sys
 import time
 from pathlib import Path
 
 from polarbump_gl.builtin.lit_scenes import lit_scene
 from polarbump_gl.gl.renderer import Renderer
+from polarbump_gl.lab.isa import light_axis, spirv, vulkan
 from polarbump_gl.lab.method_roles import FETCH, WORLD_BASE, WORLD_POLAR
 from polarbump_gl.lab.timing import round_robin
 from polarbump_gl.methods.registry import METHODS
 
-COUNTS = (1, 2, 4, 8)
-MODELS = ("blinn-phong", "pbr")
+COUNTS, MODELS = light_axis.COUNTS, light_axis.MODELS
 BASELINE = WORLD_BASE  # the world-space matrix engines ship: every ratio is to it
 
 
@@ -62,7 +67,7 @@ def tangent_space_names() -> list[str]:
     return [m.name for m in METHODS.values() if m.has("tangent-space") and not m.has("floor")]
 
 
-def report(res: dict, size, rounds: int, reps: int, renderer: Renderer, seconds: float) -> str:
+def report(res: dict, size, rounds: int, reps: int, renderer: Renderer, seconds: float, load: float = 0.0) -> str:
     gl = renderer.ctx.info["GL_RENDERER"]
     lines = [
         "# The light-count axis",
@@ -71,8 +76,8 @@ def report(res: dict, size, rounds: int, reps: int, renderer: Renderer, seconds:
         f"({seconds:.0f} s). Scene: the default mesh and map under 1, 2, 4 and 8 punctual lights (kinds cycling "
         "directional, point, spot: `builtin/lit_scenes.py`), metallic 0.35 and roughness 0.45 under pbr. "
         f"{size[0]}x{size[1]}, {rounds} rounds of {reps} frames, wall clock around draw + finish; "
-        f"x {BASELINE} is the median of per-round ratios. GL renderer `{gl}`, {platform.machine()}; the machine "
-        "was shared with other work (paired ratios, not absolute times, are the figures to read). "
+        f"x {BASELINE} is the median of per-round ratios. GL renderer `{gl}`, {platform.machine()}, load average "
+        f"{load:.2f} at the start (paired ratios, not absolute times, are the figures to read). "
         "Vertex-lit methods interpolate one directional light, so they have the 1-light column only.",
         "",
     ]
@@ -117,6 +122,18 @@ def report(res: dict, size, rounds: int, reps: int, renderer: Renderer, seconds:
     return "\n".join(lines) + "\n"
 
 
+def isa_part(args, argv) -> str:
+    """The ACO section for the same variants, or the line saying why it is missing."""
+    fams = tuple(f for f in args.isa_families.split(",") if f)
+    if not fams:
+        return ""
+    why = vulkan.missing() or spirv.missing()
+    if why:
+        return f"## ACO busy cycles by light count\n\nNot measured in this run: {why}.\n"
+    cmd = "python -m polarbump_gl.lab.light_count " + " ".join(argv if argv is not None else sys.argv[1:])
+    return light_axis.report(light_axis.measure_axis(fams, counts=COUNTS, models=MODELS), cmd.strip())
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m polarbump_gl.lab.light_count", description=__doc__.split("\n\n")[0])
     ap.add_argument("--size", default="320x240")
@@ -124,12 +141,19 @@ def main(argv=None) -> int:
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--base", default="default")
     ap.add_argument("--docs", type=Path, help="write the Markdown page here (default: print it)")
+    ap.add_argument(
+        "--isa-families",
+        default=",".join(light_axis.FAMILIES),
+        help="AMD families for the ACO section (default %(default)s; empty: none)",
+    )
     args = ap.parse_args(argv)
     size = tuple(int(x) for x in args.size.lower().split("x"))
     renderer = Renderer()
+    load = os.getloadavg()[0]
     start = time.perf_counter()
     res = measure(renderer, args.base, size, args.rounds, args.reps)
-    text = report(res, size, args.rounds, args.reps, renderer, time.perf_counter() - start)
+    text = report(res, size, args.rounds, args.reps, renderer, time.perf_counter() - start, load)
+    text += "\n" + isa_part(args, argv)
     if args.docs:
         args.docs.write_text(text)
         print(f"wrote {args.docs}")

@@ -26,16 +26,18 @@ _DECL = re.compile(r"^(\s*)((?:flat|smooth|noperspective)\s+)?(in|out)\s+(\w+)\s
 @dataclass(frozen=True)
 class Variant:
     """One program the renderer can build for a method: its key in the tables ("polar-world" or
-    "polar-world+POLAR_ONE_CHART"), the method, and the per-mesh flags on top of the default."""
+    "polar-world+POLAR_ONE_CHART"), the method, the per-mesh flags on top of the default, and
+    the shading model (None: the renderer's default, blinn-phong; the light counts go in extra)."""
 
     key: str
     method: Method
     extra: tuple[str, ...] = ()
+    shading: str | None = None
 
     def defines(self, material: Material | None = None) -> tuple[str, ...]:
         """The renderer's defines for the timed frame (no L'' output); its default material:
         a normal map, no base-colour map, single-sided."""
-        return method_defines(self.method, material or Material()) + self.extra
+        return method_defines(self.method, material or Material(), shading=self.shading) + self.extra
 
 
 def variants(methods: list[Method] | None = None) -> list[Variant]:

@@ -12,7 +12,7 @@ import time
 from pathlib import Path
 
 from polarbump_gl.formats.files import output_folder, write_atomic
-from polarbump_gl.lab.method_roles import BASELINE, FETCH, FLAT
+from polarbump_gl.lab.method_roles import BASELINE, FETCH, FLAT, WORLD_BASE, WORLD_POLAR
 from polarbump_gl.lab.speed_error import frontier, gpu_tables, isa_section, tables
 from polarbump_gl.lab.speed_error.conclusions import conclusions
 from polarbump_gl.lab.speed_error.sections import GPU_SECTION, machine_line, peer_section, profile_section
@@ -58,6 +58,18 @@ def _what_is_measured(cfg: dict) -> list[str]:
         "- **Op counts** from Mesa's final NIR (`MESA_SHADER_CACHE_DISABLE=true MESA_GLSL=dump`), per-op costs from "
         "full-screen probes (`polarbump_gl/lab/speed_error/opcost.py`), bytes per vertex from the method's vertex layout.",
     ]
+
+
+# The light-count axis is its own page (lab/light_count.py writes it, llvmpipe and ACO from one run):
+# a fixed pointer here, so `bench --docs` keeps the link without rerunning that study.
+LIGHT_COUNT_SECTION = (
+    "Every method under 1, 2, 4 and 8 punctual lights, under blinn-phong and pbr: llvmpipe frame times (paired) "
+    "and ACO busy cycles for the same variants, with what they answer (the normal transform's share of a PBR "
+    f"fragment, the light count at which each tangent-space method falls behind `{WORLD_BASE}`, whether "
+    f"{' and '.join(f'`{m}`' for m in WORLD_POLAR)} keep their lead under pbr), are in "
+    "[docs/light_count.md](light_count.md), written by "
+    "`python -m polarbump_gl.lab.light_count --docs docs/light_count.md`."
+)
 
 
 def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -> list[Path]:
@@ -117,6 +129,10 @@ def write(result: dict, doc: Path, img_dir: Path, out_dir: Path | None = None) -
         "## Conclusions",
         "",
         conclusions(result),
+        "",
+        "## The light-count axis",
+        "",
+        LIGHT_COUNT_SECTION,
         "",
         isa_section.HEADING,
         "",

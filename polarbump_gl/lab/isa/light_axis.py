@@ -1,0 +1,210 @@
+"""ACO busy cycles on the light-count axis: every method's variant for a built-in scene under 1, 2,
+4 and 8 punctual lights (builtin/lit_scenes.py: kinds cycling directional, point, spot), under
+blinn-phong and pbr, compiled as the renderer would build it for that scene, and what the figures
+answer (the normal transform's share of a fragment, where each tangent-space method falls behind
+tbn-world, polar-world-lean's lead). docs/data/isa.json's one-light figures are not touched: these
+variants have their own keys, "method@model/count".
+"""
+
+from __future__ import annotations
+
+from polarbump_gl.builtin.lit_scenes import lit_scene
+from polarbump_gl.gl.lights import light_defines
+from polarbump_gl.lab.isa import glsl_vulkan, measure
+from polarbump_gl.lab.isa.vulkan import NullDevice
+from polarbump_gl.lab.method_roles import FETCH, FLOORS, WORLD_BASE, WORLD_POLAR
+from polarbump_gl.methods.record import Method
+from polarbump_gl.methods.registry import METHODS
+
+COUNTS = (1, 2, 4, 8)
+MODELS = ("blinn-phong", "pbr")
+BASELINE = WORLD_BASE  # the world-space matrix engines ship: every ratio is to it
+FAMILIES = ("navi21", "vega10")  # an RDNA and a GCN family: their issue models differ most
+
+
+def key(method: str, model: str, count: int) -> str:
+    return f"{method}@{model}/{count}"
+
+
+def lit_methods(count: int, methods: list[Method] | None = None) -> list[Method]:
+    """The methods that draw `count` lights: a vertex-lit one interpolates one directional light."""
+    return [m for m in methods or list(METHODS.values()) if count == 1 or not m.has("vertex-lit")]
+
+
+def variants(
+    methods: list[Method] | None = None,
+    counts: tuple[int, ...] = COUNTS,
+    models: tuple[str, ...] = MODELS,
+    base: str = "default",
+) -> list[glsl_vulkan.Variant]:
+    """One variant per (model, count, method): the light counts as light_defines gives them for
+    lit_scene's lights, and the per-mesh flags the scene's mesh selects (polar-world's charts)."""
+    out = []
+    for model in models:
+        for count in counts:
+            scene = lit_scene(base, count, model)
+            lights = light_defines(scene.punctual_lights())
+            for m in lit_methods(count, methods):
+                flags = m.scene_flags(scene) if m.scene_flags is not None else ()
+                out.append(glsl_vulkan.Variant(key(m.name, model, count), m, (*flags, *lights), model))
+    return out
+
+
+def measure_axis(
+    families: tuple[str, ...] = FAMILIES,
+    methods: list[Method] | None = None,
+    counts: tuple[int, ...] = COUNTS,
+    models: tuple[str, ...] = MODELS,
+) -> dict:
+    """{"meta", "families": {family: {key: {"vert", "frag"}}}} as measure.measure gives, each
+    fragment figure with "loop": whether NIR kept the light loop (did not unroll it). ACO's static
+    estimate does not know a loop's trip count, so a kept loop's busy cycles are not that count's."""
+    compiled = measure.compile_all(variants(methods, counts, models))
+    out: dict = {"meta": measure.meta(), "families": {}}
+    for fam in families:
+        dev = NullDevice(fam)
+        try:
+            out["meta"].setdefault("devices", {})[fam] = dev.name
+            out["meta"]["mesa"] = dev.driver_version
+            rows = {}
+            for c in compiled:
+                r = measure.run_pipeline(dev, c, isa=True)
+                for stage in ("vert", "frag"):
+                    nir = next((t for n, t in r[stage].pop("isa").items() if n.startswith("NIR")), "")
+                    r[stage]["loop"] = "loop {" in nir
+                rows[c.variant.key] = r
+            out["families"][fam] = rows
+        finally:
+            dev.close()
+    return out
+
+
+def frag_cycles(result: dict, family: str, method: str, model: str, count: int) -> int | None:
+    row = result["families"][family].get(key(method, model, count))
+    return row["frag"]["busy_cycles"] if row else None
+
+
+def looped(result: dict, family: str, method: str, model: str, count: int) -> bool:
+    row = result["families"][family].get(key(method, model, count))
+    return bool(row and row["frag"].get("loop"))
+
+
+def counted(result: dict, family: str, method: str, model: str, count: int) -> bool:
+    """Whether the ratio to tbn-world at `count` is a figure: both light loops unrolled."""
+    return not (looped(result, family, method, model, count) or looped(result, family, BASELINE, model, count))
+
+
+def tangent_space_names() -> list[str]:
+    return [m.name for m in METHODS.values() if m.has("tangent-space") and m.name not in FLOORS]
+
+
+def _ratio(result: dict, fam: str, name: str, model: str, count: int) -> float | None:
+    c, b = frag_cycles(result, fam, name, model, count), frag_cycles(result, fam, BASELINE, model, count)
+    return c / b if c is not None and b else None
+
+
+def falls_behind(result: dict, fam: str, name: str, model: str) -> int | None:
+    """The first light count at which `name` takes more fragment busy cycles than tbn-world,
+    among the counts where both loops unrolled (a kept loop's estimate is not its count's)."""
+    return next(
+        (
+            c
+            for c in COUNTS
+            if counted(result, fam, name, model, c) and (_ratio(result, fam, name, model, c) or 0.0) > 1.0
+        ),
+        None,
+    )
+
+
+def normal_share(result: dict, fam: str, model: str, count: int) -> float:
+    """The share of a tbn-world fragment the normal transform takes: tbn-world against fetch
+    (which reads the map's normal and lights it untransformed), in busy cycles."""
+    b, f = frag_cycles(result, fam, BASELINE, model, count), frag_cycles(result, fam, FETCH, model, count)
+    assert b is not None and f is not None
+    return (b - f) / b
+
+
+def _ratios(result: dict, fam: str, name: str, model: str) -> str:
+    """x tbn-world at each count the method draws, n/a where a light loop was kept."""
+    return ", ".join(
+        f"{r:.2f}" if counted(result, fam, name, model, c) else "n/a"
+        for c in COUNTS
+        if (r := _ratio(result, fam, name, model, c)) is not None
+    )
+
+
+def report(result: dict, command: str) -> str:
+    """The Markdown section: per family and model a table of fragment busy cycles per wave (x
+    tbn-world), then the answers, each figure from `result`."""
+    m = result["meta"]
+    fams = list(result["families"])
+    lines = [
+        "## ACO busy cycles by light count",
+        "",
+        f"Written by `{command}` (Mesa {m['mesa']} RADV/ACO on a null device, {m['glslang']}; "
+        "`polarbump_gl/lab/isa/light_axis.py`). Each variant is the one the renderer builds for the scene above "
+        "(the light counts per kind as `gl/lights.py` defines them, the mesh's per-mesh flags), compiled for "
+        f"{', '.join(fams)}. Fragment busy cycles per wave (ACO's static inverse throughput, not a measured time: "
+        f"docs/benchmark.md's GPU-code section says what it models), and x {BASELINE} at the same count. "
+        "Deterministic: the same compiler gives the same figures. **`loop`** marks a variant whose light loop NIR "
+        "kept rather than unrolled (its NIR has a `loop`): ACO's estimate does not know a loop's trip count (such a "
+        "variant has the same figure at 4 and 8 lights), so that cell is not the cost of its light count, and the "
+        "answers below leave it out (their ratios show it as `n/a`).",
+        "",
+    ]
+    for fam in fams:
+        for model in MODELS:
+            lines += [
+                f"### {fam}, {model}",
+                "",
+                "| method | " + " | ".join(f"{c} light{'s' if c > 1 else ''}" for c in COUNTS) + " |",
+                "| --- |" + " ---: |" * len(COUNTS),
+            ]
+            for name in METHODS:
+                cells = []
+                for c in COUNTS:
+                    cyc, r = frag_cycles(result, fam, name, model, c), _ratio(result, fam, name, model, c)
+                    mark = " loop" if looped(result, fam, name, model, c) else ""
+                    cells.append(f"{cyc}{mark} ({r:.2f}x)" if cyc is not None and r is not None else "-")
+                lines.append(f"| {name} | " + " | ".join(cells) + " |")
+            lines.append("")
+    lines += [
+        "### What the ACO figures answer",
+        "",
+        f"{FETCH} takes each light's vectors into its frame with one dot product each (its chunk's `to_tangent`), so "
+        f"{BASELINE} minus {FETCH} is the normal transform less those dots: the one-light figure is the transform's "
+        "share; at more lights the dots grow with the count and the difference shrinks below the transform's cost.",
+        "",
+    ]
+    for fam in fams:
+        for model in MODELS:
+            shares = ", ".join(
+                f"{c}: {100 * normal_share(result, fam, model, c):.0f} %"
+                if counted(result, fam, FETCH, model, c)
+                else f"{c}: n/a"
+                for c in COUNTS
+            )
+            lines.append(
+                f"- **{fam}, share of a {model} fragment the normal transform takes** ({BASELINE} against "
+                f"{FETCH}, busy cycles), by light count: {shares}."
+            )
+    for fam in fams:
+        for model in MODELS:
+            parts = []
+            for name in tangent_space_names():
+                first = falls_behind(result, fam, name, model)
+                xs = _ratios(result, fam, name, model)
+                known = [
+                    c for c in COUNTS if counted(result, fam, name, model, c) and _ratio(result, fam, name, model, c)
+                ]
+                never = f"never (to {known[-1]})" if known else "unknown"
+                parts.append(f"{name} " + (f"from {first}" if first else never) + f" ({xs})")
+            lines.append(
+                f"- **{fam}, where each tangent-space method falls behind {BASELINE} under {model}** "
+                f"(x {BASELINE} at 1, 2, 4, 8 lights): " + "; ".join(parts) + "."
+            )
+    for fam in fams:
+        for name in WORLD_POLAR:
+            per_model = "; ".join(f"{model} {_ratios(result, fam, name, model)}" for model in MODELS)
+            lines.append(f"- **{fam}, {name} against {BASELINE}** at 1, 2, 4, 8 lights: {per_model}.")
+    return "\n".join(lines) + "\n"
