@@ -19,6 +19,8 @@ from polarbump_gl.methods.registry import METHODS
 from polarbump_gl.scene.material import Material
 
 VERSION = "#version 450"
+LIGHT_LOOP = "for (int i = 0; i < LIGHT_COUNT; ++i)"  # shaders/scene.frag's loop over the lights
+UNROLL_EXTENSION = "#extension GL_EXT_control_flow_attributes : require"  # for [[unroll]]
 # an interface declaration on a line of its own: optional interpolation qualifier, in/out, type, name
 _DECL = re.compile(r"^(\s*)((?:flat|smooth|noperspective)\s+)?(in|out)\s+(\w+)\s+(\w+)\s*;", re.M)
 
@@ -27,12 +29,15 @@ _DECL = re.compile(r"^(\s*)((?:flat|smooth|noperspective)\s+)?(in|out)\s+(\w+)\s
 class Variant:
     """One program the renderer can build for a method: its key in the tables ("polar-world" or
     "polar-world+POLAR_ONE_CHART"), the method, the per-mesh flags on top of the default, and
-    the shading model (None: the renderer's default, blinn-phong; the light counts go in extra)."""
+    the shading model (None: the renderer's default, blinn-phong; the light counts go in extra),
+    and whether the light loop is marked [[unroll]] (a lab variant: the renderer's own build leaves
+    unrolling to the compiler, which keeps the loop past a size)."""
 
     key: str
     method: Method
     extra: tuple[str, ...] = ()
     shading: str | None = None
+    unroll: bool = False
 
     def defines(self, material: Material | None = None) -> tuple[str, ...]:
         """The renderer's defines for the timed frame (no L'' output); its default material:
@@ -54,6 +59,14 @@ def _retarget(text: str, name: str) -> str:
     if not first.startswith("#version"):
         raise ValueError(f"{name}: first line must be #version")
     return f"{VERSION}\n{rest}"
+
+
+def _unrolled(text: str, name: str) -> str:
+    """`text` with the light loop marked [[unroll]]: NIR then unrolls it whatever its size."""
+    if text.count(LIGHT_LOOP) != 1:
+        raise ValueError(f"{name}: expected one light loop `{LIGHT_LOOP}`")
+    first, _, rest = text.partition("\n")
+    return f"{first}\n{UNROLL_EXTENSION}\n" + rest.replace(LIGHT_LOOP, f"[[unroll]] {LIGHT_LOOP}")
 
 
 def _located(text: str, locations: dict[str, int], stage: str) -> str:
@@ -99,6 +112,8 @@ def sources(variant: Variant, vert: str = "scene.vert", frag: str = "scene.frag"
     defines = tuple(sorted(set(variant.defines())))  # the renderer's program key sorts them too
     v_text = _stage_only(_retarget(shaders.source(vert, defines), vert), "VERTEX_STAGE")
     f_text = _stage_only(_retarget(shaders.source(frag, defines), frag), "FRAGMENT_STAGE")
+    if variant.unroll:
+        f_text = _unrolled(f_text, frag)
     fmt, names = vertex_layout(variant.method, Material())
     comps = [int(part[:-1]) for part in fmt.split()]
     attr_loc = {n: i for i, n in enumerate(names)}

@@ -36,9 +36,11 @@ def variants(
     counts: tuple[int, ...] = COUNTS,
     models: tuple[str, ...] = MODELS,
     base: str = "default",
+    unroll: bool = False,
 ) -> list[glsl_vulkan.Variant]:
     """One variant per (model, count, method): the light counts as light_defines gives them for
-    lit_scene's lights, and the per-mesh flags the scene's mesh selects (polar-world's charts)."""
+    lit_scene's lights, and the per-mesh flags the scene's mesh selects (polar-world's charts);
+    `unroll`: the light loop marked [[unroll]]."""
     out = []
     for model in models:
         for count in counts:
@@ -46,7 +48,7 @@ def variants(
             lights = light_defines(scene.punctual_lights())
             for m in lit_methods(count, methods):
                 flags = m.scene_flags(scene) if m.scene_flags is not None else ()
-                out.append(glsl_vulkan.Variant(key(m.name, model, count), m, (*flags, *lights), model))
+                out.append(glsl_vulkan.Variant(key(m.name, model, count), m, (*flags, *lights), model, unroll))
     return out
 
 
@@ -56,10 +58,13 @@ def measure_axis(
     counts: tuple[int, ...] = COUNTS,
     models: tuple[str, ...] = MODELS,
 ) -> dict:
-    """{"meta", "families": {family: {key: {"vert", "frag"}}}} as measure.measure gives, each
-    fragment figure with "loop": whether NIR kept the light loop (did not unroll it). ACO's static
-    estimate does not know a loop's trip count, so a kept loop's busy cycles are not that count's."""
-    compiled = measure.compile_all(variants(methods, counts, models))
+    """{"meta", "families": {family: {key: {"vert", "frag"}}}} as measure.measure gives, for the
+    variants with the light loop unrolled: ACO's static estimate does not know a loop's trip count
+    (a kept loop gives the same figure at 4 and 8 lights), so only unrolled code follows the count.
+    Each fragment figure has "loop": whether the renderer's own build (no [[unroll]]) keeps the
+    loop, and "built_busy_cycles": that build's figure."""
+    built = measure.compile_all(variants(methods, counts, models))
+    unrolled = measure.compile_all(variants(methods, counts, models, unroll=True))
     out: dict = {"meta": measure.meta(), "families": {}}
     for fam in families:
         dev = NullDevice(fam)
@@ -67,12 +72,13 @@ def measure_axis(
             out["meta"].setdefault("devices", {})[fam] = dev.name
             out["meta"]["mesa"] = dev.driver_version
             rows = {}
-            for c in compiled:
-                r = measure.run_pipeline(dev, c, isa=True)
-                for stage in ("vert", "frag"):
-                    nir = next((t for n, t in r[stage].pop("isa").items() if n.startswith("NIR")), "")
-                    r[stage]["loop"] = "loop {" in nir
-                rows[c.variant.key] = r
+            for b, u in zip(built, unrolled):
+                as_built = measure.run_pipeline(dev, b, isa=True)["frag"]
+                nir = next((t for n, t in as_built["isa"].items() if n.startswith("NIR")), "")
+                r = measure.run_pipeline(dev, u)
+                r["frag"]["loop"] = "loop {" in nir
+                r["frag"]["built_busy_cycles"] = as_built["busy_cycles"]
+                rows[u.variant.key] = r
             out["families"][fam] = rows
         finally:
             dev.close()
@@ -89,11 +95,6 @@ def looped(result: dict, family: str, method: str, model: str, count: int) -> bo
     return bool(row and row["frag"].get("loop"))
 
 
-def counted(result: dict, family: str, method: str, model: str, count: int) -> bool:
-    """Whether the ratio to tbn-world at `count` is a figure: both light loops unrolled."""
-    return not (looped(result, family, method, model, count) or looped(result, family, BASELINE, model, count))
-
-
 def tangent_space_names() -> list[str]:
     return [m.name for m in METHODS.values() if m.has("tangent-space") and m.name not in FLOORS]
 
@@ -104,16 +105,8 @@ def _ratio(result: dict, fam: str, name: str, model: str, count: int) -> float |
 
 
 def falls_behind(result: dict, fam: str, name: str, model: str) -> int | None:
-    """The first light count at which `name` takes more fragment busy cycles than tbn-world,
-    among the counts where both loops unrolled (a kept loop's estimate is not its count's)."""
-    return next(
-        (
-            c
-            for c in COUNTS
-            if counted(result, fam, name, model, c) and (_ratio(result, fam, name, model, c) or 0.0) > 1.0
-        ),
-        None,
-    )
+    """The first light count at which `name` takes more fragment busy cycles than tbn-world."""
+    return next((c for c in COUNTS if (_ratio(result, fam, name, model, c) or 0.0) > 1.0), None)
 
 
 def normal_share(result: dict, fam: str, model: str, count: int) -> float:
@@ -125,12 +118,8 @@ def normal_share(result: dict, fam: str, model: str, count: int) -> float:
 
 
 def _ratios(result: dict, fam: str, name: str, model: str) -> str:
-    """x tbn-world at each count the method draws, n/a where a light loop was kept."""
-    return ", ".join(
-        f"{r:.2f}" if counted(result, fam, name, model, c) else "n/a"
-        for c in COUNTS
-        if (r := _ratio(result, fam, name, model, c)) is not None
-    )
+    """x tbn-world at each count the method draws."""
+    return ", ".join(f"{r:.2f}" for c in COUNTS if (r := _ratio(result, fam, name, model, c)) is not None)
 
 
 def report(result: dict, command: str) -> str:
@@ -146,10 +135,12 @@ def report(result: dict, command: str) -> str:
         "(the light counts per kind as `gl/lights.py` defines them, the mesh's per-mesh flags), compiled for "
         f"{', '.join(fams)}. Fragment busy cycles per wave (ACO's static inverse throughput, not a measured time: "
         f"docs/benchmark.md's GPU-code section says what it models), and x {BASELINE} at the same count. "
-        "Deterministic: the same compiler gives the same figures. **`loop`** marks a variant whose light loop NIR "
-        "kept rather than unrolled (its NIR has a `loop`): ACO's estimate does not know a loop's trip count (such a "
-        "variant has the same figure at 4 and 8 lights), so that cell is not the cost of its light count, and the "
-        "answers below leave it out (their ratios show it as `n/a`).",
+        "Deterministic: the same compiler gives the same figures. The light loop is marked `[[unroll]]` "
+        "(`polarbump_gl/lab/isa/glsl_vulkan.py`): where NIR keeps a loop, ACO's static estimate does not know its "
+        "trip count (a kept loop can give the same figure at 4 and 8 lights), so only unrolled code "
+        "follows the light count. **`loop`** marks a variant whose build as the renderer makes it keeps the loop; "
+        "where it does not, the figure is that build's. A kept loop is what a driver running our GLSL would run, "
+        "so on hardware those variants also pay the loop's overhead, which this estimate does not show.",
         "",
     ]
     for fam in fams:
@@ -178,12 +169,7 @@ def report(result: dict, command: str) -> str:
     ]
     for fam in fams:
         for model in MODELS:
-            shares = ", ".join(
-                f"{c}: {100 * normal_share(result, fam, model, c):.0f} %"
-                if counted(result, fam, FETCH, model, c)
-                else f"{c}: n/a"
-                for c in COUNTS
-            )
+            shares = ", ".join(f"{c}: {100 * normal_share(result, fam, model, c):.0f} %" for c in COUNTS)
             lines.append(
                 f"- **{fam}, share of a {model} fragment the normal transform takes** ({BASELINE} against "
                 f"{FETCH}, busy cycles), by light count: {shares}."
@@ -194,10 +180,8 @@ def report(result: dict, command: str) -> str:
             for name in tangent_space_names():
                 first = falls_behind(result, fam, name, model)
                 xs = _ratios(result, fam, name, model)
-                known = [
-                    c for c in COUNTS if counted(result, fam, name, model, c) and _ratio(result, fam, name, model, c)
-                ]
-                never = f"never (to {known[-1]})" if known else "unknown"
+                known = [c for c in COUNTS if _ratio(result, fam, name, model, c) is not None]
+                never = f"never (to {known[-1]})"
                 parts.append(f"{name} " + (f"from {first}" if first else never) + f" ({xs})")
             lines.append(
                 f"- **{fam}, where each tangent-space method falls behind {BASELINE} under {model}** "
