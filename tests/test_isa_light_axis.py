@@ -76,4 +76,7 @@ def test_committed_page_is_this_compilers(small):
         for i, c in enumerate(light_axis.COUNTS, 1):
             r = _cyc(small, "tbn", model, c) / _cyc(small, "tbn-world", model, c)
             mark = " loop" if light_axis.looped(small, "navi21", "tbn", model, c) else ""
-            assert f"{_cyc(small, 'tbn', model, c)}{mark} ({r:.2f}x)" == row.split(" | ")[i].strip(), (model, c)
+            assert f"{_cyc(small, 'tbn', model, c)}{mark} ({r:.2f}x)" == row.strip(" |").split(" | ")[i].strip(), (
+                model,
+                c,
+            )
