@@ -4,21 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from polarbump_gl.scene.light import MAX_LIGHTS, PunctualLight
-
-_KIND = {"directional": 0.0, "point": 1.0, "spot": 2.0}  # u_light_position's w
+from polarbump_gl.scene.light import KINDS, MAX_LIGHTS, PunctualLight
 
 
 def light_defines(lights: tuple[PunctualLight, ...]) -> tuple[str, ...]:
     """The #defines that size a variant's light loop: how many lights of each kind it draws, so
     the loop unrolls and each light's branch is chosen when the shader compiles (a dynamic loop
     over a uniform count cost the one-light paper scene 3x its ACO instructions)."""
-    counts = {k: sum(li.kind == k for li in lights) for k in ("directional", "point", "spot")}
-    return (
-        f"DIRECTIONAL_LIGHTS {counts['directional']}",
-        f"POINT_LIGHTS {counts['point']}",
-        f"SPOT_LIGHTS {counts['spot']}",
-    )
+    return tuple(f"{kind.upper()}_LIGHTS {sum(li.kind == kind for li in lights)}" for kind in KINDS)
 
 
 def light_uniforms(lights: tuple[PunctualLight, ...]) -> dict:
@@ -28,7 +21,7 @@ def light_uniforms(lights: tuple[PunctualLight, ...]) -> dict:
         raise ValueError(f"{len(lights)} lights; one pass draws at most {MAX_LIGHTS}")
     pos, vec, rad, fall = (np.zeros((len(lights), k), np.float32) for k in (4, 3, 3, 3))
     for i, li in enumerate(lights):
-        pos[i] = (*li.position, _KIND[li.kind])
+        pos[i] = (*li.position, KINDS.index(li.kind))  # w: the kind, 0 directional, 1 point, 2 spot
         vec[i] = -li.direction if li.kind == "directional" else li.direction
         rad[i] = np.asarray(li.color) * li.intensity
         scale, offset = li.spot_scale_offset if li.kind == "spot" else (0.0, 0.0)

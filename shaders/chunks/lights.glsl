@@ -5,7 +5,7 @@
 //                w = clamp(1 - (|q - p| / range)^4, 0, 1), the recommended window (no range: w = 1)
 //   spot:        the point light's, times clamp(dot(d, -L) * scale + offset, 0, 1)^2 with
 //                scale = 1 / max(0.001, cos(inner) - cos(outer)), offset = -cos(outer) * scale
-// (d: the way the light shines, its node's -Z). At most MAX_LIGHTS in one pass (scene/light.py).
+// (d: the way the light shines, its node's -Z). At most scene/light.py's MAX_LIGHTS in one pass.
 // The variant counts each kind (gl/lights.py light_defines; lights come directional, then point,
 // then spot): the loop over LIGHT_COUNT unrolls and light i's kind is known at compile time. A
 // variant without the counts (render.py isa's default) draws the paper's one directional light.
