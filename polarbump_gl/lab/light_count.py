@@ -26,12 +26,12 @@ from pathlib import Path
 from polarbump_gl.builtin.lit_scenes import lit_scene
 from polarbump_gl.gl.renderer import Renderer
 from polarbump_gl.lab.isa import light_axis, spirv, vulkan
-from polarbump_gl.lab.method_roles import FETCH, WORLD_BASE, WORLD_POLAR
+from polarbump_gl.lab.method_roles import FETCH, WORLD_POLAR
 from polarbump_gl.lab.timing import round_robin
 from polarbump_gl.methods.registry import METHODS
 
 COUNTS, MODELS = light_axis.COUNTS, light_axis.MODELS
-BASELINE = WORLD_BASE  # the world-space matrix engines ship: every ratio is to it
+BASELINE = light_axis.BASELINE
 
 
 def measure(renderer: Renderer, base: str, size, rounds: int, reps: int) -> dict:
@@ -40,7 +40,7 @@ def measure(renderer: Renderer, base: str, size, rounds: int, reps: int) -> dict
     for model in MODELS:
         for count in COUNTS:
             scene = lit_scene(base, count, model)
-            methods = [m for m in METHODS.values() if count == 1 or not m.has("vertex-lit")]
+            methods = light_axis.lit_methods(count)
 
             def run(m, scene=scene):
                 start = time.perf_counter()
@@ -61,10 +61,6 @@ def measure(renderer: Renderer, base: str, size, rounds: int, reps: int) -> dict
                 for name, t in got.items()
             }
     return out
-
-
-def tangent_space_names() -> list[str]:
-    return [m.name for m in METHODS.values() if m.has("tangent-space") and not m.has("floor")]
 
 
 def report(res: dict, size, rounds: int, reps: int, renderer: Renderer, seconds: float, load: float = 0.0) -> str:
@@ -107,10 +103,9 @@ def report(res: dict, size, rounds: int, reps: int, renderer: Renderer, seconds:
         )
     for model in MODELS:
         behind = []
-        for name in tangent_space_names():
-            first = next((c for c in COUNTS if name in res[(model, c)] and res[(model, c)][name]["x"] > 1.0), None)
-            xs = ", ".join(f"{res[(model, c)][name]['x']:.2f}" for c in COUNTS if name in res[(model, c)])
-            behind.append(f"{name} " + (f"from {first}" if first else "never (to 8)") + f" ({xs})")
+        for name in light_axis.tangent_space_names():
+            ratios = {c: res[(model, c)][name]["x"] for c in COUNTS if name in res[(model, c)]}
+            behind.append(light_axis.behind_clause(name, ratios))
         lines.append(
             f"- **Where each tangent-space method falls behind {BASELINE} under {model}** (x {BASELINE} at "
             f"1, 2, 4, 8 lights): " + "; ".join(behind) + "."

@@ -104,11 +104,6 @@ def _ratio(result: dict, fam: str, name: str, model: str, count: int) -> float |
     return c / b if c is not None and b else None
 
 
-def falls_behind(result: dict, fam: str, name: str, model: str) -> int | None:
-    """The first light count at which `name` takes more fragment busy cycles than tbn-world."""
-    return next((c for c in COUNTS if (_ratio(result, fam, name, model, c) or 0.0) > 1.0), None)
-
-
 def normal_share(result: dict, fam: str, model: str, count: int) -> float:
     """The share of a tbn-world fragment the normal transform takes: tbn-world against fetch
     (which reads the map's normal and lights it untransformed), in busy cycles."""
@@ -120,6 +115,15 @@ def normal_share(result: dict, fam: str, model: str, count: int) -> float:
 def _ratios(result: dict, fam: str, name: str, model: str) -> str:
     """x tbn-world at each count the method draws."""
     return ", ".join(f"{r:.2f}" for c in COUNTS if (r := _ratio(result, fam, name, model, c)) is not None)
+
+
+def behind_clause(name: str, ratios: dict[int, float]) -> str:
+    """`name from N (x at each count)`: the first light count at which `name` costs more than
+    BASELINE, from {count: ratio to it} over the counts it draws (the vertex-lit ones: 1 only);
+    the ACO and the llvmpipe answers both read it."""
+    first = next((c for c in COUNTS if c in ratios and ratios[c] > 1.0), None)
+    xs = ", ".join(f"{ratios[c]:.2f}" for c in COUNTS if c in ratios)
+    return f"{name} " + (f"from {first}" if first else f"never (to {max(ratios)})") + f" ({xs})"
 
 
 def report(result: dict, command: str) -> str:
@@ -178,11 +182,8 @@ def report(result: dict, command: str) -> str:
         for model in MODELS:
             parts = []
             for name in tangent_space_names():
-                first = falls_behind(result, fam, name, model)
-                xs = _ratios(result, fam, name, model)
-                known = [c for c in COUNTS if _ratio(result, fam, name, model, c) is not None]
-                never = f"never (to {known[-1]})"
-                parts.append(f"{name} " + (f"from {first}" if first else never) + f" ({xs})")
+                ratios = {c: r for c in COUNTS if (r := _ratio(result, fam, name, model, c)) is not None}
+                parts.append(behind_clause(name, ratios))
             lines.append(
                 f"- **{fam}, where each tangent-space method falls behind {BASELINE} under {model}** "
                 f"(x {BASELINE} at 1, 2, 4, 8 lights): " + "; ".join(parts) + "."
