@@ -75,6 +75,25 @@ def measure(renderer, scene_name: str, method: str) -> dict:
     return {"implementation": p.implementation, "method": p.error, "frames": (p.gl, p.ref, p.ref_tbn)}
 
 
+def measured_cache(renderer):
+    """measure(renderer, scene, method), each pair measured once per test module (its fixture)."""
+    cache: dict = {}
+
+    def get(scene_name: str, method: str) -> dict:
+        if (scene_name, method) not in cache:
+            cache[(scene_name, method)] = measure(renderer, scene_name, method)
+        return cache[(scene_name, method)]
+
+    return get
+
+
+# Margin on a committed, measured figure: the measurement is deterministic on one machine; 10 %
+# plus 0.25 of a level absorbs llvmpipe differences between CPUs (vector width changes the
+# float32 rounding of interpolation) while a real regression, a level or more, still fails.
+def allowed(recorded: float) -> float:
+    return recorded * 1.10 + 0.25
+
+
 def golden_path(scene_name: str, method: str) -> Path:
     return GOLDEN_DIR / f"{scene_name}_{method}.png"
 

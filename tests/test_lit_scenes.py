@@ -18,20 +18,9 @@ BOUNDS = regress.load_bounds()
 CASES = [(s, m) for s in regress.LIT_SCENES for m in METHODS if regress.lights_fit(s, METHODS[m])]
 
 
-def _allowed(recorded: float) -> float:
-    return recorded * 1.10 + 0.25  # the margin tests/test_reference.py gives (CPU vector widths)
-
-
 @pytest.fixture(scope="module")
 def measured(renderer):
-    cache = {}
-
-    def get(scene_name, method):
-        if (scene_name, method) not in cache:
-            cache[(scene_name, method)] = regress.measure(renderer, scene_name, method)
-        return cache[(scene_name, method)]
-
-    return get
+    return regress.measured_cache(renderer)
 
 
 @pytest.mark.parametrize("scene_name,method", CASES)
@@ -42,15 +31,15 @@ def test_implementation_error_under_lights(measured, scene_name, method):
     # (the reasoning in tests/test_reference.py::test_implementation_error)
     need = 0.995 if method.endswith("-nearest") else 0.999
     assert st["interior"]["fraction_within_tolerance"] >= need
-    assert st["all"]["p99_9_levels"] <= _allowed(BOUNDS[scene_name][method]["implementation"]["p99_9_levels"])
+    assert st["all"]["p99_9_levels"] <= regress.allowed(BOUNDS[scene_name][method]["implementation"]["p99_9_levels"])
 
 
 @pytest.mark.parametrize("scene_name,method", CASES)
 def test_method_error_under_lights_within_committed_bound(measured, scene_name, method):
     st = measured(scene_name, method)["method"]["all"]
     rec = BOUNDS[scene_name][method]["method"]
-    assert st["p99_9_levels"] <= _allowed(rec["p99_9_levels"])
-    assert st["mean_levels"] <= _allowed(rec["mean_levels"])
+    assert st["p99_9_levels"] <= regress.allowed(rec["p99_9_levels"])
+    assert st["mean_levels"] <= regress.allowed(rec["mean_levels"])
 
 
 @pytest.mark.parametrize("count", [1, 3, 8])

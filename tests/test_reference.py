@@ -27,23 +27,9 @@ def _bound(scene_name, method, kind):
         )
 
 
-# Margin on a committed, measured figure: the measurement is deterministic on one machine; 10 %
-# plus 0.25 of a level absorbs llvmpipe differences between CPUs (vector width changes the
-# float32 rounding of interpolation) while a real regression, a level or more, still fails.
-def _allowed(recorded: float) -> float:
-    return recorded * 1.10 + 0.25
-
-
 @pytest.fixture(scope="module")
 def measured(renderer):
-    cache = {}
-
-    def get(scene_name, method):
-        if (scene_name, method) not in cache:
-            cache[(scene_name, method)] = regress.measure(renderer, scene_name, method)
-        return cache[(scene_name, method)]
-
-    return get
+    return regress.measured_cache(renderer)
 
 
 @pytest.mark.parametrize("scene_name,method", CASES)
@@ -72,8 +58,8 @@ def test_implementation_error(measured, scene_name, method, request):
     # to their own measured maximum, which catches a coverage or edge-interpolation regression.
     rec = _bound(scene_name, method, "implementation")
     if "silhouette" in st:
-        assert st["silhouette"]["max_levels"] <= _allowed(rec["silhouette_max_levels"])
-    assert st["all"]["p99_9_levels"] <= _allowed(rec["p99_9_levels"])
+        assert st["silhouette"]["max_levels"] <= regress.allowed(rec["silhouette_max_levels"])
+    assert st["all"]["p99_9_levels"] <= regress.allowed(rec["p99_9_levels"])
 
 
 @pytest.mark.parametrize("scene_name,method", CASES)
@@ -82,7 +68,9 @@ def test_method_error_within_committed_bound(measured, scene_name, method, reque
     st = m["method"]["all"]
     rec = _bound(scene_name, method, "method")
     gl, _, ref_tbn = m["frames"]
-    ok = st["p99_9_levels"] <= _allowed(rec["p99_9_levels"]) and st["mean_levels"] <= _allowed(rec["mean_levels"])
+    ok = st["p99_9_levels"] <= regress.allowed(rec["p99_9_levels"]) and st["mean_levels"] <= regress.allowed(
+        rec["mean_levels"]
+    )
     where = None if ok else regress.dump_failure(request.node.name, gl, ref_tbn)
     assert ok, f"method error grew past the committed bound {rec}: {st}; see {where}"
     if method == "tbn":

@@ -8,7 +8,7 @@ from PIL import Image
 
 from polarbump_gl.methods.registry import METHODS
 
-from . import third_party
+from . import regress, third_party
 
 pytestmark = pytest.mark.gl
 
@@ -20,13 +20,6 @@ def _recorded(name, method):
         return ERRORS[name][method]
     except KeyError:
         pytest.fail(f"no committed errors for {name}/{method}: run python -m tests.make_goldens --third-party")
-
-
-# As tests/test_reference.py's margin on its committed bounds: the figures are deterministic on
-# one machine; 10 % plus 0.25 of a level absorbs llvmpipe's float32 differences between CPUs,
-# while a real regression (a level or more) fails.
-def _allowed(recorded: float) -> float:
-    return recorded * 1.10 + 0.25
 
 
 @pytest.fixture(scope="module")
@@ -55,8 +48,8 @@ def test_method_errors_against_tbn(measured, name, method):
     # nearest-entry sine tables (0.5 %, as tests/test_reference.py explains)
     need = 0.995 if method.endswith("-nearest") else 0.999
     assert got["implementation"]["fraction_within_tolerance"] >= need, got
-    assert got["method"]["p99_levels"] <= _allowed(rec["method"]["p99_levels"]), (got, rec)
-    assert got["method"]["mean_levels"] <= _allowed(rec["method"]["mean_levels"]), (got, rec)
+    assert got["method"]["p99_levels"] <= regress.allowed(rec["method"]["p99_levels"]), (got, rec)
+    assert got["method"]["mean_levels"] <= regress.allowed(rec["method"]["mean_levels"]), (got, rec)
 
 
 def test_the_recorded_errors_tell_methods_apart():
