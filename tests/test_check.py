@@ -213,8 +213,9 @@ def _two_island_plane(tmp_path, turn_right_island: bool, mirror_right: bool = Fa
         islands = (islands[0], (~left, 1 + (v - 0.02) / 0.45, (u - 0.55) / 0.45, (0, 1, 0), right_b))
     tex = np.zeros((size, size, 3))
     for mask, x, y, t, b in islands:
-        slope = 0.6 * np.cos(7 * x + 2 * y)
-        n = np.stack([-slope, -0.5 * slope - 0.45 * np.cos(5 * y), np.ones_like(x)], -1)
+        slope = 0.25 * np.cos(15 * x + 15 * y)
+        # the gradient of h = 0.25 sin(15x + 15y) / 15 + 0.09 sin(5y): a height field, as a baker sees one
+        n = np.stack([-slope, -slope - 0.45 * np.cos(5 * y), np.ones_like(x)], -1)
         n /= np.linalg.norm(n, axis=-1, keepdims=True)
         tex[mask] = np.stack([n @ np.array(t, float), n @ np.array(b, float), n[..., 2]], -1)[mask]
     t8 = np.round((tex * 0.5 + 0.5) * 255).astype(np.uint8)
@@ -255,10 +256,10 @@ def _two_island_plane(tmp_path, turn_right_island: bool, mirror_right: bool = Fa
 
 def test_seam_test_tells_a_foreign_basis(tmp_path):
     ok = check_asset(_two_island_plane(tmp_path, False)).materials[0]["measured"]["seams"]
-    assert ok["seams"] == 8 and ok["p90_mean_jump_levels"] < 2  # measured 0.81: 8-bit texels, bilinear
+    assert ok["seams"] == 8 and ok["p90_mean_jump_levels"] < 2  # measured 0.95: 8-bit texels, bilinear
     bad = check_asset(_two_island_plane(tmp_path, True))
     seams = bad.materials[0]["measured"]["seams"]
-    assert seams["p90_mean_jump_levels"] > 50  # measured 103
+    assert seams["p90_mean_jump_levels"] > 30  # measured 73.4, 77x the matched bake
     (f,) = [f for f in bad.findings if f.check == "seams"]
     assert "MikkTSpace" in f.fix
 
@@ -287,6 +288,6 @@ def test_green_detector_on_tiles():
     n = np.stack([-np.gradient(h, axis=1) * 256, np.gradient(h, axis=0) * 256, np.ones_like(h)], -1)
     n /= np.linalg.norm(n, axis=-1, keepdims=True)
     stored = np.round((n * 0.5 + 0.5) * 255) / 255 * 2 - 1
-    assert judge(stored).verdict == "opengl"  # measured ratio 15.4
+    assert judge(stored).verdict == "opengl"  # measured F = +1.000: the ratio at its cap, 19999
     stored[..., 1] *= -1
     assert judge(stored).verdict == "directx"

@@ -83,7 +83,7 @@ def _green(src: MapSource, mesh: Mesh, lay: Layout, mirrored: np.ndarray, materi
                 "green-channel",
                 "error",
                 material,
-                f"{src.label} reads as {whole.verdict}, drawn as {expected}: its |curl| is {whole.ratio:.1f}x "
+                f"{src.label} reads as {whole.verdict}, drawn as {expected}: its curl energy is {whole.ratio:.1f}x "
                 f"smaller as {whole.verdict}",
                 whole.as_dict(),
                 fix,
