@@ -84,7 +84,7 @@ def run(command: str, cwd: Path, timeout: int = 120) -> subprocess.CompletedProc
     if words[0] == "xvfb-run" and shutil.which("xvfb-run") is None:
         pytest.skip("no xvfb-run on this machine: the preview needs an X display")
     res = subprocess.run(words, cwd=cwd, capture_output=True, text=True, timeout=timeout)
-    assert res.returncode == 0, (command, res.stdout, res.stderr)
+    assert res.returncode == EXIT_CODES.get(command, 0), (command, res.stdout, res.stderr)
     assert "Traceback" not in res.stderr
     return res
 
@@ -200,12 +200,6 @@ def check_batch(res, cwd):  # the shipped list: a 4-frame turntable of the GLB, 
     assert img.size == (320, 240)
 
 
-def check_ray(res, cwd):
-    assert re.search(
-        r"^10 frames written, 0 skipped \(already complete\) in [\d.]+ s on Ray -> out/batch$", res.stdout, re.M
-    )
-
-
 def check_isa(res, cwd):  # each method's fragment and vertex cost on RDNA2, from Mesa's ACO
     from polarbump_gl.methods.registry import METHODS
 
@@ -228,8 +222,15 @@ def check_lit_rgba(res, cwd):  # a point light, 4x MSAA, coverage as alpha
         assert ((alpha > 0) & (alpha < 255)).sum() > SMALL[0] // 2  # MSAA: partly covered silhouette pixels
 
 
-def check_asset_check(res, cwd):  # the asset checker on the shipped GLB: clean, exit code 0
-    assert res.stdout.strip() == "assets/example.glb: clean (1 normal-mapped material(s) checked)"
+CHECK_COMMAND = (
+    "python render.py check assets/third_party/NormalTangentMirrorTest/NormalTangentMirrorTest.gltf --normal-y down"
+)
+EXIT_CODES = {CHECK_COMMAND: 1}  # a finding at error level: a linter's exit code
+
+
+def check_asset_check(res, cwd):  # the table's lines under its header, as the README prints them
+    (shown,) = [body for lang, body in code_blocks(README) if lang == "text" and "green-channel" in body]
+    assert res.stdout.splitlines()[2:] == shown.splitlines()
 
 
 CHECKS = {
@@ -243,20 +244,15 @@ CHECKS = {
     "python render.py compare": check_compare,
     "python render.py bench --quick": check_bench,
     "python render.py preview": check_preview("default"),
-    "python render.py preview --scene sphere-pole --size 1024x768": check_preview("sphere-pole"),
     "xvfb-run -a python render.py preview": check_preview("default"),
     "python render.py batch assets/example_batch.json --jobs 2": check_batch,
     "python render.py isa --family navi21": check_isa,
-    "python render.py check assets/example.glb": check_asset_check,
+    CHECK_COMMAND: check_asset_check,
 }  # fmt: skip
-SLOW = {"python render.py batch assets/example_batch.json --engine ray": check_ray}  # Ray starts in ~13 s
 SKIPPED = {
     'pip install -e ".[dev]"': "installs packages (.ci/run does, before this test)",
     'pip install -e ".[preview]"': "installs packages (in the dev extra, which .ci/run installs)",
     "python -m pytest -q": "the test suite this test is part of",
-    "python render.py batch assets/example_batch.json --engine ray --address HEAD:6379 --workers 8": (
-        "needs a Ray cluster at HEAD:6379"
-    ),
     "python -m tests.make_goldens": "rewrites the committed goldens (minutes); tests/test_reference.py holds them",
     "python -m tests.make_goldens --methods NAME": "NAME is a placeholder for a method being added",
 }
@@ -264,7 +260,7 @@ PREVIEW_SCRIPT_COMMAND = "python render.py preview --script demo.json"
 
 
 def test_every_readme_command_is_run_or_skipped_with_a_reason():
-    listed = {*CHECKS, *SLOW, *SKIPPED, PREVIEW_SCRIPT_COMMAND}
+    listed = {*CHECKS, *SKIPPED, PREVIEW_SCRIPT_COMMAND}
     assert set(commands()) == listed
 
 
@@ -278,12 +274,6 @@ def test_the_readme_opens_with_what_it_is_then_install_and_test():
 @pytest.mark.parametrize("command", list(CHECKS))
 def test_readme_command(command, folder):
     CHECKS[command](run(command, folder), folder)
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("command", list(SLOW))
-def test_readme_command_slow(command, folder):
-    SLOW[command](run(command, folder), folder)
 
 
 def test_readme_preview_script(folder):
