@@ -1,6 +1,6 @@
 """The green-channel detector over a corpus of real normal maps, each as found and flipped:
 
-    python -m polarbump_gl.lab.check_corpus docs/data/check_corpus.tsv DIR
+    python -m polarbump_gl.lab.check_corpus docs/data/check_corpus.tsv DIR [--markdown]
 
 The manifest (docs/data/check_corpus.tsv) names each map's repository, path, commit, licence
 and declared convention; the maps themselves are not committed. DIR holds them as
@@ -23,6 +23,9 @@ from polarbump_gl.formats.maps.decode import load_image
 ROOT = Path(__file__).resolve().parents[2]
 
 
+REPOS: dict[str, str] = {}  # path -> repository, as evaluate read them
+
+
 def evaluate(manifest: Path, folder: Path) -> list[tuple[str, str, str, float, str, float, str, str]]:
     """[(path, truth, verdict as found, ratio, verdict flipped, ratio, set, kind of truth)]."""
     out = []
@@ -34,6 +37,7 @@ def evaluate(manifest: Path, folder: Path) -> list[tuple[str, str, str, float, s
             found = judge(v)
             v[..., 1] *= -1.0
             flipped = judge(v)
+            REPOS[row["path"]] = row["repo"]
             kind = "convention only" if row["truth_from"].startswith("the shipping project") else "known"
             out.append(
                 (
@@ -61,8 +65,15 @@ def confusion(rows) -> dict[str, int]:
 
 def main(argv: list[str]) -> int:
     rows = evaluate(Path(argv[0]), Path(argv[1]))
+    if "--markdown" in argv:  # docs/check.md's table
+        print("| map | repository | truth | set | as found (ratio) | flipped (ratio) |")
+        print("| --- | --- | --- | --- | --- | --- |")
     for path, truth, found, r1, flipped, r2, part, kind in rows:
-        print(f"{path}\t{truth} ({kind}, {part})\t{found} {r1:.2f}\t{flipped} {r2:.2f}")
+        if "--markdown" in argv:
+            repo = REPOS.get(path, "")
+            print(f"| {Path(path).name} | {repo} | {truth} ({kind}) | {part} | {found} {r1:.2f} | {flipped} {r2:.2f} |")
+        else:
+            print(f"{path}\t{truth} ({kind}, {part})\t{found} {r1:.2f}\t{flipped} {r2:.2f}")
     groups = [("all", rows)]
     groups += [(f"set {s}", [r for r in rows if r[6] == s]) for s in ("tuning", "held-out")]
     groups += [(f"truth {k}", [r for r in rows if r[7] == k]) for k in ("known", "convention only")]
