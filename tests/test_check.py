@@ -291,3 +291,18 @@ def test_green_detector_on_tiles():
     assert judge(stored).verdict == "opengl"  # measured F = +1.000: the ratio at its cap, 19999
     stored[..., 1] *= -1
     assert judge(stored).verdict == "directx"
+
+
+def test_green_detector_takes_any_map_shape_and_mask():
+    """Maps of any shape (a texel, a row, odd sizes, several tiles) and any island mask, tangent
+    vectors pointing anywhere (z < 0, zero vectors): a verdict, never an exception."""
+    rng = np.random.default_rng(7)
+    for h, w in ((1, 1), (1, 300), (2, 2), (3, 700), (9, 9), (64, 65), (513, 130), (1030, 40)):
+        v = rng.normal(size=(h, w, 3))
+        v[rng.random((h, w)) < 0.1] = 0.0
+        for mask in (None, rng.random((max(h - 1, 1), max(w - 1, 1))) < 0.5):
+            if mask is not None and (h < 2 or w < 2):
+                continue
+            got = judge(v, mask)
+            assert got.verdict in ("opengl", "directx", "undecided") and got.ratio >= 1.0
+            assert np.isfinite([got.ratio, got.curl_opengl, got.curl_directx]).all()
