@@ -77,6 +77,8 @@ def main(argv=None) -> int:
 def third_party_goldens(renderer) -> None:
     Image.fromarray(regress.pbr_model_render(renderer)).save(regress.PBR_MODEL_GOLDEN, optimize=True)
     print(f"wrote {regress.PBR_MODEL_GOLDEN}")
+    Image.fromarray(regress.boombox_render(renderer)).save(regress.BOOMBOX_GOLDEN, optimize=True)
+    print(f"wrote {regress.BOOMBOX_GOLDEN}")
     errors = {}
     for name in third_party.ASSETS:
         path = third_party.golden_path(name)

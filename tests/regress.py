@@ -42,6 +42,33 @@ PBR_MODEL = (
 PBR_MODEL_GOLDEN = GOLDEN_DIR / "third_party_NormalTangentMirrorTest_pbr_tbn.png"
 
 
+# Khronos' BoomBox (CC0) from its front, where the emissive PLAY button is: tests/test_pbr_boombox.py
+BOOMBOX = Path(__file__).resolve().parent.parent / "assets/third_party/BoomBox/BoomBox.gltf"
+BOOMBOX_GOLDEN = GOLDEN_DIR / "third_party_BoomBox_pbr_tbn.png"
+
+
+def boombox_scene():
+    """The front (-Z) three-quarter on, a key light up and to the left and a point light near
+    the lens; the model is 2 cm across, so the point light's intensity is in millicandela."""
+    from polarbump_gl.formats.loader import scene_from_file
+    from polarbump_gl.scene.camera import Camera
+    from polarbump_gl.scene.light import PunctualLight
+
+    s = scene_from_file(BOOMBOX)
+    s.shading = "pbr"
+    s.camera = Camera(np.array([0.02, 0.01, -0.045]), s.camera.target)
+    s.lights = (
+        PunctualLight("directional", intensity=2.0, direction=np.array([1.0, -1.0, 1.0])),
+        PunctualLight("point", intensity=0.02, position=np.array([0.05, 0.05, -0.08])),
+    )
+    return s
+
+
+def boombox_render(renderer) -> np.ndarray:
+    f = renderer.render(boombox_scene(), "tbn", SIZE)
+    return to_srgb8(f.color, f.mask)
+
+
 def pbr_model_render(renderer) -> np.ndarray:
     from polarbump_gl.formats.loader import scene_from_file
 
