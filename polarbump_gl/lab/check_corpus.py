@@ -6,8 +6,8 @@ The manifest (docs/data/check_corpus.tsv) names each map's repository, path, com
 and declared convention; the maps themselves are not committed. DIR holds them as
 DIR/OWNER+NAME/PATH (a clone's `git show COMMIT:PATH`); rows with repository "local" are read
 from the checkout. Prints one line per map and the confusion matrices of docs/check.md: over
-all maps, over each `set` (tuning: the maps the thresholds were set on; held-out: read once,
-after) and over each kind of truth (known: declared by the map's maker, checked against its height
+all maps, over each `set` (tuning: the maps the thresholds were set on; held-out: read after, one
+change made then; held-out-2: collected and read once, after that change) and over each kind of truth (known: declared by the map's maker, checked against its height
 field or by eye; convention only: all we know is that the shipping project draws OpenGL maps).
 """
 
@@ -75,7 +75,7 @@ def main(argv: list[str]) -> int:
         else:
             print(f"{path}\t{truth} ({kind}, {part})\t{found} {r1:.2f}\t{flipped} {r2:.2f}")
     groups = [("all", rows)]
-    groups += [(f"set {s}", [r for r in rows if r[6] == s]) for s in ("tuning", "held-out")]
+    groups += [(f"set {s}", [r for r in rows if r[6] == s]) for s in dict.fromkeys(r[6] for r in rows)]
     groups += [(f"truth {k}", [r for r in rows if r[7] == k]) for k in ("known", "convention only")]
     for name, group in groups:
         c = confusion(group)
