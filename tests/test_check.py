@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 import shutil
 import struct
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -35,6 +36,28 @@ def _warnings(report):
 def test_bundled_assets_are_clean(asset):
     report = check_asset(asset)
     assert _warnings(report) == [] and report.exit_code == 0
+
+
+BOOMBOX = Path("assets/third_party/BoomBox")
+
+
+def test_boombox_ships_tangents_its_map_was_not_baked_in(tmp_path):
+    """The one bundled asset that is not clean, and rightly: Khronos' BoomBox carries TANGENTs
+    (from its Unity exporter) far from MikkTSpace, and its map was baked in MikkTSpace (with the
+    file's frames its bevels are lit from both sides, docs/check.md). The TANGENT dropped, as the
+    fix says, it comes out clean."""
+    report = check_asset(BOOMBOX / "BoomBox.gltf")
+    (f,) = _warnings(report)
+    assert f.check == "tangent-basis" and f.severity == "error" and "drop its TANGENT" in f.fix
+    assert f.evidence["largest_angle_deg"] > 170 and 0.6 < f.evidence["share_off"] < 0.9  # measured 180.0, 0.755
+    assert report.materials[0]["measured"]["green"]["verdict"] == "opengl"
+    doc = json.loads((BOOMBOX / "BoomBox.gltf").read_text())
+    del doc["meshes"][0]["primitives"][0]["attributes"]["TANGENT"]
+    for name in {b["uri"] for b in doc["buffers"]} | {i["uri"] for i in doc["images"]}:
+        (tmp_path / name).symlink_to((BOOMBOX / name).resolve())
+    (tmp_path / "BoomBox.gltf").write_text(json.dumps(doc))
+    fixed = check_asset(tmp_path / "BoomBox.gltf")
+    assert _warnings(fixed) == [] and fixed.exit_code == 0
 
 
 def test_mirror_model_figures():
