@@ -69,6 +69,19 @@ def boombox_render(renderer) -> np.ndarray:
     return to_srgb8(f.color, f.mask)
 
 
+def assert_golden(got: np.ndarray, golden: Path, regenerate: str = "python -m tests.make_goldens") -> None:
+    """An 8-bit sRGB frame against its committed golden PNG. A float32 difference too small to
+    matter can still flip a rounding, so 1 level is noise; 2 levels on 99.9 % of pixels and a hard
+    cap of 8 catch any change in the GL path (a changed formula moves hundreds of pixels by tens)."""
+    from PIL import Image
+
+    want = np.asarray(Image.open(golden).convert("RGB")).astype(int)
+    diff = np.abs(got.astype(int) - want).max(axis=2)
+    assert np.mean(diff <= 2) >= 0.999 and diff.max() <= 8, (
+        f"GL frame moved from {golden.name} (max {diff.max()} levels); if deliberate, regenerate with {regenerate}"
+    )
+
+
 def pbr_model_render(renderer) -> np.ndarray:
     from polarbump_gl.formats.loader import scene_from_file
 

@@ -3,7 +3,6 @@
 
 import numpy as np
 import pytest
-from PIL import Image
 
 from polarbump_gl.builtin.lit_scenes import lit_scene
 from polarbump_gl.errors import InputError
@@ -93,8 +92,4 @@ def test_spot_cone_is_full_inside_inner_and_dark_outside_outer():
 
 @pytest.mark.parametrize("scene_name,method", regress.LIT_GOLDEN_CASES)
 def test_golden_frames_under_lights(renderer, scene_name, method):
-    golden = np.asarray(Image.open(regress.golden_path(scene_name, method)).convert("RGB")).astype(int)
-    diff = np.abs(regress.golden_render(renderer, scene_name, method).astype(int) - golden).max(axis=2)
-    # as tests/test_reference.py::test_golden_frames: 1 level is rounding noise; 2 levels on
-    # 99.9 % of pixels and a cap of 8 catch a change in the GL path
-    assert np.mean(diff <= 2) >= 0.999 and diff.max() <= 8, "regenerate with python -m tests.make_goldens if deliberate"
+    regress.assert_golden(regress.golden_render(renderer, scene_name, method), regress.golden_path(scene_name, method))

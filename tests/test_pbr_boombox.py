@@ -5,7 +5,6 @@ GL-vs-float64 bound. It stands in for DamagedHelmet, whose licence chain is non-
 
 import numpy as np
 import pytest
-from PIL import Image
 
 from polarbump_gl.formats.maps.decode import base_color_linear
 from polarbump_gl.metrics import TOLERANCE, error_stats
@@ -102,7 +101,6 @@ def test_pbr_frame_is_within_the_bound(renderer, scene, method):
 
 
 def test_golden_frame(renderer):
-    golden = np.asarray(Image.open(regress.BOOMBOX_GOLDEN).convert("RGB")).astype(int)
-    diff = np.abs(regress.boombox_render(renderer).astype(int) - golden).max(axis=2)
-    # as tests/test_reference.py::test_golden_frames: 2 levels on 99.9 %, a cap of 8
-    assert np.mean(diff <= 2) >= 0.999 and diff.max() <= 8
+    regress.assert_golden(
+        regress.boombox_render(renderer), regress.BOOMBOX_GOLDEN, "python -m tests.make_goldens --third-party"
+    )

@@ -3,9 +3,7 @@ its occlusion-roughness-metallic map read as glTF says (B = metallic, G = roughn
 occlusion), so its metal panel loses its diffuse term and its dielectric panel keeps it, and
 the frame stays within the GL-vs-float64 bound."""
 
-import numpy as np
 import pytest
-from PIL import Image
 
 from polarbump_gl.formats.loader import scene_from_file
 from polarbump_gl.formats.maps.decode import base_color_linear
@@ -50,7 +48,6 @@ def test_pbr_frame_is_within_the_bound(renderer, scene):
 
 
 def test_pbr_golden_frame(renderer):
-    golden = np.asarray(Image.open(regress.PBR_MODEL_GOLDEN).convert("RGB")).astype(int)
-    diff = np.abs(regress.pbr_model_render(renderer).astype(int) - golden).max(axis=2)
-    # as tests/test_reference.py::test_golden_frames: 2 levels on 99.9 %, a cap of 8
-    assert np.mean(diff <= 2) >= 0.999 and diff.max() <= 8
+    regress.assert_golden(
+        regress.pbr_model_render(renderer), regress.PBR_MODEL_GOLDEN, "python -m tests.make_goldens --third-party"
+    )

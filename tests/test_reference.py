@@ -1,8 +1,6 @@
 """Regression tests: GL against the float64 reference, method x scene, plus golden GL frames."""
 
-import numpy as np
 import pytest
-from PIL import Image
 
 from polarbump_gl.gl.variant import bytes_per_vertex
 from polarbump_gl.lab import validation
@@ -89,16 +87,7 @@ def test_polar_method_error_is_large_where_frames_differ(measured):
 
 @pytest.mark.parametrize("scene_name,method", regress.GOLDEN_CASES)
 def test_golden_frames(renderer, scene_name, method, request):
-    golden = np.asarray(Image.open(regress.golden_path(scene_name, method)).convert("RGB")).astype(int)
-    got = regress.golden_render(renderer, scene_name, method).astype(int)
-    diff = np.abs(got - golden).max(axis=2)
-    # sRGB 8-bit output: a float32 difference too small to matter can still flip a rounding,
-    # so 1 level is noise; 2 levels on 99.9 % of pixels and a hard cap of 8 levels catch
-    # any change in the GL path (a changed formula moves hundreds of pixels by tens of levels).
-    assert np.mean(diff <= 2) >= 0.999 and diff.max() <= 8, (
-        f"GL frame moved from tests/goldens/{scene_name}_{method}.png (max {diff.max()} levels); "
-        "if deliberate, regenerate with python -m tests.make_goldens"
-    )
+    regress.assert_golden(regress.golden_render(renderer, scene_name, method), regress.golden_path(scene_name, method))
 
 
 @pytest.mark.parametrize("scene_name", regress.SCENES)

@@ -2,9 +2,7 @@
 method's error on it against tbn, held to the figures committed in
 tests/goldens/third_party_errors.json (`python -m tests.make_goldens --third-party`)."""
 
-import numpy as np
 import pytest
-from PIL import Image
 
 from polarbump_gl.methods.registry import METHODS
 
@@ -29,14 +27,10 @@ def measured(renderer):
 
 @pytest.mark.parametrize("name", list(third_party.ASSETS))
 def test_golden_frame(renderer, name):
-    golden = np.asarray(Image.open(third_party.golden_path(name)).convert("RGB")).astype(int)
-    got = third_party.golden_render(renderer, name).astype(int)
-    diff = np.abs(got - golden).max(axis=2)
-    # as tests/test_reference.py's golden frames: 1 level is sRGB rounding noise; 2 levels on
-    # 99.9 % of pixels and at most 8 anywhere catch a change in the GL path
-    assert np.mean(diff <= 2) >= 0.999 and diff.max() <= 8, (
-        f"GL frame moved from {third_party.golden_path(name).name} (max {diff.max()} levels); if deliberate, "
-        "regenerate with python -m tests.make_goldens --third-party"
+    regress.assert_golden(
+        third_party.golden_render(renderer, name),
+        third_party.golden_path(name),
+        "python -m tests.make_goldens --third-party",
     )
 
 
