@@ -140,3 +140,28 @@ def test_a_toy_method_in_a_folder_is_discovered_mirrored_and_listed(tmp_path):
         assert s["results"][NAME]["verified"], s["results"][NAME]["note"]  # implementation p99 under 1 level
 
     assert _status() == before  # nothing in the checkout was written or changed
+
+
+@pytest.mark.parametrize(
+    "layout,expected",
+    [
+        ({"tbn/record.py": "METHODS = []\n"}, "POLARBUMP_METHOD_PATH: method folder tbn is in both"),
+        (
+            {"broken/record.py": "import no_such_module\n"},
+            "broken/record.py: cannot load the method: ModuleNotFoundError",
+        ),
+    ],
+)
+def test_a_bad_method_path_is_one_line(tmp_path, layout, expected):
+    """A folder that clashes with a built-in one, or a record.py that does not import: every command
+    says so in one line with exit code 2; `import polarbump_gl` still works, with the built-ins."""
+    for rel, text in layout.items():
+        (tmp_path / "extra" / rel).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / "extra" / rel).write_text(text)
+    env = {**os.environ, METHOD_PATH_ENV: str(tmp_path / "extra"), "PYTHONPATH": str(CHECKOUT)}
+    out = _run([str(CHECKOUT / "render.py"), "--size", "32x24", "-o", str(tmp_path / "f.png")], env, tmp_path)
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    (line,) = out.stderr.splitlines()
+    assert line.startswith("render.py: error: ") and expected in line
+    lib = _run(["-c", "import polarbump_gl; print(len(polarbump_gl.METHODS))"], env, tmp_path)
+    assert lib.returncode == 0 and int(lib.stdout) >= 14, lib.stderr  # the built-in methods

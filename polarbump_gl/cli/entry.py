@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 
 from polarbump_gl.budget import out_of_memory
 from polarbump_gl.errors import PolarbumpError, one_line
+from polarbump_gl.methods.registry import check_method_path
 
 
 class _OneLine(logging.Formatter):
@@ -48,6 +49,7 @@ def run_entry(prog: str, body: Callable[[list[str]], int], argv: Sequence[str] |
             # NumPy's overflow/invalid notes say nothing a user can act on: what they lead to is
             # checked (a non-finite frame is refused, image.check_finite)
             warnings.simplefilter("ignore", RuntimeWarning)
+            check_method_path()  # a bad POLARBUMP_METHOD_PATH: one line, before any work
             return body(list(sys.argv[1:] if argv is None else argv))
     except PolarbumpError as err:
         _say(prog, f"error: {err}")

@@ -36,7 +36,9 @@ def method_folders(roots: list[Path]) -> dict[str, Path]:
     for root in roots:
         for folder in sorted(p.parent for p in root.glob("*/record.py")):
             if folder.name in found:
-                raise ValueError(f"method folder {folder.name} is in both {found[folder.name].parent} and {root}")
+                raise InputError(
+                    METHOD_PATH_ENV, f"method folder {folder.name} is in both {found[folder.name].parent} and {root}"
+                )
             found[folder.name] = folder
     return found
 
@@ -48,20 +50,40 @@ def discover(roots: list[Path] | None = None) -> dict[str, Method]:
         if str(root) not in _package.__path__:
             _package.__path__.append(str(root))  # the folders' modules import as polarbump_gl.methods.NAME
     records: list[Method] = []
-    for folder in method_folders(roots):
-        records += importlib.import_module(f"polarbump_gl.methods.{folder}.record").METHODS
+    for name, folder in method_folders(roots).items():
+        try:
+            records += importlib.import_module(f"polarbump_gl.methods.{name}.record").METHODS
+        except Exception as err:  # noqa: BLE001 - an outside method's record.py, named in one line
+            if folder.parent == BUILTIN_ROOT:
+                raise
+            raise InputError(folder / "record.py", f"cannot load the method: {type(err).__name__}: {err}") from err
     names = [m.name for m in records]
     twice = sorted({n for n in names if names.count(n) > 1})
     if twice:
-        raise ValueError(f"method name(s) declared twice: {', '.join(twice)}")
+        raise InputError(METHOD_PATH_ENV, f"method name(s) declared twice: {', '.join(twice)}")
     chunks: dict[str, Path] = {}
     for m in records:
         if chunks.setdefault(m.define, m.chunk) != m.chunk:
-            raise ValueError(f"{m.define} names two GLSL files: {chunks[m.define]} and {m.chunk}")
+            raise InputError(METHOD_PATH_ENV, f"{m.define} names two GLSL files: {chunks[m.define]} and {m.chunk}")
     return {m.name: m for m in sorted(records, key=lambda m: m.order)}
 
 
-METHODS: dict[str, Method] = discover()
+# A bad POLARBUMP_METHOD_PATH must not break `import polarbump_gl`: the built-in methods load, and
+# the error is raised where methods are used (get_method, and every command at its start).
+PATH_ERROR: InputError | None = None
+try:
+    METHODS: dict[str, Method] = discover()
+except InputError as _err:
+    PATH_ERROR = _err
+    METHODS = discover([BUILTIN_ROOT])
+
+
+def check_method_path() -> None:
+    """Raise POLARBUMP_METHOD_PATH's problem, if it had one (one line, via the commands' entry)."""
+    if PATH_ERROR is not None:
+        raise PATH_ERROR
+
+
 _CHUNKS = {m.define: m.chunk for m in METHODS.values()}
 
 
@@ -76,6 +98,7 @@ def tagged(*tags: str) -> list[Method]:
 
 
 def get_method(name: str) -> Method:
+    check_method_path()
     try:
         return METHODS[name]
     except KeyError:
