@@ -329,3 +329,18 @@ def test_green_detector_takes_any_map_shape_and_mask():
             got = judge(v, mask)
             assert got.verdict in ("opengl", "directx", "undecided") and got.ratio >= 1.0
             assert np.isfinite([got.ratio, got.curl_opengl, got.curl_directx]).all()
+
+
+def test_corpus_tool_on_the_local_rows(tmp_path, capsys):
+    """python -m polarbump_gl.lab.check_corpus over the manifest's two maps of this checkout: each
+    read as found and flipped, both right both ways, counted per set and per kind of truth."""
+    from polarbump_gl.lab import check_corpus
+
+    manifest = Path("docs/data/check_corpus.tsv")
+    rows = [line for line in manifest.read_text().splitlines() if line.startswith("local\t")]
+    assert len(rows) == 2
+    (tmp_path / "m.tsv").write_text(manifest.read_text().splitlines()[0] + "\n" + "\n".join(rows) + "\n")
+    assert check_corpus.main([str(tmp_path / "m.tsv"), str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "all: 2 maps, 4 readings: right 4 (100.0 %), wrong 0 (0.0 %), undecided 0 (0.0 %)" in out
+    assert "truth known: 2 maps" in out and "set tuning: 2 maps" in out
