@@ -74,15 +74,14 @@ def curl_maps(vectors: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.abs(a + b), np.abs(b - a), ok
 
 
-# Tiles the map is read in: bounded memory on 8K maps, and the coarsest band (1/32 of Nyquist)
-# still holds about 600 frequencies of a full tile.
+# Tiles the map is read in: bounded memory on 8K maps; the coarsest band still holds about 34
+# frequencies of a full tile (136 over a 1024^2 map).
 TILE = 512
 # Octave bands of the spatial frequency, in units of Nyquist (|w| / pi): each its own reading, so that
 # JPEG noise at the finest scale and a baker's difference stencil cannot outvote the detail.
-BANDS = tuple((2.0 ** -(k + 1), 2.0**-k if k else 2.0) for k in range(7))  # 1/2 up, down to 1/128-1/64
+BANDS = tuple((2.0 ** -(k + 1), 2.0**-k if k else 2.0) for k in range(6))  # 1/2 up, down to 1/64-1/32
 # A band speaks when its agreement F (+1 OpenGL, -1 DirectX) reaches this, a curl energy ratio of
-# (1 + F) / (1 - F) = 1.5. On the corpus of docs/check.md (tuned on its first 48 maps, then read
-# unchanged on the rest) noise-only bands stayed under 0.15.
+# (1 + F) / (1 - F) = 1.5: set on the first 48 maps of docs/check.md's corpus, then read on 86 more.
 DECIDE_F = 0.2
 # ... and stands this many standard errors above zero: F of unrelated p and q falls off as
 # 1/sqrt(frequencies), so a band of a small island needs more agreement.
@@ -154,7 +153,7 @@ def judge(vectors: np.ndarray, cells_mask: np.ndarray | None = None) -> GreenVer
         return GreenVerdict("undecided", 1.0, 0.0, 0.0, n, f"only {n} cells of texels to read")
     cross, weight, bins = band_agreement(vectors, mask)
     f = np.divide(cross, weight, out=np.zeros_like(cross), where=weight > 0)
-    # the Hann window couples neighbouring frequencies: about half the bins are independent draws
+    # F of unrelated p and q: a mean of `bins` terms of random sign, standard error 1/sqrt(bins)
     se = 1.0 / np.sqrt(np.maximum(bins, 1))
     speaks = (bins >= MIN_BAND_BINS) & (np.abs(f) >= DECIDE_F) & (np.abs(f) >= MIN_SIGMA * se)
     total = float(cross[speaks].sum() / weight[speaks].sum()) if speaks.any() else 0.0
