@@ -16,7 +16,17 @@ from tests.fuzz.contract import violations
 
 pytestmark = pytest.mark.gl
 
-QUICK = {"obj": 25, "ply": 15, "gltf": 40, "image": 25, "options": 30, "batch": 15, **limits.QUICK, **extremes.QUICK}
+QUICK = {
+    "obj": 25,
+    "ply": 15,
+    "gltf": 40,
+    "image": 25,
+    "options": 30,
+    "batch": 15,
+    "check": 30,
+    **limits.QUICK,
+    **extremes.QUICK,
+}
 LONG = int(os.environ.get("POLARBUMP_FUZZ_EXAMPLES", "500"))
 
 

@@ -3,7 +3,8 @@
 A case is a set of files (bytes, or the marks FIFO and DIR) written into a fresh folder, and
 the argv of one command run in-process from that folder. `violations(case)` runs it and lists
 every way it broke the contract of the bad-input rule:
-- the command returns 0 (done), 1 (a batch with failed items, each reported) or 2; with 2 the
+- the command returns 0 (done), 1 (a batch with failed items, each reported; `check` with a
+  finding at warning or above) or 2; with 2 the
   non-warning part of stderr is exactly one line starting with the program's name;
 - no exception escapes, nothing says Traceback, no run takes 30 s or more (64x48 frames);
 - every frame rendered by a run that succeeded has finite covered pixels;
@@ -205,8 +206,8 @@ def violations(case: dict) -> list[str]:
         bad.append("traceback printed")
     if exc is None and code not in (0, 1, 2):
         bad.append(f"exit code {code}")
-    if code == 1 and case.get("program") != "batch":
-        bad.append("exit code 1 outside batch")
+    if code == 1 and case.get("program") not in ("batch", "check"):  # check: a finding, as a linter's
+        bad.append("exit code 1 outside batch and check")
     if code == 2:
         lines = [ln for ln in err.strip().splitlines() if ": warning: " not in ln and not PROGRESS.match(ln)]
         if len(lines) != 1:

@@ -396,6 +396,25 @@ def large_cases(draw) -> dict:
     return {"files": {"g.obj": grid_obj(n, draw(st.booleans()))}, "argv": ["--mesh", "g.obj", *SIZE]}
 
 
+@st.composite
+def check_cases(draw) -> dict:
+    """render.py check on what rendering takes: a hostile glTF/GLB, or a valid OBJ with a hostile
+    --normal-map image, with or without --json and --images (exit 1 is a finding, as a linter's)."""
+    if draw(st.booleans()):
+        case = draw(gltf_cases())
+        asset = case["argv"][1]
+        files = case["files"]
+        extra: list[str] = []
+    else:
+        b = base_files()
+        files = {"m.obj": b["m.obj"], "m.mtl": b["m.mtl"], "n.png": b["n.png"], "c.png": b["c.png"]}
+        files["i.img"] = draw(image_bytes())
+        asset, extra = "m.obj", ["--normal-map", "i.img"]
+        extra += draw(st.sampled_from([[], ["--normal-y", "down"]]))
+    extra += draw(st.sampled_from([[], ["--json", "r.json"], ["--images", "pics"], ["--json", "pics"]]))
+    return {"files": files, "argv": ["check", asset, *extra], "program": "check"}
+
+
 ALL = {
     "obj": obj_cases(),
     "ply": ply_cases(),
@@ -403,6 +422,7 @@ ALL = {
     "image": image_cases(),
     "options": option_cases(),
     "batch": batch_cases(),
+    "check": check_cases(),
 }
 # the GL limits, memory budget, output folder and JSON schema kinds, kept in their own module
 from tests.fuzz import limits  # noqa: E402 - registered after the base kinds
