@@ -104,10 +104,10 @@ def _island_verdicts(vectors, mesh: Mesh, lay: Layout, mirrored) -> list[tuple[i
     for isl in np.argsort(-sizes)[:MAX_ISLANDS]:
         faces = np.flatnonzero(lay.face_island == isl)
         cells = island_cells(mesh, faces, (h, w))
-        js, is_ = np.nonzero(cells)
-        if len(js) < green.MIN_CELLS:
+        if np.count_nonzero(cells) < green.MIN_CELLS:
             continue
-        j0, j1, i0, i1 = js.min(), js.max() + 1, is_.min(), is_.max() + 1
+        rows, cols = np.flatnonzero(cells.any(axis=1)), np.flatnonzero(cells.any(axis=0))  # its bounding box
+        j0, j1, i0, i1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
         v = green.judge(vectors[j0 : j1 + 1, i0 : i1 + 1], cells[j0:j1, i0:i1])
         out.append((int(isl), bool(mirrored[faces].mean() > 0.5), v))
     return out

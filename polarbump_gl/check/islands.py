@@ -90,8 +90,9 @@ def island_cells(mesh: Mesh, faces: np.ndarray, shape: tuple[int, int]) -> np.nd
     if big.mean() > 0.5:
         cover[:] = True
         return cover
-    jj, ii = np.mgrid[0 : h - 1, 0 : w - 1]
-    cu, cv = (ii + 1.0) / w, 1.0 - (jj + 1.0) / h  # a cell centre is the shared texel corner
+    # a cell centre is the shared texel corner: cell (j, i) sits at u = (i + 1) / w, v = 1 - (j + 1) / h
+    cu = (np.arange(w - 1) + 1.0) / w
+    cv = 1.0 - (np.arange(h - 1) + 1.0) / h
     for tri in uv[~big]:
         (x0, y0), (x1, y1), (x2, y2) = tri
         d = (y1 - y2) * (x0 - x2) + (x2 - x1) * (y0 - y2)
@@ -101,7 +102,7 @@ def island_cells(mesh: Mesh, faces: np.ndarray, shape: tuple[int, int]) -> np.nd
         j_lo, j_hi = max(int((1 - tri[:, 1].max()) * h) - 1, 0), min(int((1 - tri[:, 1].min()) * h) + 1, h - 1)
         if i_hi <= i_lo or j_hi <= j_lo:
             continue
-        u, v = cu[j_lo:j_hi, i_lo:i_hi], cv[j_lo:j_hi, i_lo:i_hi]
+        u, v = cu[None, i_lo:i_hi], cv[j_lo:j_hi, None]
         a = ((y1 - y2) * (u - x2) + (x2 - x1) * (v - y2)) / d
         b = ((y2 - y0) * (u - x2) + (x0 - x2) * (v - y2)) / d
         cover[j_lo:j_hi, i_lo:i_hi] |= (a >= 0) & (b >= 0) & (a + b <= 1)
