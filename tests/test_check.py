@@ -3,6 +3,7 @@ w forced to +1, tangents turned by 90 degrees, a map saved as sRGB) is found wit
 
 from __future__ import annotations
 
+import functools
 import json
 import shutil
 import struct
@@ -32,9 +33,15 @@ def _warnings(report):
     return [f for f in report.findings if f.at_least_warning]
 
 
+@functools.cache
+def _pristine(asset: str):
+    """check_asset of a bundled file as shipped: several tests read one report (NTMT: ~3 s)."""
+    return check_asset(asset)
+
+
 @pytest.mark.parametrize("asset", BUNDLED)
 def test_bundled_assets_are_clean(asset):
-    report = check_asset(asset)
+    report = _pristine(asset)
     assert _warnings(report) == [] and report.exit_code == 0
 
 
@@ -61,9 +68,9 @@ def test_boombox_ships_tangents_its_map_was_not_baked_in(tmp_path):
 
 
 def test_mirror_model_figures():
-    m = check_asset(f"{NTMT}/NormalTangentMirrorTest.gltf").materials[0]["measured"]
+    m = _pristine(f"{NTMT}/NormalTangentMirrorTest.gltf").materials[0]["measured"]
     assert m["green"]["verdict"] == "opengl"
-    assert m["green"]["ratio"] > 5  # measured 11.8: the hemispheres hold plenty of off-axis detail
+    assert m["green"]["ratio"] > 5  # measured 136.2: the hemispheres hold plenty of off-axis detail
     assert m["tangents"]["handedness_off"] == 0
     assert m["tangents"]["largest_angle_deg"] < 0.01  # README: the file's tangents within 0.003 degrees of ours
     assert m["mesh"]["mirrored_faces"] > 0
