@@ -20,6 +20,8 @@ from polarbump_gl.cli.main import main
 from polarbump_gl.formats.schema import declares, validate
 from polarbump_gl.formats.srgb import linear_to_srgb
 
+from . import regress
+
 NTMT = "assets/third_party/NormalTangentMirrorTest"
 BUNDLED = [
     "assets/example.glb",
@@ -45,7 +47,7 @@ def test_bundled_assets_are_clean(asset):
     assert _warnings(report) == [] and report.exit_code == 0
 
 
-BOOMBOX = Path("assets/third_party/BoomBox")
+BOOMBOX = regress.BOOMBOX.parent
 
 
 def test_boombox_ships_tangents_its_map_was_not_baked_in(tmp_path):

@@ -102,13 +102,12 @@ def report(res: dict, size, rounds: int, reps: int, renderer: Renderer, seconds:
             f"map's normal untransformed), by light count: {', '.join(shares)}."
         )
     for model in MODELS:
-        behind = []
-        for name in light_axis.tangent_space_names():
-            ratios = {c: res[(model, c)][name]["x"] for c in COUNTS if name in res[(model, c)]}
-            behind.append(light_axis.behind_clause(name, ratios))
         lines.append(
-            f"- **Where each tangent-space method falls behind {BASELINE} under {model}** (x {BASELINE} at "
-            f"1, 2, 4, 8 lights): " + "; ".join(behind) + "."
+            light_axis.behind_line(
+                "",
+                model,
+                lambda name, model=model: {c: res[(model, c)][name]["x"] for c in COUNTS if name in res[(model, c)]},
+            )
         )
     for model in MODELS:
         for name in WORLD_POLAR:

@@ -126,6 +126,17 @@ def behind_clause(name: str, ratios: dict[int, float]) -> str:
     return f"{name} " + (f"from {first}" if first else f"never (to {max(ratios)})") + f" ({xs})"
 
 
+def behind_line(where: str, model: str, ratios_of) -> str:
+    """The answer line for one model: each tangent-space method's behind_clause, its ratios from
+    ratios_of(name) ({count: x BASELINE}); `where` prefixes the heading (the ACO family, or "")."""
+    parts = "; ".join(behind_clause(name, ratios_of(name)) for name in tangent_space_names())
+    head = f"{where}, where" if where else "Where"
+    return (
+        f"- **{head} each tangent-space method falls behind {BASELINE} under {model}** "
+        f"(x {BASELINE} at 1, 2, 4, 8 lights): {parts}."
+    )
+
+
 def report(result: dict, command: str) -> str:
     """The Markdown section: per family and model a table of fragment busy cycles per wave (x
     tbn-world), then the answers, each figure from `result`."""
@@ -180,13 +191,14 @@ def report(result: dict, command: str) -> str:
             )
     for fam in fams:
         for model in MODELS:
-            parts = []
-            for name in tangent_space_names():
-                ratios = {c: r for c in COUNTS if (r := _ratio(result, fam, name, model, c)) is not None}
-                parts.append(behind_clause(name, ratios))
             lines.append(
-                f"- **{fam}, where each tangent-space method falls behind {BASELINE} under {model}** "
-                f"(x {BASELINE} at 1, 2, 4, 8 lights): " + "; ".join(parts) + "."
+                behind_line(
+                    fam,
+                    model,
+                    lambda name, fam=fam, model=model: {
+                        c: r for c in COUNTS if (r := _ratio(result, fam, name, model, c)) is not None
+                    },
+                )
             )
     for fam in fams:
         for name in WORLD_POLAR:
