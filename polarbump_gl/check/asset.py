@@ -18,6 +18,7 @@ from polarbump_gl.check import green, pictures
 from polarbump_gl.check.islands import Layout, island_cells, layout
 from polarbump_gl.check.report import Finding, Report
 from polarbump_gl.check.seams import check_seams, seam_jumps
+from polarbump_gl.check.smoothing import Smoothing, smoothing_witness
 from polarbump_gl.check.tangent_basis import compare, corner_differences
 from polarbump_gl.check.texels import check_texels
 from polarbump_gl.formats.files import read_input
@@ -63,28 +64,53 @@ def covered_cells(mesh: Mesh, shape: tuple[int, int]) -> np.ndarray:
     return island_cells(mesh, np.arange(len(mesh.indices)), shape)
 
 
-def green_on_mesh(vectors: np.ndarray, mesh: Mesh, cells: np.ndarray | None = None) -> green.GreenVerdict:
+def green_on_mesh(vectors: np.ndarray, mesh: Mesh, cells: np.ndarray | None = None, ct=None) -> green.GreenVerdict:
     """The green-channel verdict on stored vectors (H, W, 3) = 2t - 1 over the texels the mesh's
     UV triangles cover (cells: covered_cells, when already known): padding and unused atlas
-    space, whose texels no baker drew from a surface, do not vote."""
-    return green.judge(vectors, covered_cells(mesh, vectors.shape[:2]) if cells is None else cells)
+    space, whose texels no baker drew from a surface, do not vote. The mesh's smoothing baked into
+    the map (smoothing.py; ct: its MikkTSpace corners, when already known) is a second witness."""
+    return _witnessed(vectors, mesh, cells, ct)[0]
 
 
-def _green(src: MapSource, mesh: Mesh, cells, lay: Layout, mirrored: np.ndarray, material: str, y_up: bool):
+def _witnessed(vectors, mesh: Mesh, cells, ct) -> tuple[green.GreenVerdict, Smoothing]:
+    """(verdict, the smoothing's reading): the curl's verdict where the smoothing cannot say or
+    agrees, the smoothing's where the curl cannot say, and undecided where the two disagree."""
+    curl = green.judge(vectors, covered_cells(mesh, vectors.shape[:2]) if cells is None else cells)
+    if ct is None:
+        ct = corner_tangents(mesh.positions, mesh.normals, mesh.uvs, mesh.indices)
+    smooth = smoothing_witness(vectors, mesh, ct)
+    if smooth.verdict in ("undecided", curl.verdict):
+        return curl, smooth
+    if curl.verdict == "undecided":
+        return replace(curl, verdict=smooth.verdict, witness="smoothing", why=""), smooth
+    why = (
+        f"its curl reads {curl.verdict} (ratio {curl.ratio:.2f}) and the mesh's smoothing baked into it reads "
+        f"{smooth.verdict} (green channel r = {smooth.r_green:+.2f})"
+    )
+    return replace(curl, verdict="undecided", witness="both disagree", why=why), smooth
+
+
+def _green(src: MapSource, mesh: Mesh, cells, lay: Layout, mirrored: np.ndarray, material: str, y_up: bool, ct):
     vectors = 2.0 * src.texels[..., :3] - 1.0
-    whole = green_on_mesh(vectors, mesh, cells)
+    whole, smooth = _witnessed(vectors, mesh, cells, ct)
     expected = "opengl" if y_up else "directx"
-    figures = whole.as_dict() | {"expected": expected}
+    figures = whole.as_dict() | smooth.as_dict() | {"expected": expected}
     out = []
     if whole.verdict == "undecided":
         out.append(
             Finding(
                 "green-channel",
-                "info",
+                "warning" if whole.witness == "both disagree" else "info",
                 material,
                 f"green channel undecided for {src.label}: {whole.why} (curl ratio {whole.ratio:.2f})",
-                whole.as_dict(),
-                "nothing to do unless the bumps look inverted; then pass --normal-y " + ("down" if y_up else "up"),
+                whole.as_dict() | smooth.as_dict(),
+                (
+                    "check that the map was baked on this mesh, with its normals; "
+                    if whole.witness == "both disagree"
+                    else ""
+                )
+                + "nothing to do unless the bumps look inverted; then pass --normal-y "
+                + ("down" if y_up else "up"),
             )
         )
     elif whole.verdict != expected:
@@ -100,8 +126,12 @@ def _green(src: MapSource, mesh: Mesh, cells, lay: Layout, mirrored: np.ndarray,
                 "error",
                 material,
                 f"{src.label} reads as {whole.verdict}, drawn as {expected}: its curl energy is {whole.ratio:.1f}x "
-                f"smaller as {whole.verdict}",
-                whole.as_dict(),
+                f"smaller as {whole.verdict}"
+                if whole.witness == "curl"
+                else f"{src.label} reads as {whole.verdict}, drawn as {expected}: the mesh's smoothing baked into it "
+                f"follows its green channel read as {whole.verdict} (r = {abs(smooth.r_green):.2f}; red r = "
+                f"{smooth.r_red:.2f}), where its curl cannot say (ratio {whole.ratio:.2f})",
+                whole.as_dict() | smooth.as_dict(),
                 fix,
                 lambda: pictures.curl_picture(src.texels, expected),
             )
@@ -221,7 +251,7 @@ def check_material(mesh: Mesh, faces, src: MapSource | None, decoded, wrap, name
         findings += f
         if src.texels.shape[2] >= 3 and not any(x.severity == "error" for x in f):
             whole = cells if map_cells is None else map_cells
-            measured["green"], f = green_findings = _green(src, sub, whole, lay, mirrored, name, y_up)
+            measured["green"], f = green_findings = _green(src, sub, whole, lay, mirrored, name, y_up, ct)
             findings += green_findings[1]
     if sub.tangents is not None:
         measured["tangents"], f = compare(sub, ct, mirrored, name)

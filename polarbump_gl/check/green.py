@@ -40,10 +40,12 @@ class GreenVerdict:
     curl_directx: float
     cells: int  # 2x2 cells measured
     why: str  # for "undecided": what the map lacks
+    witness: str = "curl"  # what decided: "curl", or "smoothing" on a mesh (smoothing.py) where the curl could not
 
     def as_dict(self) -> dict:
         return {
             "verdict": self.verdict,
+            "witness": self.witness,
             "ratio": round(self.ratio, 4),
             "curl_opengl": round(self.curl_opengl, 6),
             "curl_directx": round(self.curl_directx, 6),
