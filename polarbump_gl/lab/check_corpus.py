@@ -15,10 +15,12 @@ directory inside), `git show COMMIT:PATH` for each row's map, glTF and buffers.
 Prints one line per map (--markdown: docs/check.md's table) and the confusion matrices of
 docs/check.md, of the maps alone and as `render.py check` reads them (over the texels their
 mesh covers): over all maps, over each `set` (tuning: the maps the thresholds were set on;
-held-out: read after, one change made then; held-out-2, -3 and -4: collected blind and read
-once, in that order) and over each kind of truth (known: declared by the map's maker, checked
+held-out: read after, one change made then; held-out-2 to -5: collected blind and read once,
+in that order) and over each kind of truth (known: declared by the map's maker, checked
 against its height field or by eye; convention only: all we know is that the shipping project
-draws OpenGL maps). --material-checks adds every check of `render.py check` on each row's
+draws OpenGL maps); then how often the mesh's smoothing (check/smoothing.py) decides on its own,
+and how often right. A verdict the smoothing gave where the curl could not is marked
+"(smoothing)". --material-checks adds every check of `render.py check` on each row's
 materials: the false alarms on correct models.
 """
 
@@ -37,7 +39,9 @@ import numpy as np
 
 from polarbump_gl.check.asset import check_mesh_material, covered_cells, green_on_mesh, read_map, sub_mesh
 from polarbump_gl.check.green import GreenVerdict, judge
+from polarbump_gl.check.smoothing import smoothing_witness
 from polarbump_gl.formats.loader import load_mesh_file
+from polarbump_gl.scene.mikktspace import corner_tangents
 
 ROOT = Path(__file__).resolve().parents[2]
 OTHER = {"opengl": "directx", "directx": "opengl"}
@@ -154,16 +158,25 @@ def evaluate(rows: list[dict], folder: Path) -> list[dict]:
         v = 2.0 * src.texels[..., :3] - 1.0
         flip = v * np.array([1.0, -1.0, 1.0])
         found, flipped = judge(v), judge(flip)
-        on_mesh = (found, flipped)
+        on_mesh, smooth = (found, flipped), None
         if meshed is not None:
             mf, faces = meshed
             part = sub_mesh(mf.mesh, np.concatenate(list(faces.values())))
             cells = covered_cells(part, v.shape[:2])
-            on_mesh = (green_on_mesh(v, part, cells), green_on_mesh(flip, part, cells))
+            ct = corner_tangents(part.positions, part.normals, part.uvs, part.indices)
+            on_mesh = (green_on_mesh(v, part, cells, ct), green_on_mesh(flip, part, cells, ct))
+            smooth = smoothing_witness(v, part, ct)
         kind = "convention only" if row["truth_from"].startswith("the shipping project") else "known"
         out.append(
             row
-            | {"found": found, "flipped": flipped, "mesh_found": on_mesh[0], "mesh_flipped": on_mesh[1], "kind": kind}
+            | {
+                "found": found,
+                "flipped": flipped,
+                "mesh_found": on_mesh[0],
+                "mesh_flipped": on_mesh[1],
+                "kind": kind,
+                "smoothing": smooth,
+            }
         )
     return out
 
@@ -198,7 +211,7 @@ def main(argv: list[str]) -> int:
     read = evaluate(rows, args.folder)
 
     def cell(v: GreenVerdict) -> str:
-        return f"{v.verdict} {v.ratio:.2f}"
+        return f"{v.verdict} {v.ratio:.2f}" + ("" if v.witness == "curl" else f" ({v.witness})")
 
     if args.markdown:
         print(
@@ -227,9 +240,21 @@ def main(argv: list[str]) -> int:
             n = sum(c.values())
             figures = ", ".join(f"{k} {v} ({100 * v / max(n, 1):.1f} %)" for k, v in c.items())
             print(f"  {name}: {len(group)} maps, {n} readings: {figures}")
+    _print_smoothing([r for r in read if r["smoothing"] is not None])
     if args.material_checks:
         _print_material_checks([r for r in read if r.get("mesh")], args.folder)
     return 0
+
+
+def _print_smoothing(rows: list[dict]) -> None:
+    """The second witness on its own (smoothing.py): how many rows with a mesh it decides, and how
+    many of those it gets right, by kind of truth (each map as found; flipped is its mirror image)."""
+    print("the mesh's smoothing baked into the map, on its own (each map as found):")
+    for kind in ("known", "convention only"):
+        group = [r for r in rows if r["kind"] == kind]
+        decided = [r for r in group if r["smoothing"].verdict != "undecided"]
+        right = sum(r["smoothing"].verdict == r["truth"] for r in decided)
+        print(f"  {kind}: decides {len(decided)} of {len(group)} maps: right {right}, wrong {len(decided) - right}")
 
 
 def _print_material_checks(rows: list[dict], folder: Path) -> None:
