@@ -96,6 +96,12 @@ def test_where_the_curl_cannot_say_the_smoothing_decides(tmp_path):
     (f,) = [f for f in bad.findings if f.check == "green-channel"]
     assert f.severity == "error" and f.evidence["verdict"] == "directx" and f.evidence["witness"] == "smoothing"
     assert "smoothing baked into it" in f.message and "--normal-y down" in f.fix
+    # its picture: the map, the green the smoothing predicts, the green the map holds (--images)
+    img = f.picture().astype(float).mean(axis=2)
+    first, second = SIZE + 6, 2 * SIZE + 6 + 78 + 6  # each panel padded by 6, a heatmap's bar 78 wide
+    predicted, held = img[:SIZE, first : first + SIZE], img[:SIZE, second : second + SIZE]
+    dots = (predicted != 40) & (held != 40)  # 40: the heatmap's uncovered grey
+    assert dots.mean() > 0.5 and np.corrcoef(predicted[dots], held[dots])[0, 1] < -0.5  # inverted: DirectX
 
 
 def test_the_two_witnesses_disagreeing_is_a_warning(tmp_path, monkeypatch):

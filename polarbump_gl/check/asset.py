@@ -18,7 +18,7 @@ from polarbump_gl.check import green, pictures
 from polarbump_gl.check.islands import Layout, island_cells, layout
 from polarbump_gl.check.report import Finding, Report
 from polarbump_gl.check.seams import check_seams, seam_jumps
-from polarbump_gl.check.smoothing import Smoothing, smoothing_witness
+from polarbump_gl.check.smoothing import Smoothing, predicted_and_read, smoothing_witness
 from polarbump_gl.check.tangent_basis import compare, corner_differences
 from polarbump_gl.check.texels import check_texels
 from polarbump_gl.formats.files import read_input
@@ -90,6 +90,13 @@ def _witnessed(vectors, mesh: Mesh, cells, ct) -> tuple[green.GreenVerdict, Smoo
     return replace(curl, verdict="undecided", witness="both disagree", why=why), smooth
 
 
+def _smoothing_picture(texels: np.ndarray, vectors: np.ndarray, mesh: Mesh, ct) -> np.ndarray:
+    got = predicted_and_read(vectors, mesh, ct)
+    assert got is not None  # the smoothing decided, so it had points
+    _, py, _, my, uv = got
+    return pictures.smoothing_picture(texels, uv, py, my)
+
+
 def _green(src: MapSource, mesh: Mesh, cells, lay: Layout, mirrored: np.ndarray, material: str, y_up: bool, ct):
     vectors = 2.0 * src.texels[..., :3] - 1.0
     whole, smooth = _witnessed(vectors, mesh, cells, ct)
@@ -133,7 +140,9 @@ def _green(src: MapSource, mesh: Mesh, cells, lay: Layout, mirrored: np.ndarray,
                 f"{smooth.r_red:.2f}), where its curl cannot say (ratio {whole.ratio:.2f})",
                 whole.as_dict() | smooth.as_dict(),
                 fix,
-                lambda: pictures.curl_picture(src.texels, expected),
+                (lambda: pictures.curl_picture(src.texels, expected))
+                if whole.witness == "curl"
+                else lambda: _smoothing_picture(src.texels, vectors, mesh, ct),
             )
         )
     island_figures, odd = _islands(vectors, mesh, lay, mirrored, material, whole.verdict, src.label)

@@ -54,10 +54,9 @@ def texel_picture(t: np.ndarray, title: str) -> np.ndarray:
     return _beside(map_rgb(t), heatmap(off, np.ones(off.shape, bool), max(float(off.max()), 0.1), short, label))
 
 
-def uv_points_picture(t: np.ndarray, uv: np.ndarray, values: np.ndarray, vmax: float, title: str, unit: str):
-    """Points at uv (N, 2) coloured by values over the dimmed map (the UV layout as the map holds it)."""
-    base = map_rgb(t)
-    h, w = base.shape[:2]
+def _uv_field(shape: tuple[int, int], uv: np.ndarray, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(field, mask) of a picture `shape`: 3x3-texel dots at uv (N, 2) holding values, the largest on top."""
+    h, w = shape
     field = np.zeros((h, w))
     mask = np.zeros((h, w), bool)
     i = np.clip(((uv[:, 0] % 1.0) * w).astype(int), 0, w - 1)
@@ -68,4 +67,25 @@ def uv_points_picture(t: np.ndarray, uv: np.ndarray, values: np.ndarray, vmax: f
             jj, ii = np.clip(j[order] + dj, 0, h - 1), np.clip(i[order] + di, 0, w - 1)
             field[jj, ii] = values[order]
             mask[jj, ii] = True
+    return field, mask
+
+
+def uv_points_picture(t: np.ndarray, uv: np.ndarray, values: np.ndarray, vmax: float, title: str, unit: str):
+    """Points at uv (N, 2) coloured by values over the dimmed map (the UV layout as the map holds it)."""
+    base = map_rgb(t)
+    field, mask = _uv_field(base.shape[:2], uv, values)
     return _beside(base, heatmap(field, mask, vmax, title, unit))
+
+
+def smoothing_picture(t: np.ndarray, uv: np.ndarray, predicted: np.ndarray, read: np.ndarray) -> np.ndarray:
+    """The map; the green channel the mesh's smoothing predicts (Nf.B) at points over its faces; the
+    green the map holds there, read as OpenGL: one scale, mid-bar = 0. Alike where the map is OpenGL,
+    one the negative of the other where it is DirectX."""
+    base = map_rgb(t)
+    scale = 2.0 * float(np.percentile(np.abs(predicted), 99)) or 1.0
+    keep = slice(None, None, max(1, len(uv) // 40_000))  # enough dots to see the layout, drawn quickly
+    parts = [base]
+    for values, title in ((predicted, "y the smoothing predicts"), (read - read.mean(), "y in the map, as OpenGL")):
+        field, mask = _uv_field(base.shape[:2], uv[keep], np.clip(values[keep] / scale + 0.5, 0.0, 1.0))
+        parts.append(heatmap(field, mask, 1.0, title, "0.5 = 0"))
+    return _beside(*parts)

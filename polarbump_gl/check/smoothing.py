@@ -56,9 +56,10 @@ def _corr(a: np.ndarray, b: np.ndarray) -> float:
 
 
 def predicted_and_read(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents, samples: int = SAMPLES):
-    """(predicted x, predicted y, the map's x, the map's y read as OpenGL) at `samples` points spread
-    over the faces by UV area (a fixed seed: the same points every run), the map read at the nearest
-    texel (UVs modulo 1); None where no face has a UV area and a MikkTSpace frame."""
+    """(predicted x, predicted y, the map's x, the map's y read as OpenGL, the points' UVs) at
+    `samples` points spread over the faces by UV area (a fixed seed: the same points every run), the
+    map read at the nearest texel (UVs modulo 1); None where no face has a UV area and a MikkTSpace
+    frame."""
     idx = mesh.indices
     uv3 = mesh.uvs[idx].astype(np.float64)  # (F, 3, 2)
     e1, e2 = uv3[:, 1] - uv3[:, 0], uv3[:, 2] - uv3[:, 0]
@@ -82,7 +83,7 @@ def predicted_and_read(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents, samp
     h, w = vectors.shape[:2]
     i = np.clip((uv[:, 0] * w).astype(np.int64), 0, w - 1)
     j = np.clip(((1.0 - uv[:, 1]) * h).astype(np.int64), 0, h - 1)
-    return (face_n * tg).sum(axis=1), (face_n * b).sum(axis=1), vectors[j, i, 0], vectors[j, i, 1]
+    return (face_n * tg).sum(axis=1), (face_n * b).sum(axis=1), vectors[j, i, 0], vectors[j, i, 1], uv
 
 
 def smoothing_witness(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents) -> Smoothing:
@@ -93,7 +94,7 @@ def smoothing_witness(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents) -> Sm
     got = predicted_and_read(vectors, mesh, ct)
     if got is None:
         return Smoothing("undecided", 0.0, 0.0, 0.0, 0, "no face has both a UV area and a tangent frame")
-    px, py, mx, my = got
+    px, py, mx, my, _ = got
     rms = float(np.sqrt((px * px + py * py).mean()))
     r_red, r_green = _corr(mx, px), _corr(my, py)
     out = Smoothing("undecided", r_red, r_green, rms, len(px), "")
