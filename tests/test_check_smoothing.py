@@ -19,50 +19,59 @@ from polarbump_gl.vectors import unit_rows
 K, SIZE = 8, 256  # 8 x 8 quads, a 256^2 map
 
 
-def _cap() -> Mesh:
+def _cap(split: bool = False) -> Mesh:
     """A dome z = -1.2 r^2 over the unit square, K x K quads of flat faces, its vertex normals the
-    dome's own (smooth shading), UVs its planar projection."""
-    a, c = np.meshgrid(np.arange(K + 1), np.arange(K + 1), indexing="ij")
-    x, y = (a / K).ravel(), (c / K).ravel()
-    pos = np.stack([x, y, -1.2 * ((x - 0.5) ** 2 + (y - 0.5) ** 2)], axis=1)
+    dome's own (smooth shading), UVs its planar projection; split: two UV islands, x < 0.5 and the
+    rest, the second mirrored in u (MikkTSpace's w = -1 there)."""
+    halves = ((0.0, 1.0),) if not split else ((0.0, 0.5), (0.5, 1.0))
+    pos, uvs, tris = [], [], []
+    for h, (x0, x1) in enumerate(halves):
+        n = K // len(halves)
+        a, c = np.meshgrid(np.arange(n + 1), np.arange(K + 1), indexing="ij")
+        x, y = (x0 + (x1 - x0) * a / n).ravel(), (c / K).ravel()
+        u = 0.02 + 0.96 * x if not split else (0.02 + 0.9 * x if h == 0 else 0.98 - 0.9 * (x - 0.5))
+        base = sum(len(q) for q in pos)
+        pos.append(np.stack([x, y, -1.2 * ((x - 0.5) ** 2 + (y - 0.5) ** 2)], axis=1))
+        uvs.append(np.stack([u, 0.02 + 0.96 * y], axis=1))
+        p0 = base + (np.arange(n)[:, None] * (K + 1) + np.arange(K)[None, :]).ravel()
+        tris += [np.stack([p0, p0 + K + 1, p0 + K + 2], 1), np.stack([p0, p0 + K + 2, p0 + 1], 1)]
+    pos_a = np.concatenate(pos)
+    x, y = pos_a[:, 0], pos_a[:, 1]
     normals = unit_rows(np.stack([2.4 * (x - 0.5), 2.4 * (y - 0.5), np.ones_like(x)], axis=1))[0]
-    p0 = (np.arange(K)[:, None] * (K + 1) + np.arange(K)[None, :]).ravel()
-    tris = np.concatenate([np.stack([p0, p0 + K + 1, p0 + K + 2], 1), np.stack([p0, p0 + K + 2, p0 + 1], 1)])
-    return Mesh(pos, normals, 0.02 + 0.96 * np.stack([x, y], axis=1), tris)
+    return Mesh(pos_a, normals, np.concatenate(uvs), np.concatenate(tris))
 
 
 def _bake(mesh: Mesh) -> np.ndarray:
-    """(SIZE, SIZE, 3) vectors: each face's own normal in the interpolated MikkTSpace frame (T, B, N),
-    what a baker stores for a flat high-poly under a smooth-shaded low-poly; (0, 0, 1) off the mesh."""
+    """(SIZE, SIZE, 3) vectors: each face's own normal in the interpolated MikkTSpace frame (T, B, N,
+    B = w cross(N, T)), what a baker stores for a flat high-poly under a smooth-shaded low-poly, at
+    each texel centre the face's UV triangle covers; (0, 0, 1) elsewhere."""
     ct = corner_tangents(mesh.positions, mesh.normals, mesh.uvs, mesh.indices)
+    out = np.tile([0.0, 0.0, 1.0], (SIZE, SIZE, 1))
     j, i = np.mgrid[0:SIZE, 0:SIZE]
-    x, y = ((i + 0.5) / SIZE - 0.02) / 0.96, ((1 - (j + 0.5) / SIZE) - 0.02) / 0.96
-    inside = (x >= 0) & (x < 1) & (y >= 0) & (y < 1)
-    a, c = np.clip((x * K).astype(int), 0, K - 1), np.clip((y * K).astype(int), 0, K - 1)
-    fx, fy = x * K - a, y * K - c
-    upper = fy > fx  # the quad's second triangle (p0, p0 + K + 2, p0 + 1)
-    face = a * K + c + upper * K * K
-    bc = np.where(
-        upper[..., None],
-        np.stack([1 - fy, fx, fy - fx], -1),
-        np.stack([1 - fx, fx - fy, fy], -1),
-    )[..., None]
-    corners = mesh.indices[face]
-    n = unit_rows((mesh.normals[corners] * bc).sum(-2))[0]
-    t = (ct.tangent[face] * bc).sum(-2)
-    t = unit_rows(t - n * (t * n).sum(-1, keepdims=True))[0]
-    b = np.where((ct.w[face] * bc[..., 0]).sum(-1) < 0, -1.0, 1.0)[..., None] * np.cross(n, t)
+    u, v = (i + 0.5) / SIZE, 1 - (j + 0.5) / SIZE
     p = mesh.positions[mesh.indices]
-    nf = unit_rows(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]))[0][face]
-    baked = np.stack([(nf * t).sum(-1), (nf * b).sum(-1), (nf * n).sum(-1)], -1)
-    return np.where(inside[..., None], baked, np.array([0.0, 0.0, 1.0]))
+    face_normals = unit_rows(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]))[0]
+    for f, corners in enumerate(mesh.indices):
+        (x0, y0), (x1, y1), (x2, y2) = mesh.uvs[corners]
+        d = (y1 - y2) * (x0 - x2) + (x2 - x1) * (y0 - y2)
+        b0 = ((y1 - y2) * (u - x2) + (x2 - x1) * (v - y2)) / d
+        b1 = ((y2 - y0) * (u - x2) + (x0 - x2) * (v - y2)) / d
+        inside = (b0 >= 0) & (b1 >= 0) & (b0 + b1 <= 1)
+        bc = np.stack([b0[inside], b1[inside], 1 - b0[inside] - b1[inside]], -1)[..., None]
+        n = unit_rows((mesh.normals[corners] * bc).sum(-2))[0]
+        t = (ct.tangent[f] * bc).sum(-2)
+        t = unit_rows(t - n * (t * n).sum(-1, keepdims=True))[0]
+        b = (-1.0 if (ct.w[f] * bc[..., 0]).sum(-1).mean() < 0 else 1.0) * np.cross(n, t)
+        nf = face_normals[f] * (1.0 if (face_normals[f] * n).sum(-1).mean() > 0 else -1.0)
+        out[inside] = np.stack([(nf * t).sum(-1), (nf * b).sum(-1), (nf * n).sum(-1)], -1)
+    return out
 
 
-def _glb(tmp_path, vectors: np.ndarray, name: str):
+def _glb(tmp_path, vectors: np.ndarray, name: str, mesh: Mesh | None = None):
     png = io.BytesIO()
     Image.fromarray(np.round((vectors * 0.5 + 0.5) * 255).astype(np.uint8)).save(png, format="PNG")
     material = {"name": "m", "normal_png": png.getvalue(), "normal_scale": 1.0, "base_color": (0.8, 0.8, 0.8)}
-    return write_glb(tmp_path / name, [(_cap(), 0)], [material | {"double_sided": False}])
+    return write_glb(tmp_path / name, [(mesh or _cap(), 0)], [material | {"double_sided": False}])
 
 
 def test_the_smoothing_baked_in_tells_the_green_channel():
@@ -115,3 +124,30 @@ def test_the_two_witnesses_disagreeing_is_a_warning(tmp_path, monkeypatch):
     (f,) = [f for f in report.findings if f.check == "green-channel"]
     assert f.severity == "warning" and f.evidence["witness"] == "both disagree"
     assert "reads directx" in f.message and "baked on this mesh" in f.fix
+
+
+def test_the_smoothing_clears_an_island_the_curl_reads_against_the_rest(tmp_path, monkeypatch):
+    """Islands whose curl reads against the whole map are undecided where the smoothing baked into
+    them reads them as the rest: the dome in two UV islands, the second mirrored, baked with its
+    handedness, and its curl made to read every island as DirectX."""
+    mesh = _cap(split=True)
+    ct = corner_tangents(mesh.positions, mesh.normals, mesh.uvs, mesh.indices)
+    assert (ct.w < 0).sum() == (ct.w > 0).sum()  # one island mirrored
+
+    def islands_read_directx(vectors, cells_mask=None, min_sigma=green.MIN_SIGMA):
+        if vectors.shape[:2] == (SIZE, SIZE):  # the whole map
+            return green.GreenVerdict("opengl", 5.0, 0.6, 1.3, int(cells_mask.sum()), "")
+        return green.GreenVerdict("directx", 3.0, 1.2, 0.7, int(cells_mask.sum()), "")
+
+    monkeypatch.setattr(asset.green, "judge", islands_read_directx)
+    baked = _bake(mesh)
+    report = check_asset(_glb(tmp_path, baked, "split.glb", mesh))
+    m = report.materials[0]["measured"]["green"]
+    assert m["verdict"] == "opengl" and m["islands_judged"] == 2 and m["islands_directx"] == 0
+    assert [f for f in report.findings if f.check == "green-channel"] == []
+    # a map with none of the mesh's smoothing in it cannot clear them: the mirrored island is a
+    # warning (baked without its handedness), the unmirrored one a note
+    flat = np.tile([0.0, 0.0, 1.0], (SIZE, SIZE, 1))
+    found = check_asset(_glb(tmp_path, flat, "split_flat.glb", mesh)).findings
+    islands = {f.evidence["mirrored"]: f.severity for f in found if "islands_off" in f.evidence}
+    assert islands == {True: "warning", False: "info"}

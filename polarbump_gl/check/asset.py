@@ -18,7 +18,7 @@ from polarbump_gl.check import green, pictures
 from polarbump_gl.check.islands import Layout, island_cells, layout
 from polarbump_gl.check.report import Finding, Report
 from polarbump_gl.check.seams import check_seams, seam_jumps
-from polarbump_gl.check.smoothing import Smoothing, predicted_and_read, smoothing_witness
+from polarbump_gl.check.smoothing import ISLAND_SAMPLES, Smoothing, predicted_and_read, smoothing_witness
 from polarbump_gl.check.tangent_basis import compare, corner_differences
 from polarbump_gl.check.texels import check_texels
 from polarbump_gl.formats.files import read_input
@@ -145,14 +145,21 @@ def _green(src: MapSource, mesh: Mesh, cells, lay: Layout, mirrored: np.ndarray,
                 else lambda: _smoothing_picture(src.texels, vectors, mesh, ct),
             )
         )
-    island_figures, odd = _islands(vectors, mesh, lay, mirrored, material, whole.verdict, src.label)
+    island_figures, odd = _islands(vectors, mesh, lay, mirrored, material, whole.verdict, src.label, ct)
     figures |= island_figures
     out += odd
     return figures, out
 
 
-def _island_verdicts(vectors, mesh: Mesh, lay: Layout, mirrored) -> list[tuple[int, bool, green.GreenVerdict]]:
-    """(island, mirrored, verdict) of each large island with texels enough to judge, on its own."""
+def _island_verdicts(
+    vectors, mesh: Mesh, lay: Layout, mirrored, ct=None, whole: str = "undecided"
+) -> list[tuple[int, bool, green.GreenVerdict]]:
+    """(island, mirrored, verdict) of each large island with texels enough to judge, on its own.
+    An island whose curl reads against the whole map's verdict `whole` (or any, where that is
+    undecided) is undecided where the smoothing baked into it (ct: the mesh's MikkTSpace corners)
+    reads it the other way: two witnesses that disagree. The smoothing clears an island; it does
+    not accuse one (the two small mirrored islands of modern_ceiling_lamp_01, a correct Poly Haven
+    bake, read as DirectX at curl ratios 3.3 and 3.6 and as OpenGL at smoothing r = 0.79)."""
     h, w = vectors.shape[:2]
     sizes = np.bincount(lay.face_island, minlength=lay.islands)
     out = []
@@ -168,11 +175,17 @@ def _island_verdicts(vectors, mesh: Mesh, lay: Layout, mirrored) -> list[tuple[i
         rows, cols = np.flatnonzero(cells.any(axis=1)), np.flatnonzero(cells.any(axis=0))  # its bounding box
         j0, j1, i0, i1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
         v = green.judge(vectors[j0 : j1 + 1, i0 : i1 + 1], cells[j0:j1, i0:i1], sigma)
+        odd = v.verdict != "undecided" and (whole == "undecided" or (v.verdict != whole and v.ratio >= ISLAND_RATIO))
+        if odd and ct is not None:
+            smooth = smoothing_witness(vectors, mesh, ct, faces, ISLAND_SAMPLES)
+            if smooth.verdict not in ("undecided", v.verdict):
+                why = f"its curl reads {v.verdict}, the smoothing baked into it {smooth.verdict}"
+                v = replace(v, verdict="undecided", witness="both disagree", why=why)
         out.append((int(isl), bool(mirrored[faces].mean() > 0.5), v))
     return out
 
 
-def _islands(vectors, mesh: Mesh, lay: Layout, mirrored, material, verdict, label) -> tuple[dict, list[Finding]]:
+def _islands(vectors, mesh: Mesh, lay: Layout, mirrored, material, verdict, label, ct) -> tuple[dict, list[Finding]]:
     """Each large island judged on its own. A mirrored island that disagrees with the whole map
     (or, where the whole map cannot say, with most of the unmirrored islands' texels) was baked
     without its handedness: a warning. Unmirrored islands that disagree with a map that decides
@@ -181,7 +194,7 @@ def _islands(vectors, mesh: Mesh, lay: Layout, mirrored, material, verdict, labe
     the map cannot say because its islands read both ways, that is a warning."""
     if lay.islands < 2:
         return {}, []
-    return island_findings(_island_verdicts(vectors, mesh, lay, mirrored), verdict, material, label)
+    return island_findings(_island_verdicts(vectors, mesh, lay, mirrored, ct, verdict), verdict, material, label)
 
 
 def island_findings(judged: list[tuple[int, bool, green.GreenVerdict]], verdict: str, material: str, label: str):

@@ -28,6 +28,7 @@ MIN_R = 0.1
 # Below this RMS of the predicted (x, y) the mesh is too flat for its smoothing to show (a plane: 0).
 MIN_PREDICTED = 0.01
 SAMPLES = 200_000  # points over the faces, by UV area: r's sampling error ~ 1/sqrt(SAMPLES), far below MIN_R
+ISLAND_SAMPLES = 20_000  # over one UV island: 1/sqrt(20000) = 0.007, still far below MIN_R
 MIN_FACES = 16  # fewer faces than this hold too few independent turns to say
 
 
@@ -55,11 +56,11 @@ def _corr(a: np.ndarray, b: np.ndarray) -> float:
     return float((a * b).sum() / d) if d > 0 else 0.0
 
 
-def predicted_and_read(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents, samples: int = SAMPLES):
+def predicted_and_read(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents, samples: int = SAMPLES, faces=None):
     """(predicted x, predicted y, the map's x, the map's y read as OpenGL, the points' UVs) at
     `samples` points spread over the faces by UV area (a fixed seed: the same points every run), the
     map read at the nearest texel (UVs modulo 1); None where no face has a UV area and a MikkTSpace
-    frame."""
+    frame. faces: only these faces' points (a UV island)."""
     idx = mesh.indices
     uv3 = mesh.uvs[idx].astype(np.float64)  # (F, 3, 2)
     e1, e2 = uv3[:, 1] - uv3[:, 0], uv3[:, 2] - uv3[:, 0]
@@ -67,6 +68,8 @@ def predicted_and_read(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents, samp
     p3 = mesh.positions[idx].astype(np.float64)
     nf, ok = unit_rows(np.cross(p3[:, 1] - p3[:, 0], p3[:, 2] - p3[:, 0]))
     weight = np.where(ok & np.isfinite(area) & ct.defined.all(axis=1), area, 0.0)
+    if faces is not None:
+        weight[np.setdiff1d(np.arange(len(idx)), faces)] = 0.0
     if not weight.sum() > 0:
         return None
     rng = np.random.default_rng(0)
@@ -86,12 +89,15 @@ def predicted_and_read(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents, samp
     return (face_n * tg).sum(axis=1), (face_n * b).sum(axis=1), vectors[j, i, 0], vectors[j, i, 1], uv
 
 
-def smoothing_witness(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents) -> Smoothing:
+def smoothing_witness(
+    vectors: np.ndarray, mesh: Mesh, ct: CornerTangents, faces=None, samples: int = SAMPLES
+) -> Smoothing:
     """The green channel's convention as the mesh's smoothing baked into the map tells it, from
-    stored vectors (H, W, 3) = 2t - 1 and the mesh's MikkTSpace corners."""
-    if len(mesh.indices) < MIN_FACES:
-        return Smoothing("undecided", 0.0, 0.0, 0.0, 0, f"only {len(mesh.indices)} faces")
-    got = predicted_and_read(vectors, mesh, ct)
+    stored vectors (H, W, 3) = 2t - 1 and the mesh's MikkTSpace corners (faces: over these only)."""
+    n = len(mesh.indices) if faces is None else len(faces)
+    if n < MIN_FACES:
+        return Smoothing("undecided", 0.0, 0.0, 0.0, 0, f"only {n} faces")
+    got = predicted_and_read(vectors, mesh, ct, samples, faces)
     if got is None:
         return Smoothing("undecided", 0.0, 0.0, 0.0, 0, "no face has both a UV area and a tangent frame")
     px, py, mx, my, _ = got
