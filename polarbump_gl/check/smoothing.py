@@ -69,7 +69,9 @@ def predicted_and_read(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents, samp
     nf, ok = unit_rows(np.cross(p3[:, 1] - p3[:, 0], p3[:, 2] - p3[:, 0]))
     weight = np.where(ok & np.isfinite(area) & ct.defined.all(axis=1), area, 0.0)
     if faces is not None:
-        weight[np.setdiff1d(np.arange(len(idx)), faces)] = 0.0
+        keep = np.zeros(len(idx), bool)
+        keep[faces] = True
+        weight[~keep] = 0.0
     if not weight.sum() > 0:
         return None
     rng = np.random.default_rng(0)
