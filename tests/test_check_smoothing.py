@@ -90,6 +90,8 @@ def test_the_smoothing_baked_in_tells_the_green_channel():
     plane = Mesh(mesh.positions * [1, 1, 0], np.tile([0.0, 0.0, 1.0], (len(mesh.positions), 1)), mesh.uvs, mesh.indices)
     pct = corner_tangents(plane.positions, plane.normals, plane.uvs, plane.indices)
     assert "too flat" in smoothing_witness(v, plane, pct).why  # a plane has no smoothing to bake
+    nan = smoothing_witness(np.full(v.shape, np.nan), mesh, ct)  # no verdict from NaN (r would be NaN)
+    assert nan.verdict == "undecided" and "finite" in nan.why
 
 
 def test_where_the_curl_cannot_say_the_smoothing_decides(tmp_path):

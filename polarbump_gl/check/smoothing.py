@@ -30,6 +30,7 @@ MIN_PREDICTED = 0.01
 SAMPLES = 200_000  # points over the faces, by UV area: r's sampling error ~ 1/sqrt(SAMPLES), far below MIN_R
 ISLAND_SAMPLES = 20_000  # over one UV island: 1/sqrt(20000) = 0.007, still far below MIN_R
 MIN_FACES = 16  # fewer faces than this hold too few independent turns to say
+MIN_SAMPLES = 1000  # points with a finite frame and texel needed to read r at all
 
 
 @dataclass
@@ -103,6 +104,10 @@ def smoothing_witness(
     if got is None:
         return Smoothing("undecided", 0.0, 0.0, 0.0, 0, "no face has both a UV area and a tangent frame")
     px, py, mx, my, _ = got
+    finite = np.isfinite(px) & np.isfinite(py) & np.isfinite(mx) & np.isfinite(my)  # positions near float32's limit
+    if finite.sum() < MIN_SAMPLES:
+        return Smoothing("undecided", 0.0, 0.0, 0.0, int(finite.sum()), "too few points with a finite frame")
+    px, py, mx, my = px[finite], py[finite], mx[finite], my[finite]
     rms = float(np.sqrt((px * px + py * py).mean()))
     r_red, r_green = _corr(mx, px), _corr(my, py)
     out = Smoothing("undecided", r_red, r_green, rms, len(px), "")
