@@ -18,7 +18,8 @@ mesh covers): over all maps, over each `set` (tuning: the maps the thresholds we
 held-out: read after, one change made then; held-out-2 to -5: collected blind and read once,
 in that order) and over each kind of truth (known: declared by the map's maker, checked
 against its height field or by eye; convention only: all we know is that the shipping project
-draws OpenGL maps); then how often the mesh's smoothing (check/smoothing.py) decides on its own,
+draws OpenGL maps; doubtful: a declaration its own set contradicts, lab/height_audit.py); then
+how often the mesh's smoothing (check/smoothing.py) decides on its own,
 and how often right. A verdict the smoothing gave where the curl could not is marked
 "(smoothing)". --material-checks adds every check of `render.py check` on each row's
 materials: the false alarms on correct models.
@@ -148,6 +149,18 @@ def material_checks(row: dict, folder: Path) -> list:
     return found
 
 
+KINDS = ("known", "convention only", "doubtful")
+
+
+def _kind(truth_from: str) -> str:
+    """Known (declared, checked against a height field or by eye), convention only (the shipping
+    project draws OpenGL maps) or doubtful (a declaration that the file's own set contradicts:
+    python -m polarbump_gl.lab.height_audit)."""
+    if truth_from.startswith("the shipping project"):
+        return "convention only"
+    return "doubtful" if truth_from.startswith("doubtful:") else "known"
+
+
 def evaluate(rows: list[dict], folder: Path) -> list[dict]:
     """Each row with its readings: found and flipped (verdict, ratio), of the map alone and, where
     the row names its mesh, on the mesh as `render.py check` reads it (over the texels the named
@@ -166,7 +179,7 @@ def evaluate(rows: list[dict], folder: Path) -> list[dict]:
             ct = corner_tangents(part.positions, part.normals, part.uvs, part.indices)
             on_mesh = (green_on_mesh(v, part, cells, ct), green_on_mesh(flip, part, cells, ct))
             smooth = smoothing_witness(v, part, ct)
-        kind = "convention only" if row["truth_from"].startswith("the shipping project") else "known"
+        kind = _kind(row["truth_from"])
         out.append(
             row
             | {
@@ -231,7 +244,7 @@ def main(argv: list[str]) -> int:
             print(f"{r['path']}\t{r['truth']} ({r['kind']}, {r['set']})\t" + "\t".join(cells))
     groups = [("all", read)]
     groups += [(f"set {s}", [r for r in read if r["set"] == s]) for s in dict.fromkeys(r["set"] for r in read)]
-    groups += [(f"truth {k}", [r for r in read if r["kind"] == k]) for k in ("known", "convention only")]
+    groups += [(f"truth {k}", [r for r in read if r["kind"] == k]) for k in KINDS]
     groups += [("with a mesh", [r for r in read if r.get("mesh")])]
     for mesh in (False, True):
         print("on its mesh where the row names one, as render.py check reads it:" if mesh else "the map alone:")
@@ -250,8 +263,10 @@ def _print_smoothing(rows: list[dict]) -> None:
     """The second witness on its own (smoothing.py): how many rows with a mesh it decides, and how
     many of those it gets right, by kind of truth (each map as found; flipped is its mirror image)."""
     print("the mesh's smoothing baked into the map, on its own (each map as found):")
-    for kind in ("known", "convention only"):
+    for kind in KINDS:
         group = [r for r in rows if r["kind"] == kind]
+        if not group:
+            continue
         decided = [r for r in group if r["smoothing"].verdict != "undecided"]
         right = sum(r["smoothing"].verdict == r["truth"] for r in decided)
         print(f"  {kind}: decides {len(decided)} of {len(group)} maps: right {right}, wrong {len(decided) - right}")
