@@ -146,7 +146,34 @@ def test_w_forced_is_found(tmp_path):
     _edit(gltf, "TANGENT", force)
     (f,) = _findings(gltf, "mirrored-w")
     assert f.evidence["handedness_off"] == f.evidence["handedness_off_mirrored"] > 0  # only mirrored islands
+    assert f.severity == "error" and f.evidence["area_share_off"] > 0.4  # measured 0.428: every mirrored face
     assert "w = -1 on mirrored" in f.fix
+
+
+def test_w_off_on_a_few_faces_is_a_warning(tmp_path):
+    """w off MikkTSpace at one vertex of a 32 x 32 plane: its 6 faces cover 0.29 % of the UV area,
+    under the 1 % from which it is an error, as FlightHelmet's 9 faces of RubberWoodMat (0.04 %)."""
+    import io
+
+    from polarbump_gl.formats.gltf.writer import write_glb
+    from polarbump_gl.scene.mesh import Mesh
+
+    k = 32
+    a, c = np.meshgrid(np.arange(k + 1), np.arange(k + 1), indexing="ij")
+    uv = np.stack([a.ravel() / k, c.ravel() / k], axis=1)
+    pos = np.concatenate([uv, np.zeros((len(uv), 1))], axis=1)
+    p0 = (np.arange(k)[:, None] * (k + 1) + np.arange(k)[None, :]).ravel()
+    tris = np.concatenate([np.stack([p0, p0 + k + 1, p0 + k + 2], 1), np.stack([p0, p0 + k + 2, p0 + 1], 1)])
+    tangents = np.tile([1.0, 0.0, 0.0, 1.0], (len(pos), 1))
+    tangents[(k // 2) * (k + 1) + k // 2, 3] = -1.0  # one interior vertex
+    mesh = Mesh(pos, np.tile([0.0, 0.0, 1.0], (len(pos), 1)), uv, tris, tangents)
+    png = io.BytesIO()
+    Image.fromarray(np.full((64, 64, 3), (128, 128, 255), np.uint8)).save(png, format="PNG")  # flat
+    material = {"name": "m", "normal_png": png.getvalue(), "normal_scale": 1.0, "base_color": (0.8,) * 3}
+    path = write_glb(tmp_path / "plane.glb", [(mesh, 0)], [material | {"double_sided": False}])
+    (f,) = [f for f in check_asset(path).findings if "handedness_off" in f.evidence]
+    assert f.severity == "warning" and f.evidence["handedness_off"] == 6  # the vertex's 6 corners
+    assert f.evidence["area_share_off"] == pytest.approx(6 / (2 * k * k))  # 6 of 2048 equal faces
 
 
 def test_tangents_rotated_90_are_found(tmp_path):

@@ -19,6 +19,11 @@ ANGLE_WARN_DEG = 10.0
 # averaging at a few vertices (Khronos' FlightHelmet: 0.2 to 3.1 %, 99 % of corners within 15
 # degrees), where seams may show: a warning.
 ANGLE_ERROR_SHARE = 0.05
+# Handedness w off MikkTSpace on faces covering this share of the material's UV area or more draws
+# the map's green upside down over a visible part (w forced to +1 on NormalTangentMirrorTest: 42.8 %):
+# an error. Less is a few faces an exporter signed otherwise (Khronos' FlightHelmet, RubberWoodMat:
+# 9 faces, 0.04 % of its UV area): a warning.
+W_ERROR_AREA = 0.01
 FIX_TANGENTS = (
     "re-export the mesh with MikkTSpace tangents (Blender glTF exporter: Tangents on), or drop its TANGENT "
     "attribute so engines generate MikkTSpace"
@@ -76,16 +81,26 @@ def compare(mesh: Mesh, ct: CornerTangents, mirrored_face: np.ndarray, material:
     if w_off.any():
         in_mirror = int((w_off & mirrored).sum())
         check = "mirrored-w" if in_mirror * 2 >= int(w_off.sum()) else "tangent-basis"
+        area = _uv_areas(mesh)
+        area_off = float(area[w_off.any(axis=1)].sum() / area.sum()) if area.sum() > 0 else 1.0
         out.append(
             Finding(
                 check,
-                "error",
+                "error" if area_off >= W_ERROR_AREA else "warning",
                 material,
                 f"handedness w disagrees with MikkTSpace on {int(w_off.sum())} of {int(ok.sum())} corners "
-                f"({in_mirror} on mirrored islands): the bitangent there points along -v, the map's green is read "
-                "upside down",
-                {"handedness_off": int(w_off.sum()), "handedness_off_mirrored": in_mirror},
+                f"({in_mirror} on mirrored islands; their faces {100 * area_off:.2f} % of the UV area): the "
+                "bitangent there points along -v, the map's green is read upside down",
+                {"handedness_off": int(w_off.sum()), "handedness_off_mirrored": in_mirror, "area_share_off": area_off},
                 "export w = -1 on mirrored UV islands (MikkTSpace): " + FIX_TANGENTS,
             )
         )
     return figures, out
+
+
+def _uv_areas(mesh: Mesh) -> np.ndarray:
+    """(F,) each face's area in UV space (NaN and Inf counted as none)."""
+    uv = mesh.uvs[mesh.indices].astype(np.float64)
+    e1, e2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+    a = 0.5 * np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+    return np.where(np.isfinite(a), a, 0.0)
