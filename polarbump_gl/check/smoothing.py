@@ -21,9 +21,9 @@ from polarbump_gl.scene.mikktspace import CornerTangents
 from polarbump_gl.vectors import unit_rows
 
 # The red channel must follow the smoothing this much (Pearson r) for the green's sign to count, and
-# the green as much either way. Maps unrelated to their mesh's smoothing (flat test planes, a dartboard,
-# a scan baked on a smooth cage) read |r| <= 0.04 on docs/check.md's corpus; Poly Haven models baked on
-# their own low-poly read r = 0.1 to 0.7 in red.
+# the green as much either way. Maps that hold none of their mesh's smoothing (flat test planes, a dartboard,
+# old_bed_frame) read |r| <= 0.04 on docs/check.md's corpus; Poly Haven models that hold it read
+# r = 0.1 to 0.7 in red.
 MIN_R = 0.1
 # Below this RMS of the predicted (x, y) the mesh is too flat for its smoothing to show (a plane: 0).
 MIN_PREDICTED = 0.01
