@@ -33,4 +33,4 @@ def test_a_map_against_its_height():
     other = np.roll(h.T, 37, axis=0)  # another asset's height: the map follows none of it
     assert verdict(*against_height(_baked(h, True), other), "opengl", float(other.std())) == "unrelated"
     flat = np.full_like(h, 0.5)
-    assert verdict(*against_height(_baked(h, True), flat), "opengl", 0.0) == "flat"
+    assert verdict(*against_height(_baked(h, True), flat), "opengl", 0.0) == "constant"

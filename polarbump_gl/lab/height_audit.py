@@ -12,7 +12,7 @@ this prints the two correlations and what they say:
 - "contradicts": it follows the height and y's sign is the other convention;
 - "unrelated": x does not follow the height, so the file is not the map of the set its name
   claims and the name declares nothing about it (the corpus marks such a row "doubtful");
-- "flat": the height map is constant.
+- "constant": the height map holds no relief.
 
 No green-channel detector is involved: this checks the labels the detector is scored against.
 """
@@ -35,7 +35,7 @@ from polarbump_gl.lab.check_corpus import _git_dir, _show, read_manifest
 # r of x with -dh/du from which the map belongs with its height: correct sets read 0.25 to 0.99
 # (JPEG, a blurred height), a map of another asset -0.03.
 MIN_R = 0.2
-# A height map whose texels vary by less than this (of full scale) is flat: Metal049A's 2K
+# A height map whose texels vary by less than this (of full scale) is constant: Metal049A's 2K
 # displacement spans 126 to 129 of 255, standard deviation 0.006 levels.
 FLAT_STD = 0.5 / 255.0
 _NAMED = re.compile(r"(_nor_(gl|dx)|_Normal(GL|DX)).*$")
@@ -80,7 +80,7 @@ def against_height(vectors: np.ndarray, height: np.ndarray) -> tuple[float, floa
 
 def verdict(r_x: float, r_y: float, truth: str, height_std: float) -> str:
     if height_std < FLAT_STD or not np.isfinite(r_x):
-        return "flat"
+        return "constant"
     if r_x < MIN_R:
         return "unrelated"
     return "agrees" if ("opengl" if r_y > 0 else "directx") == truth else "contradicts"
