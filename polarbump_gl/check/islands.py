@@ -88,6 +88,14 @@ def layout(mesh: Mesh) -> Layout:
     return Layout(island, int(island.max()) + 1 if nf else 0, seams, s1[:, 6] != s2[:, 6])
 
 
+def face_uv_areas(mesh: Mesh) -> np.ndarray:
+    """(F,) each face's area in UV space, NaN and Inf counted as none."""
+    uv = mesh.uvs[mesh.indices].astype(np.float64)
+    e1, e2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
+    a = 0.5 * np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+    return np.where(np.isfinite(a), a, 0.0)
+
+
 def island_cells(mesh: Mesh, faces: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     """(H-1, W-1) bool: the map's 2x2 texel cells whose centres the faces' UV triangles cover
     (UVs taken modulo 1, as a repeating sampler reads them; a triangle spanning a whole tile

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from polarbump_gl.check.islands import face_uv_areas
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.mikktspace import CornerTangents
 from polarbump_gl.vectors import unit_rows
@@ -64,11 +65,10 @@ def predicted_and_read(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents, samp
     frame. faces: only these faces' points (a UV island)."""
     idx = mesh.indices
     uv3 = mesh.uvs[idx].astype(np.float64)  # (F, 3, 2)
-    e1, e2 = uv3[:, 1] - uv3[:, 0], uv3[:, 2] - uv3[:, 0]
-    area = 0.5 * np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
+    area = face_uv_areas(mesh)
     p3 = mesh.positions[idx].astype(np.float64)
     nf, ok = unit_rows(np.cross(p3[:, 1] - p3[:, 0], p3[:, 2] - p3[:, 0]))
-    weight = np.where(ok & np.isfinite(area) & ct.defined.all(axis=1), area, 0.0)
+    weight = np.where(ok & ct.defined.all(axis=1), area, 0.0)
     if faces is not None:
         keep = np.zeros(len(idx), bool)
         keep[faces] = True

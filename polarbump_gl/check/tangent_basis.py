@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from polarbump_gl.check.islands import face_uv_areas
 from polarbump_gl.check.report import Finding
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.mikktspace import CornerTangents
@@ -81,7 +82,7 @@ def compare(mesh: Mesh, ct: CornerTangents, mirrored_face: np.ndarray, material:
     if w_off.any():
         in_mirror = int((w_off & mirrored).sum())
         check = "mirrored-w" if in_mirror * 2 >= int(w_off.sum()) else "tangent-basis"
-        area = _uv_areas(mesh)
+        area = face_uv_areas(mesh)
         area_off = float(area[w_off.any(axis=1)].sum() / area.sum()) if area.sum() > 0 else 1.0
         out.append(
             Finding(
@@ -96,11 +97,3 @@ def compare(mesh: Mesh, ct: CornerTangents, mirrored_face: np.ndarray, material:
             )
         )
     return figures, out
-
-
-def _uv_areas(mesh: Mesh) -> np.ndarray:
-    """(F,) each face's area in UV space (NaN and Inf counted as none)."""
-    uv = mesh.uvs[mesh.indices].astype(np.float64)
-    e1, e2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
-    a = 0.5 * np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
-    return np.where(np.isfinite(a), a, 0.0)
