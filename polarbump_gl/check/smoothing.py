@@ -52,10 +52,11 @@ class Smoothing:
         }
 
 
-def _corr(a: np.ndarray, b: np.ndarray) -> float:
+def pearson(a: np.ndarray, b: np.ndarray, constant: float = 0.0) -> float:
+    """Pearson's r of two samples; `constant` where either is constant."""
     a, b = a - a.mean(), b - b.mean()
     d = float(np.sqrt((a * a).sum() * (b * b).sum()))
-    return float((a * b).sum() / d) if d > 0 else 0.0
+    return float((a * b).sum() / d) if d > 0 else constant
 
 
 def predicted_and_read(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents, samples: int = SAMPLES, faces=None):
@@ -109,7 +110,7 @@ def smoothing_witness(
         return Smoothing("undecided", 0.0, 0.0, 0.0, int(finite.sum()), "too few points with a finite frame")
     px, py, mx, my = px[finite], py[finite], mx[finite], my[finite]
     rms = float(np.sqrt((px * px + py * py).mean()))
-    r_red, r_green = _corr(mx, px), _corr(my, py)
+    r_red, r_green = pearson(mx, px), pearson(my, py)
     out = Smoothing("undecided", r_red, r_green, rms, len(px), "")
     if rms < MIN_PREDICTED:
         out.why = f"the mesh is too flat for its smoothing to show (predicted RMS {rms:.3f})"

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from polarbump_gl.check.smoothing import pearson
 from polarbump_gl.lab.check_corpus import _git_dir, _show, read_manifest
 
 # r of x with -dh/du from which the map belongs with its height: correct sets read 0.25 to 0.99
@@ -64,18 +65,13 @@ def _gray(raw: bytes, shape: tuple[int, int]) -> np.ndarray:
     return a
 
 
-def _corr(a: np.ndarray, b: np.ndarray) -> float:
-    a, b = a - a.mean(), b - b.mean()
-    d = float(np.sqrt((a * a).sum() * (b * b).sum()))
-    return float((a * b).sum() / d) if d > 0 else float("nan")
-
-
 def against_height(vectors: np.ndarray, height: np.ndarray) -> tuple[float, float]:
     """(r of x with -dh/du, r of y with -dh/dv as OpenGL reads it) for stored vectors (H, W, 3) = 2t - 1
     and a height (H, W), rows running down (v up = -row), central differences wrapped (tiling sets)."""
     dh_du = (np.roll(height, -1, 1) - np.roll(height, 1, 1)) / 2
     dh_drow = (np.roll(height, -1, 0) - np.roll(height, 1, 0)) / 2
-    return _corr(vectors[..., 0], -dh_du), _corr(vectors[..., 1], dh_drow)
+    nan = float("nan")  # a constant height (or channel) says nothing: r is undefined
+    return pearson(vectors[..., 0], -dh_du, nan), pearson(vectors[..., 1], dh_drow, nan)
 
 
 def verdict(r_x: float, r_y: float, truth: str, height_std: float) -> str:
