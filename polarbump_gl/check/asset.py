@@ -64,17 +64,16 @@ def covered_cells(mesh: Mesh, shape: tuple[int, int]) -> np.ndarray:
     return island_cells(mesh, np.arange(len(mesh.indices)), shape)
 
 
-def green_on_mesh(vectors: np.ndarray, mesh: Mesh, cells: np.ndarray | None = None, ct=None) -> green.GreenVerdict:
-    """The green-channel verdict on stored vectors (H, W, 3) = 2t - 1 over the texels the mesh's
-    UV triangles cover (cells: covered_cells, when already known): padding and unused atlas
-    space, whose texels no baker drew from a surface, do not vote. The mesh's smoothing baked into
-    the map (smoothing.py; ct: its MikkTSpace corners, when already known) is a second witness."""
-    return _witnessed(vectors, mesh, cells, ct)[0]
-
-
-def _witnessed(vectors, mesh: Mesh, cells, ct) -> tuple[green.GreenVerdict, Smoothing]:
-    """(verdict, the smoothing's reading): the curl's verdict where the smoothing cannot say or
-    agrees, the smoothing's where the curl cannot say, and undecided where the two disagree."""
+def green_on_mesh(
+    vectors: np.ndarray, mesh: Mesh, cells: np.ndarray | None = None, ct=None
+) -> tuple[green.GreenVerdict, Smoothing]:
+    """(verdict, the smoothing's own reading) of the green channel of stored vectors (H, W, 3) =
+    2t - 1 on a mesh. The curl is read over the texels the mesh's UV triangles cover (cells:
+    covered_cells, when already known): padding and unused atlas space, whose texels no baker drew
+    from a surface, do not vote. The mesh's smoothing baked into the map (smoothing.py; ct: its
+    MikkTSpace corners, when already known) is a second witness: the verdict is the curl's where
+    the smoothing cannot say or agrees, the smoothing's where the curl cannot say, and undecided
+    where the two disagree."""
     curl = green.judge(vectors, covered_cells(mesh, vectors.shape[:2]) if cells is None else cells)
     if ct is None:
         ct = corner_tangents(mesh.positions, mesh.normals, mesh.uvs, mesh.indices)
@@ -99,7 +98,7 @@ def _smoothing_picture(texels: np.ndarray, vectors: np.ndarray, mesh: Mesh, ct) 
 
 def _green(src: MapSource, mesh: Mesh, cells, lay: Layout, mirrored: np.ndarray, material: str, y_up: bool, ct):
     vectors = 2.0 * src.texels[..., :3] - 1.0
-    whole, smooth = _witnessed(vectors, mesh, cells, ct)
+    whole, smooth = green_on_mesh(vectors, mesh, cells, ct)
     expected = "opengl" if y_up else "directx"
     figures = whole.as_dict() | smooth.as_dict() | {"expected": expected}
     out = []

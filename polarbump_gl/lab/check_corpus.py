@@ -40,7 +40,6 @@ import numpy as np
 
 from polarbump_gl.check.asset import check_mesh_material, covered_cells, green_on_mesh, read_map, sub_mesh
 from polarbump_gl.check.green import GreenVerdict, judge
-from polarbump_gl.check.smoothing import smoothing_witness
 from polarbump_gl.formats.loader import load_mesh_file
 from polarbump_gl.scene.mikktspace import corner_tangents
 
@@ -177,8 +176,11 @@ def evaluate(rows: list[dict], folder: Path) -> list[dict]:
             part = sub_mesh(mf.mesh, np.concatenate(list(faces.values())))
             cells = covered_cells(part, v.shape[:2])
             ct = corner_tangents(part.positions, part.normals, part.uvs, part.indices)
-            on_mesh = (green_on_mesh(v, part, cells, ct), green_on_mesh(flip, part, cells, ct))
-            smooth = smoothing_witness(v, part, ct)
+            (as_found, smooth), (as_flipped, _) = (
+                green_on_mesh(v, part, cells, ct),
+                green_on_mesh(flip, part, cells, ct),
+            )
+            on_mesh = (as_found, as_flipped)
         kind = _kind(row["truth_from"])
         out.append(
             row
