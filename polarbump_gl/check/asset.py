@@ -24,6 +24,7 @@ from polarbump_gl.check.texels import check_texels
 from polarbump_gl.formats.files import read_input
 from polarbump_gl.formats.loader import load_mesh_file, material_from
 from polarbump_gl.formats.maps.decode import decode_normal_map, image_to_array, load_image, load_texels8
+from polarbump_gl.progress import Stage
 from polarbump_gl.scene.mesh import Mesh
 from polarbump_gl.scene.mikktspace import corner_tangents
 
@@ -257,22 +258,26 @@ def check_material(mesh: Mesh, faces, src: MapSource | None, decoded, wrap, name
     which the green channel's verdict on the map is read (a sofa's fringe covers 1 % of the sofa's
     map); None: this material's own."""
     sub = sub_mesh(mesh, faces)
-    ct = corner_tangents(sub.positions, sub.normals, sub.uvs, sub.indices)
+    with Stage(f"{name}: MikkTSpace tangents of {len(faces)} faces"):  # each a terminal line if over a second
+        ct = corner_tangents(sub.positions, sub.normals, sub.uvs, sub.indices)
     mirrored = ct.w[:, 0] < 0
-    lay = layout(sub)
+    with Stage(f"{name}: UV islands and seams"):
+        lay = layout(sub)
     measured: dict = {"mesh": {"faces": len(faces), "islands": lay.islands, "mirrored_faces": int(mirrored.sum())}}
     findings: list[Finding] = []
     if src is not None:
-        cells = covered_cells(sub, src.texels.shape[:2])
-        measured["texels"], f = check_texels(
-            src.texels, src.texels8, src.info, name, src.label, green.cell_texels(cells)
-        )
+        with Stage(f"{name}: texel health"):
+            cells = covered_cells(sub, src.texels.shape[:2])
+            measured["texels"], f = check_texels(
+                src.texels, src.texels8, src.info, name, src.label, green.cell_texels(cells)
+            )
         for x in f:
             x.picture = lambda x=x, t=src.texels: pictures.texel_picture(t, x.message)
         findings += f
         if src.texels.shape[2] >= 3 and not any(x.severity == "error" for x in f):
             whole = cells if map_cells is None else map_cells
-            measured["green"], f = green_findings = _green(src, sub, whole, lay, mirrored, name, y_up, ct)
+            with Stage(f"{name}: green channel"):
+                measured["green"], f = green_findings = _green(src, sub, whole, lay, mirrored, name, y_up, ct)
             findings += green_findings[1]
     if sub.tangents is not None:
         measured["tangents"], f = compare(sub, ct, mirrored, name)
@@ -284,7 +289,8 @@ def check_material(mesh: Mesh, faces, src: MapSource | None, decoded, wrap, name
         tangents4 = np.concatenate([ct.tangent, ct.w[..., None]], axis=-1)
         label = "MikkTSpace tangents"
     if decoded is not None:
-        jumps = seam_jumps(sub, lay, tangents4, decoded, wrap)
+        with Stage(f"{name}: seam test"):
+            jumps = seam_jumps(sub, lay, tangents4, decoded, wrap)
         measured["seams"], f = check_seams(jumps, sub, lay, name, label)
         for x in f:
             rows = jumps[:, 2].astype(np.int64)
