@@ -43,18 +43,48 @@ _NAMED = re.compile(r"(_nor_(gl|dx)|_Normal(GL|DX)).*$")
 _HEIGHT = re.compile(r"(disp|displacement|height)", re.I)
 
 
-def _height_path(files: list[str], path: str) -> str | None:
-    """The set's height map beside `path`: same asset name, same folder where there is one."""
+def companion_path(files: list[str], path: str, kind: re.Pattern) -> str | None:
+    """The set's map of `kind` (a pattern of its file name) beside the normal map `path`: same asset
+    name, same folder where there is one."""
     stem = _NAMED.sub("", Path(path).name)
     found = [
         f
         for f in files
-        if _HEIGHT.search(Path(f).name)
+        if kind.search(Path(f).name)
         and Path(f).name.startswith(stem)
         and f.lower().endswith((".png", ".jpg", ".jpeg", ".webp"))
     ]
     same = [f for f in found if posixpath.dirname(f) == posixpath.dirname(path)]
     return (same or found or [None])[0]
+
+
+def named_rows(manifest: Path, gitdirs: Path, kind: re.Pattern):
+    """(row, the normal map's stored vectors (H, W, 3) = 2t - 1, the companion's path, its bytes) for
+    every row whose name declares its convention (or is doubtful) and whose repository stores a
+    companion map of `kind` beside it (companion_path)."""
+    listing: dict[tuple[str, str], list[str]] = {}
+    for row in read_manifest(manifest):
+        if not row["truth_from"].startswith(("declared: Poly Haven", "declared: ambientCG", "doubtful:")):
+            continue
+        gitdir = _git_dir(gitdirs / row["repo"].replace("/", "+"))
+        key = (row["repo"], row["commit"])
+        if key not in listing:
+            out = subprocess.run(
+                ["git", f"--git-dir={gitdir}", "ls-tree", "-r", "--name-only", row["commit"]],
+                capture_output=True,
+                text=True,
+                check=True,
+            ).stdout
+            listing[key] = out.splitlines()
+        companion = companion_path(listing[key], row["path"], kind)
+        if companion is None:
+            continue
+        try:
+            raw = _show(gitdir, row["commit"], companion)
+        except subprocess.CalledProcessError:
+            continue  # named in the tree but not stored (LFS, a submodule)
+        stored = np.asarray(Image.open(io.BytesIO(_show(gitdir, row["commit"], row["path"]))).convert("RGB"))
+        yield row, stored.astype(np.float64) / 255.0 * 2.0 - 1.0, companion, raw
 
 
 def _gray(raw: bytes, shape: tuple[int, int]) -> np.ndarray:
@@ -88,29 +118,7 @@ def main(argv: list[str]) -> int:
     ap.add_argument("gitdirs", type=Path, help="git directories GITDIRS/OWNER+NAME, as check_corpus --extract takes")
     args = ap.parse_args(argv)
     tally: dict[str, int] = {}
-    listing: dict[tuple[str, str], list[str]] = {}
-    for row in read_manifest(args.manifest):
-        if not row["truth_from"].startswith(("declared: Poly Haven", "declared: ambientCG", "doubtful:")):
-            continue
-        gitdir = _git_dir(args.gitdirs / row["repo"].replace("/", "+"))
-        key = (row["repo"], row["commit"])
-        if key not in listing:
-            out = subprocess.run(
-                ["git", f"--git-dir={gitdir}", "ls-tree", "-r", "--name-only", row["commit"]],
-                capture_output=True,
-                text=True,
-                check=True,
-            ).stdout
-            listing[key] = out.splitlines()
-        height = _height_path(listing[key], row["path"])
-        if height is None:
-            continue
-        try:
-            raw = _show(gitdir, row["commit"], height)
-        except subprocess.CalledProcessError:
-            continue  # named in the tree but not stored (LFS, a submodule)
-        stored = np.asarray(Image.open(io.BytesIO(_show(gitdir, row["commit"], row["path"]))).convert("RGB"))
-        vectors = stored.astype(np.float64) / 255.0 * 2.0 - 1.0
+    for row, vectors, height, raw in named_rows(args.manifest, args.gitdirs, _HEIGHT):
         h = _gray(raw, vectors.shape[:2])
         r_x, r_y = against_height(vectors, h)
         said = verdict(r_x, r_y, row["truth"], float(h.std()) / (65535.0 if h.max() > 255 else 255.0))
