@@ -112,20 +112,36 @@ def verdict(r_x: float, r_y: float, truth: str, height_std: float) -> str:
     return "agrees" if ("opengl" if r_y > 0 else "directx") == truth else "contradicts"
 
 
-def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m polarbump_gl.lab.height_audit", description=__doc__.split("\n\n")[0])
+def audit_main(argv: list[str], prog: str, doc: str, kinds, read) -> int:
+    """An audit's command line: for each companion kind of `kinds` (pattern, tag) in turn, every named
+    row that has one and no earlier kind's, `read(row, vectors, companion path, its bytes, tag)` giving
+    (verdict, the line's figures); one line a row, then the tally of the verdicts."""
+    ap = argparse.ArgumentParser(prog=prog, description=doc.split("\n\n")[0])
     ap.add_argument("manifest", type=Path)
     ap.add_argument("gitdirs", type=Path, help="git directories GITDIRS/OWNER+NAME, as check_corpus --extract takes")
     args = ap.parse_args(argv)
     tally: dict[str, int] = {}
-    for row, vectors, height, raw in named_rows(args.manifest, args.gitdirs, _HEIGHT):
-        h = _gray(raw, vectors.shape[:2])
-        r_x, r_y = against_height(vectors, h)
-        said = verdict(r_x, r_y, row["truth"], float(h.std()) / (65535.0 if h.max() > 255 else 255.0))
-        tally[said] = tally.get(said, 0) + 1
-        print(f"{row['path']}\t{row['truth']}\t{height}\tr_x {r_x:+.2f}\tr_y {r_y:+.2f}\t{said}")
+    seen = set()
+    for kind, tag in kinds:
+        for row, vectors, path, raw in named_rows(args.manifest, args.gitdirs, kind):
+            if (row["repo"], row["path"]) not in seen:
+                seen.add((row["repo"], row["path"]))
+                said, figures = read(row, vectors, path, raw, tag)
+                tally[said] = tally.get(said, 0) + 1
+                print(f"{row['path']}\t{row['truth']}\t{path}\t{figures}\t{said.split()[-1]}")
     print("  " + ", ".join(f"{k} {v}" for k, v in sorted(tally.items())))
     return 0
+
+
+def _read(row: dict, vectors: np.ndarray, path: str, raw: bytes, tag: str) -> tuple[str, str]:
+    h = _gray(raw, vectors.shape[:2])
+    r_x, r_y = against_height(vectors, h)
+    said = verdict(r_x, r_y, row["truth"], float(h.std()) / (65535.0 if h.max() > 255 else 255.0))
+    return said, f"r_x {r_x:+.2f}\tr_y {r_y:+.2f}"
+
+
+def main(argv: list[str]) -> int:
+    return audit_main(argv, "python -m polarbump_gl.lab.height_audit", __doc__, [(_HEIGHT, "")], _read)
 
 
 if __name__ == "__main__":

@@ -22,18 +22,16 @@ detector cannot say as well as where it can.
 
 from __future__ import annotations
 
-import argparse
 import io
 import re
 import sys
-from pathlib import Path
 
 import numpy as np
 from PIL import Image
 
 from polarbump_gl.check.green import slopes
 from polarbump_gl.check.smoothing import pearson
-from polarbump_gl.lab.height_audit import named_rows
+from polarbump_gl.lab.height_audit import audit_main
 
 # |r| from which a term follows the occlusion: texture sets' AO maps read a control of -0.26 to -0.98,
 # Poly Haven models' ARM maps mostly -0.2 to +0.1 (their occlusion holds little of the map's detail).
@@ -84,27 +82,15 @@ def _occlusion(raw: bytes, packed: bool, shape: tuple[int, int]) -> np.ndarray:
     return np.asarray(im, dtype=np.float64) / 255.0
 
 
+def _read(row: dict, vectors: np.ndarray, path: str, raw: bytes, tag: str) -> tuple[str, str]:
+    scale, r_x, r_y = against_occlusion(vectors, _occlusion(raw, tag == "ARM", vectors.shape[:2]))
+    return f"{tag} {verdict(r_x, r_y, row['truth'])}", f"scale {scale:g}\tr_x {r_x:+.2f}\tr_y {r_y:+.2f}"
+
+
 def main(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(
-        prog="python -m polarbump_gl.lab.occlusion_audit", description=__doc__.split("\n\n")[0]
-    )
-    ap.add_argument("manifest", type=Path)
-    ap.add_argument("gitdirs", type=Path, help="git directories GITDIRS/OWNER+NAME, as check_corpus --extract takes")
-    args = ap.parse_args(argv)
-    tally: dict[str, int] = {}
-    seen = set()
-    for kind, packed in ((_AO, False), (_ARM, True)):  # an AO map where the set has one, else the ARM's red
-        for row, vectors, path, raw in named_rows(args.manifest, args.gitdirs, kind):
-            if (row["repo"], row["path"]) in seen:
-                continue
-            seen.add((row["repo"], row["path"]))
-            scale, r_x, r_y = against_occlusion(vectors, _occlusion(raw, packed, vectors.shape[:2]))
-            said = verdict(r_x, r_y, row["truth"])
-            key = f"{'ARM' if packed else 'AO'} {said}"
-            tally[key] = tally.get(key, 0) + 1
-            print(f"{row['path']}\t{row['truth']}\t{path}\tscale {scale:g}\tr_x {r_x:+.2f}\tr_y {r_y:+.2f}\t{said}")
-    print("  " + ", ".join(f"{k} {v}" for k, v in sorted(tally.items())))
-    return 0
+    # an AO map where the set has one, else the red of its ARM map
+    kinds = [(_AO, "AO"), (_ARM, "ARM")]
+    return audit_main(argv, "python -m polarbump_gl.lab.occlusion_audit", __doc__, kinds, _read)
 
 
 if __name__ == "__main__":
