@@ -17,6 +17,7 @@ from PIL.PngImagePlugin import PngInfo
 from polarbump_gl.check import REPORT, check_asset, green
 from polarbump_gl.check.asset import island_findings
 from polarbump_gl.check.green import judge
+from polarbump_gl.check.texels import check_texels
 from polarbump_gl.cli.main import main
 from polarbump_gl.formats.schema import declares, validate
 from polarbump_gl.formats.srgb import linear_to_srgb
@@ -217,6 +218,20 @@ def test_map_saved_as_srgb_is_found(tmp_path):
     chunk = [f for f in found if "sRGB chunk" in f.message]
     assert len(encoded) == 1 and encoded[0].severity == "error" and "linear" in encoded[0].fix
     assert len(chunk) == 1 and "without sRGB" in chunk[0].fix
+
+
+def test_texel_health_of_8_bit_maps_through_level_tables():
+    """An 8-bit map's lengths come from tables of its 256 levels (no float64 copies of the map):
+    the same figures, to the last bit, as the float texels give, over a mask too."""
+    rng = np.random.default_rng(3)
+    t8 = rng.integers(0, 256, size=(64, 96, 3), dtype=np.uint8)
+    t8[:20] = rng.integers(100, 156, size=(20, 96, 3))  # some near-unit texels, some z < 0
+    read = rng.random((64, 96)) < 0.6
+    for mask in (None, read):
+        by_levels = check_texels(t8 / 255.0, t8, {}, "m", "map.png", mask)[0]
+        by_floats = check_texels(t8 / 255.0, None, {}, "m", "map.png", mask)[0]
+        by_levels = {k: v for k, v in by_levels.items() if k not in ("share_smooth", "banding_run")}
+        assert by_levels == by_floats and 0 < by_floats["share_negative_z"] < 1
 
 
 def test_green_detector_on_a_height_field():

@@ -32,6 +32,17 @@ def _lengths(t: np.ndarray) -> np.ndarray:
     return np.linalg.norm(2.0 * t[..., :3] - 1.0, axis=-1)
 
 
+def _from_levels(levels: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(length, length after an sRGB decode, z < 0) of uint8 texels (..., 3), through tables of the
+    256 levels: the same doubles as _lengths of levels / 255, without the float64 copies of an 8K
+    map (1.6 GB each) that the texels, their decode and their vectors took."""
+    v = np.arange(256) / 255.0
+    sq, sq_srgb = (2.0 * v - 1.0) ** 2, (2.0 * srgb_to_linear(v) - 1.0) ** 2
+    r, g, b = levels[..., 0], levels[..., 1], levels[..., 2]
+    negative = v < 0.5 - 0.5 / 255
+    return np.sqrt(sq[r] + sq[g] + sq[b]), np.sqrt(sq_srgb[r] + sq_srgb[g] + sq_srgb[b]), negative[b]
+
+
 def srgb_metadata(info: dict) -> str | None:
     """What a map's metadata says about its colour space, when it says sRGB, a gamma or a profile
     (PNG sRGB, gAMA and iCCP chunks; a JPEG's APP2 ICC profile, as Photoshop and Substance write)."""
@@ -96,11 +107,15 @@ def check_texels(
     blue = t[..., 2] if c >= 3 else None
     if c < 3 or (blue is not None and float(np.ptp(blue)) < 1.5 / 255 and float(blue.mean()) < 0.9):
         return _xy_map(t, blue, material, label)
-    texels = t[..., :3] if read is None or not read.any() else t[..., :3][read]
-    length = _lengths(texels)
+    whole = read is None or not read.any()
+    if t8 is not None and t8.shape[:2] == t.shape[:2] and t8.shape[2] >= 3:
+        length, srgb_len, negative = _from_levels(t8[..., :3] if whole else t8[..., :3][read])
+    else:  # 16-bit and float maps
+        texels = t[..., :3] if whole else t[..., :3][read]
+        length, srgb_len = _lengths(texels), _lengths(srgb_to_linear(texels))
+        negative = texels[..., 2] < 0.5 - 0.5 / 255
     off = float(np.mean(np.abs(length - 1.0) > LENGTH_TOLERANCE))
-    neg = float(np.mean(texels[..., 2] < 0.5 - 0.5 / 255))
-    srgb_len = _lengths(srgb_to_linear(texels))
+    neg = float(np.mean(negative))
     med, med_lin = float(np.median(np.abs(length - 1.0))), float(np.median(np.abs(srgb_len - 1.0)))
     meta = srgb_metadata(info)
     figures = {
