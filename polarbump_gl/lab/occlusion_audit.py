@@ -41,28 +41,25 @@ _AO = re.compile(r"(_ao[_.]|ambientocclusion)", re.I)
 _ARM = re.compile(r"_arm[_.]", re.I)
 
 
-def _band(fields: list[np.ndarray], scale: float) -> list[np.ndarray]:
-    """Each field, Gaussian-blurred at `scale` minus at 4 * scale (periodic: tiling sets)."""
-    h, w = fields[0].shape
-    f2 = np.fft.fftfreq(h)[:, None] ** 2 + np.fft.rfftfreq(w)[None, :] ** 2
-    g = np.exp(-2.0 * (np.pi * scale) ** 2 * f2) - np.exp(-2.0 * (np.pi * 4.0 * scale) ** 2 * f2)
-    return [np.fft.irfft2(np.fft.rfft2(a) * g, s=(h, w)) for a in fields]
-
-
 def against_occlusion(vectors: np.ndarray, occlusion: np.ndarray) -> tuple[float, float, float]:
     """(scale, r of the occlusion with dp/du, r with dq/dv as OpenGL reads it) for stored vectors
     (H, W, 3) = 2t - 1 and an occlusion (H, W), rows running down (v up = -row), at the scale of
-    SCALES where the first r is most negative."""
+    SCALES where the first r is most negative. Each field is band-passed as a Gaussian blur at the
+    scale minus one at 4 times it (periodic: tiling sets)."""
     p, q, valid = slopes(vectors)
     p, q = np.where(valid, p, 0.0), np.where(valid, q, 0.0)
     dp_du = (np.roll(p, -1, 1) - np.roll(p, 1, 1)) / 2
     dq_dv = -(np.roll(q, -1, 0) - np.roll(q, 1, 0)) / 2
+    h, w = occlusion.shape
+    f2 = np.fft.fftfreq(h)[:, None] ** 2 + np.fft.rfftfreq(w)[None, :] ** 2
+    spectra = [np.fft.rfft2(a) for a in (occlusion, dp_du, dq_dv)]  # once, for every scale
     nan = float("nan")  # a constant occlusion says nothing
     best = (SCALES[0], nan, nan)
     for s in SCALES:
-        a, x, y = _band([occlusion, dp_du, dq_dv], s)
-        r_x, r_y = pearson(a[valid], x[valid], nan), pearson(a[valid], y[valid], nan)
-        if np.isfinite(r_x) and not r_x >= best[1]:
+        g = np.exp(-2.0 * (np.pi * s) ** 2 * f2) - np.exp(-2.0 * (np.pi * 4.0 * s) ** 2 * f2)
+        a, x, y = (np.fft.irfft2(f * g, s=(h, w))[valid] for f in spectra)
+        r_x, r_y = pearson(a, x, nan), pearson(a, y, nan)
+        if np.isfinite(r_x) and (not np.isfinite(best[1]) or r_x < best[1]):
             best = (s, r_x, r_y)
     return best
 
