@@ -88,9 +88,10 @@ def layout(mesh: Mesh) -> Layout:
     return Layout(island, int(island.max()) + 1 if nf else 0, seams, s1[:, 6] != s2[:, 6])
 
 
-def face_uv_areas(mesh: Mesh) -> np.ndarray:
-    """(F,) each face's area in UV space, NaN and Inf counted as none."""
-    uv = mesh.uvs[mesh.indices].astype(np.float64)
+def face_uv_areas(mesh: Mesh, faces: np.ndarray | None = None) -> np.ndarray:
+    """(F,) each face's area in UV space (of `faces` only, in their order, when given), NaN and Inf
+    counted as none."""
+    uv = mesh.uvs[mesh.indices if faces is None else mesh.indices[faces]].astype(np.float64)
     e1, e2 = uv[:, 1] - uv[:, 0], uv[:, 2] - uv[:, 0]
     a = 0.5 * np.abs(e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0])
     return np.where(np.isfinite(a), a, 0.0)

@@ -64,16 +64,15 @@ def predicted_and_read(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents, samp
     `samples` points spread over the faces by UV area (a fixed seed: the same points every run), the
     map read at the nearest texel (UVs modulo 1); None where no face has a UV area and a MikkTSpace
     frame. faces: only these faces' points (a UV island)."""
-    idx = mesh.indices
+    # an island's faces alone (in mesh order: the same points as a whole-mesh draw weighted to them),
+    # so that its per-face work does not cover the whole mesh (0.86 s an island on 2M faces)
+    faces = np.arange(len(mesh.indices)) if faces is None else np.sort(np.asarray(faces, dtype=np.int64))
+    idx = mesh.indices[faces]
     uv3 = mesh.uvs[idx].astype(np.float64)  # (F, 3, 2)
-    area = face_uv_areas(mesh)
+    area = face_uv_areas(mesh, faces)
     p3 = mesh.positions[idx].astype(np.float64)
     nf, ok = unit_rows(np.cross(p3[:, 1] - p3[:, 0], p3[:, 2] - p3[:, 0]))
-    weight = np.where(ok & ct.defined.all(axis=1), area, 0.0)
-    if faces is not None:
-        keep = np.zeros(len(idx), bool)
-        keep[faces] = True
-        weight[~keep] = 0.0
+    weight = np.where(ok & ct.defined[faces].all(axis=1), area, 0.0)
     if not weight.sum() > 0:
         return None
     rng = np.random.default_rng(0)
@@ -81,9 +80,9 @@ def predicted_and_read(vectors: np.ndarray, mesh: Mesh, ct: CornerTangents, samp
     s, t = np.sqrt(rng.random(samples)), rng.random(samples)
     bc = np.stack([1.0 - s, s * (1.0 - t), s * t], axis=1)[:, :, None]  # uniform over each triangle
     n = unit_rows((unit_rows(mesh.normals[idx[f]].astype(np.float64))[0] * bc).sum(axis=1))[0]
-    tg = (ct.tangent[f] * bc).sum(axis=1)
+    tg = (ct.tangent[faces[f]] * bc).sum(axis=1)
     tg = unit_rows(tg - n * (tg * n).sum(axis=1, keepdims=True))[0]
-    b = np.where((ct.w[f] * bc[..., 0]).sum(axis=1) < 0, -1.0, 1.0)[:, None] * np.cross(n, tg)
+    b = np.where((ct.w[faces[f]] * bc[..., 0]).sum(axis=1) < 0, -1.0, 1.0)[:, None] * np.cross(n, tg)
     face_n = nf[f] * np.where((nf[f] * n).sum(axis=1) < 0, -1.0, 1.0)[:, None]  # the side the normals face
     uv = (uv3[f] * bc).sum(axis=1)
     uv -= np.floor(uv)
