@@ -15,7 +15,7 @@ directory inside), `git show COMMIT:PATH` for each row's map, glTF and buffers.
 Prints one line per map (--markdown: docs/check.md's table) and the confusion matrices of
 docs/check.md, of the maps alone and as `render.py check` reads them (over the texels their
 mesh covers): over all maps, over each `set` (tuning: the maps the thresholds were set on;
-held-out: read after, one change made then; held-out-2 to -5: collected blind and read once,
+held-out: read after, one change made then; held-out-2 to -6: collected blind and read once,
 in that order) and over each kind of truth (known: declared by the map's maker, checked
 against its height field or by eye; convention only: all we know is that the shipping project
 draws OpenGL maps; doubtful: a declaration its own set contradicts, lab/height_audit.py); then
